@@ -1,0 +1,105 @@
+//! The acceleration structure: one obvhs CWBVH over every triangle of the static scene, in the
+//! world frame, built once per scene (the builder runs on rayon's current pool).
+//!
+//! obvhs is f32 only; rays arrive here already aberrated (in f64) and narrowed. The triangles are
+//! stored in BVH *slot* order (`bvh.primitive_indices`), so the traversal closure indexes them
+//! directly and a hit's slot also indexes the per-triangle shading attributes (see
+//! [`crate::geometry::World`]).
+
+use glam::{Vec2, Vec3A};
+use obvhs::{
+    BvhBuildParams,
+    cwbvh::{CwBvh, builder::build_cwbvh_from_tris},
+    ray::{Ray, RayHit},
+    rt_triangle::RtTriangle,
+    triangle::Triangle,
+};
+use std::time::Duration;
+
+/// A closest hit: the BVH slot of the triangle, the ray distance and the barycentric
+/// coordinates (u, v) such that p = (1−u−v)·v0 + u·v1 + v·v2.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    pub slot: u32,
+    pub t: f32,
+    pub barycentric: Vec2,
+}
+
+/// The static scene's BVH with its triangles in slot order.
+pub struct Accel {
+    bvh: CwBvh,
+    triangles: Vec<RtTriangle>,
+}
+
+impl Accel {
+    /// Builds the CWBVH with obvhs' `medium_build` preset ("around the same build time as
+    /// Embree but with faster traversal"). No spatial pre-splits, so every slot holds one
+    /// distinct triangle and slot order is a permutation of the input.
+    pub fn build(triangles: &[Triangle]) -> Self {
+        Self::build_with(triangles, BvhBuildParams::medium_build())
+    }
+
+    /// Builds with explicit obvhs parameters; `pre_split` must be off (slots must be a permutation).
+    pub fn build_with(triangles: &[Triangle], mut params: BvhBuildParams) -> Self {
+        params.pre_split = false;
+        let bvh = build_cwbvh_from_tris(triangles, params, &mut Duration::default());
+        let triangles = bvh
+            .primitive_indices
+            .iter()
+            .map(|&i| RtTriangle::from(&triangles[i as usize]))
+            .collect();
+        Accel { bvh, triangles }
+    }
+
+    /// For each BVH slot, the index of the input triangle it holds.
+    pub fn slot_to_input(&self) -> &[u32] {
+        &self.bvh.primitive_indices
+    }
+
+    /// The closest hit along `ray` within [tmin, tmax], if any.
+    #[inline]
+    pub fn closest_hit(&self, ray: Ray) -> Option<Hit> {
+        let mut hit = RayHit::none();
+        if !self
+            .bvh
+            .ray_traverse(ray, &mut hit, |r, slot| self.triangles[slot].intersect(r))
+        {
+            return None;
+        }
+        let slot = hit.primitive_id;
+        let barycentric = self.triangles[slot as usize].compute_barycentric(&ray);
+        Some(Hit {
+            slot,
+            t: hit.t,
+            barycentric,
+        })
+    }
+
+    /// Whether anything blocks `ray` within [tmin, tmax] (any hit; used for shadow rays).
+    #[inline]
+    pub fn occluded(&self, ray: Ray) -> bool {
+        // obvhs returns true for a *miss*.
+        !self
+            .bvh
+            .ray_traverse_miss(ray, |r, slot| self.triangles[slot].intersect(r))
+    }
+
+    /// The geometric (unnormalised) normal e1 × e2 of the triangle in `slot`, oriented like
+    /// the input winding v0 → v1 → v2.
+    #[inline]
+    pub fn geometric_normal(&self, slot: u32) -> Vec3A {
+        let t = &self.triangles[slot as usize];
+        // RtTriangle stores e1 = v0 − v1 and e2 = v2 − v0, so (v1−v0)×(v2−v0) = −e1 × e2.
+        -t.e1.cross(t.e2)
+    }
+
+    /// Number of triangles.
+    pub fn len(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// True for a scene without triangles.
+    pub fn is_empty(&self) -> bool {
+        self.triangles.is_empty()
+    }
+}

@@ -1,0 +1,105 @@
+//! The command line (clap). Every subcommand is a thin layer over the library.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// terrell renders what an observer moving close to the speed of light really sees.
+///
+/// Camera rays are generated in the observer's own frame and mapped to world-frame directions
+/// by the exact relativistic aberration, then traced through the static scene. With no
+/// arguments it renders the built-in default scene into renders/.
+#[derive(Debug, Parser)]
+#[command(name = "terrell", version, about, long_about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Render a scene to PNG (for viewing) and OpenEXR (linear, with depth, Doppler factor D and
+    /// world-frame ray direction layers).
+    Render(Box<RenderArgs>),
+    /// List the scenes built into the binary.
+    Scenes,
+}
+
+#[derive(Debug, Args, Default)]
+pub struct RenderArgs {
+    /// A scene file (TOML, see scenes/README.md) or the name of a built-in scene.
+    #[arg(default_value = "default")]
+    pub scene: String,
+    /// Output path; OUT.png and OUT.exr are written (default: renders/<scene name>).
+    #[arg(short, long, value_name = "OUT")]
+    pub output: Option<PathBuf>,
+    /// Image width in pixels.
+    #[arg(long, value_name = "W")]
+    pub width: Option<u32>,
+    /// Image height in pixels.
+    #[arg(long, value_name = "H")]
+    pub height: Option<u32>,
+    /// Camera samples per pixel (anti-aliasing and soft sky light).
+    #[arg(long, value_name = "N")]
+    pub spp: Option<u32>,
+    /// Worker threads (default: all cores). The image does not depend on it.
+    #[arg(long, value_name = "T")]
+    pub threads: Option<usize>,
+    /// Random seed of the sampler.
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    #[command(flatten)]
+    pub speed: SpeedArgs,
+    /// Direction of motion in world coordinates, e.g. 0,0,-1 (default: the scene's, else where
+    /// the camera looks).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub direction: Option<[f64; 3]>,
+    /// Vertical field of view in degrees, in the observer's frame.
+    #[arg(long, value_name = "DEG")]
+    pub fov: Option<f64>,
+    /// PNG exposure in stops (the EXR stays linear).
+    #[arg(long, value_name = "EV", allow_hyphen_values = true)]
+    pub exposure: Option<f32>,
+    /// Switch aberration off: the classical image, whatever the speed.
+    #[arg(long)]
+    pub no_aberration: bool,
+    /// Scale brightness by D⁴, the searchlight effect on an unshifted spectrum.
+    #[arg(long)]
+    pub headlight: bool,
+    /// No progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// The observer's speed, replacing the scene's; at most one.
+#[derive(Debug, Args, Default)]
+#[group(multiple = false)]
+pub struct SpeedArgs {
+    /// Speed as a fraction of the speed of light, 0 <= β < 1.
+    #[arg(long, value_name = "β")]
+    pub beta: Option<f64>,
+    /// Speed as the Lorentz factor γ >= 1.
+    #[arg(long, value_name = "γ")]
+    pub gamma: Option<f64>,
+    /// Speed as the rapidity η = atanh β >= 0.
+    #[arg(long, value_name = "η")]
+    pub rapidity: Option<f64>,
+    /// Speed as 1 − β, exact even within 1e-15 of the speed of light.
+    #[arg(long, value_name = "1−β")]
+    pub one_minus_beta: Option<f64>,
+}
+
+fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [x, y, z] = parts.as_slice() else {
+        return Err(format!(
+            "expected three comma-separated numbers like 0,0,-1, found {s:?}"
+        ));
+    };
+    let num = |t: &str| {
+        t.parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("{t:?} is not a finite number"))
+    };
+    Ok([num(x)?, num(y)?, num(z)?])
+}

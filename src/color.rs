@@ -1,0 +1,45 @@
+//! Colour encodings at the edges of the pipeline: sRGB-encoded 8-bit values in (textures) and
+//! out (PNG). Rendering itself works in linear values.
+
+/// The sRGB electro-optical transfer function, encoded [0, 1] → linear (IEC 61966-2-1).
+pub fn srgb_to_linear(s: f32) -> f32 {
+    if s <= 0.04045 {
+        s / 12.92
+    } else {
+        ((s + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// Its inverse, linear [0, 1] → encoded (IEC 61966-2-1); values are clamped to [0, 1] first.
+pub fn linear_to_srgb(l: f32) -> f32 {
+    let l = if l.is_nan() { 0.0 } else { l.clamp(0.0, 1.0) };
+    if l <= 0.003_130_8 {
+        12.92 * l
+    } else {
+        1.055 * l.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// The 256 linear values of 8-bit sRGB codes.
+pub fn srgb8_table() -> [f32; 256] {
+    std::array::from_fn(|i| srgb_to_linear(i as f32 / 255.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn known_values_and_round_trip() {
+        // sRGB 0.5 is linear 0.214 (IEC 61966-2-1 curve).
+        assert!((srgb_to_linear(0.5) - 0.214_041).abs() < 1e-5);
+        assert_eq!(srgb_to_linear(0.0), 0.0);
+        assert!((srgb_to_linear(1.0) - 1.0).abs() < 1e-6);
+        for i in 0..=255 {
+            let s = i as f32 / 255.0;
+            assert!((linear_to_srgb(srgb_to_linear(s)) - s).abs() < 1e-5);
+        }
+        // The two pieces meet continuously.
+        assert!((srgb_to_linear(0.04045) - srgb_to_linear(0.040_451)).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,132 @@
+//! The `terrell` binary: parse the command line, call the library, report errors in one line.
+
+mod cli;
+
+use clap::Parser;
+use cli::{Cli, Command, RenderArgs};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+use terrell::{Error, Overrides, Scene, Speed, output};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    // No subcommand: render the built-in default scene (`cargo run --release`).
+    let command = cli.command.unwrap_or_else(|| {
+        Command::Render(Box::new(RenderArgs {
+            scene: "default".into(),
+            ..RenderArgs::default()
+        }))
+    });
+    let result = match command {
+        Command::Render(args) => render(&args),
+        Command::Scenes => {
+            for (name, _) in terrell::scene::builtin::SCENES {
+                println!("{name}");
+            }
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn overrides(args: &RenderArgs) -> Overrides {
+    let s = &args.speed;
+    let speed = s
+        .beta
+        .map(Speed::Beta)
+        .or(s.gamma.map(Speed::Gamma))
+        .or(s.rapidity.map(Speed::Rapidity))
+        .or(s.one_minus_beta.map(Speed::OneMinusBeta));
+    Overrides {
+        width: args.width,
+        height: args.height,
+        spp: args.spp,
+        seed: args.seed,
+        fov_deg: args.fov,
+        exposure: args.exposure,
+        speed,
+        direction: args.direction.map(glam::DVec3::from),
+        aberration: args.no_aberration.then_some(false),
+        headlight: args.headlight.then_some(true),
+    }
+}
+
+fn render(args: &RenderArgs) -> Result<(), Error> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = args.threads {
+        if t == 0 {
+            return Err(Error::Option {
+                option: "--threads",
+                message: "must be at least 1".into(),
+            });
+        }
+        pool = pool.num_threads(t);
+    }
+    let pool = pool.build().map_err(|e| Error::Option {
+        option: "--threads",
+        message: e.to_string(),
+    })?;
+    pool.install(|| {
+        let start = Instant::now();
+        let mut scene = Scene::open(&args.scene)?;
+        overrides(args).apply(&mut scene)?;
+        for w in &scene.warnings {
+            eprintln!("warning: {w}");
+        }
+        let loaded = start.elapsed();
+        let bar = progress_bar(args.quiet);
+        let film = terrell::render(&scene, &|done, total| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+            if bar.is_hidden() && !args.quiet && bar.elapsed() > Duration::from_secs(1) {
+                bar.set_draw_target(ProgressDrawTarget::stderr());
+            }
+        })?;
+        bar.finish_and_clear();
+        let rendered = start.elapsed() - loaded;
+        let stem = args
+            .output
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("renders").join(&scene.name));
+        let (png, exr) = (stem.with_extension("png"), stem.with_extension("exr"));
+        output::write_png(&film, scene.settings.exposure, &png)?;
+        output::write_exr(&film, &scene.metadata(), &exr)?;
+        let rays = film.width as f64 * film.height as f64 * scene.settings.spp as f64;
+        eprintln!(
+            "{} and {}: {}×{}, {} spp, β = {:.6}, {} triangles; scene {:.2} s, render {:.2} s ({:.2} M camera rays/s)",
+            png.display(),
+            exr.display(),
+            film.width,
+            film.height,
+            scene.settings.spp,
+            scene.observer.beta(),
+            scene.world.accel.len(),
+            loaded.as_secs_f64(),
+            rendered.as_secs_f64(),
+            rays / rendered.as_secs_f64() / 1e6
+        );
+        Ok(())
+    })
+}
+
+/// A bar that stays hidden until the render has run for a second (see the render callback).
+fn progress_bar(quiet: bool) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
+    if !quiet {
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} rendering [{elapsed_precise}] {wide_bar} {percent}% ETA {eta}",
+            )
+            .expect("a valid template"),
+        );
+    }
+    bar
+}

@@ -1,0 +1,17 @@
+//! Special relativity as pure functions: no rendering knowledge lives here.
+//!
+//! Everything the renderer needs from relativity is in this module and is called from elsewhere:
+//! - [`Boost`]: the observer's (or, later, an object's) velocity, stored as unit axis + rapidity,
+//!   with the exact aberration of viewing directions in both directions and the Doppler factor
+//!   (physics.md §1.2–§1.4, §4.3);
+//! - [`radiance`]: how radiance transforms between frames (physics.md §2).
+//!
+//! Directions carry their frame in their type ([`WorldDir`], [`ObserverDir`]) so that a camera
+//! ray can not be traced in the world before it has been aberrated.
+
+mod boost;
+mod direction;
+pub mod radiance;
+
+pub use boost::{Boost, MAX_RAPIDITY, SpeedError};
+pub use direction::{ObserverDir, WorldDir};

@@ -1,0 +1,104 @@
+//! The film: per-pixel linear radiance and the science layers, filled in parallel row bands.
+
+use glam::Vec3;
+
+/// A rendered image with its layers, row-major, top row first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Film {
+    pub width: u32,
+    pub height: u32,
+    /// Mean linear RGB radiance over the pixel's samples (box filter).
+    pub color: Vec<Vec3>,
+    /// Mean world-frame distance to the visible surface over the samples that hit one;
+    /// [`NO_SURFACE`] where every sample saw the sky.
+    pub depth: Vec<f32>,
+    /// Mean Doppler factor D = ν_observed/ν_emitted over the pixel's samples.
+    pub doppler: Vec<f32>,
+    /// Normalised mean world-frame viewing direction (camera toward scene) of the samples.
+    pub direction: Vec<Vec3>,
+}
+
+/// The depth of a pixel that saw only sky: the largest f32 rather than +∞, so that layers stay
+/// finite and any threshold test (`depth < far`) still works.
+pub const NO_SURFACE: f32 = f32::MAX;
+
+/// Bytes of memory a film (and its 8-bit copy) needs per pixel, for up-front limits.
+pub const BYTES_PER_PIXEL: u64 = (3 + 1 + 1 + 3) * 4 + 4;
+
+/// Everything one pixel accumulates over its samples.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PixelSum {
+    pub color: Vec3,
+    pub depth: f64,
+    pub hits: u32,
+    pub doppler: f64,
+    pub direction: Vec3,
+}
+
+impl Film {
+    /// A black film.
+    pub fn new(width: u32, height: u32) -> Film {
+        let n = width as usize * height as usize;
+        Film {
+            width,
+            height,
+            color: vec![Vec3::ZERO; n],
+            depth: vec![NO_SURFACE; n],
+            doppler: vec![1.0; n],
+            direction: vec![Vec3::ZERO; n],
+        }
+    }
+
+    /// Index of pixel (x, y).
+    #[inline]
+    pub fn index(&self, x: u32, y: u32) -> usize {
+        y as usize * self.width as usize + x as usize
+    }
+}
+
+/// One band of rows of a film, borrowed mutably so that bands can be filled in parallel.
+pub struct Band<'a> {
+    pub first_row: u32,
+    pub color: &'a mut [Vec3],
+    pub depth: &'a mut [f32],
+    pub doppler: &'a mut [f32],
+    pub direction: &'a mut [Vec3],
+}
+
+impl Band<'_> {
+    /// Stores the mean of `sum` over `samples` at offset `i` of the band. Values are saturated
+    /// to the f32 range so that no valid input produces ±∞ radiance or D.
+    #[inline]
+    pub fn store(&mut self, i: usize, sum: &PixelSum, samples: u32) {
+        let inv = 1.0 / samples as f32;
+        self.color[i] = (sum.color * inv).min(Vec3::splat(f32::MAX));
+        self.depth[i] = if sum.hits > 0 {
+            (sum.depth / sum.hits as f64) as f32
+        } else {
+            NO_SURFACE
+        };
+        self.doppler[i] = ((sum.doppler / samples as f64) as f32).min(f32::MAX);
+        self.direction[i] = sum.direction.normalize_or_zero();
+    }
+}
+
+impl Film {
+    /// Splits the film into bands of `rows` rows each (the last may be shorter).
+    pub fn bands(&mut self, rows: u32) -> Vec<Band<'_>> {
+        let stride = rows as usize * self.width as usize;
+        self.color
+            .chunks_mut(stride)
+            .zip(self.depth.chunks_mut(stride))
+            .zip(self.doppler.chunks_mut(stride))
+            .zip(self.direction.chunks_mut(stride))
+            .enumerate()
+            .map(|(k, (((color, depth), doppler), direction))| Band {
+                first_row: k as u32 * rows,
+                color,
+                depth,
+                doppler,
+                direction,
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,91 @@
+//! Rendering: row bands of the film in parallel (rayon), a deterministic stratified sampler
+//! per pixel, and the [`Integrator`] per sample.
+
+mod brdf;
+pub mod film;
+pub mod integrator;
+pub mod sampler;
+
+use crate::error::{Error, Result};
+use crate::scene::Scene;
+pub use film::Film;
+use film::{BYTES_PER_PIXEL, PixelSum};
+pub use integrator::{CameraMap, Integrator};
+use rayon::prelude::*;
+use sampler::{Dimension, PixelSampler};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Rows per parallel work item: small enough to balance 16 threads on modest images, large
+/// enough that a band's rays stay coherent in the BVH.
+const BAND_ROWS: u32 = 4;
+/// Pixels per block within a band, traced together for coherence.
+const BLOCK: u32 = 16;
+
+/// Renders `scene` on rayon's current thread pool. `progress(done, total)` is called from
+/// worker threads as bands finish. The result depends only on the scene (and its seed), not on
+/// the number of threads.
+pub fn render(scene: &Scene, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Film> {
+    let cam = &scene.camera;
+    check_memory(cam.width, cam.height)?;
+    let mut film = Film::new(cam.width, cam.height);
+    let integrator = Integrator::new(scene);
+    let spp = scene.settings.spp;
+    let seed = scene.settings.seed;
+    let width = cam.width;
+    let mut bands = film.bands(BAND_ROWS);
+    let total = bands.len();
+    let done = AtomicUsize::new(0);
+    bands.par_iter_mut().for_each(|band| {
+        let rows = (band.color.len() / width as usize) as u32;
+        for x0 in (0..width).step_by(BLOCK as usize) {
+            for dy in 0..rows {
+                let y = band.first_row + dy;
+                for x in x0..(x0 + BLOCK).min(width) {
+                    let pixel = y as u64 * width as u64 + x as u64;
+                    let sampler = PixelSampler::new(seed, pixel, spp);
+                    let mut sum = PixelSum::default();
+                    for s in 0..spp {
+                        let (jx, jy) = sampler.get_2d(s, Dimension::Pixel as u32);
+                        let dir = cam.direction(x as f64 + jx as f64, y as f64 + jy as f64);
+                        integrator.sample(dir, &sampler, s, &mut sum);
+                    }
+                    band.store((dy * width + x) as usize, &sum, spp);
+                }
+            }
+        }
+        progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+    });
+    drop(bands);
+    Ok(film)
+}
+
+/// Refuses images whose film would not fit in memory, before allocating anything.
+fn check_memory(width: u32, height: u32) -> Result<()> {
+    let need = width as u64 * height as u64 * BYTES_PER_PIXEL;
+    let available = available_memory();
+    if need > available / 2 {
+        return Err(Error::Option {
+            option: "image size",
+            message: format!(
+                "{width} × {height} needs {:.1} GiB for the film, more than half of the {:.1} GiB \
+                 of memory available; render a smaller image",
+                need as f64 / (1u64 << 30) as f64,
+                available as f64 / (1u64 << 30) as f64
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// MemAvailable from /proc/meminfo, or a conservative 8 GiB where that cannot be read.
+fn available_memory() -> u64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("MemAvailable:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<u64>().ok())
+        })
+        .map_or(8 << 30, |kb| kb * 1024)
+}

@@ -1,0 +1,16 @@
+//! Scenes embedded in the binary, so `terrell render towers` works from any folder and
+//! `cargo run --release` needs no file at all. They are the procedural scenes of `scenes/`
+//! (which need no external assets); the files there are the same text.
+
+/// (name, TOML source) of every embedded scene; the first is the default.
+pub const SCENES: &[(&str, &str)] = &[
+    ("default", include_str!("../../scenes/default.toml")),
+    ("towers", include_str!("../../scenes/towers.toml")),
+    ("hollow-cube", include_str!("../../scenes/hollow-cube.toml")),
+    ("grid-flight", include_str!("../../scenes/grid-flight.toml")),
+];
+
+/// The source of the embedded scene called `name`.
+pub fn source(name: &str) -> Option<&'static str> {
+    SCENES.iter().find(|(n, _)| *n == name).map(|(_, s)| *s)
+}

@@ -1,0 +1,294 @@
+//! The scene file as written by people: serde structs that mirror the TOML one to one.
+//!
+//! Every table rejects unknown keys, and numbers that must be finite are [`Num`], so that `nan`
+//! and `inf` (legal TOML) are refused with the file position. Values that validation may still
+//! reject keep their position as [`Spanned`]. Nothing here is interpreted: [`super::validate`]
+//! turns a [`SceneFile`] into a [`super::Scene`]. `scenes/README.md` documents every key.
+
+use serde::{Deserialize, Deserializer};
+use std::path::PathBuf;
+use toml::Spanned;
+
+/// A finite f64. Deserialising `nan`, `inf` or `-inf` is an error at that value's position.
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+pub struct Num(pub f64);
+
+impl<'de> Deserialize<'de> for Num {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = f64::deserialize(d)?;
+        if v.is_finite() {
+            Ok(Num(v))
+        } else {
+            Err(serde::de::Error::custom(format!(
+                "expected a finite number, found {v}"
+            )))
+        }
+    }
+}
+
+/// Three finite numbers, `[x, y, z]` or `[r, g, b]`.
+pub type Vec3 = [Num; 3];
+
+/// The whole scene file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// A name for outputs (`renders/<name>.png`); defaults to the file stem.
+    pub name: Option<String>,
+    pub camera: CameraFile,
+    #[serde(default)]
+    pub observer: ObserverFile,
+    /// The speed of light in scene units per second (default 299 792 458, i.e. metres).
+    pub speed_of_light: Option<Spanned<Num>>,
+    #[serde(default)]
+    pub effects: EffectsFile,
+    #[serde(default)]
+    pub render: RenderFile,
+    #[serde(default)]
+    pub sky: SkyFile,
+    #[serde(default)]
+    pub sun: Vec<SunFile>,
+    #[serde(default)]
+    pub point_light: Vec<PointLightFile>,
+    #[serde(default)]
+    pub ground: Vec<GroundFile>,
+    #[serde(default)]
+    pub lattice_tower: Vec<LatticeTowerFile>,
+    #[serde(default)]
+    pub twisted_tower: Vec<TwistedTowerFile>,
+    #[serde(default)]
+    pub hollow_cube: Vec<HollowCubeFile>,
+    #[serde(default)]
+    pub sphere: Vec<SphereFile>,
+    #[serde(default)]
+    pub cuboid: Vec<CuboidFile>,
+    #[serde(default)]
+    pub gltf: Vec<GltfFile>,
+}
+
+/// `[camera]`: a pinhole camera, described in the observer's own (moving) frame.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraFile {
+    pub position: Vec3,
+    /// Point the camera at this world position (exclusive with `euler_deg`).
+    pub look_at: Option<Spanned<Vec3>>,
+    /// Yaw, pitch, roll in degrees (exclusive with `look_at`); 0,0,0 looks along −Z, Y up.
+    pub euler_deg: Option<Spanned<Vec3>>,
+    /// The "up" hint for `look_at` (default +Y).
+    pub up: Option<Spanned<Vec3>>,
+    /// Vertical field of view in degrees (default 60).
+    pub fov_deg: Option<Spanned<Num>>,
+    pub width: Option<Spanned<u64>>,
+    pub height: Option<Spanned<u64>>,
+}
+
+/// `[observer]`: how the observer (the camera) moves relative to the world frame.
+/// Give at most one speed; none means at rest.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObserverFile {
+    /// Direction of motion in world coordinates (default: where the camera looks).
+    pub direction: Option<Spanned<Vec3>>,
+    pub beta: Option<Spanned<Num>>,
+    pub gamma: Option<Spanned<Num>>,
+    pub rapidity: Option<Spanned<Num>>,
+    pub one_minus_beta: Option<Spanned<Num>>,
+    /// Speed in scene units per second; needs `speed_of_light` to mean anything.
+    pub speed: Option<Spanned<Num>>,
+}
+
+/// `[effects]`: which relativistic effects to simulate.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EffectsFile {
+    pub aberration: Option<bool>,
+    pub headlight: Option<bool>,
+    pub doppler: Option<Spanned<bool>>,
+    pub light_travel_time: Option<bool>,
+}
+
+/// `[render]`: sampling and output settings.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RenderFile {
+    pub spp: Option<Spanned<u64>>,
+    pub seed: Option<u64>,
+    /// Exposure in stops for the PNG (the EXR stays linear).
+    pub exposure: Option<Num>,
+    /// `"direct"` (default) or `"none"` (primary visibility only: depth, D, directions).
+    pub shading: Option<Shading>,
+    /// Sky-light samples per camera sample (default 1; 0 turns sky lighting off).
+    pub sky_samples: Option<Spanned<u64>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Shading {
+    #[default]
+    Direct,
+    None,
+}
+
+/// `[sky]`: exactly one of its kinds.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub enum SkyFile {
+    Uniform {
+        radiance: Vec3,
+    },
+    Gradient {
+        zenith: Vec3,
+        horizon: Vec3,
+        ground: Vec3,
+    },
+    /// An equirectangular map (`.exr` or Radiance `.hdr`).
+    Map {
+        path: Spanned<PathBuf>,
+        rotation_deg: Option<Num>,
+        intensity: Option<Num>,
+    },
+}
+
+impl Default for SkyFile {
+    fn default() -> Self {
+        SkyFile::Uniform {
+            radiance: [Num(0.0); 3],
+        }
+    }
+}
+
+/// `[[sun]]`: a directional light.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SunFile {
+    /// Direction *toward* the sun, world frame.
+    pub direction: Spanned<Vec3>,
+    /// Irradiance on a surface facing the sun, linear RGB.
+    pub irradiance: Vec3,
+}
+
+/// `[[point_light]]`: an isotropic point light.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointLightFile {
+    pub position: Vec3,
+    /// Radiant intensity (per steradian), linear RGB.
+    pub intensity: Vec3,
+}
+
+/// Placement of an object: translate · rotate (yaw, pitch, roll in degrees) · uniform scale.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransformFile {
+    pub position: Option<Vec3>,
+    pub rotation_deg: Option<Vec3>,
+    pub scale: Option<Spanned<Num>>,
+}
+
+/// Surface appearance of a built-in object.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialFile {
+    /// Linear RGB reflectance in [0, 1].
+    pub albedo: Option<Spanned<Vec3>>,
+    /// A second colour: turns the albedo into a checkerboard or grid.
+    pub pattern: Option<PatternFile>,
+    /// GGX roughness in (0, 1] (default 0.6).
+    pub roughness: Option<Spanned<Num>>,
+    /// Normal-incidence specular reflectance F0 in [0, 1] (default 0.04).
+    pub specular: Option<Spanned<Num>>,
+    /// Emitted radiance, linear RGB (default black).
+    pub emission: Option<Vec3>,
+}
+
+/// A procedural texture in the object's texture coordinates (scene units for the ground).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub enum PatternFile {
+    Checker {
+        size: Spanned<Num>,
+        albedo: Spanned<Vec3>,
+    },
+    Grid {
+        size: Spanned<Num>,
+        line_width: Spanned<Num>,
+        albedo: Spanned<Vec3>,
+    },
+}
+
+macro_rules! object_file {
+    ($(#[$doc:meta])* $name:ident { $($(#[$fdoc:meta])* $field:ident : $ty:ty),* $(,)? }) => {
+        $(#[$doc])*
+        #[derive(Debug, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            #[serde(default)]
+            pub transform: TransformFile,
+            #[serde(default)]
+            pub material: MaterialFile,
+            $($(#[$fdoc])* pub $field: $ty,)*
+        }
+    };
+}
+
+object_file!(
+    /// `[[ground]]`: a square plane at y = 0 (before the transform).
+    GroundFile {
+        /// Edge length (default 2000).
+        size: Option<Spanned<Num>>,
+    }
+);
+object_file!(
+    /// `[[lattice_tower]]`: an Eiffel-like lattice tower standing on y = 0.
+    LatticeTowerFile {
+        height: Option<Spanned<Num>>,
+        /// Base width (default 0.4 × height).
+        base: Option<Spanned<Num>>,
+        /// Number of lattice storeys (default 24).
+        levels: Option<Spanned<u64>>,
+    }
+);
+object_file!(
+    /// `[[twisted_tower]]`: a Turning-Torso-like stack of twisted boxes.
+    TwistedTowerFile {
+        height: Option<Spanned<Num>>,
+        width: Option<Spanned<Num>>,
+        /// Number of segments (default 9).
+        segments: Option<Spanned<u64>>,
+        /// Total twist in degrees (default 90).
+        twist_deg: Option<Num>,
+    }
+);
+object_file!(
+    /// `[[hollow_cube]]`: a cube frame with open faces, large enough to fly through.
+    HollowCubeFile {
+        size: Option<Spanned<Num>>,
+        /// Thickness of the frame bars (default 0.08 × size).
+        bar: Option<Spanned<Num>>,
+    }
+);
+object_file!(
+    /// `[[sphere]]`: a tessellated sphere.
+    SphereFile {
+        radius: Spanned<Num>,
+        /// Latitude bands (default 48); longitude gets twice as many.
+        segments: Option<Spanned<u64>>,
+    }
+);
+object_file!(
+    /// `[[cuboid]]`: an axis-aligned box centred on the origin (before the transform).
+    CuboidFile {
+        size: Spanned<Vec3>,
+    }
+);
+
+/// `[[gltf]]`: a glTF 2.0 file (`.gltf` or `.glb`); the path is relative to the scene file,
+/// and may start with `$TERRELL_SHARED/`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GltfFile {
+    pub path: Spanned<PathBuf>,
+    #[serde(default)]
+    pub transform: TransformFile,
+}

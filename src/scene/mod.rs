@@ -1,0 +1,130 @@
+//! Scenes: what is rendered, from where, at what speed, with which effects.
+//!
+//! Two phases, as in ripgrep's low/high arguments: [`file`] is the TOML as written (serde,
+//! unknown keys rejected, positions kept); [`validate`] checks it and builds a [`Scene`] — the
+//! frozen, render-ready form with the BVH built and the speed stored as a [`Boost`]. Rendering
+//! never sees raw parsed data.
+
+pub mod builtin;
+pub mod file;
+mod gltf;
+pub mod light;
+pub mod material;
+pub mod procedural;
+pub mod sky;
+mod validate;
+
+/// Limits that keep a render's memory bounded and its parameters meaningful.
+pub mod limits {
+    /// Largest image width or height (the film's memory is also checked against the machine's).
+    pub const MAX_IMAGE_SIDE: u64 = 32_768;
+    /// Samples per pixel cost time, not memory; beyond this a render would not finish.
+    pub const MAX_SPP: u64 = 1 << 20;
+    pub const MAX_SKY_SAMPLES: u64 = 256;
+    /// Tessellation counts of procedural objects.
+    pub const MAX_SEGMENTS: u64 = 4096;
+}
+
+use crate::camera::Camera;
+use crate::error::{Error, Result};
+use crate::geometry::World;
+use crate::relativity::Boost;
+pub use file::Shading;
+use light::Light;
+use sky::Sky;
+use std::path::Path;
+
+/// The speed of light in metres per second, the default scene unit.
+pub const SPEED_OF_LIGHT_SI: f64 = 299_792_458.0;
+
+/// Which relativistic effects a render simulates, as the scene asked for them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Effects {
+    /// Map camera rays to world directions with the exact inverse aberration (physics.md §1.3).
+    pub aberration: bool,
+    /// Scale radiance by D⁴ (bolometric searchlight on an unshifted spectrum, physics.md §2).
+    pub headlight: bool,
+    /// Light-travel time. For a static scene ray tracing already is exact (physics.md §5.4), so
+    /// this only matters once objects move.
+    pub light_travel_time: bool,
+}
+
+impl Default for Effects {
+    fn default() -> Self {
+        Effects {
+            aberration: true,
+            headlight: false,
+            light_travel_time: true,
+        }
+    }
+}
+
+/// Sampling and output settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// Camera samples per pixel.
+    pub spp: u32,
+    pub seed: u64,
+    /// PNG exposure in stops (the EXR is always linear and unscaled).
+    pub exposure: f32,
+    pub shading: Shading,
+    /// Sky-light samples per camera sample.
+    pub sky_samples: u32,
+}
+
+/// A validated scene, ready to render.
+pub struct Scene {
+    pub name: String,
+    pub camera: Camera,
+    /// The observer's motion relative to the world frame.
+    pub observer: Boost,
+    /// In scene units per second.
+    pub speed_of_light: f64,
+    pub effects: Effects,
+    pub settings: RenderSettings,
+    pub world: World,
+    pub lights: Vec<Light>,
+    pub sky: Sky,
+    /// Things that were accepted but skipped (e.g. non-triangle glTF primitives).
+    pub warnings: Vec<String>,
+}
+
+impl Scene {
+    /// Loads a scene file; relative paths inside it are relative to its folder.
+    pub fn load(path: &Path) -> Result<Scene> {
+        let source = std::fs::read_to_string(path)
+            .map_err(|e| Error::file(path, format!("cannot read the scene file: {e}")))?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("scene");
+        Self::from_toml(&source, &path.display().to_string(), stem, dir)
+    }
+
+    /// Parses and validates scene text. `file` names it in errors, `default_name` names the
+    /// outputs unless the scene sets `name`, and relative paths resolve against `dir`.
+    pub fn from_toml(source: &str, file: &str, default_name: &str, dir: &Path) -> Result<Scene> {
+        let parsed: file::SceneFile = toml::from_str(source).map_err(|e| {
+            let span = e.span().unwrap_or(0..0);
+            Error::at(
+                file,
+                source,
+                span,
+                e.message().trim_end().replace('\n', "; "),
+            )
+        })?;
+        validate::Validator { file, source, dir }.scene(parsed, default_name)
+    }
+
+    /// Loads `name_or_path`: an embedded scene by name (see [`builtin`]), else a file.
+    pub fn open(name_or_path: &str) -> Result<Scene> {
+        let path = Path::new(name_or_path);
+        match builtin::source(name_or_path) {
+            Some(source) if !path.exists() => Self::from_toml(
+                source,
+                &format!("<built-in scene {name_or_path}>"),
+                name_or_path,
+                Path::new("."),
+            ),
+            _ => Self::load(path),
+        }
+    }
+}

@@ -1,0 +1,181 @@
+//! The sky: world-frame radiance arriving from infinitely far away along a viewing direction.
+//! World convention: +Y is up (as in glTF).
+
+use glam::Vec3;
+use std::f32::consts::PI;
+use std::path::Path;
+
+/// An equirectangular (latitude–longitude) radiance map, linear RGB, top row = zenith.
+#[derive(Clone, Debug)]
+pub struct EnvMap {
+    pub width: u32,
+    pub height: u32,
+    pub texels: Vec<Vec3>,
+}
+
+/// Where sky light comes from.
+#[derive(Clone, Debug)]
+pub enum Sky {
+    Uniform(Vec3),
+    /// Blend from `horizon` (at the horizon) to `zenith` above, constant `ground` below.
+    Gradient {
+        zenith: Vec3,
+        horizon: Vec3,
+        ground: Vec3,
+    },
+    Map {
+        map: EnvMap,
+        /// Rotation about +Y, radians.
+        rotation: f32,
+        intensity: f32,
+    },
+}
+
+impl Sky {
+    /// Radiance seen along the world-frame viewing direction `dir` (unit).
+    pub fn radiance(&self, dir: Vec3) -> Vec3 {
+        match self {
+            Sky::Uniform(l) => *l,
+            Sky::Gradient {
+                zenith,
+                horizon,
+                ground,
+            } => {
+                if dir.y >= 0.0 {
+                    // sqrt keeps the horizon band narrow, like a clear sky.
+                    horizon.lerp(*zenith, dir.y.clamp(0.0, 1.0).sqrt())
+                } else {
+                    *ground
+                }
+            }
+            Sky::Map {
+                map,
+                rotation,
+                intensity,
+            } => map.lookup(dir, *rotation) * *intensity,
+        }
+    }
+}
+
+impl EnvMap {
+    /// Bilinear lookup of direction `dir`. The map's horizontal centre looks along −Z; `u`
+    /// increases toward +X (seen from inside), `v` from the zenith (top row) to the nadir.
+    pub fn lookup(&self, dir: Vec3, rotation: f32) -> Vec3 {
+        let phi = dir.x.atan2(-dir.z) - rotation;
+        let u = 0.5 + phi / (2.0 * PI);
+        let v = dir.y.clamp(-1.0, 1.0).acos() / PI;
+        let (w, h) = (self.width as i64, self.height as i64);
+        let x = u * self.width as f32 - 0.5;
+        let y = (v * self.height as f32 - 0.5).clamp(0.0, (h - 1) as f32);
+        if !(x.is_finite() && y.is_finite()) {
+            return self.texels[0];
+        }
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let at = |xi: i64, yi: i64| {
+            let xi = xi.rem_euclid(w);
+            let yi = yi.clamp(0, h - 1);
+            self.texels[(yi * w + xi) as usize]
+        };
+        let top = at(x0, y0).lerp(at(x0 + 1, y0), fx);
+        let bottom = at(x0, y0 + 1).lerp(at(x0 + 1, y0 + 1), fx);
+        top.lerp(bottom, fy)
+    }
+
+    /// Reads an equirectangular map from OpenEXR (first RGBA layer) or Radiance HDR.
+    pub fn load(path: &Path) -> Result<EnvMap, String> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("exr") => load_exr(path),
+            Some("hdr") => load_hdr(path),
+            _ => Err("expected an .exr or .hdr equirectangular image".into()),
+        }
+    }
+}
+
+fn load_exr(path: &Path) -> Result<EnvMap, String> {
+    use exr::prelude::*;
+    let image = read_first_rgba_layer_from_file(
+        path,
+        |resolution, _| {
+            (
+                resolution.width(),
+                vec![Vec3::ZERO; resolution.width() * resolution.height()],
+            )
+        },
+        |(width, texels), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+            texels[pos.y() * *width + pos.x()] = Vec3::new(r, g, b);
+        },
+    )
+    .map_err(|e| format!("cannot read OpenEXR image: {e}"))?;
+    let size = image.layer_data.size;
+    let (_, texels) = image.layer_data.channel_data.pixels;
+    finish(size.width(), size.height(), texels)
+}
+
+fn load_hdr(path: &Path) -> Result<EnvMap, String> {
+    let img = image::open(path).map_err(|e| format!("cannot read Radiance HDR image: {e}"))?;
+    let rgb = img.to_rgb32f();
+    let texels = rgb.pixels().map(|p| Vec3::from(p.0)).collect();
+    finish(rgb.width() as usize, rgb.height() as usize, texels)
+}
+
+fn finish(width: usize, height: usize, texels: Vec<Vec3>) -> Result<EnvMap, String> {
+    if width == 0 || height == 0 {
+        return Err("the image is empty".into());
+    }
+    // Non-finite texels would poison every pixel that sees them.
+    let texels = texels
+        .into_iter()
+        .map(|t| {
+            if t.is_finite() {
+                t.max(Vec3::ZERO)
+            } else {
+                Vec3::ZERO
+            }
+        })
+        .collect();
+    Ok(EnvMap {
+        width: width as u32,
+        height: height as u32,
+        texels,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equirect_axes() {
+        // 4×2 map: each texel its own value, so the looked-up texel is identifiable.
+        let texels = (0..8).map(|i| Vec3::splat(i as f32)).collect();
+        let m = EnvMap {
+            width: 4,
+            height: 2,
+            texels,
+        };
+        // −Z lies at u = 0.5, between texels 1 and 2 of the top row at the horizon's edge.
+        let l = m.lookup(Vec3::new(0.0, 0.0, -1.0), 0.0);
+        assert!((l.x - 3.5).abs() < 1e-5, "{l}");
+        // Zenith is the top row, nadir the bottom row.
+        assert!(m.lookup(Vec3::Y, 0.0).x < 4.0);
+        assert!(m.lookup(-Vec3::Y, 0.0).x >= 4.0);
+    }
+
+    #[test]
+    fn gradient_is_continuous_at_the_horizon() {
+        let s = Sky::Gradient {
+            zenith: Vec3::Z,
+            horizon: Vec3::X,
+            ground: Vec3::Y,
+        };
+        assert_eq!(s.radiance(Vec3::new(1.0, 0.0, 0.0)), Vec3::X);
+        assert_eq!(s.radiance(Vec3::Y), Vec3::Z);
+        assert_eq!(s.radiance(-Vec3::Y), Vec3::Y);
+    }
+}

@@ -1,0 +1,495 @@
+//! [`SceneFile`] → [`Scene`]: every check that needs more than the TOML grammar, each reported
+//! at the position of the offending value, then the world is assembled and the BVH built.
+
+use super::file::{self, MaterialFile, Num, PatternFile, SceneFile, SkyFile, TransformFile};
+use super::light::Light;
+use super::material::{Albedo, Material};
+use super::sky::{EnvMap, Sky};
+use super::{Effects, RenderSettings, SPEED_OF_LIGHT_SI, Scene, procedural};
+use crate::camera::Camera;
+use crate::error::{Error, Result};
+use crate::geometry::{MeshData, WorldBuilder};
+use crate::relativity::Boost;
+use glam::{Affine3A, DVec3, EulerRot, Quat, Vec3};
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+use super::limits::*;
+
+pub(super) struct Validator<'a> {
+    pub file: &'a str,
+    pub source: &'a str,
+    pub dir: &'a Path,
+}
+
+fn v3(a: &[Num; 3]) -> Vec3 {
+    Vec3::new(a[0].0 as f32, a[1].0 as f32, a[2].0 as f32)
+}
+fn dv3(a: &[Num; 3]) -> DVec3 {
+    DVec3::new(a[0].0, a[1].0, a[2].0)
+}
+
+impl Validator<'_> {
+    fn err(&self, span: Range<usize>, message: impl Into<String>) -> Error {
+        Error::at(self.file, self.source, span, message)
+    }
+
+    /// A number that must lie in `range`, with `what` saying what it is.
+    fn num_in(&self, v: &Spanned<Num>, ok: impl Fn(f64) -> bool, what: &str) -> Result<f64> {
+        let x = v.get_ref().0;
+        if ok(x) {
+            Ok(x)
+        } else {
+            Err(self.err(v.span(), format!("{what}, found {x}")))
+        }
+    }
+
+    fn positive(&self, v: &Option<Spanned<Num>>, default: f64, what: &str) -> Result<f32> {
+        v.as_ref()
+            .map_or(Ok(default as f32), |v| self.positive_at(v, what))
+    }
+
+    fn positive_at(&self, v: &Spanned<Num>, what: &str) -> Result<f32> {
+        Ok(self.num_in(v, |x| x > 0.0, &format!("{what} must be positive"))? as f32)
+    }
+
+    fn count(
+        &self,
+        v: &Option<Spanned<u64>>,
+        default: u64,
+        range: Range<u64>,
+        what: &str,
+    ) -> Result<u64> {
+        match v {
+            None => Ok(default),
+            Some(v) if range.contains(v.get_ref()) => Ok(*v.get_ref()),
+            Some(v) => Err(self.err(
+                v.span(),
+                format!(
+                    "{what} must be between {} and {}, found {}",
+                    range.start,
+                    range.end - 1,
+                    v.get_ref()
+                ),
+            )),
+        }
+    }
+
+    fn unit_interval(&self, v: &Spanned<[Num; 3]>, what: &str) -> Result<Vec3> {
+        if v.get_ref().iter().all(|c| (0.0..=1.0).contains(&c.0)) {
+            Ok(v3(v.get_ref()))
+        } else {
+            Err(self.err(
+                v.span(),
+                format!("{what} components must lie in [0, 1] (a reflectance)"),
+            ))
+        }
+    }
+
+    /// Resolves a path from the scene: `$TERRELL_SHARED/...` from the environment, otherwise
+    /// relative to the scene file's folder.
+    fn path(&self, p: &Spanned<PathBuf>) -> Result<PathBuf> {
+        let raw = p.get_ref();
+        if let Ok(rest) = raw.strip_prefix("$TERRELL_SHARED") {
+            return match std::env::var_os("TERRELL_SHARED") {
+                Some(shared) => Ok(PathBuf::from(shared).join(rest)),
+                None => Err(self.err(
+                    p.span(),
+                    "the path starts with $TERRELL_SHARED but that environment variable is not set; \
+                     set it to the folder holding terrell's shared assets (e.g. ../shared)",
+                )),
+            };
+        }
+        Ok(self.dir.join(raw))
+    }
+
+    pub fn scene(&self, f: SceneFile, default_name: &str) -> Result<Scene> {
+        let camera = self.camera(&f.camera)?;
+        let speed_of_light = match &f.speed_of_light {
+            None => SPEED_OF_LIGHT_SI,
+            Some(c) => self.num_in(c, |x| x > 0.0, "speed_of_light must be positive")?,
+        };
+        let forward = -camera.observer_from_camera.z_axis;
+        let observer = self.observer(&f.observer, forward, speed_of_light)?;
+        let effects = self.effects(&f.effects)?;
+        let settings = self.settings(&f.render)?;
+        let sky = self.sky(&f.sky)?;
+        let lights = self.lights(&f)?;
+        let (world, warnings) = self.world(&f)?;
+        Ok(Scene {
+            name: f.name.unwrap_or_else(|| default_name.to_owned()),
+            camera,
+            observer,
+            speed_of_light,
+            effects,
+            settings,
+            world,
+            lights,
+            sky,
+            warnings,
+        })
+    }
+
+    fn camera(&self, c: &file::CameraFile) -> Result<Camera> {
+        let position = dv3(&c.position);
+        let observer_from_camera = match (&c.look_at, &c.euler_deg) {
+            (Some(_), Some(e)) => {
+                return Err(self.err(e.span(), "give either look_at or euler_deg, not both"));
+            }
+            (Some(target), None) => {
+                let up = c.up.as_ref().map_or(DVec3::Y, |u| dv3(u.get_ref()));
+                Camera::look_at(position, dv3(target.get_ref()), up).ok_or_else(|| {
+                    self.err(
+                        target.span(),
+                        "look_at must differ from the camera position and not lie straight along `up`",
+                    )
+                })?
+            }
+            (None, e) => {
+                let e = e.as_ref().map_or(DVec3::ZERO, |e| dv3(e.get_ref()));
+                let r = e * (std::f64::consts::PI / 180.0);
+                Camera::euler(r.x, r.y, r.z)
+            }
+        };
+        let fov = match &c.fov_deg {
+            None => 60.0,
+            Some(v) => self.num_in(
+                v,
+                |x| x > 0.0 && x < 180.0,
+                "fov_deg must lie strictly between 0 and 180",
+            )?,
+        };
+        let side = 1..MAX_IMAGE_SIDE + 1;
+        let width = self.count(&c.width, 960, side.clone(), "width")? as u32;
+        let height = self.count(&c.height, 540, side, "height")? as u32;
+        Ok(Camera {
+            position,
+            observer_from_camera,
+            tan_half_fov: (fov.to_radians() * 0.5).tan(),
+            width,
+            height,
+        })
+    }
+
+    fn observer(&self, o: &file::ObserverFile, forward: DVec3, c: f64) -> Result<Boost> {
+        let given: Vec<(&str, &Spanned<Num>)> = [
+            ("beta", &o.beta),
+            ("gamma", &o.gamma),
+            ("rapidity", &o.rapidity),
+            ("one_minus_beta", &o.one_minus_beta),
+            ("speed", &o.speed),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.as_ref().map(|v| (k, v)))
+        .collect();
+        let axis = o.direction.as_ref().map_or(forward, |d| dv3(d.get_ref()));
+        let (key, value) = match given.as_slice() {
+            [] => return Ok(Boost::IDENTITY),
+            [one] => *one,
+            [(a, _), (b, second), ..] => {
+                return Err(self.err(
+                    second.span(),
+                    format!(
+                        "give exactly one speed (beta, gamma, rapidity, one_minus_beta or speed), \
+                         found both {a} and {b}"
+                    ),
+                ));
+            }
+        };
+        let x = value.get_ref().0;
+        let at_rest = match key {
+            "gamma" => x == 1.0,
+            "one_minus_beta" => x == 1.0,
+            _ => x == 0.0,
+        };
+        if at_rest {
+            return Ok(Boost::IDENTITY);
+        }
+        let boost = match key {
+            "beta" => Boost::from_beta(axis, x),
+            "gamma" => Boost::from_gamma(axis, x),
+            "rapidity" => Boost::from_rapidity(axis, x),
+            "one_minus_beta" => Boost::from_one_minus_beta(axis, x),
+            _ => Boost::from_speed(axis, x, c),
+        };
+        boost.map_err(|e| match (&e, &o.direction) {
+            (crate::relativity::SpeedError::Axis(_), Some(d)) => self.err(d.span(), e.to_string()),
+            _ => self.err(value.span(), format!("observer.{key}: {e}")),
+        })
+    }
+
+    fn effects(&self, e: &file::EffectsFile) -> Result<Effects> {
+        if let Some(d) = &e.doppler {
+            if *d.get_ref() {
+                return Err(self.err(
+                    d.span(),
+                    "the Doppler colour shift needs terrell's spectral path, which is not implemented \
+                     yet; set doppler = false (headlight = true gives the D⁴ brightness change)",
+                ));
+            }
+        }
+        let default = Effects::default();
+        Ok(Effects {
+            aberration: e.aberration.unwrap_or(default.aberration),
+            headlight: e.headlight.unwrap_or(default.headlight),
+            light_travel_time: e.light_travel_time.unwrap_or(default.light_travel_time),
+        })
+    }
+
+    fn settings(&self, r: &file::RenderFile) -> Result<RenderSettings> {
+        Ok(RenderSettings {
+            spp: self.count(&r.spp, 16, 1..MAX_SPP + 1, "render.spp")? as u32,
+            seed: r.seed.unwrap_or(0),
+            exposure: r.exposure.map_or(0.0, |e| e.0 as f32),
+            shading: r.shading.unwrap_or_default(),
+            sky_samples: self.count(
+                &r.sky_samples,
+                1,
+                0..MAX_SKY_SAMPLES + 1,
+                "render.sky_samples",
+            )? as u32,
+        })
+    }
+
+    fn sky(&self, s: &SkyFile) -> Result<Sky> {
+        let nonneg = |v: &[Num; 3]| v.iter().all(|c| c.0 >= 0.0);
+        Ok(match s {
+            SkyFile::Uniform { radiance } if nonneg(radiance) => Sky::Uniform(v3(radiance)),
+            SkyFile::Gradient {
+                zenith,
+                horizon,
+                ground,
+            } if [zenith, horizon, ground].into_iter().all(nonneg) => Sky::Gradient {
+                zenith: v3(zenith),
+                horizon: v3(horizon),
+                ground: v3(ground),
+            },
+            SkyFile::Map {
+                path,
+                rotation_deg,
+                intensity,
+            } => {
+                let resolved = self.path(path)?;
+                let map = EnvMap::load(&resolved).map_err(|e| {
+                    self.err(path.span(), format!("sky map {}: {e}", resolved.display()))
+                })?;
+                Sky::Map {
+                    map,
+                    rotation: rotation_deg.map_or(0.0, |r| r.0.to_radians() as f32),
+                    intensity: intensity.map_or(1.0, |i| i.0.max(0.0) as f32),
+                }
+            }
+            _ => {
+                return Err(self.err(0..0, "sky radiances must not be negative"));
+            }
+        })
+    }
+
+    fn lights(&self, f: &SceneFile) -> Result<Vec<Light>> {
+        let mut lights = Vec::new();
+        for s in &f.sun {
+            let to_light = v3(s.direction.get_ref()).try_normalize().ok_or_else(|| {
+                self.err(
+                    s.direction.span(),
+                    "sun direction must be a non-zero vector",
+                )
+            })?;
+            lights.push(Light::Sun {
+                to_light,
+                irradiance: v3(&s.irradiance).max(Vec3::ZERO),
+            });
+        }
+        for p in &f.point_light {
+            lights.push(Light::Point {
+                position: v3(&p.position),
+                intensity: v3(&p.intensity).max(Vec3::ZERO),
+            });
+        }
+        Ok(lights)
+    }
+
+    fn transform(&self, t: &TransformFile) -> Result<Affine3A> {
+        let scale = self.positive(&t.scale, 1.0, "scale")?;
+        let r = t.rotation_deg.as_ref().map_or(Vec3::ZERO, v3) * (std::f32::consts::PI / 180.0);
+        let rotation = Quat::from_euler(EulerRot::YXZ, r.x, r.y, r.z);
+        let position = t.position.as_ref().map_or(Vec3::ZERO, v3);
+        Ok(Affine3A::from_scale_rotation_translation(
+            Vec3::splat(scale),
+            rotation,
+            position,
+        ))
+    }
+
+    fn material(&self, m: &MaterialFile, default_albedo: Vec3) -> Result<Material> {
+        let albedo = match &m.albedo {
+            Some(a) => self.unit_interval(a, "albedo")?,
+            None => default_albedo,
+        };
+        let albedo = match &m.pattern {
+            None => Albedo::Constant(albedo),
+            Some(PatternFile::Checker { size, albedo: b }) => Albedo::Checker {
+                size: self.positive_at(size, "pattern size")?,
+                a: albedo,
+                b: self.unit_interval(b, "pattern albedo")?,
+            },
+            Some(PatternFile::Grid {
+                size,
+                line_width,
+                albedo: b,
+            }) => {
+                let size_v = self.positive_at(size, "pattern size")?;
+                let lw = self.num_in(
+                    line_width,
+                    |x| x > 0.0 && (x as f32) < size_v,
+                    "line_width must be positive and smaller than size",
+                )?;
+                Albedo::Grid {
+                    size: size_v,
+                    line_width: lw as f32,
+                    a: albedo,
+                    b: self.unit_interval(b, "pattern albedo")?,
+                }
+            }
+        };
+        let defaults = Material::default();
+        let roughness = match &m.roughness {
+            None => defaults.roughness,
+            Some(r) => {
+                self.num_in(r, |x| x > 0.0 && x <= 1.0, "roughness must lie in (0, 1]")? as f32
+            }
+        };
+        let specular = match &m.specular {
+            None => defaults.specular,
+            Some(s) => self.num_in(
+                s,
+                |x| (0.0..=1.0).contains(&x),
+                "specular must lie in [0, 1]",
+            )? as f32,
+        };
+        Ok(Material {
+            albedo,
+            roughness,
+            specular,
+            emission: m.emission.as_ref().map_or(Vec3::ZERO, v3).max(Vec3::ZERO),
+        })
+    }
+
+    fn world(&self, f: &SceneFile) -> Result<(crate::geometry::World, Vec<String>)> {
+        let mut w = WorldBuilder::default();
+        let mut warnings = Vec::new();
+        let place = |w: &mut WorldBuilder,
+                     name: String,
+                     mesh: MeshData,
+                     t: &TransformFile,
+                     m: &MaterialFile,
+                     default_albedo: Vec3|
+         -> Result<()> {
+            let material = self.material(m, default_albedo)?;
+            let to_world = self.transform(t)?;
+            let object = w.add_object(name);
+            let material = w.add_material(material);
+            w.add_mesh(&mesh, to_world, material, object);
+            Ok(())
+        };
+        let grey = Vec3::splat(0.6);
+        for (i, g) in f.ground.iter().enumerate() {
+            let size = self.positive(&g.size, 2000.0, "ground size")?;
+            place(
+                &mut w,
+                format!("ground[{i}]"),
+                procedural::ground(size),
+                &g.transform,
+                &g.material,
+                grey,
+            )?;
+        }
+        for (i, t) in f.lattice_tower.iter().enumerate() {
+            let height = self.positive(&t.height, 300.0, "height")?;
+            let base = self.positive(&t.base, 0.4 * height as f64, "base")?;
+            let levels = self.count(&t.levels, 24, 2..MAX_SEGMENTS, "levels")? as u32;
+            let mesh = procedural::lattice_tower(height, base, levels);
+            place(
+                &mut w,
+                format!("lattice_tower[{i}]"),
+                mesh,
+                &t.transform,
+                &t.material,
+                Vec3::new(0.45, 0.33, 0.22),
+            )?;
+        }
+        for (i, t) in f.twisted_tower.iter().enumerate() {
+            let height = self.positive(&t.height, 190.0, "height")?;
+            let width = self.positive(&t.width, 0.16 * height as f64, "width")?;
+            let segments = self.count(&t.segments, 9, 1..MAX_SEGMENTS, "segments")? as u32;
+            let twist = t.twist_deg.map_or(90.0, |x| x.0).to_radians() as f32;
+            let mesh = procedural::twisted_tower(height, width, segments, twist);
+            place(
+                &mut w,
+                format!("twisted_tower[{i}]"),
+                mesh,
+                &t.transform,
+                &t.material,
+                Vec3::splat(0.8),
+            )?;
+        }
+        for (i, c) in f.hollow_cube.iter().enumerate() {
+            let size = self.positive(&c.size, 40.0, "size")?;
+            let bar = self.positive(&c.bar, 0.08 * size as f64, "bar")?;
+            if bar >= 0.5 * size {
+                return Err(self.err(
+                    c.bar.as_ref().map_or(0..0, |b| b.span()),
+                    "bar must be thinner than half the size",
+                ));
+            }
+            let mesh = procedural::hollow_cube(size, bar);
+            place(
+                &mut w,
+                format!("hollow_cube[{i}]"),
+                mesh,
+                &c.transform,
+                &c.material,
+                Vec3::new(0.7, 0.15, 0.1),
+            )?;
+        }
+        for (i, s) in f.sphere.iter().enumerate() {
+            let radius = self.positive_at(&s.radius, "radius")?;
+            let bands = self.count(&s.segments, 48, 2..MAX_SEGMENTS, "segments")? as u32;
+            place(
+                &mut w,
+                format!("sphere[{i}]"),
+                procedural::sphere(radius, bands),
+                &s.transform,
+                &s.material,
+                grey,
+            )?;
+        }
+        for (i, c) in f.cuboid.iter().enumerate() {
+            let size = v3(c.size.get_ref());
+            if !size.cmpgt(Vec3::ZERO).all() {
+                return Err(self.err(c.size.span(), "cuboid size components must be positive"));
+            }
+            place(
+                &mut w,
+                format!("cuboid[{i}]"),
+                procedural::cuboid(size),
+                &c.transform,
+                &c.material,
+                grey,
+            )?;
+        }
+        for g in &f.gltf {
+            let path = self.path(&g.path)?;
+            let to_world = self.transform(&g.transform)?;
+            let object = w.add_object(path.display().to_string());
+            let found = super::gltf::load_into(&mut w, &path, to_world, object)
+                .map_err(|e| self.err(g.path.span(), format!("glTF {}: {e}", path.display())))?;
+            warnings.extend(
+                found
+                    .into_iter()
+                    .map(|m| format!("{}: {m}", path.display())),
+            );
+        }
+        Ok((w.build(), warnings))
+    }
+}
