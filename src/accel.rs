@@ -51,6 +51,12 @@ impl Accel {
         Accel { bvh, triangles }
     }
 
+    /// The obvhs BVH and the triangles in slot order, for benchmarks that measure obvhs' own
+    /// traversal rate on the same data.
+    pub fn raw_parts(&self) -> (&CwBvh, &[RtTriangle]) {
+        (&self.bvh, &self.triangles)
+    }
+
     /// For each BVH slot, the index of the input triangle it holds.
     pub fn slot_to_input(&self) -> &[u32] {
         &self.bvh.primitive_indices
