@@ -2,11 +2,14 @@
 //! triangles; needs TERRELL_SHARED) and on a procedural scene of over a million triangles:
 //!
 //! - `obvhs_raw`: obvhs' CWBVH closest-hit traversal alone, on precomputed camera rays;
-//! - `render_classical`: the whole renderer with shading off (ray generation, trace, film write);
+//! - `render_classical`: the whole renderer with shading off (ray generation, trace, film write),
+//!   rendering into a reused film as an animation would;
 //! - `render_relativistic`: the same with the observer at β = 0.9 (f64 inverse aberration and D
 //!   per ray).
 //!
-//! Run with `cargo bench`; compare the three within one run (the machine is shared and noisy).
+//! A fourth, `camera_only`, generates and aberrates the rays without tracing them.
+//!
+//! Run with `cargo bench`; compare the numbers within one run (the machine is shared and noisy).
 
 use divan::{Bencher, counter::ItemsCount};
 use obvhs::ray::{Ray, RayHit};
@@ -15,6 +18,7 @@ use std::path::Path;
 use std::sync::LazyLock;
 use terrell::Scene;
 use terrell::relativity::Boost;
+use terrell::render::sampler::PixelSampler;
 use terrell::scene::Shading;
 
 const WIDTH: u32 = 512;
@@ -41,6 +45,19 @@ const MILLION: &str = r#"
     [[twisted_tower]]
     height = 90.0
     transform = { position = [60.0, 0.0, -60.0] }
+"#;
+
+/// The camera inside a million-triangle sphere: every ray hits it whatever its direction, so
+/// aberration changes *which* triangles are hit but not the traversal work, and the
+/// relativistic/classical ratio isolates the cost of the relativistic camera.
+const ENCLOSED: &str = r#"
+    name = "enclosed"
+    [camera]
+    position = [0.0, 0.0, 0.0]
+    fov_deg = 60.0
+    [[sphere]]
+    radius = 100.0
+    segments = 512
 "#;
 
 const BUNNY: &str = r#"
@@ -78,39 +95,56 @@ fn prepare(toml: &str) -> Option<Pair> {
         rest: load(None)?,
         moving: load(Some(0.9))?,
     };
-    eprintln!("{}: {} triangles", pair.rest.name, pair.rest.world.accel.len());
+    eprintln!(
+        "{}: {} triangles",
+        pair.rest.name,
+        pair.rest.world.accel.len()
+    );
     Some(pair)
 }
 
 static BUNNY_SCENE: LazyLock<Option<Pair>> = LazyLock::new(|| prepare(BUNNY));
 static MILLION_SCENE: LazyLock<Option<Pair>> = LazyLock::new(|| prepare(MILLION));
+static ENCLOSED_SCENE: LazyLock<Option<Pair>> = LazyLock::new(|| prepare(ENCLOSED));
 
 fn scene(name: &str) -> Option<&'static Pair> {
     match name {
         "bunny" => BUNNY_SCENE.as_ref(),
-        _ => MILLION_SCENE.as_ref(),
+        "million" => MILLION_SCENE.as_ref(),
+        _ => ENCLOSED_SCENE.as_ref(),
     }
 }
 
 fn pool(threads: usize) -> rayon::ThreadPool {
-    rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap()
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
 }
 
-/// Pixel-centre camera rays of the classical camera, precomputed.
+/// The classical camera's rays of the first sample of each pixel (the renderer's own rays),
+/// precomputed in the renderer's order: bands of 4 rows, blocks of 16 columns.
 fn camera_rays(s: &Scene) -> Vec<Ray> {
     let cam = &s.camera;
     let origin = cam.position.as_vec3a();
-    (0..cam.height)
-        .flat_map(|y| (0..cam.width).map(move |x| (x, y)))
-        .map(|(x, y)| {
-            let d = cam.direction(x as f64 + 0.5, y as f64 + 0.5).get().as_vec3a();
-            Ray::new(origin, d, 0.0, f32::INFINITY)
-        })
-        .collect()
+    let mut rays = Vec::with_capacity(RAYS);
+    for y0 in (0..HEIGHT).step_by(4) {
+        for x0 in (0..WIDTH).step_by(16) {
+            for y in y0..(y0 + 4).min(HEIGHT) {
+                for x in x0..(x0 + 16).min(WIDTH) {
+                    let sampler = PixelSampler::new(s.settings.seed, (y * WIDTH + x) as u64);
+                    let (jx, jy) = sampler.pixel(0);
+                    let d = cam.direction(x as f64 + jx, y as f64 + jy).get().as_vec3a();
+                    rays.push(Ray::new(origin, d, 0.0, f32::INFINITY));
+                }
+            }
+        }
+    }
+    rays
 }
 
 const RAYS: usize = (WIDTH * HEIGHT) as usize;
-const SCENE_NAMES: [&str; 2] = ["bunny", "million"];
+const SCENE_NAMES: [&str; 3] = ["bunny", "million", "enclosed"];
 
 /// obvhs alone: CWBVH closest hit with its Möller–Trumbore triangles, same rays, same bands.
 #[divan::bench(consts = [1, 2], args = SCENE_NAMES, sample_count = 10, sample_size = 1)]
@@ -140,9 +174,10 @@ fn obvhs_raw<const THREADS: usize>(bencher: Bencher, name: &str) {
 fn render_classical<const THREADS: usize>(bencher: Bencher, name: &str) {
     let Some(pair) = scene(name) else { return };
     let pool = pool(THREADS);
+    let mut film = terrell::Film::new(WIDTH, HEIGHT);
     bencher
         .counter(ItemsCount::new(RAYS))
-        .bench_local(|| pool.install(|| terrell::render(&pair.rest, &|_, _| {}).unwrap()));
+        .bench_local(|| pool.install(|| terrell::render_into(&pair.rest, &mut film, &|_, _| {})));
 }
 
 /// The renderer with the observer at β = 0.9: adds the f64 inverse aberration and D per ray.
@@ -150,7 +185,41 @@ fn render_classical<const THREADS: usize>(bencher: Bencher, name: &str) {
 fn render_relativistic<const THREADS: usize>(bencher: Bencher, name: &str) {
     let Some(pair) = scene(name) else { return };
     let pool = pool(THREADS);
+    let mut film = terrell::Film::new(WIDTH, HEIGHT);
     bencher
         .counter(ItemsCount::new(RAYS))
-        .bench_local(|| pool.install(|| terrell::render(&pair.moving, &|_, _| {}).unwrap()));
+        .bench_local(|| pool.install(|| terrell::render_into(&pair.moving, &mut film, &|_, _| {})));
+}
+
+/// Ray generation alone (pixel sample, observer-frame direction, and for β > 0 the inverse
+/// aberration with D), summed so that nothing is optimised away: the camera's own cost per ray.
+#[divan::bench(args = ["classical", "relativistic"], sample_count = 10, sample_size = 1)]
+fn camera_only(bencher: Bencher, which: &str) {
+    let Some(pair) = scene("enclosed") else {
+        return;
+    };
+    let s = if which == "classical" {
+        &pair.rest
+    } else {
+        &pair.moving
+    };
+    let integrator_boost = (!s.observer.is_identity()).then_some(s.observer);
+    bencher.counter(ItemsCount::new(RAYS)).bench_local(|| {
+        let mut acc = 0.0f64;
+        for y in 0..HEIGHT {
+            for x in 0..WIDTH {
+                let sampler = PixelSampler::new(0, (y * WIDTH + x) as u64);
+                let (jx, jy) = sampler.pixel(0);
+                let d = s.camera.direction(x as f64 + jx, y as f64 + jy);
+                acc += match integrator_boost {
+                    None => d.get().x,
+                    Some(b) => {
+                        let (w, doppler) = b.observer_to_world(d);
+                        w.get().x + doppler
+                    }
+                };
+            }
+        }
+        divan::black_box(acc)
+    });
 }

@@ -16,13 +16,13 @@ use obvhs::{
 };
 use std::time::Duration;
 
-/// A closest hit: the BVH slot of the triangle, the ray distance and the barycentric
-/// coordinates (u, v) such that p = (1−u−v)·v0 + u·v1 + v·v2.
+/// A closest hit: the BVH slot of the triangle and the ray distance. Barycentric coordinates
+/// are computed on demand ([`Accel::barycentric`]) so that rays that need none (depth-only
+/// renders, shadow rays) do not pay for them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
     pub slot: u32,
     pub t: f32,
-    pub barycentric: Vec2,
 }
 
 /// The static scene's BVH with its triangles in slot order.
@@ -66,28 +66,35 @@ impl Accel {
     #[inline]
     pub fn closest_hit(&self, ray: Ray) -> Option<Hit> {
         let mut hit = RayHit::none();
+        // A local slice, so the closure does not reload the Vec's pointer and length per test.
+        let triangles = &self.triangles[..];
         if !self
             .bvh
-            .ray_traverse(ray, &mut hit, |r, slot| self.triangles[slot].intersect(r))
+            .ray_traverse(ray, &mut hit, |r, slot| triangles[slot].intersect(r))
         {
             return None;
         }
-        let slot = hit.primitive_id;
-        let barycentric = self.triangles[slot as usize].compute_barycentric(&ray);
         Some(Hit {
-            slot,
+            slot: hit.primitive_id,
             t: hit.t,
-            barycentric,
         })
+    }
+
+    /// The barycentric coordinates (u, v) of `ray`'s hit on the triangle in `slot`, such that
+    /// p = (1−u−v)·v0 + u·v1 + v·v2.
+    #[inline]
+    pub fn barycentric(&self, slot: u32, ray: &Ray) -> Vec2 {
+        self.triangles[slot as usize].compute_barycentric(ray)
     }
 
     /// Whether anything blocks `ray` within [tmin, tmax] (any hit; used for shadow rays).
     #[inline]
     pub fn occluded(&self, ray: Ray) -> bool {
         // obvhs returns true for a *miss*.
+        let triangles = &self.triangles[..];
         !self
             .bvh
-            .ray_traverse_miss(ray, |r, slot| self.triangles[slot].intersect(r))
+            .ray_traverse_miss(ray, |r, slot| triangles[slot].intersect(r))
     }
 
     /// The geometric (unnormalised) normal e1 × e2 of the triangle in `slot`, oriented like

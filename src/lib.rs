@@ -36,7 +36,7 @@ pub mod scene;
 
 pub use error::{Error, Result};
 pub use overrides::{Overrides, Speed};
-pub use render::{Film, render};
+pub use render::{Film, render, render_into};
 pub use scene::Scene;
 
 impl Scene {

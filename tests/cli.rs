@@ -53,7 +53,11 @@ fn fails(scene_text: &str, args: &[&str], expected: &[&str]) {
     let (ok, stderr, files) = run(scene_text, args);
     assert!(!ok, "should have failed: {scene_text}");
     assert!(!stderr.contains("panicked"), "panic: {stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "not one line: {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "not one line: {stderr}"
+    );
     assert!(stderr.starts_with("error: "), "{stderr}");
     for e in expected {
         assert!(stderr.contains(e), "expected {e:?} in: {stderr}");
@@ -75,31 +79,75 @@ fn malformed_toml() {
 
 #[test]
 fn unknown_key() {
-    fails(&GOOD.replace("spp = 1", "spp = 1\nsamples = 4"), &[], &["scene.toml:11:1", "samples"]);
+    fails(
+        &GOOD.replace("spp = 1", "spp = 1\nsamples = 4"),
+        &[],
+        &["scene.toml:11:1", "samples"],
+    );
 }
 
 #[test]
 fn two_speeds_at_once() {
-    fails(&GOOD.replace("beta = 0.5", "beta = 0.5\ngamma = 2.0"), &[], &["scene.toml:9:", "beta and gamma"]);
+    fails(
+        &GOOD.replace("beta = 0.5", "beta = 0.5\ngamma = 2.0"),
+        &[],
+        &["scene.toml:9:", "beta and gamma"],
+    );
 }
 
 #[test]
 fn speed_of_light_or_faster_or_negative() {
-    fails(&GOOD.replace("beta = 0.5", "beta = 1.0"), &[], &["scene.toml:8:8", "beta < 1"]);
-    fails(&GOOD.replace("beta = 0.5", "beta = 1.5"), &[], &["beta < 1"]);
-    fails(&GOOD.replace("beta = 0.5", "beta = -0.2"), &[], &["0 <= beta"]);
-    fails(&GOOD.replace("beta = 0.5", "gamma = 0.9"), &[], &["gamma must be >= 1"]);
-    fails(&GOOD.replace("beta = 0.5", "one_minus_beta = 0.0"), &[], &["one_minus_beta"]);
+    fails(
+        &GOOD.replace("beta = 0.5", "beta = 1.0"),
+        &[],
+        &["scene.toml:8:8", "beta < 1"],
+    );
+    fails(
+        &GOOD.replace("beta = 0.5", "beta = 1.5"),
+        &[],
+        &["beta < 1"],
+    );
+    fails(
+        &GOOD.replace("beta = 0.5", "beta = -0.2"),
+        &[],
+        &["0 <= beta"],
+    );
+    fails(
+        &GOOD.replace("beta = 0.5", "gamma = 0.9"),
+        &[],
+        &["gamma must be >= 1"],
+    );
+    fails(
+        &GOOD.replace("beta = 0.5", "one_minus_beta = 0.0"),
+        &[],
+        &["one_minus_beta"],
+    );
     let slow_light = GOOD.replace("[camera]", "speed_of_light = 30.0\n[camera]");
-    fails(&slow_light.replace("beta = 0.5", "speed = 40.0"), &[], &["speed < speed_of_light"]);
+    fails(
+        &slow_light.replace("beta = 0.5", "speed = 40.0"),
+        &[],
+        &["speed < speed_of_light"],
+    );
     fails(GOOD, &["--beta", "1"], &["--beta", "beta < 1"]);
 }
 
 #[test]
 fn nan_and_infinite_numbers() {
-    fails(&GOOD.replace("beta = 0.5", "beta = nan"), &[], &["scene.toml:8:8", "finite"]);
-    fails(&GOOD.replace("radius = 1.0", "radius = inf"), &[], &["scene.toml:12:10", "finite"]);
-    fails(&GOOD.replace("[0.0, 2.0, 10.0]", "[0.0, -inf, 10.0]"), &[], &["scene.toml:3:", "finite"]);
+    fails(
+        &GOOD.replace("beta = 0.5", "beta = nan"),
+        &[],
+        &["scene.toml:8:8", "finite"],
+    );
+    fails(
+        &GOOD.replace("radius = 1.0", "radius = inf"),
+        &[],
+        &["scene.toml:12:10", "finite"],
+    );
+    fails(
+        &GOOD.replace("[0.0, 2.0, 10.0]", "[0.0, -inf, 10.0]"),
+        &[],
+        &["scene.toml:3:", "finite"],
+    );
 }
 
 #[test]
@@ -120,20 +168,43 @@ fn truncated_or_corrupt_gltf() {
     let truncated = dir.path().join("truncated.glb");
     std::fs::write(&truncated, bytes).unwrap();
     let corrupt = dir.path().join("corrupt.gltf");
-    std::fs::write(&corrupt, "{ \"asset\": { \"version\": \"2.0\" }, \"meshes\": [ { ] }").unwrap();
+    std::fs::write(
+        &corrupt,
+        "{ \"asset\": { \"version\": \"2.0\" }, \"meshes\": [ { ] }",
+    )
+    .unwrap();
     for path in [truncated, corrupt] {
-        let text = format!("{GOOD}\n[[gltf]]\npath = {:?}\n", path.display().to_string());
+        let text = format!(
+            "{GOOD}\n[[gltf]]\npath = {:?}\n",
+            path.display().to_string()
+        );
         fails(&text, &[], &["scene.toml:15:8", "glTF"]);
     }
 }
 
 #[test]
 fn zero_or_absurd_image_sizes_and_sample_counts() {
-    fails(&GOOD.replace("width = 32", "width = 0"), &[], &["scene.toml:5:9", "width"]);
-    fails(&GOOD.replace("width = 32", "width = 40000"), &[], &["width must be between 1 and 32768"]);
+    fails(
+        &GOOD.replace("width = 32", "width = 0"),
+        &[],
+        &["scene.toml:5:9", "width"],
+    );
+    fails(
+        &GOOD.replace("width = 32", "width = 40000"),
+        &[],
+        &["width must be between 1 and 32768"],
+    );
     fails(&GOOD.replace("spp = 1", "spp = 0"), &[], &["render.spp"]);
-    fails(&GOOD.replace("spp = 1", "spp = 99999999999"), &[], &["render.spp"]);
-    fails(&GOOD.replace("height = 18", "height = -3"), &[], &["scene.toml:6:"]);
+    fails(
+        &GOOD.replace("spp = 1", "spp = 99999999999"),
+        &[],
+        &["render.spp"],
+    );
+    fails(
+        &GOOD.replace("height = 18", "height = -3"),
+        &[],
+        &["scene.toml:6:"],
+    );
     fails(GOOD, &["--width", "32768", "--height", "32768"], &["GiB"]);
     fails(GOOD, &["--spp", "0"], &["--spp"]);
 }
@@ -146,14 +217,27 @@ fn missing_scene_file() {
         .unwrap();
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("/no/such/scene.toml") && stderr.contains("cannot read"), "{stderr}");
+    assert!(
+        stderr.contains("/no/such/scene.toml") && stderr.contains("cannot read"),
+        "{stderr}"
+    );
 }
 
 #[test]
 fn help_speaks_physics() {
-    let out = Command::new(env!("CARGO_BIN_EXE_terrell")).args(["render", "--help"]).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args(["render", "--help"])
+        .output()
+        .unwrap();
     let help = String::from_utf8_lossy(&out.stdout);
-    for word in ["--beta", "--gamma", "--rapidity", "--one-minus-beta", "aberration", "Doppler"] {
+    for word in [
+        "--beta",
+        "--gamma",
+        "--rapidity",
+        "--one-minus-beta",
+        "aberration",
+        "Doppler",
+    ] {
         assert!(help.contains(word), "--help lacks {word}");
     }
 }

@@ -71,7 +71,11 @@ fn t1b_round_trip_inverts() {
             let d = wdir(rng.sphere());
             let (o, d_fwd) = b.world_to_observer(d);
             let (back, d_back) = b.observer_to_world(o);
-            assert!(angle(back.get(), d.get()) <= tol, "η={eta}: {}", angle(back.get(), d.get()));
+            assert!(
+                angle(back.get(), d.get()) <= tol,
+                "η={eta}: {}",
+                angle(back.get(), d.get())
+            );
             // The Doppler factors are reciprocal views of the same photon: D_fwd = D_back.
             assert!((d_fwd / d_back - 1.0).abs() <= tol, "η={eta}");
         }
@@ -88,7 +92,10 @@ fn t1b_round_trip_in_the_velocity_aligned_basis_is_exact_to_ulps() {
         let (back, _) = b.observer_to_world(o);
         // Relative to the angle's own size near the axes (transverse precision is kept).
         let err = angle(back.get(), d);
-        assert!(err <= 10.0 * EPS * theta.min(std::f64::consts::PI - theta).max(1.0), "θ={theta}: {err}");
+        assert!(
+            err <= 10.0 * EPS * theta.min(std::f64::consts::PI - theta).max(1.0),
+            "θ={theta}: {err}"
+        );
     }
 }
 
@@ -151,7 +158,10 @@ fn t2c_ring_of_zero_doppler_shift() {
     for &(beta, published_deg) in &[(0.5, 74.4577), (0.9, 51.1864), (1.0 - 1e-6, 3.0464)] {
         let b = Boost::from_beta(DVec3::Z, beta).unwrap();
         let theta1 = 2.0 * (-0.5 * b.rapidity()).exp().atan();
-        assert!((theta1.to_degrees() - published_deg).abs() < 1e-4, "β={beta}");
+        assert!(
+            (theta1.to_degrees() - published_deg).abs() < 1e-4,
+            "β={beta}"
+        );
         let dir = DVec3::new(theta1.sin(), 0.0, theta1.cos());
         assert!((b.doppler_observer(odir(dir)) - 1.0).abs() <= 4.0 * EPS);
         // The same photons in the world frame lie at π − θ'₁.
@@ -182,7 +192,12 @@ fn ks_of_star_field(beta: f64, seed: u64, cdf: impl Fn(f64) -> f64) -> f64 {
     let mut rng = Rng(seed);
     let n = 100_000;
     let mut mu: Vec<f64> = (0..n)
-        .map(|_| b.world_to_observer(wdir(rng.sphere())).0.get().dot(b.axis()))
+        .map(|_| {
+            b.world_to_observer(wdir(rng.sphere()))
+                .0
+                .get()
+                .dot(b.axis())
+        })
         .collect();
     mu.sort_by(f64::total_cmp);
     let d = mu
@@ -190,7 +205,9 @@ fn ks_of_star_field(beta: f64, seed: u64, cdf: impl Fn(f64) -> f64) -> f64 {
         .enumerate()
         .map(|(i, &m)| {
             let f = cdf(m);
-            (f - i as f64 / n as f64).abs().max(((i + 1) as f64 / n as f64 - f).abs())
+            (f - i as f64 / n as f64)
+                .abs()
+                .max(((i + 1) as f64 / n as f64 - f).abs())
         })
         .fold(0.0, f64::max);
     ks_p_value(d, n)
@@ -226,7 +243,11 @@ fn speed_parameters_agree() {
         ];
         for b in all {
             // γ from β by subtraction carries ~1e-10 of its own error at 1−1e-6.
-            assert!((b.rapidity() / eta - 1.0).abs() < 1e-9, "β={beta}: {}", b.rapidity());
+            assert!(
+                (b.rapidity() / eta - 1.0).abs() < 1e-9,
+                "β={beta}: {}",
+                b.rapidity()
+            );
             assert!((b.beta() / beta - 1.0).abs() < 1e-12);
         }
     }
@@ -239,7 +260,11 @@ fn speed_parameters_agree() {
 fn one_minus_beta_is_kept_exactly_near_c() {
     for &delta in &[1e-6, 1e-12, 1e-15, 1e-300] {
         let b = Boost::from_one_minus_beta(DVec3::Z, delta).unwrap();
-        assert!((b.one_minus_beta() / delta - 1.0).abs() < 1e-13, "δ={delta}: {}", b.one_minus_beta());
+        assert!(
+            (b.one_minus_beta() / delta - 1.0).abs() < 1e-13,
+            "δ={delta}: {}",
+            b.one_minus_beta()
+        );
         // e^η = sqrt((2−δ)/δ) straight ahead.
         let d = b.doppler_observer(odir(DVec3::Z));
         assert!((d / ((2.0 - delta) / delta).sqrt() - 1.0).abs() < 1e-13);
@@ -251,16 +276,46 @@ fn one_minus_beta_is_kept_exactly_near_c() {
 fn invalid_speeds_are_refused() {
     let a = DVec3::X;
     assert!(matches!(Boost::from_beta(a, 1.0), Err(SpeedError::Beta(_))));
-    assert!(matches!(Boost::from_beta(a, -0.1), Err(SpeedError::Beta(_))));
-    assert!(matches!(Boost::from_beta(a, f64::NAN), Err(SpeedError::NotFinite(_))));
-    assert!(matches!(Boost::from_gamma(a, 0.5), Err(SpeedError::Gamma(_))));
-    assert!(matches!(Boost::from_gamma(a, f64::INFINITY), Err(SpeedError::NotFinite(_))));
-    assert!(matches!(Boost::from_one_minus_beta(a, 0.0), Err(SpeedError::OneMinusBeta(_))));
-    assert!(matches!(Boost::from_one_minus_beta(a, 1.5), Err(SpeedError::OneMinusBeta(_))));
-    assert!(matches!(Boost::from_rapidity(a, 1e4), Err(SpeedError::Rapidity(_))));
-    assert!(matches!(Boost::from_speed(a, 30.0, 30.0), Err(SpeedError::Speed { .. })));
-    assert!(matches!(Boost::from_speed(a, 1.0, 0.0), Err(SpeedError::SpeedOfLight(_))));
-    assert!(matches!(Boost::from_beta(DVec3::ZERO, 0.5), Err(SpeedError::Axis(_))));
+    assert!(matches!(
+        Boost::from_beta(a, -0.1),
+        Err(SpeedError::Beta(_))
+    ));
+    assert!(matches!(
+        Boost::from_beta(a, f64::NAN),
+        Err(SpeedError::NotFinite(_))
+    ));
+    assert!(matches!(
+        Boost::from_gamma(a, 0.5),
+        Err(SpeedError::Gamma(_))
+    ));
+    assert!(matches!(
+        Boost::from_gamma(a, f64::INFINITY),
+        Err(SpeedError::NotFinite(_))
+    ));
+    assert!(matches!(
+        Boost::from_one_minus_beta(a, 0.0),
+        Err(SpeedError::OneMinusBeta(_))
+    ));
+    assert!(matches!(
+        Boost::from_one_minus_beta(a, 1.5),
+        Err(SpeedError::OneMinusBeta(_))
+    ));
+    assert!(matches!(
+        Boost::from_rapidity(a, 1e4),
+        Err(SpeedError::Rapidity(_))
+    ));
+    assert!(matches!(
+        Boost::from_speed(a, 30.0, 30.0),
+        Err(SpeedError::Speed { .. })
+    ));
+    assert!(matches!(
+        Boost::from_speed(a, 1.0, 0.0),
+        Err(SpeedError::SpeedOfLight(_))
+    ));
+    assert!(matches!(
+        Boost::from_beta(DVec3::ZERO, 0.5),
+        Err(SpeedError::Axis(_))
+    ));
 }
 
 // ---- Stability at the edges ----
@@ -271,10 +326,19 @@ fn extreme_speeds_stay_finite_and_unit() {
     for &delta in &[1e-12, 1e-15, 1e-100] {
         let b = Boost::from_one_minus_beta(DVec3::new(0.0, 0.0, -1.0), delta).unwrap();
         let mut dirs: Vec<DVec3> = (0..2000).map(|_| rng.sphere()).collect();
-        dirs.extend([DVec3::Z, -DVec3::Z, DVec3::X, DVec3::new(1e-300, 0.0, -1.0).normalize()]);
+        dirs.extend([
+            DVec3::Z,
+            -DVec3::Z,
+            DVec3::X,
+            DVec3::new(1e-300, 0.0, -1.0).normalize(),
+        ]);
         for d in dirs {
             let (w, dd) = b.observer_to_world(odir(d));
-            assert!(w.get().is_finite() && (w.get().length() - 1.0).abs() < 1e-12, "{d} → {}", w.get());
+            assert!(
+                w.get().is_finite() && (w.get().length() - 1.0).abs() < 1e-12,
+                "{d} → {}",
+                w.get()
+            );
             assert!(dd.is_finite() && dd > 0.0);
             let (o, dd) = b.world_to_observer(wdir(d));
             assert!(o.get().is_finite() && (o.get().length() - 1.0).abs() < 1e-12);
@@ -304,7 +368,11 @@ fn aberration_matches_the_angle_formula() {
     for k in 1..90 {
         let theta = std::f64::consts::PI * k as f64 / 90.0;
         let phi = 0.37 * k as f64;
-        let d = DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+        let d = DVec3::new(
+            theta.sin() * phi.cos(),
+            theta.sin() * phi.sin(),
+            theta.cos(),
+        );
         let (o, dd) = b.world_to_observer(wdir(d));
         let expected = 2.0 * ((-b.rapidity()).exp() * (theta / 2.0).tan()).atan();
         let got = o.get().z.clamp(-1.0, 1.0).acos();

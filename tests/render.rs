@@ -78,15 +78,28 @@ fn beacon_appears_where_the_aberration_formula_puts_it() {
         let (px, py) = pinhole_pixel(theta_obs, phi);
         let err = ((cx - px).powi(2) + (cy - py).powi(2)).sqrt();
         eprintln!("β={beta}: beacon centroid off the prediction by {err:.3} px");
-        assert!(err < 0.5, "β={beta}: centroid ({cx:.2}, {cy:.2}), predicted ({px:.2}, {py:.2})");
+        assert!(
+            err < 0.5,
+            "β={beta}: centroid ({cx:.2}, {cy:.2}), predicted ({px:.2}, {py:.2})"
+        );
         // Control: without aberration a beacon at world angle 20° sits at 20° on screen, and with
         // it the same beacon moves toward the direction of motion by many pixels.
         let control = 20f64.to_radians();
         let (ex, ey) = pinhole_pixel(control, phi);
-        let classical = centroid(&render(&scene(&beacon_scene(beta, control, phi, 4.0, false))));
-        assert!(((classical.0 - ex).powi(2) + (classical.1 - ey).powi(2)).sqrt() < 0.5, "β={beta}");
-        let moved = centroid(&render(&scene(&beacon_scene(beta, control, phi, 4.0, true))));
-        assert!(((moved.0 - ex).powi(2) + (moved.1 - ey).powi(2)).sqrt() > 10.0, "β={beta}");
+        let classical = centroid(&render(&scene(&beacon_scene(
+            beta, control, phi, 4.0, false,
+        ))));
+        assert!(
+            ((classical.0 - ex).powi(2) + (classical.1 - ey).powi(2)).sqrt() < 0.5,
+            "β={beta}"
+        );
+        let moved = centroid(&render(&scene(&beacon_scene(
+            beta, control, phi, 4.0, true,
+        ))));
+        assert!(
+            ((moved.0 - ex).powi(2) + (moved.1 - ey).powi(2)).sqrt() > 10.0,
+            "β={beta}"
+        );
     }
 }
 
@@ -148,7 +161,10 @@ fn doppler_layer_matches_the_formula_at_the_image_centre() {
     let cos = centre_dir.dot(glam::DVec3::new(0.0, 0.0, -1.0));
     let expected = 1.0 / (s.observer.gamma() * (1.0 - 0.9 * cos));
     let got = (film.doppler[film.index(31, 17)] + film.doppler[film.index(32, 18)]) as f64 / 2.0;
-    assert!((got / expected - 1.0).abs() < 0.02, "D = {got}, expected ≈ {expected}");
+    assert!(
+        (got / expected - 1.0).abs() < 0.02,
+        "D = {got}, expected ≈ {expected}"
+    );
     assert!(film.doppler.iter().all(|d| d.is_finite() && *d > 0.0));
 }
 
@@ -174,8 +190,13 @@ fn files_in_scenes_folder_are_the_built_in_ones_or_need_shared_assets() {
             let text = std::fs::read_to_string(&path).unwrap();
             let stem = path.file_stem().unwrap().to_str().unwrap();
             match builtin::source(stem) {
-                Some(embedded) => assert_eq!(embedded, text, "{stem} differs from its built-in copy"),
-                None => assert!(text.contains("$TERRELL_SHARED"), "{stem} should be built in"),
+                Some(embedded) => {
+                    assert_eq!(embedded, text, "{stem} differs from its built-in copy")
+                }
+                None => assert!(
+                    text.contains("$TERRELL_SHARED"),
+                    "{stem} should be built in"
+                ),
             }
         }
     }
@@ -206,9 +227,16 @@ fn exr_carries_layers_and_parameters() {
     }
     assert_eq!(exr.channel("D").unwrap(), &film.doppler[..]);
     assert_eq!(exr.channel("Z").unwrap(), &film.depth[..]);
-    let beta = exr.attributes.iter().find(|(k, _)| k == "terrell.observer.beta").unwrap();
+    let beta = exr
+        .attributes
+        .iter()
+        .find(|(k, _)| k == "terrell.observer.beta")
+        .unwrap();
     assert!((beta.1.parse::<f64>().unwrap() - 0.5).abs() < 1e-15);
     // Only the final files remain: no temporary left behind.
-    let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(names, vec![std::ffi::OsString::from("out.exr")]);
 }

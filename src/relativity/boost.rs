@@ -187,8 +187,10 @@ impl Boost {
         let h = HalfAngles::of(self.axis, dir.get());
         let q = self.exp_neg * h.cos2 + self.exp_pos * h.sin2;
         let along = self.exp_neg * h.cos2 - self.exp_pos * h.sin2;
-        let world = (h.perp + self.axis * along) / q;
-        (WorldDir::new_unchecked(world), 1.0 / q)
+        // D = 1/Q; one division instead of four.
+        let doppler = 1.0 / q;
+        let world = (h.perp + self.axis * along) * doppler;
+        (WorldDir::new_unchecked(world), doppler)
     }
 
     /// World → observer aberration (physics.md §1.3, stable form; thesis eq. 2.3):
@@ -201,7 +203,7 @@ impl Boost {
         let h = HalfAngles::of(self.axis, dir.get());
         let doppler = self.exp_pos * h.cos2 + self.exp_neg * h.sin2;
         let along = self.exp_pos * h.cos2 - self.exp_neg * h.sin2;
-        let obs = (h.perp + self.axis * along) / doppler;
+        let obs = (h.perp + self.axis * along) * (1.0 / doppler);
         (ObserverDir::new_unchecked(obs), doppler)
     }
 

@@ -66,19 +66,24 @@ pub struct Band<'a> {
 }
 
 impl Band<'_> {
-    /// Stores the mean of `sum` over `samples` at offset `i` of the band. Values are saturated
-    /// to the f32 range so that no valid input produces ±∞ radiance or D.
+    /// Stores the mean of `sum` over `samples` at offset `i` of the band (`inv_samples` is
+    /// 1/samples, hoisted out of the pixel loop). Values are saturated to the f32 range so that
+    /// no valid input produces ±∞ radiance or D.
     #[inline]
-    pub fn store(&mut self, i: usize, sum: &PixelSum, samples: u32) {
-        let inv = 1.0 / samples as f32;
-        self.color[i] = (sum.color * inv).min(Vec3::splat(f32::MAX));
-        self.depth[i] = if sum.hits > 0 {
-            (sum.depth / sum.hits as f64) as f32
-        } else {
-            NO_SURFACE
+    pub fn store(&mut self, i: usize, sum: &PixelSum, samples: u32, inv_samples: f64) {
+        self.color[i] = (sum.color * inv_samples as f32).min(Vec3::splat(f32::MAX));
+        self.depth[i] = match sum.hits {
+            0 => NO_SURFACE,
+            h if h == samples => (sum.depth * inv_samples) as f32,
+            h => (sum.depth / h as f64) as f32,
         };
-        self.doppler[i] = ((sum.doppler / samples as f64) as f32).min(f32::MAX);
-        self.direction[i] = sum.direction.normalize_or_zero();
+        self.doppler[i] = ((sum.doppler * inv_samples) as f32).min(f32::MAX);
+        // One sample's direction is already unit length.
+        self.direction[i] = if samples == 1 {
+            sum.direction
+        } else {
+            sum.direction.normalize_or_zero()
+        };
     }
 }
 

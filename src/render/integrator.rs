@@ -67,15 +67,12 @@ impl<'a> Integrator<'a> {
             }
         };
         let dir = dir_world.as_vec3a();
-        let hit =
-            self.scene
-                .world
-                .accel
-                .closest_hit(Ray::new(self.origin, dir, 0.0, f32::INFINITY));
+        let ray = Ray::new(self.origin, dir, 0.0, f32::INFINITY);
+        let hit = self.scene.world.accel.closest_hit(ray);
         let mut radiance = match (self.scene.settings.shading, hit) {
             (Shading::None, _) => Vec3::ZERO,
             (Shading::Direct, None) => self.scene.sky.radiance(dir.into()),
-            (Shading::Direct, Some(h)) => self.shade(dir, &h, sampler, s),
+            (Shading::Direct, Some(h)) => self.shade(&ray, &h, sampler, s),
         };
         if self.headlight {
             // Bolometric searchlight on an unshifted spectrum: L' = D⁴ L (physics.md §2).
@@ -92,11 +89,13 @@ impl<'a> Integrator<'a> {
 
     /// World-frame radiance leaving the hit point toward the camera: emission, sun and point
     /// lights with shadow rays, and sky light from cosine-weighted directions with occlusion.
-    fn shade(&self, dir: Vec3A, hit: &Hit, sampler: &PixelSampler, s: u32) -> Vec3 {
+    fn shade(&self, ray: &Ray, hit: &Hit, sampler: &PixelSampler, s: u32) -> Vec3 {
         let world = &self.scene.world;
         let attr = &world.attributes[hit.slot as usize];
         let material = &world.materials[attr.material as usize];
-        let (u, v) = (hit.barycentric.x, hit.barycentric.y);
+        let dir = ray.direction;
+        let bary = world.accel.barycentric(hit.slot, ray);
+        let (u, v) = (bary.x, bary.y);
         let w = 1.0 - u - v;
         let p = self.origin + dir * hit.t;
         let wo = -dir;

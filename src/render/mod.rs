@@ -12,7 +12,7 @@ pub use film::Film;
 use film::{BYTES_PER_PIXEL, PixelSum};
 pub use integrator::{CameraMap, Integrator};
 use rayon::prelude::*;
-use sampler::{Dimension, PixelSampler};
+use sampler::PixelSampler;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Rows per parallel work item: small enough to balance 16 threads on modest images, large
@@ -28,9 +28,29 @@ pub fn render(scene: &Scene, progress: &(dyn Fn(usize, usize) + Sync)) -> Result
     let cam = &scene.camera;
     check_memory(cam.width, cam.height)?;
     let mut film = Film::new(cam.width, cam.height);
+    render_into(scene, &mut film, progress);
+    Ok(film)
+}
+
+/// Renders `scene` into an existing film of the camera's size (every pixel is overwritten), so
+/// that a sequence of frames can reuse one allocation.
+///
+/// # Panics
+/// If the film's size differs from the camera's.
+pub fn render_into(scene: &Scene, film: &mut Film, progress: &(dyn Fn(usize, usize) + Sync)) {
+    let cam = &scene.camera;
+    assert!(
+        film.width == cam.width && film.height == cam.height,
+        "render_into: film {}×{} for a {}×{} camera",
+        film.width,
+        film.height,
+        cam.width,
+        cam.height
+    );
     let integrator = Integrator::new(scene);
     let spp = scene.settings.spp;
     let seed = scene.settings.seed;
+    let inv_spp = 1.0 / spp as f64;
     let width = cam.width;
     let mut bands = film.bands(BAND_ROWS);
     let total = bands.len();
@@ -42,21 +62,19 @@ pub fn render(scene: &Scene, progress: &(dyn Fn(usize, usize) + Sync)) -> Result
                 let y = band.first_row + dy;
                 for x in x0..(x0 + BLOCK).min(width) {
                     let pixel = y as u64 * width as u64 + x as u64;
-                    let sampler = PixelSampler::new(seed, pixel, spp);
+                    let sampler = PixelSampler::new(seed, pixel);
                     let mut sum = PixelSum::default();
                     for s in 0..spp {
-                        let (jx, jy) = sampler.get_2d(s, Dimension::Pixel as u32);
-                        let dir = cam.direction(x as f64 + jx as f64, y as f64 + jy as f64);
+                        let (jx, jy) = sampler.pixel(s);
+                        let dir = cam.direction(x as f64 + jx, y as f64 + jy);
                         integrator.sample(dir, &sampler, s, &mut sum);
                     }
-                    band.store((dy * width + x) as usize, &sum, spp);
+                    band.store((dy * width + x) as usize, &sum, spp, inv_spp);
                 }
             }
         }
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
     });
-    drop(bands);
-    Ok(film)
 }
 
 /// Refuses images whose film would not fit in memory, before allocating anything.

@@ -18,9 +18,10 @@ mod validate;
 pub mod limits {
     /// Largest image width or height (the film's memory is also checked against the machine's).
     pub const MAX_IMAGE_SIDE: u64 = 32_768;
-    /// Samples per pixel cost time, not memory; beyond this a render would not finish.
-    pub const MAX_SPP: u64 = 1 << 20;
-    pub const MAX_SKY_SAMPLES: u64 = 256;
+    /// Samples per pixel cost time, not memory; the sampler's sequences hold 2^16.
+    pub const MAX_SPP: u64 = crate::render::sampler::MAX_SAMPLES as u64;
+    /// Sky-light directions per camera sample (each uses one 2-D sampler dimension).
+    pub const MAX_SKY_SAMPLES: u64 = 64;
     /// Tessellation counts of procedural objects.
     pub const MAX_SEGMENTS: u64 = 4096;
 }

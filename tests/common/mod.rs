@@ -6,8 +6,13 @@ use terrell::{Film, Scene};
 
 /// Parses and validates scene text (relative paths resolve against the project root).
 pub fn scene(toml: &str) -> Scene {
-    Scene::from_toml(toml, "test.toml", "test", Path::new(env!("CARGO_MANIFEST_DIR")))
-        .unwrap_or_else(|e| panic!("{e}"))
+    Scene::from_toml(
+        toml,
+        "test.toml",
+        "test",
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Renders on a pool of `threads` threads.
