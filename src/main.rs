@@ -96,7 +96,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
             .output
             .clone()
             .unwrap_or_else(|| PathBuf::from("renders").join(&scene.name));
-        let (png, exr) = (stem.with_extension("png"), stem.with_extension("exr"));
+        let (png, exr) = output_paths(&stem);
         output::write_png(&film, scene.settings.exposure, &png)?;
         output::write_exr(&film, &scene.metadata(), &exr)?;
         let rays = film.width as f64 * film.height as f64 * scene.settings.spp as f64;
@@ -115,6 +115,21 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         );
         Ok(())
     })
+}
+
+/// OUT.png and OUT.exr for `-o OUT`; an OUT that already ends in .png or .exr names both by
+/// its stem, and any other dot in OUT (`-o beta_0.9`) is kept.
+fn output_paths(out: &std::path::Path) -> (PathBuf, PathBuf) {
+    let known = out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("exr"));
+    let stem = if known { out.with_extension("") } else { out.to_path_buf() };
+    let with = |ext: &str| {
+        let mut name = stem.clone().into_os_string();
+        name.push(ext);
+        PathBuf::from(name)
+    };
+    (with(".png"), with(".exr"))
 }
 
 /// A bar that stays hidden until the render has run for a second (see the render callback).
