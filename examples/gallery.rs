@@ -30,8 +30,12 @@ fn main() -> Result<(), terrell::Error> {
             let film = terrell::render(&scene, &|_, _| {})?;
             let path = dir.join(format!("{name}_beta_{beta}.png"));
             output::write_png(&film, scene.settings.exposure, &path)?;
-            let tile = RgbImage::from_raw(WIDTH, HEIGHT, output::to_srgb8(&film, scene.settings.exposure))
-                .expect("the film has width × height pixels");
+            let tile = RgbImage::from_raw(
+                WIDTH,
+                HEIGHT,
+                output::to_srgb8(&film, scene.settings.exposure),
+            )
+            .expect("the film has width × height pixels");
             let (x, y) = ((i as u32 % 2) * WIDTH, (i as u32 / 2) * HEIGHT);
             imageops::overlay(&mut sheet, &tile, x as i64, y as i64);
             println!("{}", path.display());

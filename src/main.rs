@@ -123,7 +123,11 @@ fn output_paths(out: &std::path::Path) -> (PathBuf, PathBuf) {
     let known = out
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("exr"));
-    let stem = if known { out.with_extension("") } else { out.to_path_buf() };
+    let stem = if known {
+        out.with_extension("")
+    } else {
+        out.to_path_buf()
+    };
     let with = |ext: &str| {
         let mut name = stem.clone().into_os_string();
         name.push(ext);

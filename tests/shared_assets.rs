@@ -75,7 +75,11 @@ fn khronos_models_load_or_name_the_extension_they_require() {
         ("TextureCoordinateTest/TextureCoordinateTest.glb", 10),
     ];
     for (model, triangles) in models {
-        let path = shared().join("assets/gltf").join(model).display().to_string();
+        let path = shared()
+            .join("assets/gltf")
+            .join(model)
+            .display()
+            .to_string();
         let s = scene(&model_scene(&path, ""));
         assert_eq!(s.world.accel.len(), triangles, "{model}");
         let film = render(&s);
@@ -84,9 +88,16 @@ fn khronos_models_load_or_name_the_extension_they_require() {
     // Files that *require* an extension terrell does not implement yet fail with its name.
     for (model, extension) in [
         ("SheenChair/SheenChair.gltf", "KHR_texture_transform"),
-        ("SpecGlossVsMetalRough/SpecGlossVsMetalRough.gltf", "KHR_materials_pbrSpecularGlossiness"),
+        (
+            "SpecGlossVsMetalRough/SpecGlossVsMetalRough.gltf",
+            "KHR_materials_pbrSpecularGlossiness",
+        ),
     ] {
-        let path = shared().join("assets/gltf").join(model).display().to_string();
+        let path = shared()
+            .join("assets/gltf")
+            .join(model)
+            .display()
+            .to_string();
         let err = terrell::Scene::from_toml(&model_scene(&path, ""), "t.toml", "t", ".".as_ref())
             .err()
             .unwrap_or_else(|| panic!("{model} should be refused"))
@@ -100,7 +111,10 @@ fn khronos_models_load_or_name_the_extension_they_require() {
 fn base_colour_textures_are_used() {
     // BoxTextured's faces carry a texture with saturated colours; an untextured grey box would
     // have none.
-    let path = shared().join("assets/gltf/BoxTextured/BoxTextured.glb").display().to_string();
+    let path = shared()
+        .join("assets/gltf/BoxTextured/BoxTextured.glb")
+        .display()
+        .to_string();
     let film = render(&scene(&model_scene(&path, "")));
     let saturated = film
         .color
@@ -116,14 +130,24 @@ fn hdr_skies_load_in_both_compressions_and_agree() {
     let load = |name: &str| {
         let text = format!(
             "[camera]\nposition = [0.0, 0.0, 0.0]\nwidth = 64\nheight = 32\nfov_deg = 90.0\n[render]\nspp = 1\n[sky.map]\npath = {:?}\n",
-            shared().join("assets/hdri").join(name).display().to_string()
+            shared()
+                .join("assets/hdri")
+                .join(name)
+                .display()
+                .to_string()
         );
         render(&scene(&text))
     };
     let dwab = load("city.exr");
     let zip = load("city.zip.exr");
-    let mean = |f: &terrell::Film| f.color.iter().map(|c| c.y as f64).sum::<f64>() / f.color.len() as f64;
+    let mean =
+        |f: &terrell::Film| f.color.iter().map(|c| c.y as f64).sum::<f64>() / f.color.len() as f64;
     assert!(mean(&zip) > 0.0);
     // DWAB is lossy; the two files hold the same image.
-    assert!((mean(&dwab) / mean(&zip) - 1.0).abs() < 0.05, "{} vs {}", mean(&dwab), mean(&zip));
+    assert!(
+        (mean(&dwab) / mean(&zip) - 1.0).abs() < 0.05,
+        "{} vs {}",
+        mean(&dwab),
+        mean(&zip)
+    );
 }
