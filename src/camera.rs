@@ -47,10 +47,21 @@ impl Camera {
     /// from the top-left corner of the image (pixel (i, j) covers [i, i+1) × [j, j+1)).
     #[inline]
     pub fn direction(&self, x: f64, y: f64) -> ObserverDir {
-        let sx = (2.0 * x / self.width as f64 - 1.0) * self.tan_half_fov * self.aspect();
-        let sy = (1.0 - 2.0 * y / self.height as f64) * self.tan_half_fov;
-        let d = self.observer_from_camera * DVec3::new(sx, sy, -1.0);
-        ObserverDir::new_unchecked(d.normalize())
+        self.rays().direction(x, y)
+    }
+
+    /// The per-render constants of ray generation, so the hot loop does no divisions.
+    pub fn rays(&self) -> PinholeRays {
+        let sx = 2.0 * self.tan_half_fov * self.aspect() / self.width as f64;
+        let sy = 2.0 * self.tan_half_fov / self.height as f64;
+        // d = M · (x·sx − tan·aspect, tan − y·sy, −1), with M's columns pre-scaled.
+        let m = self.observer_from_camera;
+        PinholeRays {
+            per_x: m.x_axis * sx,
+            per_y: m.y_axis * -sy,
+            corner: m.x_axis * -(self.tan_half_fov * self.aspect()) + m.y_axis * self.tan_half_fov
+                - m.z_axis,
+        }
     }
 
     /// The film position (x, y) in pixels where an observer-frame direction is imaged, or
@@ -64,6 +75,24 @@ impl Camera {
         let x = (sx / (self.tan_half_fov * self.aspect()) + 1.0) * 0.5 * self.width as f64;
         let y = (1.0 - sy / self.tan_half_fov) * 0.5 * self.height as f64;
         Some((x, y))
+    }
+}
+
+/// Camera ray directions with the per-image constants folded in: `corner + x·per_x + y·per_y`,
+/// normalised (observer frame).
+#[derive(Clone, Copy, Debug)]
+pub struct PinholeRays {
+    per_x: DVec3,
+    per_y: DVec3,
+    corner: DVec3,
+}
+
+impl PinholeRays {
+    /// See [`Camera::direction`].
+    #[inline]
+    pub fn direction(&self, x: f64, y: f64) -> ObserverDir {
+        let d = self.corner + self.per_x * x + self.per_y * y;
+        ObserverDir::new_unchecked(d.normalize())
     }
 }
 

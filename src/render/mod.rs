@@ -48,6 +48,7 @@ pub fn render_into(scene: &Scene, film: &mut Film, progress: &(dyn Fn(usize, usi
         cam.height
     );
     let integrator = Integrator::new(scene);
+    let rays = cam.rays();
     let spp = scene.settings.spp;
     let seed = scene.settings.seed;
     let inv_spp = 1.0 / spp as f64;
@@ -66,7 +67,7 @@ pub fn render_into(scene: &Scene, film: &mut Film, progress: &(dyn Fn(usize, usi
                     let mut sum = PixelSum::default();
                     for s in 0..spp {
                         let (jx, jy) = sampler.pixel(s);
-                        let dir = cam.direction(x as f64 + jx, y as f64 + jy);
+                        let dir = rays.direction(x as f64 + jx, y as f64 + jy);
                         integrator.sample(dir, &sampler, s, &mut sum);
                     }
                     band.store((dy * width + x) as usize, &sum, spp, inv_spp);
