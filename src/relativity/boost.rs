@@ -184,12 +184,27 @@ impl Boost {
         if self.is_identity() {
             return (WorldDir::new_unchecked(dir.get()), 1.0);
         }
-        let h = HalfAngles::of(self.axis, dir.get());
-        let q = self.exp_neg * h.cos2 + self.exp_pos * h.sin2;
-        let along = self.exp_neg * h.cos2 - self.exp_pos * h.sin2;
-        // D = 1/Q; one division instead of four.
-        let doppler = 1.0 / q;
-        let world = (h.perp + self.axis * along) * doppler;
+        // The same half-angle form as `HalfAngles`, with its one division folded into Q's, so
+        // the per-pixel map costs one division: with t = 2(1 ± z) the half-angle terms are
+        // (t/4, ρ²/t) or (ρ²/t, t/4), and Q·t = e^{∓η}·(t²/4 or ρ²) + e^{±η}·(ρ² or t²/4),
+        // a sum of positive terms as before.
+        let d = dir.get();
+        let z = d.dot(self.axis);
+        let perp = d - self.axis * z;
+        let rho2 = perp.length_squared();
+        let (cos2_t, sin2_t, t) = if z >= 0.0 {
+            let t = 2.0 * (1.0 + z);
+            (0.25 * t * t, rho2, t)
+        } else {
+            let t = 2.0 * (1.0 - z);
+            (rho2, 0.25 * t * t, t)
+        };
+        let a = self.exp_neg * cos2_t;
+        let b = self.exp_pos * sin2_t;
+        let inv = 1.0 / (a + b);
+        // D = 1/Q = t/(Q·t); d = [d'⊥ + (e^{−η}c'² − e^{η}s'²) n] · D.
+        let doppler = t * inv;
+        let world = perp * doppler + self.axis * ((a - b) * inv);
         (WorldDir::new_unchecked(world), doppler)
     }
 
