@@ -147,7 +147,7 @@ const RAYS: usize = (WIDTH * HEIGHT) as usize;
 const SCENE_NAMES: [&str; 3] = ["bunny", "million", "enclosed"];
 
 /// obvhs alone: CWBVH closest hit with its Möller–Trumbore triangles, same rays, same bands.
-#[divan::bench(consts = [1, 2], args = SCENE_NAMES, sample_count = 10, sample_size = 1)]
+#[divan::bench(consts = [1, 2], args = SCENE_NAMES, sample_count = 25, sample_size = 1)]
 fn obvhs_raw<const THREADS: usize>(bencher: Bencher, name: &str) {
     let Some(pair) = scene(name) else { return };
     let rays_in = camera_rays(&pair.rest);
@@ -170,7 +170,7 @@ fn obvhs_raw<const THREADS: usize>(bencher: Bencher, name: &str) {
 }
 
 /// The renderer, observer at rest: ray generation, trace, film write (no shading).
-#[divan::bench(consts = [1, 2], args = SCENE_NAMES, sample_count = 10, sample_size = 1)]
+#[divan::bench(consts = [1, 2], args = SCENE_NAMES, sample_count = 25, sample_size = 1)]
 fn render_classical<const THREADS: usize>(bencher: Bencher, name: &str) {
     let Some(pair) = scene(name) else { return };
     let pool = pool(THREADS);
@@ -181,7 +181,7 @@ fn render_classical<const THREADS: usize>(bencher: Bencher, name: &str) {
 }
 
 /// The renderer with the observer at β = 0.9: adds the f64 inverse aberration and D per ray.
-#[divan::bench(consts = [1, 2], args = SCENE_NAMES, sample_count = 10, sample_size = 1)]
+#[divan::bench(consts = [1, 2], args = SCENE_NAMES, sample_count = 25, sample_size = 1)]
 fn render_relativistic<const THREADS: usize>(bencher: Bencher, name: &str) {
     let Some(pair) = scene(name) else { return };
     let pool = pool(THREADS);
@@ -193,7 +193,7 @@ fn render_relativistic<const THREADS: usize>(bencher: Bencher, name: &str) {
 
 /// Ray generation alone (pixel sample, observer-frame direction, and for β > 0 the inverse
 /// aberration with D), summed so that nothing is optimised away: the camera's own cost per ray.
-#[divan::bench(args = ["classical", "relativistic"], sample_count = 10, sample_size = 1)]
+#[divan::bench(args = ["classical", "relativistic"], sample_count = 25, sample_size = 1)]
 fn camera_only(bencher: Bencher, which: &str) {
     let Some(pair) = scene("enclosed") else {
         return;
