@@ -169,26 +169,29 @@ fn obvhs_raw<const THREADS: usize>(bencher: Bencher, name: &str) {
     });
 }
 
-/// The renderer, observer at rest: ray generation, trace, film write (no shading).
-#[divan::bench(consts = [1, 2], args = SCENE_NAMES, sample_count = 25, sample_size = 1)]
-fn render_classical<const THREADS: usize>(bencher: Bencher, name: &str) {
-    let Some(pair) = scene(name) else { return };
-    let pool = pool(THREADS);
+/// Renders `scene` repeatedly into one reused film, as an animation would.
+fn bench_render(bencher: Bencher, threads: usize, scene: &Scene) {
+    let pool = pool(threads);
     let mut film = terrell::Film::new(WIDTH, HEIGHT);
     bencher
         .counter(ItemsCount::new(RAYS))
-        .bench_local(|| pool.install(|| terrell::render_into(&pair.rest, &mut film, &|_, _| {})));
+        .bench_local(|| pool.install(|| terrell::render_into(scene, &mut film, &|_, _| {})));
+}
+
+/// The renderer, observer at rest: ray generation, trace, film write (no shading).
+#[divan::bench(consts = [1, 2], args = SCENE_NAMES, sample_count = 25, sample_size = 1)]
+fn render_classical<const THREADS: usize>(bencher: Bencher, name: &str) {
+    if let Some(pair) = scene(name) {
+        bench_render(bencher, THREADS, &pair.rest);
+    }
 }
 
 /// The renderer with the observer at β = 0.9: adds the f64 inverse aberration and D per ray.
 #[divan::bench(consts = [1, 2], args = SCENE_NAMES, sample_count = 25, sample_size = 1)]
 fn render_relativistic<const THREADS: usize>(bencher: Bencher, name: &str) {
-    let Some(pair) = scene(name) else { return };
-    let pool = pool(THREADS);
-    let mut film = terrell::Film::new(WIDTH, HEIGHT);
-    bencher
-        .counter(ItemsCount::new(RAYS))
-        .bench_local(|| pool.install(|| terrell::render_into(&pair.moving, &mut film, &|_, _| {})));
+    if let Some(pair) = scene(name) {
+        bench_render(bencher, THREADS, &pair.moving);
+    }
 }
 
 /// Ray generation alone (pixel sample, observer-frame direction, and for β > 0 the inverse

@@ -241,3 +241,30 @@ fn help_speaks_physics() {
         assert!(help.contains(word), "--help lacks {word}");
     }
 }
+
+#[test]
+fn negative_light_and_bad_vectors() {
+    let with_sun =
+        format!("{GOOD}[[sun]]\ndirection = [0.0, 1.0, 0.0]\nirradiance = [1.0, -1.0, 1.0]\n");
+    fails(
+        &with_sun,
+        &[],
+        &["scene.toml:15:14", "must not be negative"],
+    );
+    let zero_sun =
+        format!("{GOOD}[[sun]]\ndirection = [0.0, 0.0, 0.0]\nirradiance = [1.0, 1.0, 1.0]\n");
+    fails(&zero_sun, &[], &["scene.toml:14:13", "non-zero"]);
+    fails(
+        &GOOD.replace("beta = 0.5", "beta = 0.5\ndirection = [0.0, 0.0, 0.0]"),
+        &[],
+        &["direction"],
+    );
+    // Command-line syntax errors come from clap: the error line first, then a usage hint.
+    let (ok, stderr, files) = run(GOOD, &["--direction", "1,2"]);
+    assert!(!ok && files.is_empty());
+    let first = stderr.lines().next().unwrap_or_default();
+    assert!(
+        first.starts_with("error: ") && first.contains("three comma-separated numbers"),
+        "{stderr}"
+    );
+}

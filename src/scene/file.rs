@@ -135,25 +135,25 @@ pub enum Shading {
 #[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum SkyFile {
     Uniform {
-        radiance: Vec3,
+        radiance: Spanned<Vec3>,
     },
     Gradient {
-        zenith: Vec3,
-        horizon: Vec3,
-        ground: Vec3,
+        zenith: Spanned<Vec3>,
+        horizon: Spanned<Vec3>,
+        ground: Spanned<Vec3>,
     },
     /// An equirectangular map (`.exr` or Radiance `.hdr`).
     Map {
         path: Spanned<PathBuf>,
         rotation_deg: Option<Num>,
-        intensity: Option<Num>,
+        intensity: Option<Spanned<Num>>,
     },
 }
 
 impl Default for SkyFile {
     fn default() -> Self {
         SkyFile::Uniform {
-            radiance: [Num(0.0); 3],
+            radiance: Spanned::new(0..0, [Num(0.0); 3]),
         }
     }
 }
@@ -165,7 +165,7 @@ pub struct SunFile {
     /// Direction *toward* the sun, world frame.
     pub direction: Spanned<Vec3>,
     /// Irradiance on a surface facing the sun, linear RGB.
-    pub irradiance: Vec3,
+    pub irradiance: Spanned<Vec3>,
 }
 
 /// `[[point_light]]`: an isotropic point light.
@@ -174,7 +174,7 @@ pub struct SunFile {
 pub struct PointLightFile {
     pub position: Vec3,
     /// Radiant intensity (per steradian), linear RGB.
-    pub intensity: Vec3,
+    pub intensity: Spanned<Vec3>,
 }
 
 /// Placement of an object: translate · rotate (yaw, pitch, roll in degrees) · uniform scale.
@@ -199,7 +199,7 @@ pub struct MaterialFile {
     /// Normal-incidence specular reflectance F0 in [0, 1] (default 0.04).
     pub specular: Option<Spanned<Num>>,
     /// Emitted radiance, linear RGB (default black).
-    pub emission: Option<Vec3>,
+    pub emission: Option<Spanned<Vec3>>,
 }
 
 /// A procedural texture in the object's texture coordinates (scene units for the ground).

@@ -1,17 +1,15 @@
 //! The sky: world-frame radiance arriving from infinitely far away along a viewing direction.
 //! World convention: +Y is up (as in glTF).
 
-use glam::Vec3;
+use super::material::{Texture, Wrap};
+use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
 use std::path::Path;
 
-/// An equirectangular (latitude–longitude) radiance map, linear RGB, top row = zenith.
+/// An equirectangular (latitude–longitude) radiance map, linear RGB, top row = zenith:
+/// a texture that repeats in longitude and clamps at the poles.
 #[derive(Clone, Debug)]
-pub struct EnvMap {
-    pub width: u32,
-    pub height: u32,
-    pub texels: Vec<Vec3>,
-}
+pub struct EnvMap(pub Texture);
 
 /// Where sky light comes from.
 #[derive(Clone, Debug)]
@@ -64,23 +62,7 @@ impl EnvMap {
         let phi = dir.x.atan2(-dir.z) - rotation;
         let u = 0.5 + phi / (2.0 * PI);
         let v = dir.y.clamp(-1.0, 1.0).acos() / PI;
-        let (w, h) = (self.width as i64, self.height as i64);
-        let x = u * self.width as f32 - 0.5;
-        let y = (v * self.height as f32 - 0.5).clamp(0.0, (h - 1) as f32);
-        if !(x.is_finite() && y.is_finite()) {
-            return self.texels[0];
-        }
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let (x0, y0) = (x0 as i64, y0 as i64);
-        let at = |xi: i64, yi: i64| {
-            let xi = xi.rem_euclid(w);
-            let yi = yi.clamp(0, h - 1);
-            self.texels[(yi * w + xi) as usize]
-        };
-        let top = at(x0, y0).lerp(at(x0 + 1, y0), fx);
-        let bottom = at(x0, y0 + 1).lerp(at(x0 + 1, y0 + 1), fx);
-        top.lerp(bottom, fy)
+        self.0.sample(Vec2::new(u, v))
     }
 
     /// Reads an equirectangular map from OpenEXR (first RGBA layer) or Radiance HDR.
@@ -139,11 +121,12 @@ fn finish(width: usize, height: usize, texels: Vec<Vec3>) -> Result<EnvMap, Stri
             }
         })
         .collect();
-    Ok(EnvMap {
+    Ok(EnvMap(Texture {
         width: width as u32,
         height: height as u32,
         texels,
-    })
+        wrap: [Wrap::Repeat, Wrap::ClampToEdge],
+    }))
 }
 
 #[cfg(test)]
@@ -154,11 +137,12 @@ mod tests {
     fn equirect_axes() {
         // 4×2 map: each texel its own value, so the looked-up texel is identifiable.
         let texels = (0..8).map(|i| Vec3::splat(i as f32)).collect();
-        let m = EnvMap {
+        let m = EnvMap(Texture {
             width: 4,
             height: 2,
             texels,
-        };
+            wrap: [Wrap::Repeat, Wrap::ClampToEdge],
+        });
         // −Z lies at u = 0.5, between texels 1 and 2 of the top row at the horizon's edge.
         let l = m.lookup(Vec3::new(0.0, 0.0, -1.0), 0.0);
         assert!((l.x - 3.5).abs() < 1e-5, "{l}");

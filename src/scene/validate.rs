@@ -252,18 +252,28 @@ impl Validator<'_> {
         })
     }
 
+    fn radiance(&self, v: &Spanned<[Num; 3]>) -> Result<Vec3> {
+        if v.get_ref().iter().all(|c| c.0 >= 0.0) {
+            Ok(v3(v.get_ref()))
+        } else {
+            Err(self.err(
+                v.span(),
+                "light and radiance components must not be negative",
+            ))
+        }
+    }
+
     fn sky(&self, s: &SkyFile) -> Result<Sky> {
-        let nonneg = |v: &[Num; 3]| v.iter().all(|c| c.0 >= 0.0);
         Ok(match s {
-            SkyFile::Uniform { radiance } if nonneg(radiance) => Sky::Uniform(v3(radiance)),
+            SkyFile::Uniform { radiance } => Sky::Uniform(self.radiance(radiance)?),
             SkyFile::Gradient {
                 zenith,
                 horizon,
                 ground,
-            } if [zenith, horizon, ground].into_iter().all(nonneg) => Sky::Gradient {
-                zenith: v3(zenith),
-                horizon: v3(horizon),
-                ground: v3(ground),
+            } => Sky::Gradient {
+                zenith: self.radiance(zenith)?,
+                horizon: self.radiance(horizon)?,
+                ground: self.radiance(ground)?,
             },
             SkyFile::Map {
                 path,
@@ -277,11 +287,13 @@ impl Validator<'_> {
                 Sky::Map {
                     map,
                     rotation: rotation_deg.map_or(0.0, |r| r.0.to_radians() as f32),
-                    intensity: intensity.map_or(1.0, |i| i.0.max(0.0) as f32),
+                    intensity: match intensity {
+                        None => 1.0,
+                        Some(i) => {
+                            self.num_in(i, |x| x >= 0.0, "intensity must not be negative")? as f32
+                        }
+                    },
                 }
-            }
-            _ => {
-                return Err(self.err(0..0, "sky radiances must not be negative"));
             }
         })
     }
@@ -297,13 +309,13 @@ impl Validator<'_> {
             })?;
             lights.push(Light::Sun {
                 to_light,
-                irradiance: v3(&s.irradiance).max(Vec3::ZERO),
+                irradiance: self.radiance(&s.irradiance)?,
             });
         }
         for p in &f.point_light {
             lights.push(Light::Point {
                 position: v3(&p.position),
-                intensity: v3(&p.intensity).max(Vec3::ZERO),
+                intensity: self.radiance(&p.intensity)?,
             });
         }
         Ok(lights)
@@ -371,7 +383,10 @@ impl Validator<'_> {
             albedo,
             roughness,
             specular,
-            emission: m.emission.as_ref().map_or(Vec3::ZERO, v3).max(Vec3::ZERO),
+            emission: match &m.emission {
+                None => Vec3::ZERO,
+                Some(e) => self.radiance(e)?,
+            },
         })
     }
 
