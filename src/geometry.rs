@@ -115,14 +115,14 @@ impl WorldBuilder {
     }
 
     /// Places `mesh` into the world with `world_from_object`. The mesh must pass
-    /// [`MeshData::check`].
+    /// [`MeshData::check`]; an error says that a placed vertex left the f32 range.
     pub fn add_mesh(
         &mut self,
         mesh: &MeshData,
         world_from_object: Affine3A,
         material: u32,
         object: u32,
-    ) {
+    ) -> Result<(), String> {
         debug_assert!(mesh.check().is_ok());
         // Normals transform with the inverse transpose of the linear part.
         let normal_from_object = world_from_object.matrix3.inverse().transpose();
@@ -131,6 +131,11 @@ impl WorldBuilder {
             .iter()
             .map(|&p| world_from_object.transform_point3a(p.into()))
             .collect();
+        if let Some(p) = positions.iter().find(|p| !p.is_finite()) {
+            return Err(format!(
+                "a vertex is placed at {p}, outside the range of 32-bit floats; use smaller sizes or scales"
+            ));
+        }
         self.triangles.reserve(mesh.indices.len());
         self.attributes.reserve(mesh.indices.len());
         for tri in &mesh.indices {
@@ -158,6 +163,7 @@ impl WorldBuilder {
                 object,
             });
         }
+        Ok(())
     }
 
     /// Number of triangles added so far.

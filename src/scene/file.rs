@@ -51,19 +51,19 @@ pub struct SceneFile {
     #[serde(default)]
     pub point_light: Vec<PointLightFile>,
     #[serde(default)]
-    pub ground: Vec<GroundFile>,
+    pub ground: Vec<Spanned<GroundFile>>,
     #[serde(default)]
-    pub lattice_tower: Vec<LatticeTowerFile>,
+    pub lattice_tower: Vec<Spanned<LatticeTowerFile>>,
     #[serde(default)]
-    pub twisted_tower: Vec<TwistedTowerFile>,
+    pub twisted_tower: Vec<Spanned<TwistedTowerFile>>,
     #[serde(default)]
-    pub hollow_cube: Vec<HollowCubeFile>,
+    pub hollow_cube: Vec<Spanned<HollowCubeFile>>,
     #[serde(default)]
-    pub sphere: Vec<SphereFile>,
+    pub sphere: Vec<Spanned<SphereFile>>,
     #[serde(default)]
-    pub cuboid: Vec<CuboidFile>,
+    pub cuboid: Vec<Spanned<CuboidFile>>,
     #[serde(default)]
-    pub gltf: Vec<GltfFile>,
+    pub gltf: Vec<Spanned<GltfFile>>,
 }
 
 /// `[camera]`: a pinhole camera, described in the observer's own (moving) frame.
@@ -181,7 +181,7 @@ pub struct PointLightFile {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TransformFile {
-    pub position: Option<Vec3>,
+    pub position: Option<Spanned<Vec3>>,
     pub rotation_deg: Option<Vec3>,
     pub scale: Option<Spanned<Num>>,
 }

@@ -10,6 +10,9 @@ use glam::{Affine3A, Mat4, Vec2, Vec3};
 use std::collections::HashMap;
 use std::path::Path;
 
+/// Deepest node hierarchy accepted (real files have a handful of levels).
+const MAX_NODE_DEPTH: usize = 256;
+
 /// Loads every triangle primitive of the file's default scene into `world`, placed with
 /// `world_from_file`, as object `object`. Returns warnings about what was skipped.
 pub fn load_into(
@@ -18,6 +21,7 @@ pub fn load_into(
     world_from_file: Affine3A,
     object: u32,
 ) -> Result<Vec<String>, String> {
+    check_uris(path)?;
     let (doc, buffers, images) = gltf::import(path).map_err(describe)?;
     let mut loader = Loader {
         world,
@@ -34,12 +38,67 @@ pub fn load_into(
         .or_else(|| doc.scenes().next())
         .ok_or("the file contains no scene")?;
     for node in scene.nodes() {
-        loader.node(&node, Mat4::from(world_from_file))?;
+        loader.node(&node, Mat4::from(world_from_file), &mut Vec::new())?;
     }
     if loader.triangles == 0 {
         return Err("the file's scene contains no triangles".into());
     }
     Ok(loader.warnings)
+}
+
+/// A model may refer to buffers and images beside it (or embed them), but not to files outside
+/// its own folder: a downloaded model should not make the renderer read `/etc/passwd` or
+/// `../../secrets`. Checked on the parsed JSON before anything is loaded.
+fn check_uris(path: &Path) -> Result<(), String> {
+    let gltf = gltf::Gltf::open(path).map_err(describe)?;
+    let buffers = gltf.buffers().filter_map(|b| match b.source() {
+        gltf::buffer::Source::Uri(uri) => Some(uri),
+        gltf::buffer::Source::Bin => None,
+    });
+    let images = gltf.images().filter_map(|i| match i.source() {
+        gltf::image::Source::Uri { uri, .. } => Some(uri),
+        gltf::image::Source::View { .. } => None,
+    });
+    for uri in buffers.chain(images) {
+        if uri.starts_with("data:") {
+            continue;
+        }
+        // Undo the percent-encoding of the characters that matter here.
+        let decoded = uri
+            .to_ascii_lowercase()
+            .replace("%2e", ".")
+            .replace("%2f", "/")
+            .replace("%5c", "\\");
+        let escapes = decoded.contains(':')
+            || decoded.starts_with('/')
+            || decoded.starts_with('\\')
+            || decoded.split(['/', '\\']).any(|part| part == "..");
+        if escapes {
+            return Err(format!(
+                "refers to {uri:?}, outside the model's folder; a glTF file may only use files beside it"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// An accessor must fit in its buffer view: the reader would otherwise silently yield nothing.
+fn check_accessor(a: &gltf::Accessor) -> Result<(), String> {
+    let Some(view) = a.view() else {
+        return Ok(()); // sparse-only accessors read as zeros
+    };
+    let element = a.size() as u64;
+    let stride = view.stride().map_or(element, |s| s as u64);
+    let count = a.count() as u64;
+    let need = a.offset() as u64 + count.saturating_sub(1) * stride + element;
+    if count > 0 && need > view.length() as u64 {
+        return Err(format!(
+            "accessor {} claims {count} elements ({need} bytes), more than its buffer view's {} bytes",
+            a.index(),
+            view.length()
+        ));
+    }
+    Ok(())
 }
 
 fn describe(e: gltf::Error) -> String {
@@ -63,16 +122,39 @@ struct Loader<'a> {
 }
 
 impl Loader<'_> {
-    fn node(&mut self, node: &gltf::Node, parent: Mat4) -> Result<(), String> {
+    /// Places `node` and its subtree; `ancestors` are the node indices above it, so that a
+    /// cycle (which glTF forbids but a file can contain) is an error, not endless recursion.
+    fn node(
+        &mut self,
+        node: &gltf::Node,
+        parent: Mat4,
+        ancestors: &mut Vec<usize>,
+    ) -> Result<(), String> {
+        if ancestors.contains(&node.index()) {
+            return Err(format!(
+                "node {} is its own ancestor: the node hierarchy has a cycle",
+                node.index()
+            ));
+        }
+        if ancestors.len() >= MAX_NODE_DEPTH {
+            return Err(format!(
+                "the node hierarchy is deeper than {MAX_NODE_DEPTH} levels"
+            ));
+        }
         let world_from_node = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        if !world_from_node.is_finite() {
+            return Err(format!("node {} has a non-finite transform", node.index()));
+        }
         if let Some(mesh) = node.mesh() {
             for prim in mesh.primitives() {
                 self.primitive(&mesh, &prim, world_from_node)?;
             }
         }
+        ancestors.push(node.index());
         for child in node.children() {
-            self.node(&child, world_from_node)?;
+            self.node(&child, world_from_node, ancestors)?;
         }
+        ancestors.pop();
         Ok(())
     }
 
@@ -91,6 +173,9 @@ impl Loader<'_> {
                 prim.mode()
             ));
             return Ok(());
+        }
+        for accessor in prim.attributes().map(|(_, a)| a).chain(prim.indices()) {
+            check_accessor(&accessor).map_err(|e| format!("{name}: {e}"))?;
         }
         let reader = prim.reader(|b| self.buffers.get(b.index()).map(|d| &d.0[..]));
         let positions: Vec<Vec3> = reader
@@ -120,7 +205,9 @@ impl Loader<'_> {
         data.check().map_err(|e| format!("{name}: {e}"))?;
         let material = self.material(prim.material())?;
         let to_world = Affine3A::from_mat4(world_from_node);
-        self.world.add_mesh(&data, to_world, material, self.object);
+        self.world
+            .add_mesh(&data, to_world, material, self.object)
+            .map_err(|e| format!("{name}: {e}"))?;
         self.triangles += data.triangle_count();
         Ok(())
     }

@@ -50,8 +50,14 @@ impl Validator<'_> {
             .map_or(Ok(default as f32), |v| self.positive_at(v, what))
     }
 
+    /// A positive length or factor that the f32 geometry can hold.
     fn positive_at(&self, v: &Spanned<Num>, what: &str) -> Result<f32> {
-        Ok(self.num_in(v, |x| x > 0.0, &format!("{what} must be positive"))? as f32)
+        let ok = |x: f64| x > 0.0 && (x as f32).is_finite() && (x as f32) > 0.0;
+        Ok(self.num_in(
+            v,
+            ok,
+            &format!("{what} must be positive and within 1e-38..3.4e38"),
+        )? as f32)
     }
 
     fn count(
@@ -325,7 +331,13 @@ impl Validator<'_> {
         let scale = self.positive(&t.scale, 1.0, "scale")?;
         let r = t.rotation_deg.as_ref().map_or(Vec3::ZERO, v3) * (std::f32::consts::PI / 180.0);
         let rotation = Quat::from_euler(EulerRot::YXZ, r.x, r.y, r.z);
-        let position = t.position.as_ref().map_or(Vec3::ZERO, v3);
+        let position = match &t.position {
+            None => Vec3::ZERO,
+            Some(p) if v3(p.get_ref()).is_finite() => v3(p.get_ref()),
+            Some(p) => {
+                return Err(self.err(p.span(), "position components must lie within ±3.4e38"));
+            }
+        };
         Ok(Affine3A::from_scale_rotation_translation(
             Vec3::splat(scale),
             rotation,
@@ -390,115 +402,141 @@ impl Validator<'_> {
         })
     }
 
+    /// Adds one built-in object; `span` is its table in the file, for errors.
+    #[allow(clippy::too_many_arguments)]
+    fn place(
+        &self,
+        w: &mut WorldBuilder,
+        span: Range<usize>,
+        name: String,
+        mesh: MeshData,
+        t: &TransformFile,
+        m: &MaterialFile,
+        default_albedo: Vec3,
+    ) -> Result<()> {
+        let material = self.material(m, default_albedo)?;
+        let to_world = self.transform(t)?;
+        let object = w.add_object(name.clone());
+        let material = w.add_material(material);
+        w.add_mesh(&mesh, to_world, material, object)
+            .map_err(|e| self.err(span, format!("{name}: {e}")))
+    }
+
     fn world(&self, f: &SceneFile) -> Result<(crate::geometry::World, Vec<String>)> {
         let mut w = WorldBuilder::default();
         let mut warnings = Vec::new();
-        let place = |w: &mut WorldBuilder,
-                     name: String,
-                     mesh: MeshData,
-                     t: &TransformFile,
-                     m: &MaterialFile,
-                     default_albedo: Vec3|
-         -> Result<()> {
-            let material = self.material(m, default_albedo)?;
-            let to_world = self.transform(t)?;
-            let object = w.add_object(name);
-            let material = w.add_material(material);
-            w.add_mesh(&mesh, to_world, material, object);
-            Ok(())
-        };
         let grey = Vec3::splat(0.6);
         for (i, g) in f.ground.iter().enumerate() {
-            let size = self.positive(&g.size, 2000.0, "ground size")?;
-            place(
+            let (o, span) = (g.get_ref(), g.span());
+            let size = self.positive(&o.size, 2000.0, "ground size")?;
+            let mesh = procedural::ground(size);
+            self.place(
                 &mut w,
+                span,
                 format!("ground[{i}]"),
-                procedural::ground(size),
-                &g.transform,
-                &g.material,
+                mesh,
+                &o.transform,
+                &o.material,
                 grey,
             )?;
         }
         for (i, t) in f.lattice_tower.iter().enumerate() {
-            let height = self.positive(&t.height, 300.0, "height")?;
-            let base = self.positive(&t.base, 0.4 * height as f64, "base")?;
-            let levels = self.count(&t.levels, 24, 2..MAX_SEGMENTS, "levels")? as u32;
+            let (o, span) = (t.get_ref(), t.span());
+            let height = self.positive(&o.height, 300.0, "height")?;
+            let base = self.positive(&o.base, 0.4 * height as f64, "base")?;
+            let levels = self.count(&o.levels, 24, 2..MAX_SEGMENTS, "levels")? as u32;
             let mesh = procedural::lattice_tower(height, base, levels);
-            place(
+            let brown = Vec3::new(0.45, 0.33, 0.22);
+            self.place(
                 &mut w,
+                span,
                 format!("lattice_tower[{i}]"),
                 mesh,
-                &t.transform,
-                &t.material,
-                Vec3::new(0.45, 0.33, 0.22),
+                &o.transform,
+                &o.material,
+                brown,
             )?;
         }
         for (i, t) in f.twisted_tower.iter().enumerate() {
-            let height = self.positive(&t.height, 190.0, "height")?;
-            let width = self.positive(&t.width, 0.16 * height as f64, "width")?;
-            let segments = self.count(&t.segments, 9, 1..MAX_SEGMENTS, "segments")? as u32;
-            let twist = t.twist_deg.map_or(90.0, |x| x.0).to_radians() as f32;
+            let (o, span) = (t.get_ref(), t.span());
+            let height = self.positive(&o.height, 190.0, "height")?;
+            let width = self.positive(&o.width, 0.16 * height as f64, "width")?;
+            let segments = self.count(&o.segments, 9, 1..MAX_SEGMENTS, "segments")? as u32;
+            let twist = o.twist_deg.map_or(90.0, |x| x.0).to_radians() as f32;
             let mesh = procedural::twisted_tower(height, width, segments, twist);
-            place(
+            let white = Vec3::splat(0.8);
+            self.place(
                 &mut w,
+                span,
                 format!("twisted_tower[{i}]"),
                 mesh,
-                &t.transform,
-                &t.material,
-                Vec3::splat(0.8),
+                &o.transform,
+                &o.material,
+                white,
             )?;
         }
         for (i, c) in f.hollow_cube.iter().enumerate() {
-            let size = self.positive(&c.size, 40.0, "size")?;
-            let bar = self.positive(&c.bar, 0.08 * size as f64, "bar")?;
+            let (o, span) = (c.get_ref(), c.span());
+            let size = self.positive(&o.size, 40.0, "size")?;
+            let bar = self.positive(&o.bar, 0.08 * size as f64, "bar")?;
             if bar >= 0.5 * size {
-                return Err(self.err(
-                    c.bar.as_ref().map_or(0..0, |b| b.span()),
-                    "bar must be thinner than half the size",
-                ));
+                let at = o.bar.as_ref().map_or(span.clone(), |b| b.span());
+                return Err(self.err(at, "bar must be thinner than half the size"));
             }
             let mesh = procedural::hollow_cube(size, bar);
-            place(
+            let red = Vec3::new(0.7, 0.15, 0.1);
+            self.place(
                 &mut w,
+                span,
                 format!("hollow_cube[{i}]"),
                 mesh,
-                &c.transform,
-                &c.material,
-                Vec3::new(0.7, 0.15, 0.1),
+                &o.transform,
+                &o.material,
+                red,
             )?;
         }
         for (i, s) in f.sphere.iter().enumerate() {
-            let radius = self.positive_at(&s.radius, "radius")?;
-            let bands = self.count(&s.segments, 48, 2..MAX_SEGMENTS, "segments")? as u32;
-            place(
+            let (o, span) = (s.get_ref(), s.span());
+            let radius = self.positive_at(&o.radius, "radius")?;
+            let bands = self.count(&o.segments, 48, 2..MAX_SEGMENTS, "segments")? as u32;
+            let mesh = procedural::sphere(radius, bands);
+            self.place(
                 &mut w,
+                span,
                 format!("sphere[{i}]"),
-                procedural::sphere(radius, bands),
-                &s.transform,
-                &s.material,
+                mesh,
+                &o.transform,
+                &o.material,
                 grey,
             )?;
         }
         for (i, c) in f.cuboid.iter().enumerate() {
-            let size = v3(c.size.get_ref());
-            if !size.cmpgt(Vec3::ZERO).all() {
-                return Err(self.err(c.size.span(), "cuboid size components must be positive"));
+            let (o, span) = (c.get_ref(), c.span());
+            let size = v3(o.size.get_ref());
+            if !(size.cmpgt(Vec3::ZERO).all() && size.is_finite()) {
+                return Err(self.err(
+                    o.size.span(),
+                    "cuboid size components must be positive and below 3.4e38",
+                ));
             }
-            place(
+            let mesh = procedural::cuboid(size);
+            self.place(
                 &mut w,
+                span,
                 format!("cuboid[{i}]"),
-                procedural::cuboid(size),
-                &c.transform,
-                &c.material,
+                mesh,
+                &o.transform,
+                &o.material,
                 grey,
             )?;
         }
         for g in &f.gltf {
-            let path = self.path(&g.path)?;
-            let to_world = self.transform(&g.transform)?;
+            let o = g.get_ref();
+            let path = self.path(&o.path)?;
+            let to_world = self.transform(&o.transform)?;
             let object = w.add_object(path.display().to_string());
             let found = super::gltf::load_into(&mut w, &path, to_world, object)
-                .map_err(|e| self.err(g.path.span(), format!("glTF {}: {e}", path.display())))?;
+                .map_err(|e| self.err(o.path.span(), format!("glTF {}: {e}", path.display())))?;
             warnings.extend(
                 found
                     .into_iter()

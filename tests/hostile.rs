@@ -1,0 +1,380 @@
+//! A corpus of hostile inputs, each with the error it must produce (or, for degenerate
+//! geometry, the correct render it must still give): none may panic, allocate without bound,
+//! or leave a file behind. The files are generated here, byte by byte, so each case is readable.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use terrell::Scene;
+
+/// Little-endian bytes of f32 values.
+fn f32_bytes(values: &[f32]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+/// A binary glTF (GLB) container: 12-byte header, a JSON chunk and an optional BIN chunk.
+fn glb(json: &str, bin: &[u8]) -> Vec<u8> {
+    let mut json = json.as_bytes().to_vec();
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let mut bin = bin.to_vec();
+    while bin.len() % 4 != 0 {
+        bin.push(0);
+    }
+    let total = 12 + 8 + json.len() + if bin.is_empty() { 0 } else { 8 + bin.len() };
+    let mut out = Vec::new();
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    if !bin.is_empty() {
+        out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+        out.extend_from_slice(b"BIN\0");
+        out.extend_from_slice(&bin);
+    }
+    out
+}
+
+/// glTF JSON for one triangle primitive over the GLB's BIN chunk: positions (3 × VEC3 f32 at
+/// offset 0) and optional u16 indices at offset 36. `count` and `nodes` can be made hostile.
+fn triangle_json(position_count: u64, indices: Option<u64>, nodes: &str, bin_len: usize) -> String {
+    let (index_accessor, index_view, prim_indices) = match indices {
+        Some(n) => (
+            format!(
+                r#",{{ "bufferView": 1, "componentType": 5123, "count": {n}, "type": "SCALAR" }}"#
+            ),
+            r#",{ "buffer": 0, "byteOffset": 36, "byteLength": 6 }"#.to_string(),
+            r#", "indices": 1"#.to_string(),
+        ),
+        None => (String::new(), String::new(), String::new()),
+    };
+    format!(
+        r#"{{ "asset": {{ "version": "2.0" }}, "scene": 0, "scenes": [ {{ "nodes": [0] }} ],
+  "nodes": {nodes},
+  "meshes": [ {{ "primitives": [ {{ "attributes": {{ "POSITION": 0 }}{prim_indices} }} ] }} ],
+  "accessors": [ {{ "bufferView": 0, "componentType": 5126, "count": {position_count}, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0] }}{index_accessor} ],
+  "bufferViews": [ {{ "buffer": 0, "byteOffset": 0, "byteLength": 36 }}{index_view} ],
+  "buffers": [ {{ "byteLength": {bin_len} }} ] }}"#
+    )
+}
+
+const ONE_NODE: &str = r#"[ { "mesh": 0 } ]"#;
+
+fn good_bin() -> Vec<u8> {
+    let mut b = f32_bytes(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    b.extend([0u8, 0, 1, 0, 2, 0, 0, 0]);
+    b
+}
+
+/// Writes `bytes` as `name` in a temporary folder and loads a scene that places it.
+fn load_model(name: &str, bytes: &[u8]) -> Result<Scene, String> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(name);
+    std::fs::write(&path, bytes).unwrap();
+    load_scene_with(
+        &format!("[[gltf]]\npath = {:?}\n", path.display().to_string()),
+        dir.path(),
+    )
+}
+
+fn load_scene_with(objects: &str, dir: &Path) -> Result<Scene, String> {
+    let text = format!(
+        "[camera]\nposition = [0.0, 0.5, 3.0]\nlook_at = [0.3, 0.3, 0.0]\nwidth = 16\nheight = 16\n{objects}"
+    );
+    Scene::from_toml(&text, "hostile.toml", "hostile", dir).map_err(|e| e.to_string())
+}
+
+fn expect_error(result: Result<Scene, String>, expected: &[&str]) {
+    match result {
+        Ok(_) => panic!("accepted; expected an error containing {expected:?}"),
+        Err(e) => {
+            eprintln!("refused as expected: {e}");
+            assert!(!e.contains('\n'), "not one line: {e}");
+            for x in expected {
+                assert!(e.contains(x), "expected {x:?} in: {e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_good_generated_glb_loads() {
+    let bytes = glb(&triangle_json(3, Some(3), ONE_NODE, 44), &good_bin());
+    let s = load_model("good.glb", &bytes).unwrap();
+    assert_eq!(s.world.accel.len(), 1);
+}
+
+#[test]
+fn glb_with_bad_magic() {
+    let mut bytes = glb(&triangle_json(3, None, ONE_NODE, 44), &good_bin());
+    bytes[..4].copy_from_slice(b"glTX");
+    expect_error(load_model("magic.glb", &bytes), &["hostile.toml:", "glTF"]);
+}
+
+#[test]
+fn glb_with_bad_chunk_lengths() {
+    let good = glb(&triangle_json(3, None, ONE_NODE, 44), &good_bin());
+    // The JSON chunk claims a billion bytes.
+    let mut bytes = good.clone();
+    bytes[12..16].copy_from_slice(&1_000_000_000u32.to_le_bytes());
+    expect_error(load_model("json-chunk.glb", &bytes), &["glTF"]);
+    // The total length in the header exceeds the file.
+    let mut bytes = good.clone();
+    bytes[8..12].copy_from_slice(&u32::MAX.to_le_bytes());
+    expect_error(load_model("total.glb", &bytes), &["glTF"]);
+    // The BIN chunk is shorter than the buffer the JSON declares.
+    let bytes = glb(&triangle_json(3, None, ONE_NODE, 4000), &good_bin());
+    expect_error(load_model("short-bin.glb", &bytes), &["glTF"]);
+    // Cut in the middle of the BIN chunk.
+    expect_error(load_model("cut.glb", &good[..good.len() - 10]), &["glTF"]);
+}
+
+#[test]
+fn accessor_claiming_two_to_the_31_elements() {
+    let bytes = glb(&triangle_json(1 << 31, None, ONE_NODE, 44), &good_bin());
+    expect_error(
+        load_model("huge-accessor.glb", &bytes),
+        &["accessor 0 claims 2147483648 elements"],
+    );
+}
+
+#[test]
+fn indices_out_of_range() {
+    let mut bin = good_bin();
+    bin[36..38].copy_from_slice(&7u16.to_le_bytes());
+    let bytes = glb(&triangle_json(3, Some(3), ONE_NODE, 44), &bin);
+    expect_error(
+        load_model("indices.glb", &bytes),
+        &["indexes past the 3 vertices"],
+    );
+}
+
+#[test]
+fn nan_and_inf_vertex_positions() {
+    for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+        let mut bin = f32_bytes(&[0.0, 0.0, 0.0, bad, 0.0, 0.0, 0.0, 1.0, 0.0]);
+        bin.extend([0u8, 0, 1, 0, 2, 0, 0, 0]);
+        let bytes = glb(&triangle_json(3, Some(3), ONE_NODE, 44), &bin);
+        expect_error(
+            load_model("nan.glb", &bytes),
+            &["non-finite vertex position"],
+        );
+    }
+}
+
+#[test]
+fn node_cycles() {
+    let cycle = r#"[ { "mesh": 0, "children": [1] }, { "children": [0] } ]"#;
+    let bytes = glb(&triangle_json(3, None, cycle, 44), &good_bin());
+    expect_error(load_model("cycle.glb", &bytes), &["glTF"]);
+    let self_loop = r#"[ { "mesh": 0, "children": [0] } ]"#;
+    let bytes = glb(&triangle_json(3, None, self_loop, 44), &good_bin());
+    expect_error(load_model("self.glb", &bytes), &["glTF"]);
+}
+
+/// A PNG whose header claims 65535 × 65535 pixels (with a valid CRC), followed by a tiny
+/// IDAT and IEND: decoding must refuse it rather than allocate 17 GB.
+fn huge_png() -> Vec<u8> {
+    fn chunk(out: &mut Vec<u8>, kind: &[u8; 4], data: &[u8]) {
+        out.extend_from_slice(&(data.len() as u32).to_be_bytes());
+        let mut crc_input = kind.to_vec();
+        crc_input.extend_from_slice(data);
+        out.extend_from_slice(&crc_input);
+        out.extend_from_slice(&crc32(&crc_input).to_be_bytes());
+    }
+    fn crc32(bytes: &[u8]) -> u32 {
+        let mut crc = !0u32;
+        for &b in bytes {
+            crc ^= b as u32;
+            for _ in 0..8 {
+                crc = if crc & 1 != 0 {
+                    (crc >> 1) ^ 0xedb8_8320
+                } else {
+                    crc >> 1
+                };
+            }
+        }
+        !crc
+    }
+    let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
+    let mut ihdr = Vec::new();
+    ihdr.extend_from_slice(&65535u32.to_be_bytes());
+    ihdr.extend_from_slice(&65535u32.to_be_bytes());
+    ihdr.extend_from_slice(&[8, 2, 0, 0, 0]); // 8-bit RGB
+    chunk(&mut out, b"IHDR", &ihdr);
+    chunk(
+        &mut out,
+        b"IDAT",
+        &[0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01],
+    );
+    chunk(&mut out, b"IEND", &[]);
+    out
+}
+
+#[test]
+fn image_claiming_65535_by_65535() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("huge.png"), huge_png()).unwrap();
+    let json = r#"{ "asset": { "version": "2.0" }, "scene": 0, "scenes": [ { "nodes": [0] } ],
+      "nodes": [ { "mesh": 0 } ],
+      "meshes": [ { "primitives": [ { "attributes": { "POSITION": 0 }, "material": 0 } ] } ],
+      "materials": [ { "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } } ],
+      "textures": [ { "source": 0 } ], "images": [ { "uri": "huge.png" } ],
+      "accessors": [ { "bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 0] } ],
+      "bufferViews": [ { "buffer": 0, "byteOffset": 0, "byteLength": 36 } ],
+      "buffers": [ { "byteLength": 36, "uri": "tri.bin" } ] }"#;
+    std::fs::write(
+        dir.path().join("tri.bin"),
+        f32_bytes(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]),
+    )
+    .unwrap();
+    let path = dir.path().join("huge.gltf");
+    std::fs::write(&path, json).unwrap();
+    let result = load_scene_with(
+        &format!("[[gltf]]\npath = {:?}\n", path.display().to_string()),
+        dir.path(),
+    );
+    expect_error(result, &["glTF"]);
+}
+
+#[test]
+fn gltf_uris_may_not_leave_the_model_folder() {
+    let outer = tempfile::tempdir().unwrap();
+    let model_dir = outer.path().join("model");
+    std::fs::create_dir(&model_dir).unwrap();
+    std::fs::write(outer.path().join("secret.bin"), vec![0u8; 36]).unwrap();
+    let json = triangle_json(3, None, ONE_NODE, 36).replace(
+        r#""byteLength": 36 } ] }"#,
+        r#""byteLength": 36, "uri": "../secret.bin" } ] }"#,
+    );
+    let path = model_dir.join("escape.gltf");
+    std::fs::write(&path, json).unwrap();
+    let result = load_scene_with(
+        &format!("[[gltf]]\npath = {:?}\n", path.display().to_string()),
+        outer.path(),
+    );
+    expect_error(result, &["../secret.bin", "outside the model's folder"]);
+    for uri in ["/etc/passwd", "file:///etc/passwd"] {
+        let json = triangle_json(3, None, ONE_NODE, 36).replace(
+            r#""byteLength": 36 } ] }"#,
+            &format!(r#""byteLength": 36, "uri": "{uri}" }} ] }}"#),
+        );
+        std::fs::write(&path, json).unwrap();
+        let result = load_scene_with(
+            &format!("[[gltf]]\npath = {:?}\n", path.display().to_string()),
+            outer.path(),
+        );
+        expect_error(result, &["outside the model's folder"]);
+    }
+}
+
+#[test]
+fn degenerate_and_zero_area_triangles_render_correctly() {
+    // Triangle 0 is a good one facing the camera; 1 has a repeated vertex; 2 is collinear.
+    let positions = [
+        0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, // good
+        0.2, 0.2, 0.1, 0.2, 0.2, 0.1, 0.5, 0.5, 0.1, // repeated vertex
+        0.0, 0.0, 0.2, 0.5, 0.5, 0.2, 1.0, 1.0, 0.2, // collinear
+    ];
+    let json = triangle_json(9, None, ONE_NODE, 108)
+        .replace(r#""byteLength": 36 }"#, r#""byteLength": 108 }"#);
+    let bytes = glb(&json, &f32_bytes(&positions));
+    let s = load_model("degenerate.glb", &bytes).unwrap();
+    assert_eq!(s.world.accel.len(), 3);
+    let film = common::render(&s);
+    assert!(film.color.iter().all(|c| c.is_finite()));
+    assert!(
+        film.depth.iter().any(|&d| d < 10.0),
+        "the good triangle must be visible"
+    );
+}
+
+#[test]
+fn absurd_sample_counts_and_image_sizes() {
+    let dir = Path::new(".");
+    let bad = |camera: &str, render: &str| {
+        let text = format!("[camera]\nposition = [0.0, 0.0, 0.0]\n{camera}\n[render]\n{render}\n");
+        Scene::from_toml(&text, "hostile.toml", "hostile", dir)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    };
+    let e = bad("", "spp = 1000000000").unwrap_err();
+    assert!(e.contains("render.spp must be between 1 and 65536"), "{e}");
+    let e = bad("width = 1000000\nheight = 1000000", "").unwrap_err();
+    assert!(e.contains("width must be between 1 and 32768"), "{e}");
+    // The largest accepted size is still refused before allocating if memory cannot hold it.
+    let mut s = common::scene("[camera]\nposition = [0.0, 0.0, 0.0]\n");
+    s.camera.width = 32768;
+    s.camera.height = 32768;
+    let e = terrell::render(&s, &|_, _| {}).unwrap_err().to_string();
+    assert!(e.contains("GiB"), "{e}");
+}
+
+#[test]
+fn empty_scenes() {
+    // No objects: a correct render of the sky alone.
+    let s = common::scene(
+        "[camera]\nposition = [0.0, 0.0, 0.0]\nwidth = 8\nheight = 8\n[sky.uniform]\nradiance = [0.5, 0.5, 0.5]\n",
+    );
+    let film = common::render(&s);
+    assert!(film.color.iter().all(|c| (c.x - 0.5).abs() < 1e-6));
+    // An empty file: the camera is required.
+    let e = Scene::from_toml("", "empty.toml", "empty", Path::new("."))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("empty.toml:1:1") && e.contains("camera"), "{e}");
+}
+
+#[test]
+fn values_beyond_the_f32_geometry_range() {
+    let e = load_scene_with("[[sphere]]\nradius = 1e39\n", Path::new("."))
+        .err()
+        .unwrap();
+    assert!(
+        e.contains("hostile.toml:7:10") && e.contains("radius"),
+        "{e}"
+    );
+    let e = load_scene_with(
+        "[[sphere]]\nradius = 1e30\ntransform = { scale = 1e30 }\n",
+        Path::new("."),
+    )
+    .err()
+    .unwrap();
+    assert!(
+        e.contains("hostile.toml:6:1") && e.contains("32-bit"),
+        "{e}"
+    );
+    let e = load_scene_with(
+        "[[sphere]]\nradius = 1.0\ntransform = { position = [1e39, 0.0, 0.0] }\n",
+        Path::new("."),
+    )
+    .err()
+    .unwrap();
+    assert!(e.contains("position"), "{e}");
+}
+
+/// The scene file's own paths may use `..` (scenes commonly point at shared assets), and a
+/// missing target is reported with the resolved path.
+#[test]
+fn scene_paths_with_dot_dot_resolve_against_the_scene_folder() {
+    let e = load_scene_with(
+        "[[gltf]]\npath = \"../nowhere/model.glb\"\n",
+        Path::new("/tmp/a"),
+    )
+    .err()
+    .unwrap();
+    assert!(
+        e.contains(
+            &PathBuf::from("/tmp/a/../nowhere/model.glb")
+                .display()
+                .to_string()
+        ),
+        "{e}"
+    );
+}
