@@ -188,10 +188,7 @@ impl Boost {
         // the per-pixel map costs one division: with t = 2(1 ± z) the half-angle terms are
         // (t/4, ρ²/t) or (ρ²/t, t/4), and Q·t = e^{∓η}·(t²/4 or ρ²) + e^{±η}·(ρ² or t²/4),
         // a sum of positive terms as before.
-        let d = dir.get();
-        let z = d.dot(self.axis);
-        let perp = d - self.axis * z;
-        let rho2 = perp.length_squared();
+        let (z, perp, rho2) = split(self.axis, dir.get());
         let (cos2_t, sin2_t, t) = if z >= 0.0 {
             let t = 2.0 * (1.0 + z);
             (0.25 * t * t, rho2, t)
@@ -264,9 +261,7 @@ struct HalfAngles {
 impl HalfAngles {
     #[inline]
     fn of(axis: DVec3, d: DVec3) -> Self {
-        let z = d.dot(axis);
-        let perp = d - axis * z;
-        let rho2 = perp.length_squared();
+        let (z, perp, rho2) = split(axis, d);
         let (cos2, sin2) = if z >= 0.0 {
             ((1.0 + z) * 0.5, rho2 / (2.0 * (1.0 + z)))
         } else {
@@ -274,6 +269,21 @@ impl HalfAngles {
         };
         HalfAngles { cos2, sin2, perp }
     }
+}
+
+/// The axial component z = d·n, the transverse part d⊥ and |d⊥|² of `d` about unit `axis`.
+///
+/// d⊥ is re-orthogonalised once (classical Gram–Schmidt twice): after one pass it keeps an
+/// axial residue of about ε·|d|, which is harmless for world → observer (d⊥ is divided by D)
+/// but is multiplied by D ≤ e^η in observer → world: with η = 17 and d exactly along a
+/// non-coordinate axis, one pass put 6e-9 of error into the axial component. Two passes leave
+/// ε·|d⊥| (Giraud et al. 2005, "twice is enough").
+#[inline]
+fn split(axis: DVec3, d: DVec3) -> (f64, DVec3, f64) {
+    let z = d.dot(axis);
+    let perp = d - axis * z;
+    let perp = perp - axis * perp.dot(axis);
+    (z, perp, perp.length_squared())
 }
 
 fn unit_axis(axis: DVec3) -> Result<DVec3, SpeedError> {
