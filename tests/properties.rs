@@ -97,7 +97,7 @@ proptest! {
     /// Aberration is monotone in the angle from the motion: a larger world angle is seen at a
     /// larger observer angle (in the same plane through the axis).
     #[test]
-    fn aberration_is_monotone(b in boost(), t1 in 0.0f64..std::f64::consts::PI, t2 in 0.0f64..std::f64::consts::PI, phi in 0.0f64..6.28) {
+    fn aberration_is_monotone(b in boost(), t1 in 0.0f64..std::f64::consts::PI, t2 in 0.0f64..std::f64::consts::PI, phi in 0.0f64..std::f64::consts::TAU) {
         let (u, v) = b.axis().any_orthonormal_pair();
         let radial = u * phi.cos() + v * phi.sin();
         let at = |t: f64| (b.axis() * t.cos() + radial * t.sin()).normalize();
@@ -108,7 +108,7 @@ proptest! {
 
     /// Collinear boosts add rapidities, for any pair and any direction (physics.md T1c).
     #[test]
-    fn collinear_rapidities_add(a in axis(), e1 in 0.0f64..8.0, e2 in 0.0f64..8.0, z in -1.0f64..1.0, phi in 0.0f64..6.28) {
+    fn collinear_rapidities_add(a in axis(), e1 in 0.0f64..8.0, e2 in 0.0f64..8.0, z in -1.0f64..1.0, phi in 0.0f64..std::f64::consts::TAU) {
         let (b1, b2) = (Boost::from_rapidity(a, e1).unwrap(), Boost::from_rapidity(a, e2).unwrap());
         let b12 = Boost::from_rapidity(a, e1 + e2).unwrap();
         let (u, v) = a.any_orthonormal_pair();
