@@ -85,6 +85,10 @@ pub struct World {
     pub objects: Vec<String>,
 }
 
+/// Bytes one triangle costs once built: input triangle, attributes, BVH-order copy and the
+/// BVH itself (measured on a 1M-triangle scene, rounded up).
+pub const BYTES_PER_TRIANGLE: u64 = 400;
+
 /// Collects placed meshes, then builds the [`World`].
 #[derive(Default)]
 pub struct WorldBuilder {
@@ -124,6 +128,16 @@ impl WorldBuilder {
         object: u32,
     ) -> Result<(), String> {
         debug_assert!(mesh.check().is_ok());
+        let total = (self.triangles.len() + mesh.indices.len()) as u64;
+        let budget = crate::memory::budget();
+        if total * BYTES_PER_TRIANGLE > budget {
+            return Err(format!(
+                "the scene would hold {total} triangles, about {:.1} GiB once built, more than the \
+                 {:.1} GiB it may use; use fewer or coarser objects",
+                (total * BYTES_PER_TRIANGLE) as f64 / (1u64 << 30) as f64,
+                budget as f64 / (1u64 << 30) as f64
+            ));
+        }
         // Normals transform with the inverse transpose of the linear part.
         let normal_from_object = world_from_object.matrix3.inverse().transpose();
         let positions: Vec<Vec3A> = mesh

@@ -28,6 +28,7 @@ pub mod camera;
 pub mod color;
 pub mod error;
 pub mod geometry;
+pub mod memory;
 pub mod output;
 pub mod overrides;
 pub mod relativity;

@@ -317,3 +317,29 @@ fn scene_paths_with_dot_dot_resolve_against_the_scene_folder() {
         "{e}"
     );
 }
+
+/// Found by `tests/fuzz.rs`: gltf-json 1.4.1's validation indexes `accessors` with a
+/// primitive's POSITION index before checking it, and panicked.
+#[test]
+fn regression_attribute_refers_past_the_accessors() {
+    let json = triangle_json(3, None, ONE_NODE, 44).replace(r#""POSITION": 0"#, r#""POSITION": 5"#);
+    let bytes = glb(&json, &good_bin());
+    expect_error(
+        load_model("past.glb", &bytes),
+        &["refers to accessor 5, but the file has 1"],
+    );
+}
+
+/// Found by `tests/fuzz.rs`: float index accessors reach an `unreachable!()` in gltf 1.4.1's
+/// index reader.
+#[test]
+fn regression_float_indices() {
+    // One float "index" fits the 6-byte view, so only the type is wrong.
+    let json = triangle_json(3, Some(1), ONE_NODE, 44)
+        .replace(r#""componentType": 5123"#, r#""componentType": 5126"#);
+    let bytes = glb(&json, &good_bin());
+    expect_error(
+        load_model("float-indices.glb", &bytes),
+        &["indices have elements of type F32"],
+    );
+}

@@ -81,8 +81,8 @@ pub fn render_into(scene: &Scene, film: &mut Film, progress: &(dyn Fn(usize, usi
 /// Refuses images whose film would not fit in memory, before allocating anything.
 fn check_memory(width: u32, height: u32) -> Result<()> {
     let need = width as u64 * height as u64 * BYTES_PER_PIXEL;
-    let available = available_memory();
-    if need > available / 2 {
+    let available = crate::memory::available();
+    if need > crate::memory::budget() {
         return Err(Error::Option {
             option: "image size",
             message: format!(
@@ -94,17 +94,4 @@ fn check_memory(width: u32, height: u32) -> Result<()> {
         });
     }
     Ok(())
-}
-
-/// MemAvailable from /proc/meminfo, or a conservative 8 GiB where that cannot be read.
-fn available_memory() -> u64 {
-    std::fs::read_to_string("/proc/meminfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("MemAvailable:"))
-                .and_then(|l| l.split_whitespace().nth(1))
-                .and_then(|kb| kb.parse::<u64>().ok())
-        })
-        .map_or(8 << 30, |kb| kb * 1024)
 }

@@ -21,7 +21,19 @@ pub fn load_into(
     world_from_file: Affine3A,
     object: u32,
 ) -> Result<Vec<String>, String> {
-    check_uris(path)?;
+    precheck(path)?;
+    // The gltf crate can still panic on malformed data we do not pre-check (its reader has
+    // `unreachable!()` arms); such a panic becomes this error.
+    quiet_catch(|| load_checked(world, path, world_from_file, object))
+        .map_err(|_| "the glTF importer failed on malformed data in this file".to_owned())?
+}
+
+fn load_checked(
+    world: &mut WorldBuilder,
+    path: &Path,
+    world_from_file: Affine3A,
+    object: u32,
+) -> Result<Vec<String>, String> {
     let (doc, buffers, images) = gltf::import(path).map_err(describe)?;
     let mut loader = Loader {
         world,
@@ -46,20 +58,32 @@ pub fn load_into(
     Ok(loader.warnings)
 }
 
-/// A model may refer to buffers and images beside it (or embed them), but not to files outside
-/// its own folder: a downloaded model should not make the renderer read `/etc/passwd` or
-/// `../../secrets`. Checked on the parsed JSON before anything is loaded.
-fn check_uris(path: &Path) -> Result<(), String> {
-    let gltf = gltf::Gltf::open(path).map_err(describe)?;
-    let buffers = gltf.buffers().filter_map(|b| match b.source() {
-        gltf::buffer::Source::Uri(uri) => Some(uri),
-        gltf::buffer::Source::Bin => None,
-    });
-    let images = gltf.images().filter_map(|i| match i.source() {
-        gltf::image::Source::Uri { uri, .. } => Some(uri),
-        gltf::image::Source::View { .. } => None,
-    });
-    for uri in buffers.chain(images) {
+/// Checks made on the raw JSON before the `gltf` crate validates the file: the references its
+/// validation follows without bounds checks (a primitive's attribute or index accessor past the
+/// end of `accessors` panics inside gltf-json 1.4.1: found by `tests/fuzz.rs`), and the files
+/// the model refers to. A model may use buffers and images beside it (or embedded), but not
+/// files outside its own folder: a downloaded model should not make the renderer read
+/// `/etc/passwd` or `../../secrets`.
+fn precheck(path: &Path) -> Result<(), String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read the file: {e}"))?;
+    let gltf = gltf::Gltf::from_slice_without_validation(&bytes).map_err(describe)?;
+    let root = gltf.document.as_json();
+    let accessors = root.accessors.len();
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            for index in prim.attributes.values().chain(prim.indices.iter()) {
+                if index.value() >= accessors {
+                    return Err(format!(
+                        "mesh {m} primitive {p} refers to accessor {}, but the file has {accessors}",
+                        index.value()
+                    ));
+                }
+            }
+        }
+    }
+    let uris = root.buffers.iter().filter_map(|b| b.uri.as_deref());
+    let uris = uris.chain(root.images.iter().filter_map(|i| i.uri.as_deref()));
+    for uri in uris {
         if uri.starts_with("data:") {
             continue;
         }
@@ -76,6 +100,63 @@ fn check_uris(path: &Path) -> Result<(), String> {
         if escapes {
             return Err(format!(
                 "refers to {uri:?}, outside the model's folder; a glTF file may only use files beside it"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Runs `f`, turning a panic into `Err` without printing it: the last line of defence against
+/// panics inside the `gltf` crate on malformed files (our own code returns errors). Panics
+/// elsewhere, on any thread, still reach the previous hook unchanged.
+fn quiet_catch<T>(f: impl FnOnce() -> T) -> std::thread::Result<T> {
+    use std::cell::Cell;
+    use std::sync::Once;
+    thread_local!(static QUIET: Cell<bool> = const { Cell::new(false) });
+    static HOOK: Once = Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+    QUIET.with(|q| q.set(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    QUIET.with(|q| q.set(false));
+    result
+}
+
+/// The element types the reader expects (it panics on others): f32 VEC3 positions and
+/// normals, VEC2 texture coordinates, unsigned scalar indices.
+fn check_types(prim: &gltf::Primitive) -> Result<(), String> {
+    use gltf::Semantic;
+    use gltf::accessor::{DataType as T, Dimensions as Dim};
+    for (semantic, a) in prim.attributes() {
+        let ok = match semantic {
+            Semantic::Positions | Semantic::Normals => {
+                a.data_type() == T::F32 && a.dimensions() == Dim::Vec3
+            }
+            Semantic::TexCoords(_) => {
+                matches!(a.data_type(), T::F32 | T::U8 | T::U16) && a.dimensions() == Dim::Vec2
+            }
+            _ => true,
+        };
+        if !ok {
+            return Err(format!(
+                "attribute {semantic:?} has elements of type {:?} {:?}, which glTF does not allow",
+                a.data_type(),
+                a.dimensions()
+            ));
+        }
+    }
+    if let Some(a) = prim.indices() {
+        if !(matches!(a.data_type(), T::U8 | T::U16 | T::U32) && a.dimensions() == Dim::Scalar) {
+            return Err(format!(
+                "indices have elements of type {:?} {:?}; glTF requires unsigned integer scalars",
+                a.data_type(),
+                a.dimensions()
             ));
         }
     }
@@ -177,6 +258,7 @@ impl Loader<'_> {
         for accessor in prim.attributes().map(|(_, a)| a).chain(prim.indices()) {
             check_accessor(&accessor).map_err(|e| format!("{name}: {e}"))?;
         }
+        check_types(prim).map_err(|e| format!("{name}: {e}"))?;
         let reader = prim.reader(|b| self.buffers.get(b.index()).map(|d| &d.0[..]));
         let positions: Vec<Vec3> = reader
             .read_positions()

@@ -22,8 +22,8 @@ pub mod limits {
     pub const MAX_SPP: u64 = crate::render::sampler::MAX_SAMPLES as u64;
     /// Sky-light directions per camera sample (each uses one 2-D sampler dimension).
     pub const MAX_SKY_SAMPLES: u64 = 64;
-    /// Tessellation counts of procedural objects.
-    pub const MAX_SEGMENTS: u64 = 4096;
+    /// Tessellation counts of procedural objects (a 1024-band sphere has 4 million triangles).
+    pub const MAX_SEGMENTS: u64 = 1025;
 }
 
 use crate::camera::Camera;

@@ -1,0 +1,152 @@
+//! Fuzzing on the stable toolchain, with proptest as the engine: mutated scene files and
+//! mutated glTF/GLB files must give `Ok` or a clean error — never a panic, never a hang.
+//!
+//! Bounded by the case count: proptest's default (256 per target) in `cargo test`, more in CI
+//! (`.ci/run` sets `PROPTEST_CASES`). Failures are minimised and recorded by proptest in
+//! `tests/fuzz.proptest-regressions`, which is committed: the corpus of crashers found and
+//! fixed, replayed first on every run.
+
+mod common;
+
+use common::glb::{ONE_NODE, glb, good_bin, triangle_json};
+use proptest::prelude::*;
+use std::path::Path;
+use terrell::Scene;
+use terrell::scene::builtin;
+
+/// One edit of a text or byte string.
+#[derive(Clone, Debug)]
+enum Edit {
+    /// Remove `len` bytes at `at` (positions are taken modulo the length).
+    Delete { at: usize, len: usize },
+    /// Insert these bytes at `at`.
+    Insert { at: usize, bytes: Vec<u8> },
+    /// Overwrite one byte.
+    Set { at: usize, byte: u8 },
+    /// Replace the number that starts at or after `at` with `value`.
+    Number { at: usize, value: String },
+    /// Keep only the first `len` bytes.
+    Truncate { len: usize },
+}
+
+fn edit() -> impl Strategy<Value = Edit> {
+    let numbers = prop_oneof![
+        Just("0".to_string()),
+        Just("-1".to_string()),
+        Just("1e308".to_string()),
+        Just("-1e-320".to_string()),
+        Just("nan".to_string()),
+        Just("inf".to_string()),
+        Just("9223372036854775807".to_string()),
+        Just("1e39".to_string()),
+        any::<f64>().prop_map(|v| format!("{v:?}")),
+        any::<i64>().prop_map(|v| v.to_string()),
+    ];
+    prop_oneof![
+        (any::<usize>(), 1usize..40).prop_map(|(at, len)| Edit::Delete { at, len }),
+        (
+            any::<usize>(),
+            proptest::collection::vec(any::<u8>(), 1..12)
+        )
+            .prop_map(|(at, bytes)| Edit::Insert { at, bytes }),
+        (
+            any::<usize>(),
+            prop_oneof![
+                Just(b'['),
+                Just(b']'),
+                Just(b'"'),
+                Just(b'='),
+                Just(b'\n'),
+                any::<u8>()
+            ]
+        )
+            .prop_map(|(at, byte)| Edit::Set { at, byte }),
+        (any::<usize>(), numbers).prop_map(|(at, value)| Edit::Number { at, value }),
+        any::<usize>().prop_map(|len| Edit::Truncate { len }),
+    ]
+}
+
+fn apply(mut data: Vec<u8>, edits: &[Edit]) -> Vec<u8> {
+    for e in edits {
+        let n = data.len().max(1);
+        match e {
+            Edit::Delete { at, len } => {
+                let at = at % n;
+                let end = (at + len).min(data.len());
+                data.drain(at.min(end)..end);
+            }
+            Edit::Insert { at, bytes } => {
+                let at = at % (data.len() + 1);
+                data.splice(at..at, bytes.iter().copied());
+            }
+            Edit::Set { at, byte } => {
+                if !data.is_empty() {
+                    let i = at % data.len();
+                    data[i] = *byte;
+                }
+            }
+            Edit::Number { at, value } => {
+                let start = (at % n..data.len()).find(|&i| data[i].is_ascii_digit());
+                if let Some(s) = start {
+                    let end = (s..data.len())
+                        .find(|&i| !(data[i].is_ascii_digit() || b".eE-+".contains(&data[i])))
+                        .unwrap_or(data.len());
+                    data.splice(s..end, value.bytes());
+                }
+            }
+            Edit::Truncate { len } => data.truncate(len % n),
+        }
+    }
+    data
+}
+
+proptest! {
+    /// Every built-in scene, mutated: parse and validate (which builds the BVH) without a panic.
+    #[test]
+    fn mutated_scene_files(scene in 0..builtin::SCENES.len(), edits in proptest::collection::vec(edit(), 1..6)) {
+        let text = apply(builtin::SCENES[scene].1.as_bytes().to_vec(), &edits);
+        let text = String::from_utf8_lossy(&text);
+        let result = Scene::from_toml(&text, "fuzz.toml", "fuzz", Path::new("."));
+        if let Err(e) = result {
+            let message = e.to_string();
+            prop_assert!(!message.is_empty() && !message.contains('\n'), "{message:?}");
+        }
+    }
+
+    /// Arbitrary text is refused (or, rarely, accepted) cleanly.
+    #[test]
+    fn arbitrary_scene_text(text in "(\\PC|\n|\\[|\\]|=|\"){0,200}") {
+        let _ = Scene::from_toml(&text, "fuzz.toml", "fuzz", Path::new("."));
+    }
+
+    /// A valid GLB, mutated: load it or refuse it, without a panic.
+    #[test]
+    fn mutated_glb_files(edits in proptest::collection::vec(edit(), 1..5)) {
+        let good = glb(&triangle_json(3, Some(3), ONE_NODE, 44), &good_bin());
+        load_mutated("fuzz.glb", &apply(good, &edits))?;
+    }
+
+    /// A real model when the shared assets are at hand (Box.glb, 1.6 kB), mutated.
+    #[test]
+    fn mutated_khronos_box(edits in proptest::collection::vec(edit(), 1..5)) {
+        if let Some(shared) = std::env::var_os("TERRELL_SHARED") {
+            let good = std::fs::read(Path::new(&shared).join("assets/gltf/Box/Box.glb")).unwrap();
+            load_mutated("box.glb", &apply(good, &edits))?;
+        }
+    }
+}
+
+fn load_mutated(name: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(name);
+    std::fs::write(&path, bytes).unwrap();
+    let text = format!(
+        "[camera]\nposition = [0.0, 0.5, 3.0]\nwidth = 8\nheight = 8\n[[gltf]]\npath = {:?}\n",
+        path.display().to_string()
+    );
+    if let Ok(scene) = Scene::from_toml(&text, "fuzz.toml", "fuzz", dir.path()) {
+        let film = common::render(&scene);
+        prop_assert!(film.color.iter().all(|c| c.is_finite()));
+    }
+    Ok(())
+}
