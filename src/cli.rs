@@ -62,9 +62,13 @@ pub struct RenderArgs {
     /// Switch aberration off: the classical image, whatever the speed.
     #[arg(long)]
     pub no_aberration: bool,
-    /// Scale brightness by D⁴, the searchlight effect on an unshifted spectrum.
+    /// The headlight (searchlight) effect: brightness × D⁴ on an unshifted spectrum, or with
+    /// --doppler the exact D⁵ per wavelength.
     #[arg(long)]
     pub headlight: bool,
+    /// The Doppler colour shift, rendered spectrally: light seen at λ′ was emitted at D·λ′.
+    #[arg(long)]
+    pub doppler: bool,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,

@@ -20,6 +20,11 @@ pub fn linear_to_srgb(l: f32) -> f32 {
     }
 }
 
+/// Relative luminance Y of linear sRGB (the middle row of the sRGB → XYZ matrix).
+pub fn luminance(rgb: glam::Vec3) -> f32 {
+    0.212_6 * rgb.x + 0.715_2 * rgb.y + 0.072_2 * rgb.z
+}
+
 /// The 256 linear values of 8-bit sRGB codes.
 pub fn srgb8_table() -> [f32; 256] {
     std::array::from_fn(|i| srgb_to_linear(i as f32 / 255.0))

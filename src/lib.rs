@@ -34,6 +34,7 @@ pub mod overrides;
 pub mod relativity;
 pub mod render;
 pub mod scene;
+pub mod spectrum;
 
 pub use error::{Error, Result};
 pub use overrides::{Overrides, Speed};
@@ -69,6 +70,12 @@ impl Scene {
             ("speed_of_light", format!("{}", self.speed_of_light)),
             ("effects.aberration", e.aberration.to_string()),
             ("effects.headlight", e.headlight.to_string()),
+            (
+                "effects.headlight_model",
+                format!("{:?}", e.headlight_model),
+            ),
+            ("effects.doppler", e.doppler.to_string()),
+            ("wavelengths", self.settings.wavelengths.to_string()),
             ("effects.light_travel_time", e.light_travel_time.to_string()),
             (
                 "colour",

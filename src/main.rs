@@ -56,6 +56,7 @@ fn overrides(args: &RenderArgs) -> Overrides {
         direction: args.direction.map(glam::DVec3::from),
         aberration: args.no_aberration.then_some(false),
         headlight: args.headlight.then_some(true),
+        doppler: args.doppler.then_some(true),
     }
 }
 

@@ -29,6 +29,7 @@ pub struct Overrides {
     pub direction: Option<DVec3>,
     pub aberration: Option<bool>,
     pub headlight: Option<bool>,
+    pub doppler: Option<bool>,
 }
 
 fn bad(option: &'static str, message: impl Into<String>) -> Error {
@@ -93,6 +94,15 @@ impl Overrides {
         }
         if let Some(h) = self.headlight {
             scene.effects.headlight = h;
+        }
+        if let Some(d) = self.doppler {
+            if d && scene.effects.headlight_model == crate::scene::HeadlightModel::ThesisEq26 {
+                return Err(bad(
+                    "--doppler",
+                    "the scene uses the thesis's eq. 2.6, an RGB law; it cannot be shifted",
+                ));
+            }
+            scene.effects.doppler = d;
         }
         self.apply_motion(scene)
     }

@@ -151,3 +151,27 @@ fn hdr_skies_load_in_both_compressions_and_agree() {
         mean(&zip)
     );
 }
+
+#[test]
+#[ignore = "needs TERRELL_SHARED"]
+fn cie_table_matches_the_shared_csv() {
+    use terrell::spectrum::cie::CIE_1931_XYZ;
+    let text = std::fs::read_to_string(shared().join("data/cie1931_2deg_xyz_1nm.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), CIE_1931_XYZ.len());
+    for (i, row) in rows.iter().enumerate() {
+        assert_eq!(row[0], 360.0 + i as f64);
+        for k in 0..3 {
+            assert_eq!(
+                CIE_1931_XYZ[i][k],
+                row[k + 1] as f32,
+                "λ = {}, column {k}",
+                row[0]
+            );
+        }
+    }
+}

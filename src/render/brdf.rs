@@ -23,12 +23,20 @@ fn fresnel_schlick(f0: f32, cos: f32) -> f32 {
 
 impl Surface {
     /// f(wo, wi), for `wo` toward the viewer and `wi` toward the light.
-    #[inline]
+    #[cfg(test)]
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
+        let (diffuse, specular) = self.lobes(wo, wi);
+        self.albedo * diffuse + Vec3::splat(specular)
+    }
+
+    /// The BRDF as f = albedo·`diffuse` + `specular`: both lobes' weights, wavelength-free
+    /// (Fresnel F0 is grey), so a spectral renderer multiplies only the first by ρ(λ).
+    #[inline]
+    pub fn lobes(&self, wo: Vec3, wi: Vec3) -> (f32, f32) {
         let n = self.normal;
         let nl = n.dot(wi);
         if nl <= 0.0 {
-            return Vec3::ZERO;
+            return (0.0, 0.0);
         }
         // Interpolated normals can put the viewer slightly below the shading horizon.
         let nv = n.dot(wo).max(1e-4);
@@ -43,13 +51,7 @@ impl Surface {
         // Height-correlated Smith: V = G / (4 n·l n·v) = 0.5 / (n·l √(n·v²(1−α²)+α²) + n·v √(n·l²(1−α²)+α²)).
         let vis = 0.5
             / (nl * (nv * nv * (1.0 - a2) + a2).sqrt() + nv * (nl * nl * (1.0 - a2) + a2).sqrt());
-        self.diffuse() * (1.0 - f) + Vec3::splat(ndf * vis * f)
-    }
-
-    /// The Lambertian part, albedo / π.
-    #[inline]
-    pub fn diffuse(&self) -> Vec3 {
-        self.albedo * (1.0 / PI)
+        ((1.0 - f) * (1.0 / PI), ndf * vis * f)
     }
 }
 

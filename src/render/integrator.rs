@@ -1,16 +1,20 @@
-//! What one camera sample sees: the relativistic camera map, the trace, and direct lighting.
+//! What one camera sample sees: the relativistic camera map, the trace, direct lighting, and
+//! the transform of radiance to the camera.
 //!
 //! For a static scene the world-frame light field is static, so tracing the aberrated world
 //! direction from the observer's position is exact (physics.md §5.4): light-travel time is
-//! already built into "what the ray hits first". Colour is world-frame radiance; the headlight
-//! factor is applied once, at the camera.
+//! already built into "what the ray hits first". Shading computes world-frame radiance, in RGB
+//! or, when the scene asks for the Doppler shift, as a spectrum at the source wavelengths
+//! λ = D·λ′ ([`Radiometry`]); the frame change of radiance is applied once, at the camera.
 
 use super::brdf::Surface;
 use super::film::PixelSum;
+use super::radiometry::{Colour, Radiometry, Rgb, Spectral};
 use super::sampler::{Dimension, PixelSampler};
 use crate::accel::Hit;
 use crate::relativity::{Boost, ObserverDir, radiance};
-use crate::scene::{Scene, Shading};
+use crate::scene::{HeadlightModel, Scene, Shading};
+use crate::spectrum::{self, Wavelengths};
 use glam::{Vec3, Vec3A};
 use obvhs::ray::Ray;
 use std::f32::consts::TAU;
@@ -25,13 +29,27 @@ pub enum CameraMap {
     Aberrated(Boost),
 }
 
+/// How radiance reaches the camera, decided once per render from the scene's effects.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Transfer {
+    /// World-frame RGB radiance as it is (no headlight, no Doppler, or observer at rest).
+    Unchanged,
+    /// RGB × D⁴: the bolometric searchlight on an unshifted spectrum (physics.md §2).
+    Bolometric,
+    /// RGB × D²/γ: the thesis's eq. 2.6, kept only to emulate it (physics.md §1.5: wrong).
+    ThesisEq26,
+    /// The spectral path with `wavelengths` per sample: L′(λ′) = D⁵ L(Dλ′) with the headlight,
+    /// or L(Dλ′) — the colour shift alone — without it (physics.md §2, §3.1).
+    Spectral { wavelengths: u32, headlight: bool },
+}
+
 /// Everything the per-sample code needs, derived once from the scene.
 pub struct Integrator<'a> {
     scene: &'a Scene,
     map: CameraMap,
     /// The observer's boost when it moves (for D and the headlight), else `None`.
     moving: Option<Boost>,
-    headlight: bool,
+    transfer: Transfer,
     origin: Vec3A,
 }
 
@@ -42,13 +60,29 @@ impl<'a> Integrator<'a> {
             Some(b) if scene.effects.aberration => CameraMap::Aberrated(b),
             _ => CameraMap::Classical,
         };
+        let e = &scene.effects;
+        let transfer = match (moving, e.doppler, e.headlight, e.headlight_model) {
+            (None, ..) => Transfer::Unchanged,
+            (Some(_), true, headlight, _) => Transfer::Spectral {
+                wavelengths: scene.settings.wavelengths,
+                headlight,
+            },
+            (Some(_), false, true, HeadlightModel::Radiance) => Transfer::Bolometric,
+            (Some(_), false, true, HeadlightModel::ThesisEq26) => Transfer::ThesisEq26,
+            (Some(_), false, false, _) => Transfer::Unchanged,
+        };
         Integrator {
             scene,
             map,
             moving,
-            headlight: scene.effects.headlight && moving.is_some(),
+            transfer,
             origin: scene.camera.position.as_vec3a(),
         }
+    }
+
+    /// The radiance transfer this render uses.
+    pub fn transfer(&self) -> Transfer {
+        self.transfer
     }
 
     /// Traces camera sample `s` along observer-frame direction `dir_obs` and adds what it sees
@@ -69,16 +103,23 @@ impl<'a> Integrator<'a> {
         let dir = dir_world.as_vec3a();
         let ray = Ray::new(self.origin, dir, 0.0, f32::INFINITY);
         let hit = self.scene.world.accel.closest_hit(ray);
-        let mut radiance = match (self.scene.settings.shading, hit) {
-            (Shading::None, _) => Vec3::ZERO,
-            (Shading::Direct, None) => self.scene.sky.radiance(dir.into()),
-            (Shading::Direct, Some(h)) => self.shade(&ray, &h, sampler, s),
-        };
-        if self.headlight {
-            // Bolometric searchlight on an unshifted spectrum: L' = D⁴ L (physics.md §2).
-            radiance *= radiance::bolometric_factor(doppler) as f32;
+        if self.scene.settings.shading == Shading::Direct {
+            sum.color += match self.transfer {
+                Transfer::Unchanged => self.radiance(&Rgb, &ray, hit, sampler, s),
+                Transfer::Bolometric => {
+                    self.radiance(&Rgb, &ray, hit, sampler, s)
+                        * radiance::bolometric_factor(doppler) as f32
+                }
+                Transfer::ThesisEq26 => {
+                    let factor = doppler * doppler / self.scene.observer.gamma();
+                    self.radiance(&Rgb, &ray, hit, sampler, s) * factor as f32
+                }
+                Transfer::Spectral {
+                    wavelengths,
+                    headlight,
+                } => self.spectral(wavelengths, headlight, doppler, &ray, hit, sampler, s),
+            };
         }
-        sum.color += radiance;
         sum.doppler += doppler;
         sum.direction += Vec3::from(dir);
         if let Some(h) = hit {
@@ -87,9 +128,62 @@ impl<'a> Integrator<'a> {
         }
     }
 
+    /// The camera-frame spectrum of one sample, integrated to linear sRGB: a packet of
+    /// camera-frame wavelengths λ′, world-frame radiance at λ = D·λ′, times D⁵ (physics.md §3.1).
+    #[allow(clippy::too_many_arguments)]
+    fn spectral(
+        &self,
+        n: u32,
+        headlight: bool,
+        doppler: f64,
+        ray: &Ray,
+        hit: Option<Hit>,
+        sampler: &PixelSampler,
+        s: u32,
+    ) -> Vec3 {
+        let (u, _) = sampler.get_2d(s, Dimension::Wavelengths as u32);
+        let camera = Wavelengths::uniform(n as usize, u);
+        // Source wavelengths far beyond any spectrum's support are clamped to stay finite.
+        let source = camera.scaled(doppler.clamp(1e-30, 1e30) as f32);
+        // D⁵ in f64 through ln D, so that it stays finite for every speed (physics.md §3.5);
+        // applied to the emitters before their spectra are narrowed to f32 (see `Spectral`).
+        let d5 = if headlight {
+            (5.0 * doppler.ln()).min(700.0).exp()
+        } else {
+            1.0
+        };
+        let l = self.radiance(&Spectral::new(source, d5), ray, hit, sampler, s);
+        let rgb = spectrum::xyz_to_linear_srgb(spectrum::xyz(&l, &camera, 1.0));
+        rgb.as_vec3()
+            .clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
+    }
+
+    /// World-frame radiance arriving along `ray`: the sky, or what leaves the surface it hits.
+    #[inline]
+    fn radiance<R: Radiometry>(
+        &self,
+        r: &R,
+        ray: &Ray,
+        hit: Option<Hit>,
+        sampler: &PixelSampler,
+        s: u32,
+    ) -> R::C {
+        match hit {
+            None => r.emitter(&self.scene.sky.emitter(ray.direction.into())),
+            Some(h) => self.shade(r, ray, &h, sampler, s),
+        }
+    }
+
     /// World-frame radiance leaving the hit point toward the camera: emission, sun and point
     /// lights with shadow rays, and sky light from cosine-weighted directions with occlusion.
-    fn shade(&self, ray: &Ray, hit: &Hit, sampler: &PixelSampler, s: u32) -> Vec3 {
+    fn shade<R: Radiometry>(
+        &self,
+        r: &R,
+        ray: &Ray,
+        hit: &Hit,
+        sampler: &PixelSampler,
+        s: u32,
+    ) -> R::C {
         let world = &self.scene.world;
         let attr = &world.attributes[hit.slot as usize];
         let material = &world.materials[attr.material as usize];
@@ -116,11 +210,12 @@ impl<'a> Integrator<'a> {
             roughness: material.roughness,
             specular: material.specular,
         };
+        let albedo = r.reflectance(surface.albedo);
         // Offset shadow-ray origins off the surface, relative to the f32 precision at p.
         let eps = 2e-5 * (1.0 + p.abs().max_element());
         let p_off = p + n_geo * eps;
 
-        let mut radiance = material.emission;
+        let mut radiance = r.emission(material.emission);
         for light in &self.scene.lights {
             let Some(inc) = light.incidence(p.into()) else {
                 continue;
@@ -136,7 +231,9 @@ impl<'a> Integrator<'a> {
                 f32::INFINITY
             };
             if !world.accel.occluded(Ray::new(p_off, wi, 0.0, tmax)) {
-                radiance += surface.eval(wo.into(), wi.into()) * inc.irradiance * cos;
+                let (diffuse, specular) = surface.lobes(wo.into(), wi.into());
+                let f = albedo * diffuse + r.grey(specular);
+                radiance += f * r.emitter(&inc.emitter) * (inc.attenuation * cos);
             }
         }
 
@@ -144,12 +241,13 @@ impl<'a> Integrator<'a> {
         if k > 0 {
             // Cosine-weighted sampling makes the Lambert estimator albedo·L_sky (pdf = cos/π).
             let (t, b) = orthonormal_basis(n);
-            let mut sky = Vec3::ZERO;
+            let mut sky = R::C::ZERO;
             for j in 0..k {
                 let (u1, u2) = sampler.get_2d(s, Dimension::SkyLight as u32 + j);
-                let r = u1.sqrt();
+                let r1 = u1.sqrt();
                 let phi = TAU * u2;
-                let wi = t * (r * phi.cos()) + b * (r * phi.sin()) + n * (1.0 - u1).max(0.0).sqrt();
+                let wi =
+                    t * (r1 * phi.cos()) + b * (r1 * phi.sin()) + n * (1.0 - u1).max(0.0).sqrt();
                 if n_geo.dot(wi) <= 0.0 {
                     continue;
                 }
@@ -157,10 +255,10 @@ impl<'a> Integrator<'a> {
                     .accel
                     .occluded(Ray::new(p_off, wi, 0.0, f32::INFINITY))
                 {
-                    sky += self.scene.sky.radiance(wi.into());
+                    sky += r.emitter(&self.scene.sky.emitter(wi.into()));
                 }
             }
-            radiance += surface.albedo * sky / k as f32;
+            radiance += albedo * sky * (1.0 / k as f32);
         }
         radiance
     }

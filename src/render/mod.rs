@@ -4,6 +4,7 @@
 mod brdf;
 pub mod film;
 pub mod integrator;
+mod radiometry;
 pub mod sampler;
 
 use crate::error::{Error, Result};

@@ -19,8 +19,10 @@ pub const MAX_SAMPLES: u32 = 1 << 16;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u32)]
 pub enum Dimension {
+    /// The offset of the wavelength packet (first of the pair).
+    Wavelengths = 0,
     /// Sky-light direction `k` uses the pair `SkyLight as u32 + k`.
-    SkyLight = 0,
+    SkyLight = 1,
 }
 
 /// 1/φ₂ and 1/φ₂² for the plastic number φ₂ ≈ 1.3247 (Roberts 2018).

@@ -104,8 +104,21 @@ pub struct ObserverFile {
 pub struct EffectsFile {
     pub aberration: Option<bool>,
     pub headlight: Option<bool>,
-    pub doppler: Option<Spanned<bool>>,
+    /// `"radiance"` (default: D⁴, or D⁵ with the Doppler shift) or `"thesis-eq-2.6"` (D²/γ,
+    /// the thesis's formula, only to emulate it; not with the Doppler shift).
+    pub headlight_model: Option<Spanned<HeadlightModel>>,
+    pub doppler: Option<bool>,
     pub light_travel_time: Option<bool>,
+}
+
+/// The brightness law of the headlight effect.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+pub enum HeadlightModel {
+    #[default]
+    #[serde(rename = "radiance")]
+    Radiance,
+    #[serde(rename = "thesis-eq-2.6")]
+    ThesisEq26,
 }
 
 /// `[render]`: sampling and output settings.
@@ -120,6 +133,8 @@ pub struct RenderFile {
     pub shading: Option<Shading>,
     /// Sky-light samples per camera sample (default 1; 0 turns sky lighting off).
     pub sky_samples: Option<Spanned<u64>>,
+    /// Camera-frame wavelengths per sample on the spectral (Doppler) path (default 32, 8..64).
+    pub wavelengths: Option<Spanned<u64>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
@@ -141,6 +156,14 @@ pub enum SkyFile {
         zenith: Spanned<Vec3>,
         horizon: Spanned<Vec3>,
         ground: Spanned<Vec3>,
+    },
+    /// A uniform blackbody of `temperature` kelvin, scaled either to a `luminance` at rest
+    /// (default 1), or by `scale` scene units per W·m⁻²·sr⁻¹·nm⁻¹ of Planck radiance — the
+    /// way to give the cosmic microwave background (2.725 K), which is black at rest.
+    Blackbody {
+        temperature: Spanned<Num>,
+        luminance: Option<Spanned<Num>>,
+        scale: Option<Spanned<Num>>,
     },
     /// An equirectangular map (`.exr` or Radiance `.hdr`).
     Map {
@@ -166,6 +189,8 @@ pub struct SunFile {
     pub direction: Spanned<Vec3>,
     /// Irradiance on a surface facing the sun, linear RGB.
     pub irradiance: Spanned<Vec3>,
+    /// Make it a blackbody of this temperature (the Sun: 5772 K) with the irradiance's luminance.
+    pub temperature: Option<Spanned<Num>>,
 }
 
 /// `[[point_light]]`: an isotropic point light.
@@ -175,6 +200,8 @@ pub struct PointLightFile {
     pub position: Vec3,
     /// Radiant intensity (per steradian), linear RGB.
     pub intensity: Spanned<Vec3>,
+    /// Make it a blackbody of this temperature with the intensity's luminance.
+    pub temperature: Option<Spanned<Num>>,
 }
 
 /// Placement of an object: translate · rotate (yaw, pitch, roll in degrees) · uniform scale.

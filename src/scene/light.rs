@@ -1,23 +1,65 @@
 //! Lights of the static scene, in the world frame.
 
+use crate::spectrum::blackbody::Blackbody;
 use glam::Vec3;
+
+/// What an emitter emits: linear sRGB (upsampled to a spectrum when the Doppler shift needs
+/// one), or a blackbody spectrum together with its sRGB colour at rest.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Emitter {
+    Rgb(Vec3),
+    Blackbody { spectrum: Blackbody, rgb: Vec3 },
+}
+
+impl Emitter {
+    /// A blackbody at `temperature` with the luminance of `rgb`.
+    pub fn blackbody(temperature: f64, rgb: Vec3) -> Emitter {
+        let luminance = crate::color::luminance(rgb) as f64;
+        let spectrum = Blackbody::with_luminance(temperature, luminance);
+        let colour = crate::spectrum::xyz_to_linear_srgb(spectrum.xyz()).as_vec3();
+        Emitter::Blackbody {
+            spectrum,
+            rgb: colour.max(Vec3::ZERO),
+        }
+    }
+
+    /// A blackbody at `temperature` in physical units times `scale` (scene units per
+    /// W·m⁻²·sr⁻¹·nm⁻¹).
+    pub fn physical_blackbody(temperature: f64, scale: f64) -> Emitter {
+        let spectrum = Blackbody { temperature, scale };
+        let colour = crate::spectrum::xyz_to_linear_srgb(spectrum.xyz()).as_vec3();
+        Emitter::Blackbody {
+            spectrum,
+            rgb: colour.max(Vec3::ZERO),
+        }
+    }
+
+    /// Linear sRGB at rest.
+    pub fn rgb(&self) -> Vec3 {
+        match self {
+            Emitter::Rgb(c) => *c,
+            Emitter::Blackbody { rgb, .. } => *rgb,
+        }
+    }
+}
 
 /// A light that shading samples directly, with a shadow ray.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Light {
     /// A directional light: `to_light` is the unit direction toward it, `irradiance` what a
-    /// surface facing it receives (linear RGB).
-    Sun { to_light: Vec3, irradiance: Vec3 },
-    /// An isotropic point light of radiant `intensity` (per steradian, linear RGB).
-    Point { position: Vec3, intensity: Vec3 },
+    /// surface facing it receives.
+    Sun { to_light: Vec3, irradiance: Emitter },
+    /// An isotropic point light of radiant `intensity` (per steradian).
+    Point { position: Vec3, intensity: Emitter },
 }
 
-/// One light as seen from a shading point: direction toward it, distance and irradiance on a
-/// surface facing it.
+/// One light as seen from a shading point: direction toward it, distance, and the factor by
+/// which its emitter reaches a surface facing it (1 for the sun, 1/r² for a point light).
 pub struct Incidence {
     pub to_light: Vec3,
     pub distance: f32,
-    pub irradiance: Vec3,
+    pub emitter: Emitter,
+    pub attenuation: f32,
 }
 
 impl Light {
@@ -30,7 +72,8 @@ impl Light {
             } => Some(Incidence {
                 to_light,
                 distance: f32::INFINITY,
-                irradiance,
+                emitter: irradiance,
+                attenuation: 1.0,
             }),
             Light::Point {
                 position,
@@ -44,7 +87,8 @@ impl Light {
                     Incidence {
                         to_light: d / r,
                         distance: r,
-                        irradiance: intensity / r2,
+                        emitter: intensity,
+                        attenuation: 1.0 / r2,
                     }
                 })
             }

@@ -22,6 +22,8 @@ pub mod limits {
     pub const MAX_SPP: u64 = crate::render::sampler::MAX_SAMPLES as u64;
     /// Sky-light directions per camera sample (each uses one 2-D sampler dimension).
     pub const MAX_SKY_SAMPLES: u64 = 64;
+    /// Wavelengths per spectral sample (physics.md §3.6: 32 give p95 ΔE2000 ≈ 0.2).
+    pub const WAVELENGTHS: std::ops::RangeInclusive<u64> = 8..=64;
     /// Tessellation counts of procedural objects (a 1024-band sphere has 4 million triangles).
     pub const MAX_SEGMENTS: u64 = 1025;
 }
@@ -30,7 +32,7 @@ use crate::camera::Camera;
 use crate::error::{Error, Result};
 use crate::geometry::World;
 use crate::relativity::Boost;
-pub use file::Shading;
+pub use file::{HeadlightModel, Shading};
 use light::Light;
 use sky::Sky;
 use std::path::Path;
@@ -43,8 +45,13 @@ pub const SPEED_OF_LIGHT_SI: f64 = 299_792_458.0;
 pub struct Effects {
     /// Map camera rays to world directions with the exact inverse aberration (physics.md §1.3).
     pub aberration: bool,
-    /// Scale radiance by D⁴ (bolometric searchlight on an unshifted spectrum, physics.md §2).
+    /// The searchlight effect: D⁴ on an unshifted spectrum (bolometric), or D⁵ with the Doppler
+    /// shift (physics.md §2).
     pub headlight: bool,
+    /// Which brightness law the headlight uses (the thesis's is kept for emulation only).
+    pub headlight_model: HeadlightModel,
+    /// The Doppler colour shift, computed spectrally: λ = D·λ′ (physics.md §3).
+    pub doppler: bool,
     /// Light-travel time. For a static scene ray tracing already is exact (physics.md §5.4), so
     /// this only matters once objects move.
     pub light_travel_time: bool,
@@ -55,6 +62,8 @@ impl Default for Effects {
         Effects {
             aberration: true,
             headlight: false,
+            headlight_model: HeadlightModel::Radiance,
+            doppler: false,
             light_travel_time: true,
         }
     }
@@ -71,6 +80,8 @@ pub struct RenderSettings {
     pub shading: Shading,
     /// Sky-light samples per camera sample.
     pub sky_samples: u32,
+    /// Camera-frame wavelengths per sample on the spectral path.
+    pub wavelengths: u32,
 }
 
 /// A validated scene, ready to render.

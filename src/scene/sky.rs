@@ -1,6 +1,7 @@
 //! The sky: world-frame radiance arriving from infinitely far away along a viewing direction.
 //! World convention: +Y is up (as in glTF).
 
+use super::light::Emitter;
 use super::material::{Texture, Wrap};
 use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
@@ -27,6 +28,9 @@ pub enum Sky {
         rotation: f32,
         intensity: f32,
     },
+    /// A uniform blackbody, e.g. a star's photosphere or (at 2.725 K) the cosmic microwave
+    /// background, which only a large Doppler factor makes visible (physics.md §3.3).
+    Blackbody(Emitter),
 }
 
 impl Sky {
@@ -51,6 +55,16 @@ impl Sky {
                 rotation,
                 intensity,
             } => map.lookup(dir, *rotation) * *intensity,
+            Sky::Blackbody(e) => e.rgb(),
+        }
+    }
+
+    /// What the sky emits along `dir`: its RGB radiance, or its blackbody spectrum.
+    #[inline]
+    pub fn emitter(&self, dir: Vec3) -> Emitter {
+        match self {
+            Sky::Blackbody(e) => *e,
+            _ => Emitter::Rgb(self.radiance(dir)),
         }
     }
 }

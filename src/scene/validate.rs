@@ -2,7 +2,7 @@
 //! at the position of the offending value, then the world is assembled and the BVH built.
 
 use super::file::{self, MaterialFile, Num, PatternFile, SceneFile, SkyFile, TransformFile};
-use super::light::Light;
+use super::light::{Emitter, Light};
 use super::material::{Albedo, Material};
 use super::sky::{EnvMap, Sky};
 use super::{Effects, RenderSettings, SPEED_OF_LIGHT_SI, Scene, procedural};
@@ -226,20 +226,47 @@ impl Validator<'_> {
     }
 
     fn effects(&self, e: &file::EffectsFile) -> Result<Effects> {
-        if let Some(d) = &e.doppler {
-            if *d.get_ref() {
+        let default = Effects::default();
+        let doppler = e.doppler.unwrap_or(default.doppler);
+        let headlight_model = match &e.headlight_model {
+            None => default.headlight_model,
+            Some(m) if doppler && *m.get_ref() == file::HeadlightModel::ThesisEq26 => {
                 return Err(self.err(
-                    d.span(),
-                    "the Doppler colour shift needs terrell's spectral path, which is not implemented \
-                     yet; set doppler = false (headlight = true gives the D⁴ brightness change)",
+                    m.span(),
+                    "the thesis's eq. 2.6 is an RGB brightness law and cannot be combined with \
+                     the spectral Doppler shift; set doppler = false to emulate the thesis",
                 ));
             }
-        }
-        let default = Effects::default();
+            Some(m) => *m.get_ref(),
+        };
         Ok(Effects {
             aberration: e.aberration.unwrap_or(default.aberration),
             headlight: e.headlight.unwrap_or(default.headlight),
+            headlight_model,
+            doppler,
             light_travel_time: e.light_travel_time.unwrap_or(default.light_travel_time),
+        })
+    }
+
+    /// A temperature in kelvin.
+    fn temperature(&self, t: &Spanned<Num>) -> Result<f64> {
+        self.num_in(
+            t,
+            |x| x > 0.0 && x < 1e12,
+            "temperature must be a positive number of kelvin (below 1e12)",
+        )
+    }
+
+    /// An emitter: RGB, or a blackbody with the RGB's luminance.
+    fn emitter(
+        &self,
+        rgb: &Spanned<[Num; 3]>,
+        temperature: &Option<Spanned<Num>>,
+    ) -> Result<Emitter> {
+        let rgb = self.radiance(rgb)?;
+        Ok(match temperature {
+            None => Emitter::Rgb(rgb),
+            Some(t) => Emitter::blackbody(self.temperature(t)?, rgb),
         })
     }
 
@@ -254,6 +281,12 @@ impl Validator<'_> {
                 1,
                 0..MAX_SKY_SAMPLES + 1,
                 "render.sky_samples",
+            )? as u32,
+            wavelengths: self.count(
+                &r.wavelengths,
+                32,
+                *WAVELENGTHS.start()..*WAVELENGTHS.end() + 1,
+                "render.wavelengths",
             )? as u32,
         })
     }
@@ -281,6 +314,31 @@ impl Validator<'_> {
                 horizon: self.radiance(horizon)?,
                 ground: self.radiance(ground)?,
             },
+            SkyFile::Blackbody {
+                temperature,
+                luminance,
+                scale,
+            } => {
+                let t = self.temperature(temperature)?;
+                match (luminance, scale) {
+                    (Some(_), Some(s)) => {
+                        return Err(self.err(s.span(), "give either luminance or scale, not both"));
+                    }
+                    (None, Some(s)) => {
+                        let k = self.num_in(s, |x| x >= 0.0, "scale must not be negative")?;
+                        Sky::Blackbody(Emitter::physical_blackbody(t, k))
+                    }
+                    (l, None) => {
+                        let y = match l {
+                            None => 1.0,
+                            Some(l) => {
+                                self.num_in(l, |x| x >= 0.0, "luminance must not be negative")?
+                            }
+                        };
+                        Sky::Blackbody(Emitter::blackbody(t, Vec3::splat(y as f32)))
+                    }
+                }
+            }
             SkyFile::Map {
                 path,
                 rotation_deg,
@@ -315,13 +373,13 @@ impl Validator<'_> {
             })?;
             lights.push(Light::Sun {
                 to_light,
-                irradiance: self.radiance(&s.irradiance)?,
+                irradiance: self.emitter(&s.irradiance, &s.temperature)?,
             });
         }
         for p in &f.point_light {
             lights.push(Light::Point {
                 position: v3(&p.position),
-                intensity: self.radiance(&p.intensity)?,
+                intensity: self.emitter(&p.intensity, &p.temperature)?,
             });
         }
         Ok(lights)

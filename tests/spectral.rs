@@ -1,0 +1,245 @@
+//! The spectral (Doppler) path against physics.md's analytic cases: a blackbody sky seen at D
+//! is a blackbody at D·T (T5) in every pixel with D from the pixel's angle (T14); the D = 1
+//! ring keeps its colour; 32 wavelengths match a fine reference (T12); the headlight's energy
+//! over the whole sky is γ²(1 + β²/3) (T4/T13); D⁵ stays finite at rapidity 30.
+
+mod common;
+
+use glam::{DVec3, Vec3};
+use terrell::relativity::Boost;
+use terrell::spectrum::blackbody::{Blackbody, xyz_of};
+use terrell::spectrum::{Sampled, Wavelengths, xyz, xyz_to_linear_srgb};
+
+/// CIE L*a*b* of `xyz` relative to a D65 white of luminance `white_y`.
+fn lab(xyz: DVec3, white_y: f64) -> [f32; 3] {
+    let white = DVec3::new(0.950_47, 1.0, 1.088_83) * white_y;
+    let f = |t: f64| {
+        if t > 216.0 / 24389.0 {
+            t.cbrt()
+        } else {
+            (24389.0 / 27.0 * t + 16.0) / 116.0
+        }
+    };
+    let (fx, fy, fz) = (f(xyz.x / white.x), f(xyz.y / white.y), f(xyz.z / white.z));
+    [
+        (116.0 * fy - 16.0) as f32,
+        (500.0 * (fx - fy)) as f32,
+        (200.0 * (fy - fz)) as f32,
+    ]
+}
+
+fn delta_e(a: DVec3, b: DVec3, white_y: f64) -> f32 {
+    empfindung::cie00::diff(lab(a, white_y), lab(b, white_y))
+}
+
+/// linear sRGB → XYZ (inverse of the library's matrix, IEC 61966-2-1).
+fn rgb_to_xyz(c: Vec3) -> DVec3 {
+    let c = c.as_dvec3();
+    DVec3::new(
+        0.412_4 * c.x + 0.357_6 * c.y + 0.180_5 * c.z,
+        0.212_6 * c.x + 0.715_2 * c.y + 0.072_2 * c.z,
+        0.019_3 * c.x + 0.119_2 * c.y + 0.950_5 * c.z,
+    )
+}
+
+fn percentile(mut v: Vec<f32>, p: f64) -> f32 {
+    v.sort_by(f32::total_cmp);
+    v[((v.len() - 1) as f64 * p) as usize]
+}
+
+#[test]
+fn blackbody_sky_is_a_hotter_blackbody_in_every_pixel() {
+    // T5 through the whole pipeline and T14: pixel colour = blackbody at D·T, where
+    // D = 1/(γ(1 − β cos θ′)) is the pixel's Doppler factor.
+    let t = 5772.0;
+    let s = common::scene(
+        "[camera]\nposition = [0.0, 0.0, 0.0]\nfov_deg = 120.0\nwidth = 48\nheight = 32\n\
+         [observer]\nbeta = 0.6\ndirection = [0.3, 0.0, -1.0]\n\
+         [effects]\ndoppler = true\nheadlight = true\n\
+         [render]\nspp = 1\n[sky.blackbody]\ntemperature = 5772.0\nluminance = 1.0\n",
+    );
+    let film = common::render(&s);
+    let sky = Blackbody::with_luminance(t, 1.0);
+    let mut errors = Vec::new();
+    for y in 0..film.height {
+        for x in 0..film.width {
+            let i = film.index(x, y);
+            let dir = s.camera.direction(x as f64 + 0.5, y as f64 + 0.5);
+            let d = s.observer.doppler_observer(dir);
+            // The D layer (a one-sample mean) follows the formula, up to the sub-pixel offset.
+            assert!((film.doppler[i] as f64 / d - 1.0).abs() < 0.05);
+            let d = film.doppler[i] as f64;
+            let expected = xyz_of(|l| sky.scale * terrell::spectrum::blackbody::planck(l, d * t));
+            let got = rgb_to_xyz(film.color[i]);
+            errors.push(delta_e(got, expected, expected.y));
+        }
+    }
+    let (p95, max) = (percentile(errors.clone(), 0.95), percentile(errors, 1.0));
+    assert!(p95 < 0.5 && max < 1.0, "ΔE2000 p95 {p95}, max {max}");
+}
+
+#[test]
+fn the_d_equals_one_ring_keeps_its_colour() {
+    // Look along the ring θ′₁ = 2 atan(e^{−η/2}) of the motion: D = 1 there, so the shifted
+    // colour of an RGB-described sky (upsampled) equals its colour at rest on the same
+    // spectral path (β = 1e-9), to the wavelength sampling's noise.
+    let beta: f64 = 0.5;
+    let eta = beta.atanh();
+    let theta1 = 2.0 * (-0.5 * eta).exp().atan();
+    let look = DVec3::new(theta1.sin(), 0.0, -theta1.cos());
+    let scene = |beta: f64| {
+        common::scene(&format!(
+            "[camera]\nposition = [0.0, 0.0, 0.0]\nlook_at = [{}, {}, {}]\nfov_deg = 0.01\nwidth = 4\nheight = 4\n\
+             [observer]\nbeta = {beta}\ndirection = [0.0, 0.0, -1.0]\n\
+             [effects]\ndoppler = true\nheadlight = true\n\
+             [render]\nspp = 16\n[sky.uniform]\nradiance = [0.3, 0.5, 0.7]\n",
+            look.x, look.y, look.z
+        ))
+    };
+    let (ring, rest) = (common::render(&scene(beta)), common::render(&scene(1e-9)));
+    assert!(
+        (ring.doppler[5] - 1.0).abs() < 1e-4,
+        "D = {}",
+        ring.doppler[5]
+    );
+    let (a, b) = (rgb_to_xyz(ring.color[5]), rgb_to_xyz(rest.color[5]));
+    let e = delta_e(a, b, b.y);
+    assert!(e < 0.5, "ΔE2000 {e} between the ring and the rest colour");
+    // Away from the ring the colour does change: the test can fail.
+    let ahead = common::scene(&format!(
+        "[camera]\nposition = [0.0, 0.0, 0.0]\nfov_deg = 0.01\nwidth = 4\nheight = 4\n\
+         [observer]\nbeta = {beta}\n[effects]\ndoppler = true\nheadlight = true\n\
+         [render]\nspp = 16\n[sky.uniform]\nradiance = [0.3, 0.5, 0.7]\n"
+    ));
+    let shifted = rgb_to_xyz(common::render(&ahead).color[5]);
+    assert!(delta_e(shifted, b, b.y) > 5.0);
+}
+
+#[test]
+fn thirty_two_wavelengths_match_a_fine_reference() {
+    // physics.md §3.6 / T12: one packet of 32 on a uniform grid with a random offset, against
+    // the 1 nm trapezoid rule, for Doppler-shifted blackbodies from 800 K to 1e5 K.
+    let mut errors = Vec::new();
+    let mut u = 0.123_f32;
+    for &t in &[800.0, 1500.0, 3000.0, 5772.0, 10_000.0, 30_000.0, 100_000.0] {
+        for &d in &[0.5f64, 1.0, 2.0] {
+            let b = Blackbody::with_luminance(t, 1.0);
+            let reference = xyz_of(|l| d.powi(5) * b.eval(d * l));
+            for _ in 0..50 {
+                u = (u + 0.618_034) % 1.0;
+                let camera = Wavelengths::uniform(32, u);
+                let source = camera.scaled(d as f32);
+                let values = Sampled::from_fn(&source, |l| b.eval(l as f64) as f32);
+                let estimate = xyz(&values, &camera, d.powi(5));
+                errors.push(delta_e(estimate, reference, reference.y));
+            }
+        }
+    }
+    let p95 = percentile(errors, 0.95);
+    assert!(p95 < 0.5, "p95 ΔE2000 = {p95}");
+}
+
+#[test]
+fn headlight_energy_over_the_sky_is_gamma_squared_one_plus_beta_squared_over_three() {
+    // T4/T13: a uniform grey sky of radiance L seen at β: ∫ D⁴ L dΩ′ = 4πL γ²(1 + β²/3).
+    // Six 90° cube faces cover the observer's sky; each pixel weighs its solid angle.
+    let beta = 0.7;
+    let n = 96u32;
+    let mut total = 0.0;
+    for (yaw, pitch) in [
+        (0.0, 0.0),
+        (90.0, 0.0),
+        (180.0, 0.0),
+        (270.0, 0.0),
+        (0.0, 90.0),
+        (0.0, -90.0),
+    ] {
+        let s = common::scene(&format!(
+            "[camera]\nposition = [0.0, 0.0, 0.0]\neuler_deg = [{yaw}, {pitch}, 0.0]\nfov_deg = 90.0\nwidth = {n}\nheight = {n}\n\
+             [observer]\nbeta = {beta}\ndirection = [0.3, 0.5, -0.8]\n[effects]\nheadlight = true\n\
+             [render]\nspp = 4\n[sky.uniform]\nradiance = [0.5, 0.5, 0.5]\n"
+        ));
+        let film = common::render(&s);
+        for y in 0..n {
+            for x in 0..n {
+                let (u, v) = (
+                    (x as f64 + 0.5) / n as f64 * 2.0 - 1.0,
+                    (y as f64 + 0.5) / n as f64 * 2.0 - 1.0,
+                );
+                let d_omega = (2.0 / n as f64).powi(2) / (1.0 + u * u + v * v).powf(1.5);
+                total += film.color[film.index(x, y)].y as f64 * d_omega;
+            }
+        }
+    }
+    let g2 = 1.0 / (1.0 - beta * beta);
+    let expected = 4.0 * std::f64::consts::PI * 0.5 * g2 * (1.0 + beta * beta / 3.0);
+    assert!(
+        (total / expected - 1.0).abs() < 2e-3,
+        "{total} vs {expected}"
+    );
+}
+
+#[test]
+fn d_to_the_fifth_stays_finite_up_to_rapidity_30() {
+    let mut s = common::scene(
+        // At γ = 5e12 only rays within ~1/γ of the motion are blueshifted: a field of view of
+        // 1e-12 degrees (2e-14 rad) keeps the whole image inside that cone.
+        "[camera]\nposition = [0.0, 0.0, 0.0]\nwidth = 16\nheight = 16\nfov_deg = 1e-12\n\
+         [effects]\ndoppler = true\nheadlight = true\n[render]\nspp = 1\n\
+         [sky.blackbody]\ntemperature = 2.725\nscale = 1.0\n",
+    );
+    s.observer = Boost::from_rapidity(DVec3::new(0.0, 0.0, -1.0), 30.0).unwrap();
+    let film = common::render(&s);
+    assert!(film.color.iter().all(|c| c.is_finite()));
+    // Straight ahead D = e^30 = 1.1e13: the 2.7 K background (black at rest) glows like a
+    // 2.9e13 K blackbody — whose visible radiance, on the Rayleigh–Jeans tail, grows only ∝ T
+    // (physics.md §2): 2.6e15 W·m⁻²·sr⁻¹·nm⁻¹ at 550 nm, although D⁵ = 1.4e65.
+    let centre = film.color[film.index(8, 8)];
+    let d = film.doppler[film.index(8, 8)] as f64;
+    assert!((d / 30f64.exp() - 1.0).abs() < 0.05, "D = {d}");
+    let expected = xyz_of(|l| terrell::spectrum::blackbody::planck(l, d * 2.725));
+    let got = rgb_to_xyz(centre);
+    assert!(
+        (got.y / expected.y - 1.0).abs() < 1e-2,
+        "{got} vs {expected}"
+    );
+    assert!(delta_e(got, expected, expected.y) < 0.5);
+    // At rest it is black in the visible.
+    s.observer = Boost::IDENTITY;
+    assert!(
+        common::render(&s)
+            .color
+            .iter()
+            .all(|c| c.max_element() == 0.0)
+    );
+}
+
+#[test]
+fn spectral_path_at_rest_speed_matches_the_rgb_path() {
+    // With D ≈ 1 everywhere (β = 1e-6) the spectral image is close to the RGB image. Not
+    // equal: spectra multiply per wavelength where RGB multiplies per channel (albedo × light),
+    // and the white is a 6504 K blackbody rather than D65 — a few ΔE2000; a wrong scale or
+    // channel would be tens.
+    let text = "[camera]\nposition = [0.0, 12.0, 60.0]\nlook_at = [0.0, 40.0, -200.0]\nwidth = 32\nheight = 18\n\
+                [observer]\nbeta = 1e-6\n[render]\nspp = 4\n\
+                [sky.gradient]\nzenith = [0.2, 0.3, 0.8]\nhorizon = [0.8, 0.8, 0.9]\nground = [0.2, 0.2, 0.2]\n\
+                [[sun]]\ndirection = [0.4, 0.7, 0.3]\nirradiance = [2.0, 2.0, 2.0]\n\
+                [[ground]]\nmaterial = { albedo = [0.7, 0.5, 0.2] }\n[[hollow_cube]]\ntransform = { position = [0.0, 0.0, -60.0] }\n";
+    let rgb = common::render(&common::scene(text));
+    let spectral = common::render(&common::scene(
+        &text.replace("[render]", "[effects]\ndoppler = true\n[render]"),
+    ));
+    let errors: Vec<f32> = rgb
+        .color
+        .iter()
+        .zip(&spectral.color)
+        .map(|(a, b)| {
+            let (a, b) = (rgb_to_xyz(*a), rgb_to_xyz(*b));
+            delta_e(b, a, a.y.max(1e-6))
+        })
+        .collect();
+    let p95 = percentile(errors, 0.95);
+    assert!(p95 < 5.0, "p95 ΔE2000 {p95}");
+    let xyz_rgb = xyz_to_linear_srgb(DVec3::new(0.950_47, 1.0, 1.088_83));
+    assert!((xyz_rgb - DVec3::ONE).abs().max_element() < 2e-3);
+}
