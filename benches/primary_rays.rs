@@ -226,3 +226,21 @@ fn camera_only(bencher: Bencher, which: &str) {
         divan::black_box(acc)
     });
 }
+
+/// What each colour path costs per camera sample, shaded (sun shadow ray and one sky ray), on
+/// the default scene at β = 0.6: RGB (aberration only), RGB with the D⁴ headlight, and the
+/// spectral Doppler path with 32 wavelengths (D⁵ and the shift).
+#[divan::bench(args = ["rgb", "headlight", "doppler-32"], sample_count = 25, sample_size = 1)]
+fn colour_paths(bencher: Bencher, which: &str) {
+    let mut s = Scene::open("default").unwrap();
+    s.camera.width = 256;
+    s.camera.height = 144;
+    s.settings.spp = 1;
+    s.effects.headlight = which != "rgb";
+    s.effects.doppler = which == "doppler-32";
+    let pool = pool(1);
+    let mut film = terrell::Film::new(256, 144);
+    bencher
+        .counter(ItemsCount::new(256usize * 144))
+        .bench_local(|| pool.install(|| terrell::render_into(&s, &mut film, &|_, _| {})));
+}
