@@ -22,6 +22,47 @@ pub enum Command {
     Render(Box<RenderArgs>),
     /// List the scenes built into the binary.
     Scenes,
+    /// Render contact sheets: scenes at several speeds, each image and a 2-column sheet, into
+    /// renders/gallery/ (the thesis-like scenes at β = 0, 0.5, 0.9, 0.99 by default).
+    Gallery(Box<GalleryArgs>),
+}
+
+#[derive(Debug, Args)]
+pub struct GalleryArgs {
+    /// Scenes (built-in names or files).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "default,towers,hollow-cube"
+    )]
+    pub scenes: Vec<String>,
+    /// Speeds β, one image each.
+    #[arg(long, value_delimiter = ',', default_value = "0,0.5,0.9,0.99")]
+    pub betas: Vec<f64>,
+    /// Output folder.
+    #[arg(long, default_value = "renders/gallery")]
+    pub out: PathBuf,
+    /// Appended to every file name, e.g. _doppler.
+    #[arg(long, default_value = "")]
+    pub tag: String,
+    #[arg(long, default_value_t = 640)]
+    pub width: u32,
+    #[arg(long, default_value_t = 360)]
+    pub height: u32,
+    #[arg(long, default_value_t = 16)]
+    pub spp: u32,
+    /// Brightness × D⁴ (or D⁵ per wavelength with --doppler).
+    #[arg(long)]
+    pub headlight: bool,
+    /// The spectral Doppler colour shift.
+    #[arg(long)]
+    pub doppler: bool,
+    /// PNG exposure: stops or "auto".
+    #[arg(long, value_name = "EV|auto", allow_hyphen_values = true, value_parser = parse_exposure)]
+    pub exposure: Option<terrell::output::tonemap::Exposure>,
+    /// PNG tone curve.
+    #[arg(long, value_name = "CURVE")]
+    pub tone_map: Option<terrell::output::tonemap::ToneMap>,
 }
 
 #[derive(Debug, Args, Default)]
@@ -56,9 +97,14 @@ pub struct RenderArgs {
     /// Vertical field of view in degrees, in the observer's frame.
     #[arg(long, value_name = "DEG")]
     pub fov: Option<f64>,
-    /// PNG exposure in stops (the EXR stays linear).
-    #[arg(long, value_name = "EV", allow_hyphen_values = true)]
-    pub exposure: Option<f32>,
+    /// PNG exposure: stops (physical, for comparisons), or "auto" from the log-average
+    /// luminance (the EXR stays linear).
+    #[arg(long, value_name = "EV|auto", allow_hyphen_values = true, value_parser = parse_exposure)]
+    pub exposure: Option<terrell::output::tonemap::Exposure>,
+    /// PNG tone curve: clip, reinhard (hue-preserving, for many decades) or false-colour
+    /// (log luminance).
+    #[arg(long, value_name = "CURVE")]
+    pub tone_map: Option<terrell::output::tonemap::ToneMap>,
     /// Switch aberration off: the classical image, whatever the speed.
     #[arg(long)]
     pub no_aberration: bool,
@@ -90,6 +136,18 @@ pub struct SpeedArgs {
     /// Speed as 1 − β, exact even within 1e-15 of the speed of light.
     #[arg(long, value_name = "1−β")]
     pub one_minus_beta: Option<f64>,
+}
+
+fn parse_exposure(s: &str) -> Result<terrell::output::tonemap::Exposure, String> {
+    use terrell::output::tonemap::Exposure;
+    if s == "auto" {
+        return Ok(Exposure::Auto(0.0));
+    }
+    s.parse::<f32>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .map(Exposure::Stops)
+        .ok_or_else(|| format!("expected a number of stops or \"auto\", found {s:?}"))
 }
 
 fn parse_vec3(s: &str) -> Result<[f64; 3], String> {

@@ -19,7 +19,7 @@
 //! ```no_run
 //! let scene = terrell::Scene::open("default")?;
 //! let film = terrell::render(&scene, &|_, _| {})?;
-//! terrell::output::write_png(&film, scene.settings.exposure, "out.png".as_ref())?;
+//! terrell::output::write_png(&film, &scene.settings.display, "out.png".as_ref())?;
 //! # Ok::<(), terrell::Error>(())
 //! ```
 
@@ -27,6 +27,7 @@ pub mod accel;
 pub mod camera;
 pub mod color;
 pub mod error;
+pub mod gallery;
 pub mod geometry;
 pub mod memory;
 pub mod output;

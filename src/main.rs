@@ -21,6 +21,7 @@ fn main() -> ExitCode {
     });
     let result = match command {
         Command::Render(args) => render(&args),
+        Command::Gallery(args) => gallery(&args),
         Command::Scenes => {
             for (name, _) in terrell::scene::builtin::SCENES {
                 println!("{name}");
@@ -52,6 +53,7 @@ fn overrides(args: &RenderArgs) -> Overrides {
         seed: args.seed,
         fov_deg: args.fov,
         exposure: args.exposure,
+        tone_map: args.tone_map,
         speed,
         direction: args.direction.map(glam::DVec3::from),
         aberration: args.no_aberration.then_some(false),
@@ -98,7 +100,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
             .clone()
             .unwrap_or_else(|| PathBuf::from("renders").join(&scene.name));
         let (png, exr) = output_paths(&stem);
-        output::write_png(&film, scene.settings.exposure, &png)?;
+        output::write_png(&film, &scene.settings.display, &png)?;
         output::write_exr(&film, &scene.metadata(), &exr)?;
         let rays = film.width as f64 * film.height as f64 * scene.settings.spp as f64;
         eprintln!(
@@ -116,6 +118,27 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         );
         Ok(())
     })
+}
+
+fn gallery(args: &cli::GalleryArgs) -> Result<(), Error> {
+    let g = terrell::gallery::Gallery {
+        scenes: args.scenes.clone(),
+        betas: args.betas.clone(),
+        base: Overrides {
+            width: Some(args.width),
+            height: Some(args.height),
+            spp: Some(args.spp),
+            headlight: args.headlight.then_some(true),
+            doppler: args.doppler.then_some(true),
+            exposure: args.exposure,
+            tone_map: args.tone_map,
+            ..Overrides::default()
+        },
+        out_dir: args.out.clone(),
+        tag: args.tag.clone(),
+    };
+    g.render(&|p| eprintln!("{}", p.display()))?;
+    Ok(())
 }
 
 /// OUT.png and OUT.exr for `-o OUT`; an OUT that already ends in .png or .exr names both by

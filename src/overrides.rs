@@ -23,7 +23,8 @@ pub struct Overrides {
     pub spp: Option<u32>,
     pub seed: Option<u64>,
     pub fov_deg: Option<f64>,
-    pub exposure: Option<f32>,
+    pub exposure: Option<crate::output::tonemap::Exposure>,
+    pub tone_map: Option<crate::output::tonemap::ToneMap>,
     pub speed: Option<Speed>,
     /// Direction of motion (world frame); keeps the scene's speed if no speed is given.
     pub direction: Option<DVec3>,
@@ -80,14 +81,11 @@ impl Overrides {
             }
             scene.camera.tan_half_fov = (fov.to_radians() * 0.5).tan();
         }
-        if let Some(ev) = self.exposure {
-            if !ev.is_finite() {
-                return Err(bad(
-                    "--exposure",
-                    format!("must be a finite number of stops, found {ev}"),
-                ));
-            }
-            scene.settings.exposure = ev;
+        if let Some(e) = self.exposure {
+            scene.settings.display.exposure = e;
+        }
+        if let Some(t) = self.tone_map {
+            scene.settings.display.tone_map = t;
         }
         if let Some(a) = self.aberration {
             scene.effects.aberration = a;

@@ -50,7 +50,7 @@ fn every_built_in_scene_at_extreme_speeds_is_finite() {
                 .map(|c| c.max_element())
                 .fold(0.0f32, f32::max);
             assert!(max > 0.0, "{name} at {speed:?}: image flushed to black");
-            let png = output::to_srgb8(&film, s.settings.exposure);
+            let png = output::to_srgb8(&film, &s.settings.display);
             assert_eq!(png.len(), 48 * 27 * 3);
         }
     }
@@ -64,13 +64,23 @@ fn png_encoding_copes_with_thirty_decades() {
     }
     film.color[0] = glam::Vec3::splat(f32::MAX);
     film.color[1] = glam::Vec3::ZERO;
-    for exposure in [-50.0, 0.0, 50.0] {
-        let bytes = output::to_srgb8(&film, exposure);
+    use terrell::output::tonemap::{Display, Exposure, ToneMap};
+    for exposure in [
+        Exposure::Stops(-50.0),
+        Exposure::Stops(0.0),
+        Exposure::Stops(50.0),
+        Exposure::Auto(0.0),
+    ] {
+        let display = Display {
+            exposure,
+            tone_map: ToneMap::Reinhard,
+        };
+        let bytes = output::to_srgb8(&film, &display);
         // Monotone in radiance (after the two special pixels), saturating at both ends.
         let g: Vec<u8> = bytes.chunks(3).map(|p| p[0]).collect();
         assert!(
             g[2..].windows(2).all(|w| w[0] <= w[1]),
-            "exposure {exposure}: {g:?}"
+            "{exposure:?}: {g:?}"
         );
         assert_eq!(g[1], 0);
         assert_eq!(g[0], 255);

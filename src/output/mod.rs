@@ -4,6 +4,7 @@
 
 mod exr;
 mod png;
+pub mod tonemap;
 
 pub use self::exr::{ExrLayers, read_layers, write_exr};
 pub use self::png::{to_srgb8, write_png};

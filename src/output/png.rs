@@ -1,24 +1,26 @@
-//! 8-bit sRGB PNG for viewing: linear radiance × 2^exposure, clipped to [0, 1], sRGB-encoded.
+//! 8-bit sRGB PNG for viewing: exposure, tone curve and gamut mapping ([`super::tonemap`]),
+//! then the sRGB transfer curve.
 
+use super::tonemap::{Display, display};
 use super::write_atomically;
 use crate::color::linear_to_srgb;
 use crate::error::Result;
 use crate::render::Film;
 use std::path::Path;
 
-/// The film as 8-bit sRGB bytes (RGB, row-major) at `exposure` stops.
-pub fn to_srgb8(film: &Film, exposure: f32) -> Vec<u8> {
-    let scale = exposure.exp2();
-    film.color
+/// The film as 8-bit sRGB bytes (RGB, row-major), displayed as `d` says.
+pub fn to_srgb8(film: &Film, d: &Display) -> Vec<u8> {
+    let (shown, _) = display(&film.color, d);
+    shown
         .iter()
-        .flat_map(|c| (*c * scale).to_array())
+        .flat_map(|c| c.to_array())
         .map(|l| (linear_to_srgb(l) * 255.0 + 0.5) as u8)
         .collect()
 }
 
-/// Writes the film as a PNG at `exposure` stops, atomically.
-pub fn write_png(film: &Film, exposure: f32, path: &Path) -> Result<()> {
-    let bytes = to_srgb8(film, exposure);
+/// Writes the film as a PNG, displayed as `d` says, atomically.
+pub fn write_png(film: &Film, d: &Display, path: &Path) -> Result<()> {
+    let bytes = to_srgb8(film, d);
     write_atomically(path, |tmp| {
         image::save_buffer_with_format(
             tmp,

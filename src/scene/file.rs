@@ -127,14 +127,24 @@ pub enum HeadlightModel {
 pub struct RenderFile {
     pub spp: Option<Spanned<u64>>,
     pub seed: Option<u64>,
-    /// Exposure in stops for the PNG (the EXR stays linear).
-    pub exposure: Option<Num>,
+    /// Exposure for the PNG: stops, or `"auto"` (the EXR stays linear).
+    pub exposure: Option<Spanned<ExposureFile>>,
+    /// The PNG's tone curve: `"clip"` (default), `"reinhard"` or `"false-colour"`.
+    pub tone_map: Option<crate::output::tonemap::ToneMap>,
     /// `"direct"` (default) or `"none"` (primary visibility only: depth, D, directions).
     pub shading: Option<Shading>,
     /// Sky-light samples per camera sample (default 1; 0 turns sky lighting off).
     pub sky_samples: Option<Spanned<u64>>,
     /// Camera-frame wavelengths per sample on the spectral (Doppler) path (default 32, 8..64).
     pub wavelengths: Option<Spanned<u64>>,
+}
+
+/// Exposure as a number of stops or the word `auto`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum ExposureFile {
+    Stops(Num),
+    Word(String),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]

@@ -75,8 +75,8 @@ pub struct RenderSettings {
     /// Camera samples per pixel.
     pub spp: u32,
     pub seed: u64,
-    /// PNG exposure in stops (the EXR is always linear and unscaled).
-    pub exposure: f32,
+    /// How the PNG is displayed: exposure and tone curve (the EXR is always linear).
+    pub display: crate::output::tonemap::Display,
     pub shading: Shading,
     /// Sky-light samples per camera sample.
     pub sky_samples: u32,

@@ -9,6 +9,7 @@ use super::{Effects, RenderSettings, SPEED_OF_LIGHT_SI, Scene, procedural};
 use crate::camera::Camera;
 use crate::error::{Error, Result};
 use crate::geometry::{MeshData, WorldBuilder};
+use crate::output::tonemap::{Display, Exposure};
 use crate::relativity::Boost;
 use glam::{Affine3A, DVec3, EulerRot, Quat, Vec3};
 use std::ops::Range;
@@ -274,7 +275,21 @@ impl Validator<'_> {
         Ok(RenderSettings {
             spp: self.count(&r.spp, 16, 1..MAX_SPP + 1, "render.spp")? as u32,
             seed: r.seed.unwrap_or(0),
-            exposure: r.exposure.map_or(0.0, |e| e.0 as f32),
+            display: Display {
+                exposure: match &r.exposure {
+                    None => Exposure::Stops(0.0),
+                    Some(e) => {
+                        match e.get_ref() {
+                            file::ExposureFile::Stops(n) => Exposure::Stops(n.0 as f32),
+                            file::ExposureFile::Word(w) if w == "auto" => Exposure::Auto(0.0),
+                            file::ExposureFile::Word(w) => {
+                                return Err(self.err(e.span(), format!("exposure must be a number of stops or \"auto\", found {w:?}")));
+                            }
+                        }
+                    }
+                },
+                tone_map: r.tone_map.unwrap_or_default(),
+            },
             shading: r.shading.unwrap_or_default(),
             sky_samples: self.count(
                 &r.sky_samples,

@@ -1,0 +1,81 @@
+//! Contact sheets: a scene rendered at several speeds, each image written on its own and all
+//! of them tiled into one 2-column sheet (left to right, top to bottom), so that the effect of
+//! speed can be seen at a glance. `terrell gallery` writes `renders/gallery/`.
+
+use crate::error::Result;
+use crate::output::{self, write_atomically};
+use crate::{Overrides, Scene, Speed};
+use image::{RgbImage, imageops};
+use std::path::{Path, PathBuf};
+
+/// What a gallery renders.
+#[derive(Clone, Debug)]
+pub struct Gallery {
+    /// Built-in scene names or scene files.
+    pub scenes: Vec<String>,
+    /// One image per speed.
+    pub betas: Vec<f64>,
+    /// Applied to every image before the speed (size, samples, effects, display).
+    pub base: Overrides,
+    pub out_dir: PathBuf,
+    /// Appended to every file name (e.g. `_doppler`), so variants can share a folder.
+    pub tag: String,
+}
+
+impl Gallery {
+    /// Renders every scene at every speed; calls `wrote` with each file written, and returns
+    /// them all.
+    pub fn render(&self, wrote: &dyn Fn(&Path)) -> Result<Vec<PathBuf>> {
+        let mut written = Vec::new();
+        for name in &self.scenes {
+            let mut tiles = Vec::new();
+            for &beta in &self.betas {
+                let mut scene = Scene::open(name)?;
+                self.base.apply(&mut scene)?;
+                Overrides {
+                    speed: Some(Speed::Beta(beta)),
+                    ..Overrides::default()
+                }
+                .apply(&mut scene)?;
+                let film = crate::render(&scene, &|_, _| {})?;
+                let path = self
+                    .out_dir
+                    .join(format!("{}{}_beta_{beta}.png", scene.name, self.tag));
+                output::write_png(&film, &scene.settings.display, &path)?;
+                wrote(&path);
+                written.push(path);
+                let bytes = output::to_srgb8(&film, &scene.settings.display);
+                tiles.push(RgbImage::from_raw(film.width, film.height, bytes).unwrap_or_default());
+            }
+            let path = self.out_dir.join(format!(
+                "{}{}_sheet.png",
+                Path::new(name)
+                    .file_stem()
+                    .and_then(|s| s.to_str())
+                    .unwrap_or(name),
+                self.tag
+            ));
+            let sheet = sheet(&tiles);
+            write_atomically(&path, |tmp| {
+                sheet
+                    .save_with_format(tmp, image::ImageFormat::Png)
+                    .map_err(|e| e.to_string())
+            })?;
+            wrote(&path);
+            written.push(path);
+        }
+        Ok(written)
+    }
+}
+
+/// Tiles equally sized images two to a row.
+fn sheet(tiles: &[RgbImage]) -> RgbImage {
+    let (w, h) = tiles.first().map_or((1, 1), |t| t.dimensions());
+    let rows = tiles.len().div_ceil(2) as u32;
+    let mut sheet = RgbImage::new(2 * w, rows * h);
+    for (i, tile) in tiles.iter().enumerate() {
+        let (x, y) = ((i as u32 % 2) * w, (i as u32 / 2) * h);
+        imageops::overlay(&mut sheet, tile, x as i64, y as i64);
+    }
+    sheet
+}

@@ -1,0 +1,203 @@
+//! From linear radiance to display values, for images that span many decades (a headlight
+//! at β = 0.99 multiplies brightness by up to 4e6): exposure (fixed, for comparisons, or
+//! automatic from the log-average luminance), a tone curve, and gamut mapping. The EXR never
+//! goes through this: it keeps the linear values.
+
+use crate::color::luminance;
+use glam::Vec3;
+
+/// How bright the image is made before the tone curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Exposure {
+    /// × 2^stops: physical, the same for every image, for comparisons.
+    Stops(f32),
+    /// The log-average luminance of the image maps to 0.18 (Reinhard et al. 2002, "Photographic
+    /// Tone Reproduction for Digital Images", key value), then × 2^stops.
+    Auto(f32),
+}
+
+/// The tone curve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum ToneMap {
+    /// Linear, clipped at 1.
+    #[default]
+    Clip,
+    /// L/(1 + L) on luminance, with the RGB scaled by the same factor so that hue and
+    /// saturation are kept (Reinhard's global operator, hue-preserving).
+    Reinhard,
+    /// log₁₀ luminance in false colour (viridis), from the 1st to the 99th percentile.
+    FalseColour,
+}
+
+/// Exposure and tone curve together.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Display {
+    pub exposure: Exposure,
+    pub tone_map: ToneMap,
+}
+
+impl Default for Display {
+    fn default() -> Self {
+        Display {
+            exposure: Exposure::Stops(0.0),
+            tone_map: ToneMap::Clip,
+        }
+    }
+}
+
+/// Display-referred linear sRGB in [0, 1] for every pixel (then sRGB-encoded by the caller),
+/// and, for false colour, the log₁₀ luminance range shown.
+pub fn display(colors: &[Vec3], d: &Display) -> (Vec<Vec3>, Option<(f32, f32)>) {
+    if d.tone_map == ToneMap::FalseColour {
+        return false_colour(colors);
+    }
+    let scale = match d.exposure {
+        Exposure::Stops(ev) => ev.exp2(),
+        Exposure::Auto(ev) => 0.18 / log_average(colors) * ev.exp2(),
+    };
+    let out = colors
+        .iter()
+        .map(|&c| {
+            // In f64, so that exposing the brightest f32 values cannot overflow.
+            let c = sanitize(c).as_dvec3() * scale as f64;
+            let c = match d.tone_map {
+                ToneMap::Reinhard => {
+                    let y = (0.212_6 * c.x + 0.715_2 * c.y + 0.072_2 * c.z).max(0.0);
+                    c / (1.0 + y)
+                }
+                _ => c,
+            };
+            gamut_map(
+                c.clamp(glam::DVec3::splat(-1e30), glam::DVec3::splat(1e30))
+                    .as_vec3(),
+            )
+        })
+        .collect();
+    (out, None)
+}
+
+/// Non-finite values (which the renderer never produces, but a file might) become black.
+fn sanitize(c: Vec3) -> Vec3 {
+    if c.is_finite() { c } else { Vec3::ZERO }
+}
+
+/// exp(mean ln(δ + Y)) over the image, δ = 1e-6 so that black pixels do not dominate.
+fn log_average(colors: &[Vec3]) -> f32 {
+    let n = colors.len().max(1) as f64;
+    let sum: f64 = colors
+        .iter()
+        .map(|&c| (1e-6 + luminance(sanitize(c)).max(0.0) as f64).ln())
+        .sum();
+    ((sum / n).exp() as f32).max(1e-30)
+}
+
+/// Out-of-gamut colours (Doppler-shifted spectra leave sRGB quickly, physics.md §3.5) are
+/// desaturated toward the grey of equal luminance until no channel is negative, then clipped
+/// to [0, 1].
+fn gamut_map(c: Vec3) -> Vec3 {
+    let y = luminance(c);
+    let c = if c.min_element() < 0.0 {
+        if y <= 0.0 {
+            return Vec3::ZERO;
+        }
+        // c' = y + t(c − y) with t making the smallest channel zero.
+        let t = y / (y - c.min_element());
+        Vec3::splat(y) + (c - Vec3::splat(y)) * t
+    } else {
+        c
+    };
+    c.clamp(Vec3::ZERO, Vec3::ONE)
+}
+
+fn false_colour(colors: &[Vec3]) -> (Vec<Vec3>, Option<(f32, f32)>) {
+    let logs: Vec<f32> = colors
+        .iter()
+        .map(|&c| luminance(sanitize(c)).max(1e-30).log10())
+        .collect();
+    let mut sorted = logs.clone();
+    sorted.sort_by(f32::total_cmp);
+    let at = |p: f64| {
+        sorted
+            .get(((sorted.len().max(1) - 1) as f64 * p) as usize)
+            .copied()
+            .unwrap_or(0.0)
+    };
+    let (lo, hi) = (at(0.01), at(0.99));
+    let span = (hi - lo).max(1e-6);
+    let out = logs
+        .iter()
+        .map(|&l| {
+            let c = colorous::VIRIDIS.eval_continuous(((l - lo) / span).clamp(0.0, 1.0) as f64);
+            Vec3::new(c.r as f32, c.g as f32, c.b as f32) / 255.0
+        })
+        .map(|c| c.map(crate::color::srgb_to_linear))
+        .collect();
+    (out, Some((lo, hi)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn auto_exposure_maps_the_log_average_to_middle_grey() {
+        let colors = vec![Vec3::splat(1000.0); 16];
+        let (out, _) = display(
+            &colors,
+            &Display {
+                exposure: Exposure::Auto(0.0),
+                tone_map: ToneMap::Clip,
+            },
+        );
+        assert!(
+            (out[0] - Vec3::splat(0.18)).abs().max_element() < 1e-3,
+            "{}",
+            out[0]
+        );
+    }
+
+    #[test]
+    fn reinhard_keeps_hue_and_compresses_decades() {
+        let d = Display {
+            exposure: Exposure::Stops(0.0),
+            tone_map: ToneMap::Reinhard,
+        };
+        let c = Vec3::new(4e6, 2e6, 1e6);
+        let (out, _) = display(&[c], &d);
+        // Ratios between channels are kept (until the clip at 1).
+        assert!(out[0].max_element() <= 1.0);
+        let small = Vec3::new(0.04, 0.02, 0.01);
+        let (o, _) = display(&[small], &d);
+        assert!((o[0].x / o[0].y - 2.0).abs() < 1e-4 && (o[0].y / o[0].z - 2.0).abs() < 1e-4);
+    }
+
+    #[test]
+    fn gamut_mapping_keeps_luminance_and_removes_negatives() {
+        let c = Vec3::new(0.6, 0.3, -0.1);
+        let m = gamut_map(c);
+        assert!(m.min_element() >= 0.0);
+        assert!((luminance(m) - luminance(c)).abs() < 1e-6);
+        assert_eq!(gamut_map(Vec3::new(-1.0, -1.0, -1.0)), Vec3::ZERO);
+    }
+
+    #[test]
+    fn false_colour_spans_the_percentile_range() {
+        // 30 decades, 1e-15 to 1e14.
+        let colors: Vec<Vec3> = (0..30).map(|i| Vec3::splat(10f32.powi(i - 15))).collect();
+        let (out, range) = display(
+            &colors,
+            &Display {
+                exposure: Exposure::Stops(0.0),
+                tone_map: ToneMap::FalseColour,
+            },
+        );
+        let (lo, hi) = range.unwrap();
+        assert!(
+            (lo + 15.0).abs() < 0.01 && (hi - 13.0).abs() < 0.01,
+            "{lo} {hi}"
+        );
+        assert_ne!(out[0], out[29]);
+        assert!(out.iter().all(|c| c.is_finite() && c.min_element() >= 0.0));
+    }
+}
