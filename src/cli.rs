@@ -51,18 +51,8 @@ pub struct GalleryArgs {
     pub height: u32,
     #[arg(long, default_value_t = 16)]
     pub spp: u32,
-    /// Brightness × D⁴ (or D⁵ per wavelength with --doppler).
-    #[arg(long)]
-    pub headlight: bool,
-    /// The spectral Doppler colour shift.
-    #[arg(long)]
-    pub doppler: bool,
-    /// PNG exposure: stops or "auto".
-    #[arg(long, value_name = "EV|auto", allow_hyphen_values = true, value_parser = parse_exposure)]
-    pub exposure: Option<terrell::output::tonemap::Exposure>,
-    /// PNG tone curve.
-    #[arg(long, value_name = "CURVE")]
-    pub tone_map: Option<terrell::output::tonemap::ToneMap>,
+    #[command(flatten)]
+    pub look: LookArgs,
 }
 
 #[derive(Debug, Args, Default)]
@@ -97,6 +87,26 @@ pub struct RenderArgs {
     /// Vertical field of view in degrees, in the observer's frame.
     #[arg(long, value_name = "DEG")]
     pub fov: Option<f64>,
+    #[command(flatten)]
+    pub look: LookArgs,
+    /// Switch aberration off: the classical image, whatever the speed.
+    #[arg(long)]
+    pub no_aberration: bool,
+    /// No progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Brightness and colour: the effects that change them, and how the PNG shows them.
+#[derive(Debug, Args, Default)]
+pub struct LookArgs {
+    /// The headlight (searchlight) effect: brightness × D⁴ on an unshifted spectrum, or with
+    /// --doppler the exact D⁵ per wavelength.
+    #[arg(long)]
+    pub headlight: bool,
+    /// The Doppler colour shift, rendered spectrally: light seen at λ′ was emitted at D·λ′.
+    #[arg(long)]
+    pub doppler: bool,
     /// PNG exposure: stops (physical, for comparisons), or "auto" from the log-average
     /// luminance (the EXR stays linear).
     #[arg(long, value_name = "EV|auto", allow_hyphen_values = true, value_parser = parse_exposure)]
@@ -105,19 +115,19 @@ pub struct RenderArgs {
     /// (log luminance).
     #[arg(long, value_name = "CURVE")]
     pub tone_map: Option<terrell::output::tonemap::ToneMap>,
-    /// Switch aberration off: the classical image, whatever the speed.
-    #[arg(long)]
-    pub no_aberration: bool,
-    /// The headlight (searchlight) effect: brightness × D⁴ on an unshifted spectrum, or with
-    /// --doppler the exact D⁵ per wavelength.
-    #[arg(long)]
-    pub headlight: bool,
-    /// The Doppler colour shift, rendered spectrally: light seen at λ′ was emitted at D·λ′.
-    #[arg(long)]
-    pub doppler: bool,
-    /// No progress bar.
-    #[arg(short, long)]
-    pub quiet: bool,
+}
+
+impl LookArgs {
+    /// These choices as overrides of a scene.
+    pub fn overrides(&self) -> terrell::Overrides {
+        terrell::Overrides {
+            headlight: self.headlight.then_some(true),
+            doppler: self.doppler.then_some(true),
+            exposure: self.exposure,
+            tone_map: self.tone_map,
+            ..terrell::Overrides::default()
+        }
+    }
 }
 
 /// The observer's speed, replacing the scene's; at most one.

@@ -52,13 +52,10 @@ fn overrides(args: &RenderArgs) -> Overrides {
         spp: args.spp,
         seed: args.seed,
         fov_deg: args.fov,
-        exposure: args.exposure,
-        tone_map: args.tone_map,
         speed,
         direction: args.direction.map(glam::DVec3::from),
         aberration: args.no_aberration.then_some(false),
-        headlight: args.headlight.then_some(true),
-        doppler: args.doppler.then_some(true),
+        ..args.look.overrides()
     }
 }
 
@@ -128,11 +125,7 @@ fn gallery(args: &cli::GalleryArgs) -> Result<(), Error> {
             width: Some(args.width),
             height: Some(args.height),
             spp: Some(args.spp),
-            headlight: args.headlight.then_some(true),
-            doppler: args.doppler.then_some(true),
-            exposure: args.exposure,
-            tone_map: args.tone_map,
-            ..Overrides::default()
+            ..args.look.overrides()
         },
         out_dir: args.out.clone(),
         tag: args.tag.clone(),
