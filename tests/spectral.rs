@@ -217,9 +217,8 @@ fn d_to_the_fifth_stays_finite_up_to_rapidity_30() {
 #[test]
 fn spectral_path_at_rest_speed_matches_the_rgb_path() {
     // With D ≈ 1 everywhere (β = 1e-6) the spectral image is close to the RGB image. Not
-    // equal: spectra multiply per wavelength where RGB multiplies per channel (albedo × light),
-    // and the white is a 6504 K blackbody rather than D65 — a few ΔE2000; a wrong scale or
-    // channel would be tens.
+    // equal: spectra multiply per wavelength where RGB multiplies per channel (albedo × light)
+    // — measured p95 ΔE2000 0.38; a wrong scale, channel or white would be several to tens.
     let text = "[camera]\nposition = [0.0, 12.0, 60.0]\nlook_at = [0.0, 40.0, -200.0]\nwidth = 32\nheight = 18\n\
                 [observer]\nbeta = 1e-6\n[render]\nspp = 4\n\
                 [sky.gradient]\nzenith = [0.2, 0.3, 0.8]\nhorizon = [0.8, 0.8, 0.9]\nground = [0.2, 0.2, 0.2]\n\
@@ -239,7 +238,7 @@ fn spectral_path_at_rest_speed_matches_the_rgb_path() {
         })
         .collect();
     let p95 = percentile(errors, 0.95);
-    assert!(p95 < 5.0, "p95 ΔE2000 {p95}");
+    assert!(p95 < 1.0, "p95 ΔE2000 {p95}");
     let xyz_rgb = xyz_to_linear_srgb(DVec3::new(0.950_47, 1.0, 1.088_83));
     assert!((xyz_rgb - DVec3::ONE).abs().max_element() < 2e-3);
 }

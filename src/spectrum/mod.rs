@@ -9,6 +9,7 @@
 
 pub mod blackbody;
 pub mod cie;
+pub mod d65;
 mod packet;
 pub mod upsample;
 

@@ -12,13 +12,12 @@
 //!   extension alone by up to 23 at D = 1.5): RGB-described colours at |D−1| ≳ 0.05 are
 //!   illustrative; blackbodies are exact.
 //! - **Emitters** given in RGB (lights, skies, emission) become m·S_{rgb/m}(λ)·W(λ), m = 2·max
-//!   (as pbrt's RGBIlluminantSpectrum), where W is the sRGB white: a 6504 K blackbody
-//!   normalised to Y = 1 (CIE D65 is tabulated only to 780 nm; the blackbody is defined
-//!   everywhere). An RGB white (1, 1, 1) is then a 6504 K blackbody of luminance 1 — which
-//!   lies Δuv ≈ 0.003 off D65, so it renders about 4 % magenta of neutral (ΔE2000 ≈ 2). A
-//!   tabulated D65 extended by a blackbody would remove that; not done yet.
+//!   (as pbrt's RGBIlluminantSpectrum), where W is the sRGB white, CIE D65 normalised to
+//!   Y = 1. D65 is tabulated on 300–780 nm ([`super::d65`]); beyond, where Doppler-shifted
+//!   lookups land, it is continued by a 6504 K blackbody scaled to meet the table at either end
+//!   (physics.md §3.3: "use a blackbody, or extend D65 explicitly"). An RGB white (1, 1, 1) is
+//!   then D65 of luminance 1, and renders neutral.
 
-use super::blackbody::Blackbody;
 use super::{LAMBDA_MAX, LAMBDA_MIN};
 use glam::Vec3;
 use rgb2spec::RGB2Spec;
@@ -34,9 +33,29 @@ fn table() -> &'static RGB2Spec {
     })
 }
 
-fn white() -> &'static Blackbody {
-    static WHITE: OnceLock<Blackbody> = OnceLock::new();
-    WHITE.get_or_init(|| Blackbody::with_luminance(6504.0, 1.0))
+/// D65 at `lambda_nm` (relative, 100 at 560 nm), continued by scaled 6504 K blackbodies.
+fn d65_extended(lambda_nm: f64) -> f64 {
+    use super::blackbody::planck;
+    use super::d65::{D65, D65_LAMBDA_MIN, D65_STEP};
+    let (lo, step) = (D65_LAMBDA_MIN as f64, D65_STEP as f64);
+    let hi = lo + step * (D65.len() - 1) as f64;
+    if lambda_nm < lo {
+        D65[0] as f64 * planck(lambda_nm, 6504.0) / planck(lo, 6504.0)
+    } else if lambda_nm > hi {
+        D65[D65.len() - 1] as f64 * planck(lambda_nm, 6504.0) / planck(hi, 6504.0)
+    } else {
+        let x = (lambda_nm - lo) / step;
+        let i = (x as usize).min(D65.len() - 2);
+        let f = x - i as f64;
+        D65[i] as f64 * (1.0 - f) + D65[i + 1] as f64 * f
+    }
+}
+
+/// The white W(λ): D65 extended, normalised to Y = 1.
+fn white_exact(lambda_nm: f64) -> f64 {
+    static SCALE: OnceLock<f64> = OnceLock::new();
+    let scale = *SCALE.get_or_init(|| 1.0 / super::blackbody::xyz_of(d65_extended).y);
+    scale * d65_extended(lambda_nm)
 }
 
 /// A smooth reflectance spectrum in [0, 1].
@@ -94,9 +113,9 @@ impl Illuminant {
     }
 }
 
-/// W(λ), the sRGB white's spectrum (a 6504 K blackbody of luminance 1), per nm. Tabulated at
-/// 1 nm from 1 to 20 000 nm and interpolated linearly (relative error below 1e-5 where W is
-/// not negligible); Planck's law directly beyond.
+/// W(λ), the sRGB white's spectrum (D65 extended, luminance 1), per nm. Tabulated at 1 nm
+/// from 1 to 20 000 nm and interpolated linearly (exact on D65's 5 nm grid, relative error
+/// below 1e-5 on the blackbody continuations); computed directly beyond.
 #[inline]
 pub fn white_at(lambda_nm: f32) -> f32 {
     white_in(white_table(), lambda_nm)
@@ -109,7 +128,7 @@ pub fn white_table() -> &'static [f32] {
     static TABLE: OnceLock<Vec<f32>> = OnceLock::new();
     TABLE.get_or_init(|| {
         (0..=WHITE_N)
-            .map(|i| white().eval(i as f64) as f32)
+            .map(|i| white_exact(i as f64) as f32)
             .collect()
     })
 }
@@ -123,7 +142,7 @@ pub fn white_in(table: &[f32], lambda_nm: f32) -> f32 {
         let f = lambda_nm - i as f32;
         table[i] + (table[i + 1] - table[i]) * f
     } else {
-        white().eval(lambda_nm as f64) as f32
+        white_exact(lambda_nm as f64) as f32
     }
 }
 
@@ -143,7 +162,7 @@ mod tests {
     }
 
     /// Round trip: RGB → spectrum → XYZ → RGB, for reflectances under the white illuminant
-    /// and for emitters. The white is a 6504 K blackbody, not D65, hence the 7 % tolerance.
+    /// and for emitters, to the table's fitting accuracy.
     #[test]
     fn rgb_round_trips() {
         for rgb in [
@@ -153,7 +172,7 @@ mod tests {
             Vec3::new(0.2, 0.3, 0.9),
         ] {
             let r = Reflectance::from_rgb(rgb);
-            let xyz = xyz_of(|l| r.eval(l as f32) as f64 * white().eval(l));
+            let xyz = xyz_of(|l| r.eval(l as f32) as f64 * white_exact(l));
             let back = xyz_to_linear_srgb(xyz).as_vec3();
             assert!(
                 (back - rgb).abs().max_element() < 0.07 * rgb.max_element(),
@@ -172,11 +191,21 @@ mod tests {
     }
 
     #[test]
-    fn white_table_matches_planck() {
-        for l in [200.0f32, 360.5, 555.25, 830.0, 1234.5, 9999.9, 30_000.0] {
-            let exact = white().eval(l as f64);
+    fn white_is_d65_neutral_and_continuous() {
+        for l in [
+            200.0f32, 300.0, 360.0, 555.0, 780.0, 830.0, 1234.5, 9999.9, 30_000.0,
+        ] {
+            let exact = white_exact(l as f64);
             assert!((white_at(l) as f64 / exact - 1.0).abs() < 1e-5, "λ = {l}");
         }
+        // Continuous where the blackbody takes over.
+        for l in [300.0, 780.0] {
+            let (a, b) = (white_exact(l - 1e-6), white_exact(l + 1e-6));
+            assert!((a / b - 1.0).abs() < 1e-5, "jump at {l}");
+        }
+        // Luminance 1 and neutral in sRGB.
+        let rgb = xyz_to_linear_srgb(xyz_of(white_exact));
+        assert!((rgb - glam::DVec3::ONE).abs().max_element() < 5e-3, "{rgb}");
     }
 
     #[test]
