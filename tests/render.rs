@@ -177,8 +177,8 @@ fn every_built_in_scene_renders() {
         s.settings.spp = 1;
         let film = render(&s);
         assert!(film.color.iter().all(|c| c.is_finite()), "{name}");
-        let mean: f32 = film.color.iter().map(|c| c.y).sum::<f32>() / film.color.len() as f32;
-        assert!(mean > 0.01, "{name} renders black");
+        let max = film.color.iter().map(|c| c.y).fold(0.0, f32::max);
+        assert!(max > 0.01, "{name} renders black");
     }
 }
 

@@ -85,6 +85,16 @@ impl<'a> Integrator<'a> {
         self.transfer
     }
 
+    /// The camera map this render uses.
+    pub fn map(&self) -> CameraMap {
+        self.map
+    }
+
+    /// The observer's boost when it moves.
+    pub fn moving(&self) -> Option<Boost> {
+        self.moving
+    }
+
     /// Traces camera sample `s` along observer-frame direction `dir_obs` and adds what it sees
     /// to `sum`.
     #[inline]

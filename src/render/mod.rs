@@ -6,6 +6,7 @@ pub mod film;
 pub mod integrator;
 mod radiometry;
 pub mod sampler;
+mod stars;
 
 use crate::error::{Error, Result};
 use crate::scene::Scene;
@@ -77,6 +78,10 @@ pub fn render_into(scene: &Scene, film: &mut Film, progress: &(dyn Fn(usize, usi
         }
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
     });
+    drop(bands);
+    if !scene.stars.is_empty() && scene.settings.shading == crate::scene::Shading::Direct {
+        stars::splat(scene, &integrator, film);
+    }
 }
 
 /// Refuses images whose film would not fit in memory, before allocating anything.

@@ -8,6 +8,7 @@ pub const SCENES: &[(&str, &str)] = &[
     ("towers", include_str!("../../scenes/towers.toml")),
     ("hollow-cube", include_str!("../../scenes/hollow-cube.toml")),
     ("grid-flight", include_str!("../../scenes/grid-flight.toml")),
+    ("stars", include_str!("../../scenes/stars.toml")),
 ];
 
 /// The source of the embedded scene called `name`.

@@ -46,6 +46,11 @@ pub struct SceneFile {
     pub render: RenderFile,
     #[serde(default)]
     pub sky: SkyFile,
+    /// A star catalogue on the celestial sphere.
+    pub stars: Option<StarsFile>,
+    /// Single stars (added to the catalogue, if any).
+    #[serde(default)]
+    pub star: Vec<StarFile>,
     #[serde(default)]
     pub sun: Vec<SunFile>,
     #[serde(default)]
@@ -189,6 +194,30 @@ impl Default for SkyFile {
             radiance: Spanned::new(0..0, [Num(0.0); 3]),
         }
     }
+}
+
+/// `[stars]`: a star catalogue.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StarsFile {
+    /// `"builtin"` (default: 8,874 stars to V = 6.5) or a d3-celestial GeoJSON file.
+    pub catalogue: Option<Spanned<PathBuf>>,
+    /// Faintest V magnitude drawn (default 6.5).
+    pub magnitude_limit: Option<Spanned<Num>>,
+    /// Flux per nm at 550 nm of a V = 0 star, scene units (default 1).
+    pub brightness: Option<Spanned<Num>>,
+}
+
+/// `[[star]]`: one star.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StarFile {
+    pub ra_deg: Num,
+    pub dec_deg: Num,
+    /// V magnitude.
+    pub magnitude: Num,
+    /// B−V colour index (default 0.65, the Sun's).
+    pub bv: Option<Num>,
 }
 
 /// `[[sun]]`: a directional light.

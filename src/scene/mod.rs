@@ -12,6 +12,7 @@ pub mod light;
 pub mod material;
 pub mod procedural;
 pub mod sky;
+pub mod stars;
 mod validate;
 
 /// Limits that keep a render's memory bounded and its parameters meaningful.
@@ -97,6 +98,8 @@ pub struct Scene {
     pub world: World,
     pub lights: Vec<Light>,
     pub sky: Sky,
+    /// Point sources on the celestial sphere, splatted after the render.
+    pub stars: Vec<stars::Star>,
     /// Things that were accepted but skipped (e.g. non-triangle glTF primitives).
     pub warnings: Vec<String>,
 }

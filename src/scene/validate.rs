@@ -123,6 +123,7 @@ impl Validator<'_> {
         let settings = self.settings(&f.render)?;
         let sky = self.sky(&f.sky)?;
         let lights = self.lights(&f)?;
+        let stars = self.stars(&f)?;
         let (world, warnings) = self.world(&f)?;
         Ok(Scene {
             name: f.name.unwrap_or_else(|| default_name.to_owned()),
@@ -134,6 +135,7 @@ impl Validator<'_> {
             world,
             lights,
             sky,
+            stars,
             warnings,
         })
     }
@@ -375,6 +377,55 @@ impl Validator<'_> {
                 }
             }
         })
+    }
+
+    fn stars(&self, f: &SceneFile) -> Result<Vec<super::stars::Star>> {
+        use super::stars;
+        let (limit, brightness) = match &f.stars {
+            None => (6.5, 1.0),
+            Some(s) => (
+                match &s.magnitude_limit {
+                    None => 6.5,
+                    Some(m) => self.num_in(m, |x| x < 30.0, "magnitude_limit must be below 30")?,
+                },
+                match &s.brightness {
+                    None => 1.0,
+                    Some(b) => self.num_in(b, |x| x >= 0.0, "brightness must not be negative")?,
+                },
+            ),
+        };
+        let mut out = match &f.stars {
+            None => Vec::new(),
+            Some(s) => match &s.catalogue {
+                None => stars::builtin(limit, brightness),
+                Some(p) if p.get_ref().as_os_str() == "builtin" => {
+                    stars::builtin(limit, brightness)
+                }
+                Some(p) => {
+                    let path = self.path(p)?;
+                    let text = std::fs::read_to_string(&path).map_err(|e| {
+                        self.err(
+                            p.span(),
+                            format!("cannot read star catalogue {}: {e}", path.display()),
+                        )
+                    })?;
+                    stars::from_geojson(&text, limit, brightness).map_err(|e| {
+                        self.err(p.span(), format!("star catalogue {}: {e}", path.display()))
+                    })?
+                }
+            },
+        };
+        for s in &f.star {
+            let bv = s.bv.map_or(0.65, |b| b.0);
+            out.push(stars::Star::new(
+                s.ra_deg.0,
+                s.dec_deg.0,
+                s.magnitude.0,
+                bv,
+                brightness,
+            ));
+        }
+        Ok(out)
     }
 
     fn lights(&self, f: &SceneFile) -> Result<Vec<Light>> {
