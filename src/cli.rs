@@ -107,6 +107,10 @@ pub struct LookArgs {
     /// The Doppler colour shift, rendered spectrally: light seen at λ′ was emitted at D·λ′.
     #[arg(long)]
     pub doppler: bool,
+    /// How --doppler computes the shift: spectral (exact) or three-line-rgb (the shortcut of
+    /// real-time renderers, for comparison).
+    #[arg(long, value_name = "MODEL")]
+    pub doppler_model: Option<terrell::scene::DopplerModel>,
     /// PNG exposure: stops (physical, for comparisons), or "auto" from the log-average
     /// luminance (the EXR stays linear).
     #[arg(long, value_name = "EV|auto", allow_hyphen_values = true, value_parser = parse_exposure)]
@@ -123,6 +127,7 @@ impl LookArgs {
         terrell::Overrides {
             headlight: self.headlight.then_some(true),
             doppler: self.doppler.then_some(true),
+            doppler_model: self.doppler_model,
             exposure: self.exposure,
             tone_map: self.tone_map,
             ..terrell::Overrides::default()

@@ -31,6 +31,7 @@ pub struct Overrides {
     pub aberration: Option<bool>,
     pub headlight: Option<bool>,
     pub doppler: Option<bool>,
+    pub doppler_model: Option<crate::scene::DopplerModel>,
 }
 
 fn bad(option: &'static str, message: impl Into<String>) -> Error {
@@ -92,6 +93,9 @@ impl Overrides {
         }
         if let Some(h) = self.headlight {
             scene.effects.headlight = h;
+        }
+        if let Some(m) = self.doppler_model {
+            scene.effects.doppler_model = m;
         }
         if let Some(d) = self.doppler {
             if d && scene.effects.headlight_model == crate::scene::HeadlightModel::ThesisEq26 {

@@ -242,3 +242,28 @@ fn spectral_path_at_rest_speed_matches_the_rgb_path() {
     let xyz_rgb = xyz_to_linear_srgb(DVec3::new(0.950_47, 1.0, 1.088_83));
     assert!((xyz_rgb - DVec3::ONE).abs().max_element() < 2e-3);
 }
+
+#[test]
+fn three_line_rgb_shortcut_is_exact_only_at_rest() {
+    use terrell::render::integrator::three_line_rgb;
+    for rgb in [
+        Vec3::new(0.8, 0.2, 0.1),
+        Vec3::splat(0.5),
+        Vec3::new(0.1, 0.3, 0.9),
+    ] {
+        // (to the 4-digit sRGB matrices)
+        assert!((three_line_rgb(rgb, 1.0) - rgb).abs().max_element() < 1e-3);
+    }
+    // A white seen at D = 1.3: the exact spectral answer (D65 white, shifted) against the
+    // shortcut, which moves three lines and so tints white — the users' "white turns green or
+    // purple" complaint.
+    let white = terrell::spectrum::upsample::Illuminant::from_rgb(Vec3::ONE);
+    let d = 1.3f64;
+    let exact = xyz_of(|l| white.eval((d * l) as f32) as f64);
+    let shortcut = rgb_to_xyz(three_line_rgb(Vec3::ONE, d));
+    let e = delta_e(shortcut, exact, exact.y);
+    assert!(e > 5.0, "three-line white within ΔE {e} of the exact one");
+    // A line shifted out of 360–830 nm takes its whole channel with it.
+    let blue_gone = three_line_rgb(Vec3::new(0.0, 0.0, 1.0), 0.4);
+    assert!(blue_gone.abs().max_element() < 1e-3, "{blue_gone}");
+}

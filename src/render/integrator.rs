@@ -13,7 +13,7 @@ use super::radiometry::{Colour, Radiometry, Rgb, Spectral};
 use super::sampler::{Dimension, PixelSampler};
 use crate::accel::Hit;
 use crate::relativity::{Boost, ObserverDir, radiance};
-use crate::scene::{HeadlightModel, Scene, Shading};
+use crate::scene::{DopplerModel, HeadlightModel, Scene, Shading};
 use crate::spectrum::{self, Wavelengths};
 use glam::{Vec3, Vec3A};
 use obvhs::ray::Ray;
@@ -41,6 +41,30 @@ pub enum Transfer {
     /// The spectral path with `wavelengths` per sample: L′(λ′) = D⁵ L(Dλ′) with the headlight,
     /// or L(Dλ′) — the colour shift alone — without it (physics.md §2, §3.1).
     Spectral { wavelengths: u32, headlight: bool },
+    /// The three-line RGB shortcut (emulation): RGB × the matrix of [`three_line_rgb`], × D⁴
+    /// with the headlight.
+    ThreeLine { headlight: bool },
+}
+
+/// The "three-line RGB" Doppler shortcut of real-time renderers, emulated for comparison:
+/// each channel is a spectral line at a CIE RGB primary (700, 546.1, 435.8 nm) that moves to
+/// λ/D, so rgb′ = M⁻¹ L(D) L(1)⁻¹ M rgb with M = sRGB → XYZ and L(D) the colour-matching
+/// functions at the three shifted lines. Exact at D = 1, and wrong elsewhere: a line leaving
+/// 360–830 nm takes its channel to black, and real spectra are not lines.
+pub fn three_line_rgb(rgb: Vec3, d: f64) -> Vec3 {
+    use glam::DMat3;
+    const LINES: [f64; 3] = [700.0, 546.1, 435.8];
+    let l = |d: f64| {
+        let c = LINES.map(|l| spectrum::cmf((l / d) as f32).as_dvec3());
+        DMat3::from_cols(c[0], c[1], c[2])
+    };
+    let m = DMat3::from_cols(
+        glam::DVec3::new(0.412_4, 0.212_6, 0.019_3),
+        glam::DVec3::new(0.357_6, 0.715_2, 0.119_2),
+        glam::DVec3::new(0.180_5, 0.072_2, 0.950_5),
+    );
+    let xyz = l(d) * (l(1.0).inverse() * (m * rgb.as_dvec3()));
+    spectrum::xyz_to_linear_srgb(xyz).as_vec3()
 }
 
 /// Everything the per-sample code needs, derived once from the scene.
@@ -63,6 +87,9 @@ impl<'a> Integrator<'a> {
         let e = &scene.effects;
         let transfer = match (moving, e.doppler, e.headlight, e.headlight_model) {
             (None, ..) => Transfer::Unchanged,
+            (Some(_), true, headlight, _) if e.doppler_model == DopplerModel::ThreeLineRgb => {
+                Transfer::ThreeLine { headlight }
+            }
             (Some(_), true, headlight, _) => Transfer::Spectral {
                 wavelengths: scene.settings.wavelengths,
                 headlight,
@@ -128,6 +155,15 @@ impl<'a> Integrator<'a> {
                     wavelengths,
                     headlight,
                 } => self.spectral(wavelengths, headlight, doppler, &ray, hit, sampler, s),
+                Transfer::ThreeLine { headlight } => {
+                    let rgb = three_line_rgb(self.radiance(&Rgb, &ray, hit, sampler, s), doppler);
+                    let factor = if headlight {
+                        radiance::bolometric_factor(doppler)
+                    } else {
+                        1.0
+                    };
+                    (rgb * factor as f32).clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
+                }
             };
         }
         sum.doppler += doppler;

@@ -62,6 +62,10 @@ fn irradiance(star: &Star, transfer: Transfer, d: f64, gamma: f64) -> Vec3 {
         Transfer::Unchanged => rgb,
         Transfer::Bolometric => rgb * (d * d) as f32,
         Transfer::ThesisEq26 => rgb * (d * d / gamma) as f32,
+        Transfer::ThreeLine { headlight } => {
+            let k = if headlight { d * d } else { 1.0 };
+            super::integrator::three_line_rgb(rgb, d) * k as f32
+        }
         Transfer::Spectral { headlight, .. } => match star.flux {
             Emitter::Blackbody { spectrum, .. } => {
                 let k = if headlight {

@@ -113,7 +113,22 @@ pub struct EffectsFile {
     /// the thesis's formula, only to emulate it; not with the Doppler shift).
     pub headlight_model: Option<Spanned<HeadlightModel>>,
     pub doppler: Option<bool>,
+    /// `"spectral"` (default, exact) or `"three-line-rgb"` (the shortcut of other renderers,
+    /// only to compare with it).
+    pub doppler_model: Option<DopplerModel>,
     pub light_travel_time: Option<bool>,
+}
+
+/// How the Doppler colour shift is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum DopplerModel {
+    /// Spectra at λ = D·λ′, integrated against the CIE 1931 functions (exact).
+    #[default]
+    Spectral,
+    /// Each RGB channel taken as one spectral line (CIE RGB primaries 700, 546.1, 435.8 nm)
+    /// shifted to λ/D: what real-time renderers do; emulated for comparison only.
+    ThreeLineRgb,
 }
 
 /// The brightness law of the headlight effect.

@@ -33,7 +33,7 @@ use crate::camera::Camera;
 use crate::error::{Error, Result};
 use crate::geometry::World;
 use crate::relativity::Boost;
-pub use file::{HeadlightModel, Shading};
+pub use file::{DopplerModel, HeadlightModel, Shading};
 use light::Light;
 use sky::Sky;
 use std::path::Path;
@@ -53,6 +53,8 @@ pub struct Effects {
     pub headlight_model: HeadlightModel,
     /// The Doppler colour shift, computed spectrally: λ = D·λ′ (physics.md §3).
     pub doppler: bool,
+    /// How the shift is computed (the spectral ground truth, or an emulated shortcut).
+    pub doppler_model: DopplerModel,
     /// Light-travel time. For a static scene ray tracing already is exact (physics.md §5.4), so
     /// this only matters once objects move.
     pub light_travel_time: bool,
@@ -65,6 +67,7 @@ impl Default for Effects {
             headlight: false,
             headlight_model: HeadlightModel::Radiance,
             doppler: false,
+            doppler_model: DopplerModel::Spectral,
             light_travel_time: true,
         }
     }

@@ -247,6 +247,7 @@ impl Validator<'_> {
             headlight: e.headlight.unwrap_or(default.headlight),
             headlight_model,
             doppler,
+            doppler_model: e.doppler_model.unwrap_or_default(),
             light_travel_time: e.light_travel_time.unwrap_or(default.light_travel_time),
         })
     }
