@@ -104,9 +104,15 @@ pub struct LookArgs {
     /// --doppler the exact D⁵ per wavelength.
     #[arg(long)]
     pub headlight: bool,
+    /// Switch the headlight off even if the scene asks for it.
+    #[arg(long, conflicts_with = "headlight")]
+    pub no_headlight: bool,
     /// The Doppler colour shift, rendered spectrally: light seen at λ′ was emitted at D·λ′.
     #[arg(long)]
     pub doppler: bool,
+    /// Switch the Doppler shift off even if the scene asks for it.
+    #[arg(long, conflicts_with = "doppler")]
+    pub no_doppler: bool,
     /// How --doppler computes the shift: spectral (exact) or three-line-rgb (the shortcut of
     /// real-time renderers, for comparison).
     #[arg(long, value_name = "MODEL")]
@@ -125,14 +131,19 @@ impl LookArgs {
     /// These choices as overrides of a scene.
     pub fn overrides(&self) -> terrell::Overrides {
         terrell::Overrides {
-            headlight: self.headlight.then_some(true),
-            doppler: self.doppler.then_some(true),
+            headlight: flag(self.headlight, self.no_headlight),
+            doppler: flag(self.doppler, self.no_doppler),
             doppler_model: self.doppler_model,
             exposure: self.exposure,
             tone_map: self.tone_map,
             ..terrell::Overrides::default()
         }
     }
+}
+
+/// `--x` → Some(true), `--no-x` → Some(false), neither → the scene's own.
+fn flag(on: bool, off: bool) -> Option<bool> {
+    (on || off).then_some(on)
 }
 
 /// The observer's speed, replacing the scene's; at most one.
