@@ -29,8 +29,8 @@ fn boost() -> impl Strategy<Value = Boost> {
     ]
 }
 
-/// A unit direction relative to the boost's axis: anywhere, exactly along ±axis, or within
-/// 1e-9 rad of ±axis.
+/// A unit direction relative to the boost's axis: anywhere, exactly along ±axis, within
+/// 1e-9 rad of ±axis, or 1e-4 to 1e-2 rad from it.
 fn direction(axis: DVec3) -> impl Strategy<Value = DVec3> {
     let (u, v) = axis.any_orthonormal_pair();
     let around = move |sign: f64, tilt: f64, phi: f64| {
@@ -45,6 +45,9 @@ fn direction(axis: DVec3) -> impl Strategy<Value = DVec3> {
         Just(-axis),
         (0.0f64..1e-9, 0.0..std::f64::consts::TAU).prop_map(move |(t, p)| around(1.0, t, p)),
         (0.0f64..1e-9, 0.0..std::f64::consts::TAU).prop_map(move |(t, p)| around(-1.0, t, p)),
+        // Around 1e-3 rad, where `split` switches between one and two Gram–Schmidt passes.
+        (1e-4f64..1e-2, 0.0..std::f64::consts::TAU).prop_map(move |(t, p)| around(1.0, t, p)),
+        (1e-4f64..1e-2, 0.0..std::f64::consts::TAU).prop_map(move |(t, p)| around(-1.0, t, p)),
     ]
 }
 

@@ -273,15 +273,20 @@ impl HalfAngles {
 
 /// The axial component z = d·n, the transverse part d⊥ and |d⊥|² of `d` about unit `axis`.
 ///
-/// d⊥ is re-orthogonalised once (classical Gram–Schmidt twice): after one pass it keeps an
-/// axial residue of about ε·|d|, which is harmless for world → observer (d⊥ is divided by D)
-/// but is multiplied by D ≤ e^η in observer → world: with η = 17 and d exactly along a
-/// non-coordinate axis, one pass put 6e-9 of error into the axial component. Two passes leave
-/// ε·|d⊥| (Giraud et al. 2005, "twice is enough").
+/// After one Gram–Schmidt pass d⊥ keeps an axial residue of about ε·|d|. That is harmless for
+/// world → observer (d⊥ is divided by D) but observer → world multiplies d⊥ by D: with η = 17
+/// and d exactly along a non-coordinate axis, one pass left 6e-9 of error in the axial
+/// component (found by the property tests). Since D ≤ min(4/(e^η ρ²), 2e^η) ≤ 2√2/ρ, the
+/// residue costs at most 6e-13 while ρ² ≥ 1e-6; below that (within 1e-3 rad of the axis) a
+/// second pass removes it ("twice is enough", Giraud et al. 2005). The branch is rarely taken.
 #[inline]
 fn split(axis: DVec3, d: DVec3) -> (f64, DVec3, f64) {
     let z = d.dot(axis);
     let perp = d - axis * z;
+    let rho2 = perp.length_squared();
+    if rho2 >= 1e-6 {
+        return (z, perp, rho2);
+    }
     let perp = perp - axis * perp.dot(axis);
     (z, perp, perp.length_squared())
 }
