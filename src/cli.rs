@@ -22,9 +22,57 @@ pub enum Command {
     Render(Box<RenderArgs>),
     /// List the scenes built into the binary.
     Scenes,
+    /// Render a journey (the scene's [journey]) as a numbered frame sequence, resumably, and
+    /// encode it with ffmpeg when that is installed.
+    Animate(Box<AnimateArgs>),
     /// Render contact sheets: scenes at several speeds, each image and a 2-column sheet, into
     /// renders/gallery/ (the thesis-like scenes at β = 0, 0.5, 0.9, 0.99 by default).
     Gallery(Box<GalleryArgs>),
+}
+
+#[derive(Debug, Args)]
+pub struct AnimateArgs {
+    /// A scene file with a [journey], or the name of a built-in one.
+    pub scene: String,
+    /// Frames to render, e.g. 0..48 (end exclusive): split a run across machines; each frame
+    /// is the same as in a full run.
+    #[arg(long, value_name = "A..B", value_parser = parse_range)]
+    pub frames: Option<std::ops::Range<u32>>,
+    /// Output folder (default: renders/journeys/<scene name>).
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    /// Also write each frame's OpenEXR.
+    #[arg(long)]
+    pub exr: bool,
+    /// Render frames again even if their files exist.
+    #[arg(long)]
+    pub force: bool,
+    /// Also tile this many evenly spaced frames into DIR/sheet.png.
+    #[arg(long, value_name = "N")]
+    pub sheet: Option<u32>,
+    #[arg(long, value_name = "W")]
+    pub width: Option<u32>,
+    #[arg(long, value_name = "H")]
+    pub height: Option<u32>,
+    #[arg(long, value_name = "N")]
+    pub spp: Option<u32>,
+    #[command(flatten)]
+    pub look: LookArgs,
+    /// No progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+fn parse_range(s: &str) -> Result<std::ops::Range<u32>, String> {
+    let (a, b) = s
+        .split_once("..")
+        .ok_or_else(|| format!("expected A..B, found {s:?}"))?;
+    let num = |t: &str| {
+        t.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("{t:?} is not a frame number"))
+    };
+    Ok(num(a)?..num(b)?)
 }
 
 #[derive(Debug, Args)]

@@ -69,7 +69,7 @@ impl Gallery {
 }
 
 /// Tiles equally sized images two to a row.
-fn sheet(tiles: &[RgbImage]) -> RgbImage {
+pub fn sheet(tiles: &[RgbImage]) -> RgbImage {
     let (w, h) = tiles.first().map_or((1, 1), |t| t.dimensions());
     let rows = tiles.len().div_ceil(2) as u32;
     let mut sheet = RgbImage::new(2 * w, rows * h);

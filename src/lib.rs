@@ -29,6 +29,7 @@ pub mod color;
 pub mod error;
 pub mod gallery;
 pub mod geometry;
+pub mod journey;
 pub mod memory;
 pub mod output;
 pub mod overrides;

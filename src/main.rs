@@ -22,6 +22,7 @@ fn main() -> ExitCode {
     let result = match command {
         Command::Render(args) => render(&args),
         Command::Gallery(args) => gallery(&args),
+        Command::Animate(args) => animate(&args),
         Command::Scenes => {
             for (name, _) in terrell::scene::builtin::SCENES {
                 println!("{name}");
@@ -115,6 +116,93 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         );
         Ok(())
     })
+}
+
+fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
+    use terrell::journey::{self, FrameOutcome};
+    let mut scene = Scene::open(&args.scene)?;
+    Overrides {
+        width: args.width,
+        height: args.height,
+        spp: args.spp,
+        ..args.look.overrides()
+    }
+    .apply(&mut scene)?;
+    let frames = scene.journey.as_ref().map_or(0, |j| j.frames);
+    let range = args.frames.clone().unwrap_or(0..frames);
+    let dir = args
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("renders/journeys").join(&scene.name));
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(range.len() as u64).with_style(
+            ProgressStyle::with_template(
+                "{spinner} frames [{elapsed_precise}] {wide_bar} {pos}/{len} ETA {eta}",
+            )
+            .expect("a valid template"),
+        )
+    };
+    let outcomes = journey::animate(&mut scene, range, &dir, args.exr, args.force, &|_, _| {
+        bar.inc(1)
+    })?;
+    bar.finish_and_clear();
+    let rendered = outcomes
+        .iter()
+        .filter(|o| matches!(o, FrameOutcome::Rendered(_)))
+        .count();
+    eprintln!(
+        "{}: {} frames rendered, {} already there",
+        dir.display(),
+        rendered,
+        outcomes.len() - rendered
+    );
+    if let Some(n) = args.sheet {
+        eprintln!("{}", journey::contact_sheet(&dir, frames, n)?.display());
+    }
+    encode_video(&dir, &scene.name, frames);
+    Ok(())
+}
+
+/// Encodes `dir/frame_%04d.png` into `dir/NAME.mp4` with ffmpeg when it is installed and every
+/// frame exists; says so when it is not.
+fn encode_video(dir: &std::path::Path, name: &str, frames: u32) {
+    let all = (0..frames).all(|k| dir.join(format!("frame_{k:04}.png")).exists());
+    if !all {
+        eprintln!("not all {frames} frames exist yet: no video (render the rest, then run again)");
+        return;
+    }
+    let ffmpeg = std::process::Command::new("ffmpeg")
+        .arg("-version")
+        .output();
+    if !ffmpeg.is_ok_and(|o| o.status.success()) {
+        eprintln!(
+            "ffmpeg is not installed: the frames are in {} (install ffmpeg for {name}.mp4)",
+            dir.display()
+        );
+        return;
+    }
+    let video = dir.join(format!("{name}.mp4"));
+    let status = std::process::Command::new("ffmpeg")
+        .args(["-y", "-loglevel", "error", "-framerate", "24", "-i"])
+        .arg(dir.join("frame_%04d.png"))
+        .args([
+            "-vf",
+            "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+            "-c:v",
+            "libx264",
+            "-pix_fmt",
+            "yuv420p",
+            "-crf",
+            "18",
+        ])
+        .arg(&video)
+        .status();
+    match status {
+        Ok(s) if s.success() => eprintln!("{}", video.display()),
+        _ => eprintln!("ffmpeg failed to encode {}", video.display()),
+    }
 }
 
 fn gallery(args: &cli::GalleryArgs) -> Result<(), Error> {

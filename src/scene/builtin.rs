@@ -9,6 +9,14 @@ pub const SCENES: &[(&str, &str)] = &[
     ("hollow-cube", include_str!("../../scenes/hollow-cube.toml")),
     ("grid-flight", include_str!("../../scenes/grid-flight.toml")),
     ("stars", include_str!("../../scenes/stars.toml")),
+    (
+        "journey-towers",
+        include_str!("../../scenes/journey-towers.toml"),
+    ),
+    (
+        "journey-stars",
+        include_str!("../../scenes/journey-stars.toml"),
+    ),
 ];
 
 /// The source of the embedded scene called `name`.

@@ -46,6 +46,8 @@ pub struct SceneFile {
     pub render: RenderFile,
     #[serde(default)]
     pub sky: SkyFile,
+    /// A journey: the observer travels a path, and `terrell animate` renders its frames.
+    pub journey: Option<JourneyFile>,
     /// A star catalogue on the celestial sphere.
     pub stars: Option<StarsFile>,
     /// Single stars (added to the catalogue, if any).
@@ -209,6 +211,28 @@ impl Default for SkyFile {
             radiance: Spanned::new(0..0, [Num(0.0); 3]),
         }
     }
+}
+
+/// `[journey]`: constant proper acceleration from rest along a spline, up to a top speed.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JourneyFile {
+    /// Key positions the path passes through (a centripetal Catmull–Rom spline), world frame.
+    pub path: Spanned<Vec<Vec3>>,
+    /// Proper acceleration, scene units per s² (felt by the traveller).
+    pub acceleration: Spanned<Num>,
+    /// Top speed, at most one of these (default max_beta = 0.99); then the traveller coasts.
+    pub max_beta: Option<Spanned<Num>>,
+    pub max_gamma: Option<Spanned<Num>>,
+    pub max_rapidity: Option<Spanned<Num>>,
+    /// Number of frames (default 48).
+    pub frames: Option<Spanned<u64>>,
+    /// Time the frames span, s, in world or proper time as `spacing` says.
+    pub duration: Spanned<Num>,
+    /// `"world-time"` (default) or `"proper-time"`.
+    pub spacing: Option<crate::journey::Spacing>,
+    /// Look at this point instead of along the velocity.
+    pub look_at: Option<Vec3>,
 }
 
 /// `[stars]`: a star catalogue.

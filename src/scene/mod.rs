@@ -23,6 +23,8 @@ pub mod limits {
     pub const MAX_SPP: u64 = crate::render::sampler::MAX_SAMPLES as u64;
     /// Sky-light directions per camera sample (each uses one 2-D sampler dimension).
     pub const MAX_SKY_SAMPLES: u64 = 64;
+    /// Frames of a journey.
+    pub const MAX_FRAMES: u64 = 100_000;
     /// Wavelengths per spectral sample (physics.md §3.6: 32 give p95 ΔE2000 ≈ 0.2).
     pub const WAVELENGTHS: std::ops::RangeInclusive<u64> = 8..=64;
     /// Tessellation counts of procedural objects (a 1024-band sphere has 4 million triangles).
@@ -103,6 +105,8 @@ pub struct Scene {
     pub sky: Sky,
     /// Point sources on the celestial sphere, splatted after the render.
     pub stars: Vec<stars::Star>,
+    /// The journey `terrell animate` renders, if the scene has one.
+    pub journey: Option<crate::journey::Journey>,
     /// Things that were accepted but skipped (e.g. non-triangle glTF primitives).
     pub warnings: Vec<String>,
 }

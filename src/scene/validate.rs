@@ -124,6 +124,10 @@ impl Validator<'_> {
         let sky = self.sky(&f.sky)?;
         let lights = self.lights(&f)?;
         let stars = self.stars(&f)?;
+        let journey = match &f.journey {
+            None => None,
+            Some(j) => Some(self.journey(j, speed_of_light)?),
+        };
         let (world, warnings) = self.world(&f)?;
         Ok(Scene {
             name: f.name.unwrap_or_else(|| default_name.to_owned()),
@@ -136,7 +140,68 @@ impl Validator<'_> {
             lights,
             sky,
             stars,
+            journey,
             warnings,
+        })
+    }
+
+    fn journey(&self, j: &file::JourneyFile, c: f64) -> Result<crate::journey::Journey> {
+        use crate::journey::{Journey, Spacing, kinematics::Profile, path::Path};
+        let keys: Vec<DVec3> = j.path.get_ref().iter().map(dv3).collect();
+        let path = Path::through(&keys).ok_or_else(|| {
+            self.err(
+                j.path.span(),
+                "the path needs at least two key positions, consecutive ones distinct",
+            )
+        })?;
+        let acceleration = self.num_in(
+            &j.acceleration,
+            |x| x > 0.0,
+            "acceleration must be positive",
+        )?;
+        let tops = [
+            ("max_beta", &j.max_beta),
+            ("max_gamma", &j.max_gamma),
+            ("max_rapidity", &j.max_rapidity),
+        ];
+        let given: Vec<_> = tops
+            .iter()
+            .filter_map(|(k, v)| v.as_ref().map(|v| (*k, v)))
+            .collect();
+        let max_rapidity = match given.as_slice() {
+            [] => 0.99f64.atanh(),
+            [(key, v)] => {
+                let x = v.get_ref().0;
+                let b = match *key {
+                    "max_beta" => Boost::from_beta(DVec3::X, x),
+                    "max_gamma" => Boost::from_gamma(DVec3::X, x),
+                    _ => Boost::from_rapidity(DVec3::X, x),
+                };
+                let b = b.map_err(|e| self.err(v.span(), format!("journey.{key}: {e}")))?;
+                if b.rapidity() == 0.0 {
+                    return Err(self.err(v.span(), "the top speed must be above zero"));
+                }
+                b.rapidity()
+            }
+            [_, (b, v), ..] => {
+                return Err(self.err(
+                    v.span(),
+                    format!("give at most one top speed, found {b} too"),
+                ));
+            }
+        };
+        let duration = self.num_in(&j.duration, |x| x > 0.0, "duration must be positive")?;
+        Ok(Journey {
+            path,
+            profile: Profile {
+                acceleration,
+                max_rapidity,
+                speed_of_light: c,
+            },
+            frames: self.count(&j.frames, 48, 1..MAX_FRAMES + 1, "journey.frames")? as u32,
+            spacing: j.spacing.unwrap_or(Spacing::WorldTime),
+            duration,
+            look_at: j.look_at.as_ref().map(dv3),
         })
     }
 

@@ -1,0 +1,190 @@
+//! Journeys: the observer travels along a path, accelerating, and a frame is rendered at each
+//! of evenly spaced instants of world time or of the traveller's proper time.
+//!
+//! Each frame uses the observer's instantaneous comoving frame — position and 4-velocity at
+//! that event — which is exact for an accelerating observer (physics.md §5.5): the image at an
+//! event depends only on the light arriving there and on the camera's velocity there. The
+//! camera looks along the velocity (or at a fixed target) and moves along it.
+
+pub mod kinematics;
+pub mod path;
+
+use crate::camera::Camera;
+use crate::error::{Error, Result};
+use crate::output;
+use crate::relativity::Boost;
+use crate::scene::Scene;
+use glam::DVec3;
+use kinematics::{Instant, Profile};
+use path::Path;
+use std::ops::Range;
+use std::path::PathBuf;
+
+/// How frames are spaced in time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Spacing {
+    /// Evenly in world (scene-frame) time.
+    WorldTime,
+    /// Evenly in the traveller's proper time, dτ = dt/γ.
+    ProperTime,
+}
+
+/// A journey through the scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Journey {
+    pub path: Path,
+    pub profile: Profile,
+    pub frames: u32,
+    pub spacing: Spacing,
+    /// Time covered by the frames, s (world or proper, as `spacing` says).
+    pub duration: f64,
+    /// Where the camera looks; `None`: along the velocity.
+    pub look_at: Option<DVec3>,
+}
+
+/// The observer at one frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameState {
+    pub instant: Instant,
+    pub position: DVec3,
+    /// Unit direction of motion.
+    pub direction: DVec3,
+}
+
+impl Journey {
+    /// The instant of frame `k`: times k·duration/(frames − 1).
+    pub fn state(&self, k: u32) -> FrameState {
+        let time = if self.frames > 1 {
+            self.duration * k as f64 / (self.frames - 1) as f64
+        } else {
+            0.0
+        };
+        let instant = match self.spacing {
+            Spacing::WorldTime => self.profile.at_world_time(time),
+            Spacing::ProperTime => self.profile.at_proper_time(time),
+        };
+        let (position, direction) = self.path.at(instant.distance);
+        FrameState {
+            instant,
+            position,
+            direction,
+        }
+    }
+
+    /// Puts the scene's observer at frame `k`: position, orientation, velocity, and the seed
+    /// `base_seed + k`, so a frame renders the same alone as in a full run.
+    pub fn apply(&self, scene: &mut Scene, k: u32, base_seed: u64) {
+        let s = self.state(k);
+        scene.camera.position = s.position;
+        let target = self.look_at.unwrap_or(s.position + s.direction);
+        let up = if s.direction.y.abs() > 0.99 {
+            DVec3::Z
+        } else {
+            DVec3::Y
+        };
+        if let Some(m) = Camera::look_at(s.position, target, up) {
+            scene.camera.observer_from_camera = m;
+        }
+        scene.observer = if s.instant.rapidity > 0.0 {
+            Boost::from_rapidity(s.direction, s.instant.rapidity).unwrap_or(Boost::IDENTITY)
+        } else {
+            Boost::IDENTITY
+        };
+        scene.settings.seed = base_seed.wrapping_add(k as u64);
+    }
+}
+
+/// What one call of [`animate`] did with a frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FrameOutcome {
+    Rendered(PathBuf),
+    /// Already on disk (resumed runs skip finished frames).
+    Skipped(PathBuf),
+}
+
+/// Renders frames `range` of the scene's journey into `dir` as `frame_NNNN.png` (and `.exr`
+/// with `exr`), skipping frames whose files exist unless `force`. Frames are rendered one
+/// after the other, each in parallel; `done(k, outcome)` is called after each.
+pub fn animate(
+    scene: &mut Scene,
+    range: Range<u32>,
+    dir: &std::path::Path,
+    exr: bool,
+    force: bool,
+    done: &dyn Fn(u32, &FrameOutcome),
+) -> Result<Vec<FrameOutcome>> {
+    let journey = scene.journey.clone().ok_or_else(|| Error::Option {
+        option: "animate",
+        message: format!("the scene {:?} has no [journey] to animate", scene.name),
+    })?;
+    if range.end > journey.frames || range.start >= range.end {
+        return Err(Error::Option {
+            option: "--frames",
+            message: format!(
+                "must be a non-empty range within 0..{}, found {range:?}",
+                journey.frames
+            ),
+        });
+    }
+    let base_seed = scene.settings.seed;
+    let mut outcomes = Vec::new();
+    for k in range {
+        let png = dir.join(format!("frame_{k:04}.png"));
+        let exr_path = png.with_extension("exr");
+        let outcome = if !force && png.exists() && (!exr || exr_path.exists()) {
+            FrameOutcome::Skipped(png)
+        } else {
+            journey.apply(scene, k, base_seed);
+            let film = crate::render(scene, &|_, _| {})?;
+            output::write_png(&film, &scene.settings.display, &png)?;
+            if exr {
+                let mut meta = scene.metadata();
+                let s = journey.state(k);
+                meta.push(("frame".into(), k.to_string()));
+                meta.push((
+                    "journey.world_time".into(),
+                    format!("{:.17e}", s.instant.world_time),
+                ));
+                meta.push((
+                    "journey.proper_time".into(),
+                    format!("{:.17e}", s.instant.proper_time),
+                ));
+                output::write_exr(&film, &meta, &exr_path)?;
+            }
+            FrameOutcome::Rendered(png)
+        };
+        done(k, &outcome);
+        outcomes.push(outcome);
+    }
+    scene.settings.seed = base_seed;
+    Ok(outcomes)
+}
+
+/// Tiles `count` evenly spaced frames of `dir` (0 … frames − 1) into `dir/sheet.png`, two to a
+/// row, for looking at a journey at a glance.
+pub fn contact_sheet(dir: &std::path::Path, frames: u32, count: u32) -> Result<PathBuf> {
+    let count = count.clamp(1, frames.max(1));
+    let pick = |i: u32| {
+        if count > 1 {
+            i * (frames - 1) / (count - 1)
+        } else {
+            0
+        }
+    };
+    let mut tiles = Vec::new();
+    for i in 0..count {
+        let path = dir.join(format!("frame_{:04}.png", pick(i)));
+        let img = image::open(&path)
+            .map_err(|e| Error::file(&path, format!("cannot read the frame: {e}")))?;
+        tiles.push(img.to_rgb8());
+    }
+    let sheet = crate::gallery::sheet(&tiles);
+    let path = dir.join("sheet.png");
+    output::write_atomically(&path, |tmp| {
+        sheet
+            .save_with_format(tmp, image::ImageFormat::Png)
+            .map_err(|e| e.to_string())
+    })?;
+    Ok(path)
+}

@@ -1,0 +1,109 @@
+//! Journeys: a frame rendered alone equals the same frame of a full run, bit for bit; a run
+//! resumes by skipping finished frames; the frames follow hyperbolic motion.
+
+mod common;
+
+use terrell::journey::{FrameOutcome, animate};
+use terrell::{Overrides, Scene};
+
+fn small(name: &str) -> Scene {
+    let mut s = Scene::open(name).unwrap();
+    Overrides {
+        width: Some(48),
+        height: Some(27),
+        spp: Some(2),
+        ..Overrides::default()
+    }
+    .apply(&mut s)
+    .unwrap();
+    s
+}
+
+#[test]
+fn a_frame_alone_equals_the_frame_of_a_full_run_and_runs_resume() {
+    let dir = tempfile::tempdir().unwrap();
+    let (full, part) = (dir.path().join("full"), dir.path().join("part"));
+    let mut s = small("journey-towers");
+    let out = animate(&mut s, 0..6, &full, true, false, &|_, _| {}).unwrap();
+    assert!(out.iter().all(|o| matches!(o, FrameOutcome::Rendered(_))));
+    // Frames 3..5 alone, on a freshly loaded scene (as another machine would).
+    let mut t = small("journey-towers");
+    animate(&mut t, 3..5, &part, true, false, &|_, _| {}).unwrap();
+    for k in 3..5 {
+        let png = format!("frame_{k:04}.png");
+        let same =
+            std::fs::read(full.join(&png)).unwrap() == std::fs::read(part.join(&png)).unwrap();
+        assert!(same, "{png} differs");
+        // EXR headers keep attributes in a hash map, so compare what the file holds.
+        let exr = format!("frame_{k:04}.exr");
+        let (a, b) = (
+            terrell::output::read_layers(&full.join(&exr)).unwrap(),
+            terrell::output::read_layers(&part.join(&exr)).unwrap(),
+        );
+        assert!(
+            a.channels == b.channels && a.attributes == b.attributes,
+            "{exr} differs"
+        );
+    }
+    // Running again skips what exists and renders what is missing.
+    std::fs::remove_file(full.join("frame_0002.png")).unwrap();
+    let again = animate(&mut s, 0..6, &full, true, false, &|_, _| {}).unwrap();
+    let rendered: Vec<usize> = again
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| matches!(o, FrameOutcome::Rendered(_)))
+        .map(|(k, _)| k)
+        .collect();
+    assert_eq!(rendered, vec![2]);
+    // The frames differ from each other: the traveller moves and speeds up.
+    let differ = std::fs::read(full.join("frame_0000.png")).unwrap()
+        != std::fs::read(full.join("frame_0005.png")).unwrap();
+    assert!(differ, "the journey does not move");
+}
+
+#[test]
+fn frames_follow_hyperbolic_motion() {
+    let s = small("journey-stars");
+    let j = s.journey.as_ref().unwrap();
+    let (a, c) = (j.profile.acceleration, j.profile.speed_of_light);
+    let mut last_eta = -1.0;
+    for k in 0..j.frames {
+        let st = j.state(k);
+        // Proper-time spacing: frame k at τ = k·duration/(frames − 1).
+        let tau = j.duration * k as f64 / (j.frames - 1) as f64;
+        assert!((st.instant.proper_time - tau).abs() <= 1e-9 * tau.max(1.0));
+        // Rapidity grows linearly with proper time until γ = 100, then stays.
+        let expected = (a * tau / c).min(100f64.acosh());
+        assert!((st.instant.rapidity - expected).abs() < 1e-9, "frame {k}");
+        assert!(st.instant.rapidity >= last_eta);
+        last_eta = st.instant.rapidity;
+    }
+    // The last frames coast at γ = 100.
+    let mut scene = small("journey-stars");
+    j.clone().apply(&mut scene, j.frames - 1, 0);
+    assert!((scene.observer.gamma() / 100.0 - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn scenes_without_a_journey_and_bad_ranges_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut s = small("default");
+    let e = animate(&mut s, 0..2, dir.path(), false, false, &|_, _| {})
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no [journey]"), "{e}");
+    let mut j = small("journey-towers");
+    let e = animate(&mut j, 40..60, dir.path(), false, false, &|_, _| {})
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("--frames"), "{e}");
+    let bad = "[camera]\nposition = [0.0, 0.0, 0.0]\n[journey]\npath = [[0.0, 0.0, 0.0]]\nacceleration = 1.0\nduration = 1.0\n";
+    let e = Scene::from_toml(bad, "j.toml", "j", ".".as_ref())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("j.toml:4:8") && e.contains("two key positions"),
+        "{e}"
+    );
+}
