@@ -78,10 +78,14 @@ fn frames_follow_hyperbolic_motion() {
         assert!(st.instant.rapidity >= last_eta);
         last_eta = st.instant.rapidity;
     }
-    // The last frames coast at γ = 100.
+    // The last frames coast at γ = 100, 1e19 m out, still looking exactly along the motion
+    // (a view built as `position + direction` would have lost the direction to rounding).
     let mut scene = small("journey-stars");
     j.clone().apply(&mut scene, j.frames - 1, 0);
     assert!((scene.observer.gamma() / 100.0 - 1.0).abs() < 1e-9);
+    let st = j.state(j.frames - 1);
+    assert!(st.position.length() > 1e18);
+    assert!((-scene.camera.observer_from_camera.z_axis - st.direction).length() < 1e-12);
 }
 
 #[test]

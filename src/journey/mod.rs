@@ -77,13 +77,18 @@ impl Journey {
     pub fn apply(&self, scene: &mut Scene, k: u32, base_seed: u64) {
         let s = self.state(k);
         scene.camera.position = s.position;
-        let target = self.look_at.unwrap_or(s.position + s.direction);
-        let up = if s.direction.y.abs() > 0.99 {
+        // The view direction is built from directions, not from `position + direction`: far
+        // along a journey (1e17 m at γ = 100 under 1 g) adding a unit vector is lost to rounding.
+        let view = match self.look_at {
+            Some(target) => (target - s.position).try_normalize().unwrap_or(s.direction),
+            None => s.direction,
+        };
+        let up = if view.y.abs() > 0.99 {
             DVec3::Z
         } else {
             DVec3::Y
         };
-        if let Some(m) = Camera::look_at(s.position, target, up) {
+        if let Some(m) = Camera::look_at(DVec3::ZERO, view, up) {
             scene.camera.observer_from_camera = m;
         }
         scene.observer = if s.instant.rapidity > 0.0 {
