@@ -50,12 +50,8 @@ pub struct AnimateArgs {
     /// Also tile this many evenly spaced frames into DIR/sheet.png.
     #[arg(long, value_name = "N")]
     pub sheet: Option<u32>,
-    #[arg(long, value_name = "W")]
-    pub width: Option<u32>,
-    #[arg(long, value_name = "H")]
-    pub height: Option<u32>,
-    #[arg(long, value_name = "N")]
-    pub spp: Option<u32>,
+    #[command(flatten)]
+    pub size: SizeArgs,
     #[command(flatten)]
     pub look: LookArgs,
     /// No progress bar.
@@ -111,15 +107,8 @@ pub struct RenderArgs {
     /// Output path; OUT.png and OUT.exr are written (default: renders/<scene name>).
     #[arg(short, long, value_name = "OUT")]
     pub output: Option<PathBuf>,
-    /// Image width in pixels.
-    #[arg(long, value_name = "W")]
-    pub width: Option<u32>,
-    /// Image height in pixels.
-    #[arg(long, value_name = "H")]
-    pub height: Option<u32>,
-    /// Camera samples per pixel (anti-aliasing and soft sky light).
-    #[arg(long, value_name = "N")]
-    pub spp: Option<u32>,
+    #[command(flatten)]
+    pub size: SizeArgs,
     /// Worker threads (default: all cores). The image does not depend on it.
     #[arg(long, value_name = "T")]
     pub threads: Option<usize>,
@@ -143,6 +132,20 @@ pub struct RenderArgs {
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
+}
+
+/// Image size and samples, replacing the scene's.
+#[derive(Debug, Args, Default)]
+pub struct SizeArgs {
+    /// Image width in pixels.
+    #[arg(long, value_name = "W")]
+    pub width: Option<u32>,
+    /// Image height in pixels.
+    #[arg(long, value_name = "H")]
+    pub height: Option<u32>,
+    /// Camera samples per pixel (anti-aliasing and soft sky light).
+    #[arg(long, value_name = "N")]
+    pub spp: Option<u32>,
 }
 
 /// Brightness and colour: the effects that change them, and how the PNG shows them.

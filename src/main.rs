@@ -48,9 +48,9 @@ fn overrides(args: &RenderArgs) -> Overrides {
         .or(s.rapidity.map(Speed::Rapidity))
         .or(s.one_minus_beta.map(Speed::OneMinusBeta));
     Overrides {
-        width: args.width,
-        height: args.height,
-        spp: args.spp,
+        width: args.size.width,
+        height: args.size.height,
+        spp: args.size.spp,
         seed: args.seed,
         fov_deg: args.fov,
         speed,
@@ -122,9 +122,9 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
     use terrell::journey::{self, FrameOutcome};
     let mut scene = Scene::open(&args.scene)?;
     Overrides {
-        width: args.width,
-        height: args.height,
-        spp: args.spp,
+        width: args.size.width,
+        height: args.size.height,
+        spp: args.size.spp,
         ..args.look.overrides()
     }
     .apply(&mut scene)?;
