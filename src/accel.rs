@@ -40,9 +40,30 @@ impl Accel {
     }
 
     /// Builds with explicit obvhs parameters; `pre_split` must be off (slots must be a permutation).
+    ///
+    /// obvhs converts its binary BVH to the 8-wide one recursively, one stack frame per level;
+    /// degenerate input (many identical boxes) can make that tree as deep as it has leaves. The
+    /// build therefore runs on a thread with a large stack (reserved, not committed, memory).
     pub fn build_with(triangles: &[Triangle], mut params: BvhBuildParams) -> Self {
         params.pre_split = false;
-        let bvh = build_cwbvh_from_tris(triangles, params, &mut Duration::default());
+        const BUILD_STACK: usize = 1 << 30;
+        let build = || build_cwbvh_from_tris(triangles, params, &mut Duration::default());
+        // The builder's parallel parts keep using as many threads as the caller's pool has.
+        let threads = rayon::current_num_threads();
+        let bvh = std::thread::scope(|scope| {
+            std::thread::Builder::new()
+                .stack_size(BUILD_STACK)
+                .spawn_scoped(scope, || {
+                    match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+                        Ok(pool) => pool.install(build),
+                        Err(_) => build(),
+                    }
+                })
+                .ok()
+                .and_then(|h| h.join().ok())
+        });
+        // Spawning can only fail if the system cannot create a thread; build in place then.
+        let bvh = bvh.unwrap_or_else(build);
         let triangles = bvh
             .primitive_indices
             .iter()

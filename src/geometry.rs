@@ -169,6 +169,12 @@ impl WorldBuilder {
             } else {
                 [mesh.uvs[a], mesh.uvs[b], mesh.uvs[c]]
             };
+            // A triangle of zero area (in f32) can never be hit (obvhs rejects it), and many of
+            // them at one point give the BVH builder identical boxes to merge into a deep chain:
+            // leave them out.
+            if (v1 - v0).cross(v2 - v0) == Vec3A::ZERO {
+                continue;
+            }
             self.triangles.push(Triangle { v0, v1, v2 });
             self.attributes.push(TriangleAttributes {
                 normals,

@@ -224,7 +224,8 @@ fn degenerate_and_zero_area_triangles_render_correctly() {
         .replace(r#""byteLength": 36 }"#, r#""byteLength": 108 }"#);
     let bytes = glb(&json, &f32_bytes(&positions));
     let s = load_model("degenerate.glb", &bytes).unwrap();
-    assert_eq!(s.world.accel.len(), 3);
+    // The two zero-area triangles can never be hit and are left out of the BVH.
+    assert_eq!(s.world.accel.len(), 1);
     let film = common::render(&s);
     assert!(film.color.iter().all(|c| c.is_finite()));
     assert!(
