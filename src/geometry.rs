@@ -21,16 +21,6 @@ pub struct MeshData {
 }
 
 impl MeshData {
-    /// Appends another mesh (indices are rebased).
-    pub fn append(&mut self, other: &MeshData) {
-        let base = self.positions.len() as u32;
-        self.positions.extend_from_slice(&other.positions);
-        self.normals.extend_from_slice(&other.normals);
-        self.uvs.extend_from_slice(&other.uvs);
-        self.indices
-            .extend(other.indices.iter().map(|t| t.map(|i| i + base)));
-    }
-
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.indices.len()

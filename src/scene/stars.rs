@@ -112,17 +112,17 @@ pub fn from_geojson(
     Ok(stars)
 }
 
-/// The Sun-like flux of a V = 0 star at 550 nm, for reference: `brightness` per nm.
-pub fn flux_at_550(star: &Star) -> f64 {
-    match star.flux {
-        Emitter::Blackbody { spectrum, .. } => spectrum.eval(550.0),
-        Emitter::Rgb(_) => 0.0,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A star's flux per nm at 550 nm (`brightness · 10^(−0.4 V)` by construction).
+    fn flux_at_550(star: &Star) -> f64 {
+        match star.flux {
+            Emitter::Blackbody { spectrum, .. } => spectrum.eval(550.0),
+            Emitter::Rgb(_) => 0.0,
+        }
+    }
 
     #[test]
     fn catalogue_loads_and_is_sorted_by_brightness() {
