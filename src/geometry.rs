@@ -176,6 +176,15 @@ impl WorldBuilder {
         Ok(())
     }
 
+    /// The radius of the smallest sphere about `centre` holding every triangle added so far.
+    pub fn bounding_radius(&self, centre: glam::DVec3) -> f64 {
+        self.triangles
+            .iter()
+            .flat_map(|t| [t.v0, t.v1, t.v2])
+            .map(|v| (v.as_dvec3() - centre).length())
+            .fold(0.0, f64::max)
+    }
+
     /// Number of triangles added so far.
     pub fn triangle_count(&self) -> usize {
         self.triangles.len()

@@ -36,6 +36,7 @@ pub mod overrides;
 pub mod relativity;
 pub mod render;
 pub mod scene;
+pub mod spacetime;
 pub mod spectrum;
 
 pub use error::{Error, Result};

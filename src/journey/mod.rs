@@ -41,6 +41,8 @@ pub struct Journey {
     pub duration: f64,
     /// Where the camera looks; `None`: along the velocity.
     pub look_at: Option<DVec3>,
+    /// World time of the first frame, light-travel units (the scene's camera time).
+    pub start_time: f64,
 }
 
 /// The observer at one frame.
@@ -77,6 +79,8 @@ impl Journey {
     pub fn apply(&self, scene: &mut Scene, k: u32, base_seed: u64) {
         let s = self.state(k);
         scene.camera.position = s.position;
+        // The camera event's time, for moving objects (world time in light-travel units).
+        scene.camera_time = self.start_time + s.instant.world_time * self.profile.speed_of_light;
         // The view direction is built from directions, not from `position + direction`: far
         // along a journey (1e17 m at γ = 100 under 1 g) adding a unit vector is lost to rounding.
         let view = match self.look_at {

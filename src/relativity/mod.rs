@@ -1,9 +1,11 @@
 //! Special relativity as pure functions: no rendering knowledge lives here.
 //!
 //! Everything the renderer needs from relativity is in this module and is called from elsewhere:
-//! - [`Boost`]: the observer's (or, later, an object's) velocity, stored as unit axis + rapidity,
-//!   with the exact aberration of viewing directions in both directions and the Doppler factor
-//!   (physics.md §1.2–§1.4, §4.3);
+//! - [`Boost`]: the velocity of the observer or of a moving object, stored as unit axis +
+//!   rapidity, with the exact aberration of viewing directions in both directions and the
+//!   Doppler factor (physics.md §1.2–§1.4, §4.3);
+//! - [`lorentz`]: events and full 4×4 Lorentz transformations, which compose boosts with their
+//!   Thomas–Wigner rotation (physics.md §5.1–§5.2);
 //! - [`radiance`]: how radiance transforms between frames (physics.md §2).
 //!
 //! Directions carry their frame in their type ([`WorldDir`], [`ObserverDir`]) so that a camera
@@ -11,7 +13,9 @@
 
 mod boost;
 mod direction;
+pub mod lorentz;
 pub mod radiance;
 
 pub use boost::{Boost, MAX_RAPIDITY, SpeedError};
 pub use direction::{ObserverDir, WorldDir};
+pub use lorentz::{Event, Lorentz};

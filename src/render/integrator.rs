@@ -9,13 +9,13 @@
 
 use super::brdf::Surface;
 use super::film::PixelSum;
-use super::radiometry::{Colour, Radiometry, Rgb, Spectral};
+use super::radiometry::{Colour, Incoming, Radiometry, Rgb, Spectral};
 use super::sampler::{Dimension, PixelSampler};
-use crate::accel::Hit;
-use crate::relativity::{Boost, ObserverDir, radiance};
+use crate::relativity::{Boost, Event, ObserverDir, WorldDir, radiance};
 use crate::scene::{DopplerModel, HeadlightModel, Scene, Shading};
+use crate::spacetime::{Frame, Own, Spacetime, SpacetimeHit, offset_origin};
 use crate::spectrum::{self, Wavelengths};
-use glam::{Vec3, Vec3A};
+use glam::{DVec3, Vec3, Vec3A};
 use obvhs::ray::Ray;
 use std::f32::consts::TAU;
 
@@ -74,7 +74,11 @@ pub struct Integrator<'a> {
     /// The observer's boost when it moves (for D and the headlight), else `None`.
     moving: Option<Boost>,
     transfer: Transfer,
+    /// The RGB radiometry, showing brightness changes on moving surfaces with the headlight.
+    rgb: Rgb,
     origin: Vec3A,
+    /// The camera event in the world frame (time in light-travel units).
+    event: Event,
 }
 
 impl<'a> Integrator<'a> {
@@ -103,7 +107,14 @@ impl<'a> Integrator<'a> {
             map,
             moving,
             transfer,
+            rgb: Rgb {
+                headlight: matches!(
+                    transfer,
+                    Transfer::Bolometric | Transfer::ThreeLine { headlight: true }
+                ),
+            },
             origin: scene.camera.position.as_vec3a(),
+            event: Event::new(scene.camera_time, scene.camera.position),
         }
     }
 
@@ -122,12 +133,42 @@ impl<'a> Integrator<'a> {
         self.moving
     }
 
-    /// Traces camera sample `s` along observer-frame direction `dir_obs` and adds what it sees
-    /// to `sum`.
+    /// The spacetime view of the scene's geometry (static world and moving objects).
+    fn spacetime(&self) -> Spacetime<'a> {
+        Spacetime {
+            world: &self.scene.world,
+            movers: &self.scene.movers,
+        }
+    }
+
+    /// What the camera sees along world direction `dir_world`: the hit with the latest
+    /// emission time, in its own frame. Without moving objects this is the static BVH alone.
     #[inline]
-    pub fn sample(&self, dir_obs: ObserverDir, sampler: &PixelSampler, s: u32, sum: &mut PixelSum) {
-        // Observer frame → world frame (f64), and the Doppler factor of the light received.
-        let (dir_world, doppler) = match self.map {
+    pub fn trace(&self, dir_world: DVec3) -> Option<SpacetimeHit> {
+        if self.scene.movers.is_empty() {
+            let ray = Ray::new(self.origin, dir_world.as_vec3a(), 0.0, f32::INFINITY);
+            return self
+                .scene
+                .world
+                .accel
+                .closest_hit(ray)
+                .map(|hit| SpacetimeHit {
+                    frame: Frame::Static,
+                    hit,
+                    ray,
+                    mu: hit.t as f64,
+                    doppler: 1.0,
+                    time: self.event.t - hit.t as f64,
+                });
+        }
+        self.spacetime().closest(self.event, dir_world)
+    }
+
+    /// The observer-frame direction's world direction and the camera's Doppler factor
+    /// ν_camera/ν_world of the light arriving along it.
+    #[inline]
+    pub fn to_world(&self, dir_obs: ObserverDir) -> (DVec3, f64) {
+        match self.map {
             CameraMap::Classical => (
                 dir_obs.get(),
                 self.moving.map_or(1.0, |b| b.doppler_observer(dir_obs)),
@@ -136,27 +177,43 @@ impl<'a> Integrator<'a> {
                 let (w, d) = boost.observer_to_world(dir_obs);
                 (w.get(), d)
             }
+        }
+    }
+
+    /// Traces camera sample `s` along observer-frame direction `dir_obs` and adds what it sees
+    /// to `sum`.
+    #[inline]
+    pub fn sample(&self, dir_obs: ObserverDir, sampler: &PixelSampler, s: u32, sum: &mut PixelSum) {
+        // Observer frame → world frame (f64), and the Doppler factor of the light received.
+        let (dir_world, doppler_camera) = self.to_world(dir_obs);
+        let hit = self.trace(dir_world);
+        // ν_camera/ν_emitter: the camera's factor over the moving emitter's (physics.md §5.1).
+        let doppler = match hit {
+            Some(h) if h.frame != Frame::Static => doppler_camera / h.doppler,
+            _ => doppler_camera,
         };
-        let dir = dir_world.as_vec3a();
-        let ray = Ray::new(self.origin, dir, 0.0, f32::INFINITY);
-        let hit = self.scene.world.accel.closest_hit(ray);
+        let seen = Seen {
+            dir_world,
+            hit,
+            sampler,
+            s,
+        };
         if self.scene.settings.shading == Shading::Direct {
             sum.color += match self.transfer {
-                Transfer::Unchanged => self.radiance(&Rgb, &ray, hit, sampler, s),
+                Transfer::Unchanged => self.radiance(&self.rgb, &seen),
                 Transfer::Bolometric => {
-                    self.radiance(&Rgb, &ray, hit, sampler, s)
-                        * radiance::bolometric_factor(doppler) as f32
+                    self.radiance(&self.rgb, &seen) * radiance::bolometric_factor(doppler) as f32
                 }
                 Transfer::ThesisEq26 => {
                     let factor = doppler * doppler / self.scene.observer.gamma();
-                    self.radiance(&Rgb, &ray, hit, sampler, s) * factor as f32
+                    self.radiance(&self.rgb, &seen) * factor as f32
                 }
                 Transfer::Spectral {
                     wavelengths,
                     headlight,
-                } => self.spectral(wavelengths, headlight, doppler, &ray, hit, sampler, s),
+                } => self.spectral(wavelengths, headlight, doppler, &seen),
                 Transfer::ThreeLine { headlight } => {
-                    let rgb = three_line_rgb(self.radiance(&Rgb, &ray, hit, sampler, s), doppler);
+                    let rgb = three_line_rgb(self.radiance(&self.rgb, &seen), doppler);
                     let factor = if headlight {
                         radiance::bolometric_factor(doppler)
                     } else {
@@ -167,27 +224,17 @@ impl<'a> Integrator<'a> {
             };
         }
         sum.doppler += doppler;
-        sum.direction += Vec3::from(dir);
+        sum.direction += dir_world.as_vec3();
         if let Some(h) = hit {
-            sum.depth += h.t as f64;
+            sum.depth += h.mu;
             sum.hits += 1;
         }
     }
 
     /// The camera-frame spectrum of one sample, integrated to linear sRGB: a packet of
-    /// camera-frame wavelengths λ′, world-frame radiance at λ = D·λ′, times D⁵ (physics.md §3.1).
-    #[allow(clippy::too_many_arguments)]
-    fn spectral(
-        &self,
-        n: u32,
-        headlight: bool,
-        doppler: f64,
-        ray: &Ray,
-        hit: Option<Hit>,
-        sampler: &PixelSampler,
-        s: u32,
-    ) -> Vec3 {
-        let (u, _) = sampler.get_2d(s, Dimension::Wavelengths as u32);
+    /// camera-frame wavelengths λ′, source radiance at λ = D·λ′, times D⁵ (physics.md §3.1).
+    fn spectral(&self, n: u32, headlight: bool, doppler: f64, seen: &Seen) -> Vec3 {
+        let (u, _) = seen.sampler.get_2d(seen.s, Dimension::Wavelengths as u32);
         let camera = Wavelengths::uniform(n as usize, u);
         // Source wavelengths far beyond any spectrum's support are clamped to stay finite.
         let source = camera.scaled(doppler.clamp(1e-30, 1e30) as f32);
@@ -198,46 +245,45 @@ impl<'a> Integrator<'a> {
         } else {
             1.0
         };
-        let l = self.radiance(&Spectral::new(source, d5), ray, hit, sampler, s);
+        let l = self.radiance(&Spectral::new(source, d5, headlight), seen);
         let rgb = spectrum::xyz_to_linear_srgb(spectrum::xyz(&l, &camera, 1.0));
         rgb.as_vec3()
             .clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
     }
 
-    /// World-frame radiance arriving along `ray`: the sky, or what leaves the surface it hits.
+    /// Radiance arriving along the camera ray, in the frame of what it hits: the world's sky,
+    /// or what leaves the surface (in the surface's rest frame).
     #[inline]
-    fn radiance<R: Radiometry>(
-        &self,
-        r: &R,
-        ray: &Ray,
-        hit: Option<Hit>,
-        sampler: &PixelSampler,
-        s: u32,
-    ) -> R::C {
-        match hit {
-            None => r.emitter(&self.scene.sky.emitter(ray.direction.into())),
-            Some(h) => self.shade(r, ray, &h, sampler, s),
+    fn radiance<R: Radiometry>(&self, r: &R, seen: &Seen) -> R::C {
+        match &seen.hit {
+            None => r.emitter(&self.scene.sky.emitter(seen.dir_world.as_vec3().into())),
+            Some(h) => self.shade(r, seen, h),
         }
     }
 
-    /// World-frame radiance leaving the hit point toward the camera: emission, sun and point
-    /// lights with shadow rays, and sky light from cosine-weighted directions with occlusion.
-    fn shade<R: Radiometry>(
-        &self,
-        r: &R,
-        ray: &Ray,
-        hit: &Hit,
-        sampler: &PixelSampler,
-        s: u32,
-    ) -> R::C {
-        let world = &self.scene.world;
+    /// Radiance leaving the hit point toward the camera, in the surface's rest frame:
+    /// emission, sun and point lights with shadow rays, and sky light from cosine-weighted
+    /// directions with occlusion. On a moving surface every world-frame light is seen with
+    /// its direction aberrated, its flux scaled and its spectrum shifted (physics.md §5.3),
+    /// and shadow rays are null rays through the moving occluders too.
+    fn shade<R: Radiometry>(&self, r: &R, seen: &Seen, h: &SpacetimeHit) -> R::C {
+        let spacetime = self.spacetime();
+        let moving = spacetime.piece(h.frame);
+        let world = moving.map_or(&self.scene.world, |(m, _)| &m.world);
+        let (ray, hit) = (&h.ray, &h.hit);
         let attr = &world.attributes[hit.slot as usize];
         let material = &world.materials[attr.material as usize];
         let dir = ray.direction;
         let bary = world.accel.barycentric(hit.slot, ray);
         let (u, v) = (bary.x, bary.y);
         let w = 1.0 - u - v;
-        let p = self.origin + dir * hit.t;
+        // The hit point in its own frame, and the emission event in the world frame.
+        let p = ray.origin + dir * hit.t;
+        let event = self.event.back_along(seen.dir_world, h.mu);
+        let p_world = match moving {
+            None => p,
+            Some(_) => event.x.as_vec3a(),
+        };
         let wo = -dir;
         // Surfaces are double-sided: face both normals toward the viewer.
         let mut n_geo = world.accel.geometric_normal(hit.slot).normalize_or_zero();
@@ -252,21 +298,50 @@ impl<'a> Integrator<'a> {
         let uv = attr.uvs[0] * w + attr.uvs[1] * u + attr.uvs[2] * v;
         let surface = Surface {
             normal: n.into(),
-            albedo: material.albedo_at(uv, &world.textures),
+            albedo: material.albedo_at(uv, &world.textures, h.time),
             roughness: material.roughness,
             specular: material.specular,
         };
         let albedo = r.reflectance(surface.albedo);
-        // Offset shadow-ray origins off the surface, relative to the f32 precision at p.
-        let eps = 2e-5 * (1.0 + p.abs().max_element());
-        let p_off = p + n_geo * eps;
+        let p_off = offset_origin(p, n_geo);
+        // A world-frame direction toward a light, in this surface's frame, with the frequency
+        // ratio ν_surface/ν_world of the light arriving from it (physics.md §5.3).
+        let to_local = |wi_world: Vec3A| match moving {
+            None => (wi_world, 1.0),
+            Some((_, piece)) => {
+                let (d, ratio) = piece
+                    .boost
+                    .world_to_observer(WorldDir::new_unchecked(wi_world.as_dvec3().normalize()));
+                (d.get().as_vec3a(), ratio)
+            }
+        };
+        // Shadow test along local direction `wi` (world `wi_world`) within world distance
+        // `tmax` (world frame) — rest-frame distances are `tmax`·ratio.
+        let blocked = |wi: Vec3A, wi_world: Vec3A, ratio: f64, tmax: f32| {
+            let own = match h.frame {
+                Frame::Static => None,
+                Frame::Moving { mover, .. } => Some(Own {
+                    mover,
+                    ray: Ray::new(p_off, wi, 0.0, (tmax as f64 * ratio) as f32),
+                }),
+            };
+            let static_origin = if own.is_some() { p_world } else { p_off };
+            spacetime.occluded(
+                event,
+                wi_world.as_dvec3(),
+                tmax as f64,
+                Ray::new(static_origin, wi_world, 0.0, tmax),
+                own,
+            )
+        };
 
         let mut radiance = r.emission(material.emission);
         for light in &self.scene.lights {
-            let Some(inc) = light.incidence(p.into()) else {
+            let Some(inc) = light.incidence(p_world.into()) else {
                 continue;
             };
-            let wi = Vec3A::from(inc.to_light);
+            let wi_world = Vec3A::from(inc.to_light);
+            let (wi, ratio) = to_local(wi_world);
             let cos = n.dot(wi);
             if cos <= 0.0 || n_geo.dot(wi) <= 0.0 {
                 continue;
@@ -276,10 +351,17 @@ impl<'a> Integrator<'a> {
             } else {
                 f32::INFINITY
             };
-            if !world.accel.occluded(Ray::new(p_off, wi, 0.0, tmax)) {
+            if !blocked(wi, wi_world, ratio, tmax) {
                 let (diffuse, specular) = surface.lobes(wo.into(), wi.into());
                 let f = albedo * diffuse + r.grey(specular);
-                radiance += f * r.emitter(&inc.emitter) * (inc.attenuation * cos);
+                let e = match moving {
+                    None => r.emitter(&inc.emitter),
+                    Some(_) => {
+                        let (rl, factor) = r.incoming(ratio, Incoming::Flux);
+                        rl.emitter(&inc.emitter) * factor
+                    }
+                };
+                radiance += f * e * (inc.attenuation * cos);
             }
         }
 
@@ -289,7 +371,7 @@ impl<'a> Integrator<'a> {
             let (t, b) = orthonormal_basis(n);
             let mut sky = R::C::ZERO;
             for j in 0..k {
-                let (u1, u2) = sampler.get_2d(s, Dimension::SkyLight as u32 + j);
+                let (u1, u2) = seen.sampler.get_2d(seen.s, Dimension::SkyLight as u32 + j);
                 let r1 = u1.sqrt();
                 let phi = TAU * u2;
                 let wi =
@@ -297,17 +379,36 @@ impl<'a> Integrator<'a> {
                 if n_geo.dot(wi) <= 0.0 {
                     continue;
                 }
-                if !world
-                    .accel
-                    .occluded(Ray::new(p_off, wi, 0.0, f32::INFINITY))
-                {
-                    sky += r.emitter(&self.scene.sky.emitter(wi.into()));
+                match moving {
+                    None => {
+                        if !blocked(wi, wi, 1.0, f32::INFINITY) {
+                            sky += r.emitter(&self.scene.sky.emitter(wi.into()));
+                        }
+                    }
+                    Some((_, piece)) => {
+                        // The sky direction in the world, and ν_surface/ν_world for its light.
+                        let local = ObserverDir::new_unchecked(wi.as_dvec3().normalize());
+                        let (world_dir, ratio) = piece.boost.observer_to_world(local);
+                        let wi_world = world_dir.get().as_vec3a();
+                        if !blocked(wi, wi_world, ratio, f32::INFINITY) {
+                            let (rl, factor) = r.incoming(ratio, Incoming::Radiance);
+                            sky += rl.emitter(&self.scene.sky.emitter(wi_world.into())) * factor;
+                        }
+                    }
                 }
             }
             radiance += albedo * sky * (1.0 / k as f32);
         }
         radiance
     }
+}
+
+/// One camera sample's ray and what it hit, for shading.
+struct Seen<'s> {
+    dir_world: DVec3,
+    hit: Option<SpacetimeHit>,
+    sampler: &'s PixelSampler,
+    s: u32,
 }
 
 /// Two unit tangents completing `n` to an orthonormal basis (Duff et al. 2017, "Building an

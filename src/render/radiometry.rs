@@ -36,6 +36,14 @@ pub trait Radiometry {
     fn grey(&self, v: f32) -> Self::C;
     /// A blackbody emitter, whose linear sRGB at rest is `rgb`.
     fn blackbody(&self, b: &Blackbody, rgb: Vec3) -> Self::C;
+    /// The radiometry for light that reaches a *moving* surface from a source at rest in the
+    /// world, whose light the surface receives with frequency ratio `d` = ν_surface/ν_world,
+    /// and a brightness factor for the caller to apply (physics.md §5.3): spectra are evaluated
+    /// at wavelengths d·λ and scaled by d³ (the flux of a point or distant source) or d⁵
+    /// (radiance); in RGB the bolometric d² or d⁴ when the headlight is on.
+    fn incoming(&self, d: f64, law: Incoming) -> (Self, f32)
+    where
+        Self: Sized;
     /// Any emitter the scene describes: RGB, or a blackbody with its RGB.
     #[inline]
     fn emitter(&self, e: &Emitter) -> Self::C {
@@ -46,8 +54,30 @@ pub trait Radiometry {
     }
 }
 
-/// Linear RGB: every conversion is the identity.
-pub struct Rgb;
+/// How light from a world-frame source reaches a moving surface (physics.md §5.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Incoming {
+    /// A point source or the sun: flux, F′_λ(λ′) = d³ F_λ(dλ′), bolometric d².
+    Flux,
+    /// An extended source (the sky): radiance, L′_λ(λ′) = d⁵ L_λ(dλ′), bolometric d⁴.
+    Radiance,
+}
+
+impl Incoming {
+    /// The exponent of d on spectral values (per unit wavelength).
+    fn spectral_power(self) -> i32 {
+        match self {
+            Incoming::Flux => 3,
+            Incoming::Radiance => 5,
+        }
+    }
+}
+
+/// Linear RGB: every conversion is the identity. `headlight` says whether brightness changes
+/// between frames are shown (bolometrically), which matters only for moving surfaces.
+pub struct Rgb {
+    pub headlight: bool,
+}
 
 impl Radiometry for Rgb {
     type C = Vec3;
@@ -67,22 +97,37 @@ impl Radiometry for Rgb {
     fn blackbody(&self, _: &Blackbody, rgb: Vec3) -> Vec3 {
         rgb
     }
+    fn incoming(&self, d: f64, law: Incoming) -> (Self, f32) {
+        let factor = if self.headlight {
+            d.powi(law.spectral_power() - 1).min(f32::MAX as f64) as f32
+        } else {
+            1.0
+        };
+        (
+            Rgb {
+                headlight: self.headlight,
+            },
+            factor,
+        )
+    }
 }
 
 /// Spectra at the source-frame wavelengths of one camera sample, with every emitter
 /// pre-multiplied by `scale` (D⁵ for the headlight) in f64 before it is narrowed to f32: a
 /// 2.7 K background seen at D = 1e13 emits 1e-50 per nm at λ = D·λ′, which f32 cannot hold,
 /// but D⁵ times it (1e16) it can. Radiance is linear in the emitters, so this equals scaling
-/// the result.
+/// the result. `headlight` says whether brightness changes between frames are applied (for
+/// light reaching moving surfaces, see [`Radiometry::incoming`]).
 pub struct Spectral {
     source: Wavelengths,
     /// The sRGB white W(λ) at those wavelengths, times `scale`, shared by every RGB emitter.
     white: Sampled,
     scale: f64,
+    headlight: bool,
 }
 
 impl Spectral {
-    pub fn new(source: Wavelengths, scale: f64) -> Self {
+    pub fn new(source: Wavelengths, scale: f64, headlight: bool) -> Self {
         let table = white_table();
         let white = Sampled::from_fn(&source, |l| {
             (white_in(table, l) as f64 * scale).min(f32::MAX as f64) as f32
@@ -91,6 +136,7 @@ impl Spectral {
             source,
             white,
             scale,
+            headlight,
         }
     }
 }
@@ -119,5 +165,19 @@ impl Radiometry for Spectral {
         Sampled::from_fn(&self.source, |l| {
             (b.eval(l as f64) * self.scale).min(f32::MAX as f64) as f32
         })
+    }
+    fn incoming(&self, d: f64, law: Incoming) -> (Self, f32) {
+        // Wavelengths far beyond any spectrum's support are clamped to stay finite; the power
+        // of d goes through logarithms so that it cannot overflow (as for D⁵ at the camera).
+        let d = d.clamp(1e-30, 1e30);
+        let scale = if self.headlight {
+            (law.spectral_power() as f64 * d.ln() + self.scale.ln())
+                .min(700.0)
+                .exp()
+        } else {
+            self.scale
+        };
+        let source = self.source.scaled(d as f32);
+        (Spectral::new(source, scale, self.headlight), 1.0)
     }
 }

@@ -13,14 +13,12 @@ use crate::scene::stars::Star;
 use crate::spectrum::blackbody::xyz_of;
 use crate::spectrum::xyz_to_linear_srgb;
 use glam::Vec3;
-use obvhs::ray::Ray;
 
 /// Adds every visible star of the scene to `film.color`.
 pub fn splat(scene: &Scene, integrator: &Integrator, film: &mut Film) {
     let cam = &scene.camera;
     // Side of a pixel on the image plane at unit distance.
     let pixel = 2.0 * cam.tan_half_fov / cam.height as f64;
-    let origin = cam.position.as_vec3a();
     let (w, h) = (cam.width as f64, cam.height as f64);
     for star in &scene.stars {
         let world = WorldDir::new_unchecked(star.direction);
@@ -38,9 +36,9 @@ pub fn splat(scene: &Scene, integrator: &Integrator, film: &mut Film) {
         if !(px > -1.0 && py > -1.0 && px < w + 1.0 && py < h + 1.0) {
             continue;
         }
-        // Hidden behind the static scene? (The star is at infinity along the world direction.)
-        let ray = Ray::new(origin, star.direction.as_vec3a(), 0.0, f32::INFINITY);
-        if scene.world.accel.occluded(ray) {
+        // Hidden behind the scene, static or moving? (The star is at infinity along the world
+        // direction.)
+        if integrator.trace(star.direction).is_some() {
             continue;
         }
         let irradiance = irradiance(star, integrator.transfer(), doppler, scene.observer.gamma());

@@ -70,6 +70,8 @@ pub struct SceneFile {
     #[serde(default)]
     pub cuboid: Vec<Spanned<CuboidFile>>,
     #[serde(default)]
+    pub clock: Vec<Spanned<ClockFile>>,
+    #[serde(default)]
     pub gltf: Vec<Spanned<GltfFile>>,
 }
 
@@ -88,6 +90,9 @@ pub struct CameraFile {
     pub fov_deg: Option<Spanned<Num>>,
     pub width: Option<Spanned<u64>>,
     pub height: Option<Spanned<u64>>,
+    /// World time of the image, s (default 0): when moving objects are where they are seen
+    /// from (the camera event is (time, position)).
+    pub time: Option<Num>,
 }
 
 /// `[observer]`: how the observer (the camera) moves relative to the world frame.
@@ -103,6 +108,28 @@ pub struct ObserverFile {
     pub one_minus_beta: Option<Spanned<Num>>,
     /// Speed in scene units per second; needs `speed_of_light` to mean anything.
     pub speed: Option<Spanned<Num>>,
+}
+
+/// `motion` of an object: a constant velocity (one speed and a direction, with `start`), or
+/// `keyframes`. The object's file position is its *anchor*; its shape is its rest shape.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionFile {
+    /// Direction of motion, world frame (required with a speed).
+    pub direction: Option<Spanned<Vec3>>,
+    pub beta: Option<Spanned<Num>>,
+    pub gamma: Option<Spanned<Num>>,
+    pub rapidity: Option<Spanned<Num>>,
+    pub one_minus_beta: Option<Spanned<Num>>,
+    /// Speed in scene units per second.
+    pub speed: Option<Spanned<Num>>,
+    /// World time, s, at which the anchor is at the object's file position (default 0); the
+    /// object's clocks read 0 there.
+    pub start: Option<Num>,
+    /// `[[t, x, y, z], ...]`: world times (s, increasing) and anchor positions, joined by
+    /// straight inertial pieces (each slower than light); at rest before the first and after
+    /// the last. Exclusive with a speed.
+    pub keyframes: Option<Spanned<Vec<[Num; 4]>>>,
 }
 
 /// `[effects]`: which relativistic effects to simulate.
@@ -332,6 +359,8 @@ macro_rules! object_file {
             pub transform: TransformFile,
             #[serde(default)]
             pub material: MaterialFile,
+            /// How the object moves (default: at rest in the world frame).
+            pub motion: Option<Spanned<MotionFile>>,
             $($(#[$fdoc])* pub $field: $ty,)*
         }
     };
@@ -382,6 +411,18 @@ object_file!(
     }
 );
 object_file!(
+    /// `[[clock]]`: a clock face (a disc facing +Z before the transform) whose hand turns once
+    /// per `period` of the clock's own time, seen at the time its light left it.
+    ClockFile {
+        /// Face radius (default 1).
+        radius: Option<Spanned<Num>>,
+        /// Seconds per turn of the hand (default 12).
+        period: Option<Spanned<Num>>,
+        /// Colour of the hand and hour marks, linear RGB (default near black).
+        hand: Option<Spanned<Vec3>>,
+    }
+);
+object_file!(
     /// `[[cuboid]]`: an axis-aligned box centred on the origin (before the transform).
     CuboidFile {
         size: Spanned<Vec3>,
@@ -396,4 +437,6 @@ pub struct GltfFile {
     pub path: Spanned<PathBuf>,
     #[serde(default)]
     pub transform: TransformFile,
+    /// How the model moves (default: at rest in the world frame).
+    pub motion: Option<Spanned<MotionFile>>,
 }

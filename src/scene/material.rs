@@ -27,6 +27,36 @@ pub enum Albedo {
         factor: Vec3,
         texture: u32,
     },
+    /// A clock face on the unit disc of texture coordinates (centre 0, 12 o'clock at +v): a
+    /// hand of colour `hand` on `face`, turning once per `period` of the surface's own time
+    /// (light-travel units, c = 1), plus twelve hour marks. Evaluated at the emission event,
+    /// so a clock seen in motion shows its retarded, Doppler-rated time (physics.md §5.1).
+    Clock {
+        period: f64,
+        face: Vec3,
+        hand: Vec3,
+    },
+}
+
+/// Where the hand of a [`Albedo::Clock`] points at `time`: the clockwise angle from 12
+/// o'clock, in radians in [0, 2π).
+pub fn clock_hand_angle(time: f64, period: f64) -> f64 {
+    std::f64::consts::TAU * (time / period).rem_euclid(1.0)
+}
+
+/// Whether texture point `uv` of a clock face is on the hand (at `angle`) or an hour mark.
+fn on_clock_mark(uv: Vec2, angle: f64) -> bool {
+    let (s, c) = angle.sin_cos();
+    let along = uv.x * s as f32 + uv.y * c as f32;
+    let across = uv.x * c as f32 - uv.y * s as f32;
+    if (-0.1..0.8).contains(&along) && across.abs() < 0.05 {
+        return true;
+    }
+    let r = uv.length();
+    let nearest_hour = (uv.x.atan2(uv.y) / (std::f32::consts::TAU / 12.0)).round();
+    let mark = nearest_hour * std::f32::consts::TAU / 12.0;
+    let off = r * (uv.x.atan2(uv.y) - mark).sin().abs();
+    (0.85..0.97).contains(&r) && off < 0.03
 }
 
 /// A world-frame surface material.
@@ -105,8 +135,9 @@ fn wrap_index(i: i64, n: i64, wrap: Wrap) -> i64 {
 }
 
 impl Material {
-    /// The base colour at texture coordinates `uv`.
-    pub fn albedo_at(&self, uv: Vec2, textures: &[Texture]) -> Vec3 {
+    /// The base colour at texture coordinates `uv` of a surface seen at its own `time`
+    /// (light-travel units; only animated patterns use it).
+    pub fn albedo_at(&self, uv: Vec2, textures: &[Texture], time: f64) -> Vec3 {
         match &self.albedo {
             Albedo::Constant(c) => *c,
             Albedo::Checker { size, a, b } => {
@@ -129,6 +160,13 @@ impl Material {
                 if on(f.x) || on(f.y) { *b } else { *a }
             }
             Albedo::Texture { factor, texture } => *factor * textures[*texture as usize].sample(uv),
+            Albedo::Clock { period, face, hand } => {
+                if on_clock_mark(uv, clock_hand_angle(time, *period)) {
+                    *hand
+                } else {
+                    *face
+                }
+            }
         }
     }
 }
@@ -175,8 +213,27 @@ mod tests {
             },
             ..Material::default()
         };
-        assert_eq!(m.albedo_at(Vec2::new(0.5, 0.5), &[]), Vec3::ZERO);
-        assert_eq!(m.albedo_at(Vec2::new(1.5, 0.5), &[]), Vec3::ONE);
-        assert_eq!(m.albedo_at(Vec2::new(-0.5, 0.5), &[]), Vec3::ONE);
+        assert_eq!(m.albedo_at(Vec2::new(0.5, 0.5), &[], 0.0), Vec3::ZERO);
+        assert_eq!(m.albedo_at(Vec2::new(1.5, 0.5), &[], 0.0), Vec3::ONE);
+        assert_eq!(m.albedo_at(Vec2::new(-0.5, 0.5), &[], 0.0), Vec3::ONE);
+    }
+
+    #[test]
+    fn clock_hand_turns_clockwise_once_per_period() {
+        let m = Material {
+            albedo: Albedo::Clock {
+                period: 12.0,
+                face: Vec3::ONE,
+                hand: Vec3::ZERO,
+            },
+            ..Material::default()
+        };
+        // At time 0 the hand points to 12 (+v); a quarter period later to 3 (+u).
+        assert_eq!(m.albedo_at(Vec2::new(0.0, 0.5), &[], 0.0), Vec3::ZERO);
+        assert_eq!(m.albedo_at(Vec2::new(0.5, 0.0), &[], 0.0), Vec3::ONE);
+        assert_eq!(m.albedo_at(Vec2::new(0.5, 0.0), &[], 3.0), Vec3::ZERO);
+        assert_eq!(m.albedo_at(Vec2::new(0.0, 0.5), &[], 3.0), Vec3::ONE);
+        assert_eq!(m.albedo_at(Vec2::new(0.0, 0.5), &[], 12.0), Vec3::ZERO);
+        assert!((clock_hand_angle(-3.0, 12.0) - 1.5 * std::f64::consts::PI).abs() < 1e-12);
     }
 }

@@ -100,7 +100,13 @@ pub struct Scene {
     pub speed_of_light: f64,
     pub effects: Effects,
     pub settings: RenderSettings,
+    /// The static scene, in the world frame.
     pub world: World,
+    /// Moving objects, each in its own rest frame (empty for a static scene, which then never
+    /// enters the spacetime tracer).
+    pub movers: Vec<crate::spacetime::Mover>,
+    /// World time of the camera event, in light-travel units (scene units; c = 1).
+    pub camera_time: f64,
     pub lights: Vec<Light>,
     pub sky: Sky,
     /// Point sources on the celestial sphere, splatted after the render.

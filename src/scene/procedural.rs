@@ -65,6 +65,26 @@ pub fn sphere(radius: f32, bands: u32) -> MeshData {
     m
 }
 
+/// A flat disc of `radius` in the z = 0 plane facing +Z, a fan of `sectors` triangles, with
+/// texture coordinates on the unit disc (u, v) = (x, y)/radius (a clock face's coordinates).
+pub fn disc(radius: f32, sectors: u32) -> MeshData {
+    let sectors = sectors.max(3);
+    let mut m = MeshData::default();
+    m.positions.push(Vec3::ZERO);
+    m.uvs.push(Vec2::ZERO);
+    for j in 0..sectors {
+        let phi = TAU * j as f32 / sectors as f32;
+        let (s, c) = phi.sin_cos();
+        m.positions.push(Vec3::new(c, s, 0.0) * radius);
+        m.uvs.push(Vec2::new(c, s));
+    }
+    m.normals = vec![Vec3::Z; m.positions.len()];
+    for j in 0..sectors {
+        m.indices.push([0, 1 + j, 1 + (j + 1) % sectors]);
+    }
+    m
+}
+
 /// An axis-aligned box of full extents `size`, centred on the origin, with flat faces.
 pub fn cuboid(size: Vec3) -> MeshData {
     let mut m = MeshData::default();

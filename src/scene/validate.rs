@@ -8,15 +8,18 @@ use super::sky::{EnvMap, Sky};
 use super::{Effects, RenderSettings, SPEED_OF_LIGHT_SI, Scene, procedural};
 use crate::camera::Camera;
 use crate::error::{Error, Result};
-use crate::geometry::{MeshData, WorldBuilder};
+use crate::geometry::MeshData;
 use crate::output::tonemap::{Display, Exposure};
 use crate::relativity::Boost;
 use glam::{Affine3A, DVec3, EulerRot, Quat, Vec3};
+use motion::Builders;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
 use super::limits::*;
+
+mod motion;
 
 pub(super) struct Validator<'a> {
     pub file: &'a str,
@@ -128,7 +131,12 @@ impl Validator<'_> {
             None => None,
             Some(j) => Some(self.journey(j, speed_of_light)?),
         };
-        let (world, warnings) = self.world(&f)?;
+        let (world, movers, warnings) = self.world(&f, speed_of_light)?;
+        let camera_time = f.camera.time.map_or(0.0, |t| t.0) * speed_of_light;
+        let journey = journey.map(|j| crate::journey::Journey {
+            start_time: camera_time,
+            ..j
+        });
         Ok(Scene {
             name: f.name.unwrap_or_else(|| default_name.to_owned()),
             camera,
@@ -137,6 +145,8 @@ impl Validator<'_> {
             effects,
             settings,
             world,
+            movers,
+            camera_time,
             lights,
             sky,
             stars,
@@ -202,6 +212,7 @@ impl Validator<'_> {
             spacing: j.spacing.unwrap_or(Spacing::WorldTime),
             duration,
             look_at: j.look_at.as_ref().map(dv3),
+            start_time: 0.0,
         })
     }
 
@@ -247,19 +258,35 @@ impl Validator<'_> {
     }
 
     fn observer(&self, o: &file::ObserverFile, forward: DVec3, c: f64) -> Result<Boost> {
-        let given: Vec<(&str, &Spanned<Num>)> = [
+        let speeds = [
             ("beta", &o.beta),
             ("gamma", &o.gamma),
             ("rapidity", &o.rapidity),
             ("one_minus_beta", &o.one_minus_beta),
             ("speed", &o.speed),
-        ]
-        .into_iter()
-        .filter_map(|(k, v)| v.as_ref().map(|v| (k, v)))
-        .collect();
+        ];
         let axis = o.direction.as_ref().map_or(forward, |d| dv3(d.get_ref()));
+        Ok(self
+            .speed("observer", &speeds, axis, o.direction.as_ref(), c)?
+            .unwrap_or(Boost::IDENTITY))
+    }
+
+    /// At most one speed of `speeds` (named keys of table `table`) along `axis`; `None` when
+    /// none is given. A speed that means rest gives the identity.
+    fn speed(
+        &self,
+        table: &str,
+        speeds: &[(&str, &Option<Spanned<Num>>)],
+        axis: DVec3,
+        direction: Option<&Spanned<file::Vec3>>,
+        c: f64,
+    ) -> Result<Option<Boost>> {
+        let given: Vec<(&str, &Spanned<Num>)> = speeds
+            .iter()
+            .filter_map(|(k, v)| v.as_ref().map(|v| (*k, v)))
+            .collect();
         let (key, value) = match given.as_slice() {
-            [] => return Ok(Boost::IDENTITY),
+            [] => return Ok(None),
             [one] => *one,
             [(a, _), (b, second), ..] => {
                 return Err(self.err(
@@ -278,7 +305,7 @@ impl Validator<'_> {
             _ => x == 0.0,
         };
         if at_rest {
-            return Ok(Boost::IDENTITY);
+            return Ok(Some(Boost::IDENTITY));
         }
         let boost = match key {
             "beta" => Boost::from_beta(axis, x),
@@ -287,9 +314,9 @@ impl Validator<'_> {
             "one_minus_beta" => Boost::from_one_minus_beta(axis, x),
             _ => Boost::from_speed(axis, x, c),
         };
-        boost.map_err(|e| match (&e, &o.direction) {
+        boost.map(Some).map_err(|e| match (&e, direction) {
             (crate::relativity::SpeedError::Axis(_), Some(d)) => self.err(d.span(), e.to_string()),
-            _ => self.err(value.span(), format!("observer.{key}: {e}")),
+            _ => self.err(value.span(), format!("{table}.{key}: {e}")),
         })
     }
 
@@ -596,7 +623,8 @@ impl Validator<'_> {
     #[allow(clippy::too_many_arguments)]
     fn place(
         &self,
-        w: &mut WorldBuilder,
+        w: &mut Builders,
+        (motion, c): (&Option<Spanned<file::MotionFile>>, f64),
         span: Range<usize>,
         name: String,
         mesh: MeshData,
@@ -605,15 +633,42 @@ impl Validator<'_> {
         default_albedo: Vec3,
     ) -> Result<()> {
         let material = self.material(m, default_albedo)?;
+        self.place_material(w, (motion, c), span, name, mesh, t, material)
+    }
+
+    /// Adds one built-in object with a material already built.
+    #[allow(clippy::too_many_arguments)]
+    fn place_material(
+        &self,
+        w: &mut Builders,
+        (motion, c): (&Option<Spanned<file::MotionFile>>, f64),
+        span: Range<usize>,
+        name: String,
+        mesh: MeshData,
+        t: &TransformFile,
+        material: Material,
+    ) -> Result<()> {
         let to_world = self.transform(t)?;
+        let motion = self.motion(motion, t, c)?;
+        let w = w.get(motion, &name);
         let object = w.add_object(name.clone());
         let material = w.add_material(material);
         w.add_mesh(&mesh, to_world, material, object)
             .map_err(|e| self.err(span, format!("{name}: {e}")))
     }
 
-    fn world(&self, f: &SceneFile) -> Result<(crate::geometry::World, Vec<String>)> {
-        let mut w = WorldBuilder::default();
+    /// The static world and the moving objects; `speed_of_light` (seconds → light
+    /// travel units for motions).
+    fn world(
+        &self,
+        f: &SceneFile,
+        speed_of_light: f64,
+    ) -> Result<(
+        crate::geometry::World,
+        Vec<crate::spacetime::Mover>,
+        Vec<String>,
+    )> {
+        let mut w = Builders::default();
         let mut warnings = Vec::new();
         let grey = Vec3::splat(0.6);
         for (i, g) in f.ground.iter().enumerate() {
@@ -622,6 +677,7 @@ impl Validator<'_> {
             let mesh = procedural::ground(size);
             self.place(
                 &mut w,
+                (&o.motion, speed_of_light),
                 span,
                 format!("ground[{i}]"),
                 mesh,
@@ -639,6 +695,7 @@ impl Validator<'_> {
             let brown = Vec3::new(0.45, 0.33, 0.22);
             self.place(
                 &mut w,
+                (&o.motion, speed_of_light),
                 span,
                 format!("lattice_tower[{i}]"),
                 mesh,
@@ -657,6 +714,7 @@ impl Validator<'_> {
             let white = Vec3::splat(0.8);
             self.place(
                 &mut w,
+                (&o.motion, speed_of_light),
                 span,
                 format!("twisted_tower[{i}]"),
                 mesh,
@@ -677,6 +735,7 @@ impl Validator<'_> {
             let red = Vec3::new(0.7, 0.15, 0.1);
             self.place(
                 &mut w,
+                (&o.motion, speed_of_light),
                 span,
                 format!("hollow_cube[{i}]"),
                 mesh,
@@ -692,6 +751,7 @@ impl Validator<'_> {
             let mesh = procedural::sphere(radius, bands);
             self.place(
                 &mut w,
+                (&o.motion, speed_of_light),
                 span,
                 format!("sphere[{i}]"),
                 mesh,
@@ -712,6 +772,7 @@ impl Validator<'_> {
             let mesh = procedural::cuboid(size);
             self.place(
                 &mut w,
+                (&o.motion, speed_of_light),
                 span,
                 format!("cuboid[{i}]"),
                 mesh,
@@ -720,12 +781,39 @@ impl Validator<'_> {
                 grey,
             )?;
         }
+        for (i, k) in f.clock.iter().enumerate() {
+            let (o, span) = (k.get_ref(), k.span());
+            let radius = self.positive(&o.radius, 1.0, "radius")?;
+            let period = self.positive(&o.period, 12.0, "period")? as f64 * speed_of_light;
+            let hand = match &o.hand {
+                None => Vec3::splat(0.03),
+                Some(h) => self.unit_interval(h, "hand")?,
+            };
+            if o.material.pattern.is_some() {
+                return Err(self.err(span, "a clock's face takes an albedo, not a pattern"));
+            }
+            let mut m = self.material(&o.material, Vec3::splat(0.85))?;
+            if let Albedo::Constant(face) = m.albedo {
+                m.albedo = Albedo::Clock { period, face, hand };
+            }
+            self.place_material(
+                &mut w,
+                (&o.motion, speed_of_light),
+                span,
+                format!("clock[{i}]"),
+                procedural::disc(radius, 96),
+                &o.transform,
+                m,
+            )?;
+        }
         for g in &f.gltf {
             let o = g.get_ref();
             let path = self.path(&o.path)?;
             let to_world = self.transform(&o.transform)?;
-            let object = w.add_object(path.display().to_string());
-            let found = super::gltf::load_into(&mut w, &path, to_world, object)
+            let name = path.display().to_string();
+            let w = w.get(self.motion(&o.motion, &o.transform, speed_of_light)?, &name);
+            let object = w.add_object(name);
+            let found = super::gltf::load_into(w, &path, to_world, object)
                 .map_err(|e| self.err(o.path.span(), format!("glTF {}: {e}", path.display())))?;
             warnings.extend(
                 found
@@ -733,6 +821,7 @@ impl Validator<'_> {
                     .map(|m| format!("{}: {m}", path.display())),
             );
         }
-        Ok((w.build(), warnings))
+        let (world, movers) = w.build();
+        Ok((world, movers, warnings))
     }
 }

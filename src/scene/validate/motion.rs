@@ -1,0 +1,135 @@
+//! Moving objects in the scene file: `motion` tables → world lines, and the builders that keep
+//! each world line's geometry in its own rest frame.
+
+use super::Validator;
+use crate::error::Result;
+use crate::geometry::WorldBuilder;
+use crate::scene::file::{MotionFile, Num, TransformFile};
+use crate::spacetime::{Keyframe, Mover, WorldLine};
+use glam::DVec3;
+use toml::Spanned;
+
+/// The static world's builder and one builder per distinct world line: objects that share a
+/// world line (and anchor) share one rest frame, one BVH and one intersection per ray.
+#[derive(Default)]
+pub(in crate::scene) struct Builders {
+    pub world: WorldBuilder,
+    movers: Vec<(String, WorldLine, DVec3, WorldBuilder)>,
+}
+
+/// An object's motion: its world line and its anchor (rest-frame coordinates).
+pub(in crate::scene) type Motion = (WorldLine, DVec3);
+
+impl Builders {
+    /// The builder for objects with `motion` (`None`: the static world). `name` names a new
+    /// moving object.
+    pub fn get(&mut self, motion: Option<Motion>, name: &str) -> &mut WorldBuilder {
+        let Some((line, anchor)) = motion else {
+            return &mut self.world;
+        };
+        let found = self
+            .movers
+            .iter()
+            .position(|(_, l, a, _)| *l == line && *a == anchor);
+        let i = found.unwrap_or_else(|| {
+            self.movers
+                .push((name.to_owned(), line, anchor, WorldBuilder::default()));
+            self.movers.len() - 1
+        });
+        &mut self.movers[i].3
+    }
+
+    /// Builds the static world and every mover's rest-frame BVH.
+    pub fn build(self) -> (crate::geometry::World, Vec<Mover>) {
+        let movers = self
+            .movers
+            .into_iter()
+            .filter(|(.., b)| b.triangle_count() > 0)
+            .map(|(name, line, anchor, b)| {
+                let radius = b.bounding_radius(anchor);
+                Mover {
+                    name,
+                    world: b.build(),
+                    line,
+                    anchor,
+                    radius,
+                }
+            })
+            .collect();
+        (self.world.build(), movers)
+    }
+}
+
+impl Validator<'_> {
+    /// The world line of an object with `motion`, anchored at its transform's position; `c`
+    /// converts seconds to light-travel units.
+    pub(in crate::scene) fn motion(
+        &self,
+        motion: &Option<Spanned<MotionFile>>,
+        transform: &TransformFile,
+        c: f64,
+    ) -> Result<Option<Motion>> {
+        let Some(m) = motion else {
+            return Ok(None);
+        };
+        let (f, span) = (m.get_ref(), m.span());
+        let anchor = transform
+            .position
+            .as_ref()
+            .map_or(DVec3::ZERO, |p| super::dv3(p.get_ref()));
+        let speeds = [
+            ("beta", &f.beta),
+            ("gamma", &f.gamma),
+            ("rapidity", &f.rapidity),
+            ("one_minus_beta", &f.one_minus_beta),
+            ("speed", &f.speed),
+        ];
+        let axis = f
+            .direction
+            .as_ref()
+            .map_or(DVec3::ZERO, |d| super::dv3(d.get_ref()));
+        let boost = self.speed("motion", &speeds, axis, f.direction.as_ref(), c)?;
+        let line = match (&f.keyframes, boost) {
+            (Some(k), Some(_)) => {
+                return Err(self.err(
+                    k.span(),
+                    "give either keyframes or a speed for a motion, not both",
+                ));
+            }
+            (Some(k), None) => self.keyframes(k, c)?,
+            (None, Some(boost)) => {
+                let start = f.start.map_or(0.0, |s| s.0) * c;
+                WorldLine::inertial(boost, start, anchor)
+            }
+            (None, None) => {
+                return Err(self.err(
+                    span,
+                    "a motion needs a speed (beta, gamma, rapidity, one_minus_beta or speed) with \
+                     a direction, or keyframes",
+                ));
+            }
+        };
+        Ok(Some((line, anchor)))
+    }
+
+    fn keyframes(&self, k: &Spanned<Vec<[Num; 4]>>, c: f64) -> Result<WorldLine> {
+        let keys: Vec<Keyframe> = k
+            .get_ref()
+            .iter()
+            .map(|[t, x, y, z]| Keyframe {
+                t: t.0 * c,
+                position: DVec3::new(x.0, y.0, z.0),
+            })
+            .collect();
+        if keys.is_empty() {
+            return Err(self.err(k.span(), "keyframes must list at least one [t, x, y, z]"));
+        }
+        WorldLine::keyframed(&keys).ok_or_else(|| {
+            self.err(
+                k.span(),
+                "keyframe times must increase, and the object must travel less than light \
+                 would between consecutive keyframes (speed below c)",
+            )
+        })
+    }
+}

@@ -1,0 +1,226 @@
+//! Moving objects: ray tracing in spacetime with light-travel time (physics.md §5).
+//!
+//! A camera ray is a past-directed null ray: from the camera event E, light arrived along the
+//! world viewing direction d from the events E − μ·(1, −d), μ > 0. The static world is traced
+//! as before (its light field does not change). Each moving object keeps its triangles and BVH
+//! in its own rest frame ([`Mover`]); the null ray is carried there (the event by its Lorentz
+//! matrix, the direction by the stable aberration, which is the same map), intersected with the
+//! rest geometry, and only hits with s > 0 — the past light cone — are kept. Across objects the
+//! hit with the smallest world distance μ, i.e. the latest emission time, wins (physics.md
+//! §5.1 step 4). Rest-frame distance and world distance along one null ray are related by the
+//! frequency ratio: s = μ·D with D = ν_rest/ν_world.
+//!
+//! A scene without moving objects never calls into this module.
+
+pub mod worldline;
+
+use crate::accel::Hit;
+use crate::geometry::World;
+use crate::relativity::{Event, WorldDir};
+use glam::{DVec3, Vec3A};
+use obvhs::ray::Ray;
+pub use worldline::{Keyframe, Piece, WorldLine};
+
+/// A moving object (or several that share one world line): rest-frame geometry and motion.
+pub struct Mover {
+    pub name: String,
+    /// Triangles, attributes and BVH in the rest frame (file coordinates).
+    pub world: World,
+    pub line: WorldLine,
+    /// The anchor in rest-frame coordinates (the file position the world line moves).
+    pub anchor: DVec3,
+    /// Radius of a sphere about the anchor that holds all the geometry (rest frame).
+    pub radius: f64,
+}
+
+/// Which geometry a hit lies on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Frame {
+    /// The static world (world frame).
+    Static,
+    /// Piece `piece` of the world line of mover `mover` (its rest frame).
+    Moving { mover: u32, piece: u32 },
+}
+
+/// A hit found in spacetime.
+#[derive(Clone, Copy, Debug)]
+pub struct SpacetimeHit {
+    pub frame: Frame,
+    /// The triangle slot and distance along `ray`.
+    pub hit: Hit,
+    /// The f32 ray the hit was found on, in the hit's frame (for barycentrics and the point).
+    pub ray: Ray,
+    /// World-frame distance back along the world ray: emission at world time t − μ.
+    pub mu: f64,
+    /// ν_rest/ν_world for the light of this ray (1 on static geometry).
+    pub doppler: f64,
+    /// The time of the emission event in the hit's frame: the object's proper time for a
+    /// mover, world time for static geometry (what animated surfaces are evaluated at).
+    pub time: f64,
+}
+
+/// The ray a world null ray becomes in one piece's rest frame, clipped to the object's bounds.
+struct LocalRay {
+    ray: Ray,
+    /// Rest-frame distance at which `ray` starts (its origin is moved close to the object, so
+    /// that f32 keeps its precision however far away the event is in the rest frame).
+    s_start: f64,
+    /// ν_rest/ν_world.
+    doppler: f64,
+    /// Rest-frame time of the event the ray starts from.
+    time: f64,
+}
+
+/// A shadow ray's own object, traced in its own frame rather than through the world frame
+/// (so that a surface offset in its frame stays offset).
+#[derive(Clone, Copy, Debug)]
+pub struct Own {
+    pub mover: u32,
+    pub ray: Ray,
+}
+
+/// The static world and the moving objects, for tracing null rays.
+pub struct Spacetime<'a> {
+    pub world: &'a World,
+    pub movers: &'a [Mover],
+}
+
+impl Mover {
+    /// The null ray from world event `from` with world viewing direction `dir`, in piece `p`'s
+    /// rest frame, for world distances μ in (0, `mu_max`]; `None` if it cannot reach the
+    /// object's bounding sphere on that piece.
+    fn local_ray(&self, p: &Piece, from: Event, dir: DVec3, mu_max: f64) -> Option<LocalRay> {
+        let r = self.radius;
+        // Cull in the world frame: relative to the moving anchor, the ray's events (at world
+        // times t − μ) lie on the straight line q + μ(d + v); the contracted object stays
+        // inside the sphere of its rest radius about the anchor.
+        let q = from.x - p.anchor_at(from.t);
+        let w = dir + p.velocity;
+        let (a, b, c) = (w.length_squared(), q.dot(w), q.length_squared() - r * r);
+        if a > 0.0 {
+            let disc = b * b - a * c;
+            if disc < 0.0 || (-b + disc.sqrt()) < 0.0 {
+                return None;
+            }
+        }
+        // The exact map into the rest frame: the event by the Lorentz matrix, the direction
+        // by the stable aberration (physics.md §1.3), with its frequency ratio D.
+        let e = p.to_rest(from, self.anchor);
+        let (d_rest, doppler) = p.boost.world_to_observer(WorldDir::new_unchecked(dir));
+        let d_rest = d_rest.get();
+        let o = e.x - self.anchor;
+        let pad = 1e-3 * r;
+        let (b, c) = (o.dot(d_rest), o.length_squared() - (r + pad) * (r + pad));
+        let disc = b * b - c;
+        if disc < 0.0 {
+            return None;
+        }
+        let sq = disc.sqrt();
+        // s > 0 only: the past light cone (physics.md §5.2, "future light cone").
+        let s_start = (-b - sq).max(0.0).max((from.t - p.to) * doppler);
+        let s_end = (-b + sq)
+            .min(mu_max * doppler)
+            .min((from.t - p.from) * doppler);
+        if !(s_end > s_start) {
+            return None;
+        }
+        let origin = e.x + d_rest * s_start;
+        Some(LocalRay {
+            ray: Ray::new(
+                origin.as_vec3a(),
+                d_rest.as_vec3a(),
+                0.0,
+                (s_end - s_start) as f32,
+            ),
+            s_start,
+            doppler,
+            time: e.t,
+        })
+    }
+}
+
+impl Spacetime<'_> {
+    /// The hit with the latest emission time along the past-directed null ray from `from`
+    /// with world viewing direction `dir` (unit, f64).
+    pub fn closest(&self, from: Event, dir: DVec3) -> Option<SpacetimeHit> {
+        let ray = Ray::new(from.x.as_vec3a(), dir.as_vec3a(), 0.0, f32::INFINITY);
+        let mut best = self.world.accel.closest_hit(ray).map(|hit| SpacetimeHit {
+            frame: Frame::Static,
+            hit,
+            ray,
+            mu: hit.t as f64,
+            doppler: 1.0,
+            time: from.t - hit.t as f64,
+        });
+        for (i, m) in self.movers.iter().enumerate() {
+            for (j, p) in m.line.pieces.iter().enumerate() {
+                let mu_max = best.map_or(f64::INFINITY, |b| b.mu);
+                let Some(local) = m.local_ray(p, from, dir, mu_max) else {
+                    continue;
+                };
+                let Some(hit) = m.world.accel.closest_hit(local.ray) else {
+                    continue;
+                };
+                let s = local.s_start + hit.t as f64;
+                let mu = s / local.doppler;
+                if mu < mu_max && p.covers(from.t - mu) {
+                    best = Some(SpacetimeHit {
+                        frame: Frame::Moving {
+                            mover: i as u32,
+                            piece: j as u32,
+                        },
+                        hit,
+                        ray: local.ray,
+                        mu,
+                        doppler: local.doppler,
+                        time: local.time - s,
+                    });
+                }
+            }
+        }
+        best
+    }
+
+    /// Whether anything blocks the null ray from world event `from` along world direction
+    /// `dir` within world distance `mu_max`. The static world is tested with `static_ray`
+    /// (already offset off its surface by the caller); `own`, if given, replaces the general
+    /// test for the shading point's own moving object.
+    pub fn occluded(
+        &self,
+        from: Event,
+        dir: DVec3,
+        mu_max: f64,
+        static_ray: Ray,
+        own: Option<Own>,
+    ) -> bool {
+        if self.world.accel.occluded(static_ray) {
+            return true;
+        }
+        self.movers.iter().enumerate().any(|(i, m)| match own {
+            Some(o) if o.mover == i as u32 => m.world.accel.occluded(o.ray),
+            _ => m.line.pieces.iter().any(|p| {
+                m.local_ray(p, from, dir, mu_max)
+                    .is_some_and(|l| m.world.accel.occluded(l.ray))
+            }),
+        })
+    }
+
+    /// The piece of mover `mover` a hit lies on.
+    pub fn piece(&self, frame: Frame) -> Option<(&Mover, &Piece)> {
+        match frame {
+            Frame::Static => None,
+            Frame::Moving { mover, piece } => {
+                let m = &self.movers[mover as usize];
+                Some((m, &m.line.pieces[piece as usize]))
+            }
+        }
+    }
+}
+
+/// A point and its offset copy, for rays that must leave a surface: `eps` relative to the f32
+/// precision at `p`.
+#[inline]
+pub fn offset_origin(p: Vec3A, n_geo: Vec3A) -> Vec3A {
+    let eps = 2e-5 * (1.0 + p.abs().max_element());
+    p + n_geo * eps
+}
