@@ -124,6 +124,10 @@ pub struct RenderArgs {
     /// Vertical field of view in degrees, in the observer's frame.
     #[arg(long, value_name = "DEG")]
     pub fov: Option<f64>,
+    /// World time of the image in seconds (the camera event; moving objects are seen where
+    /// their light left them).
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    pub time: Option<f64>,
     #[command(flatten)]
     pub look: LookArgs,
     /// Switch aberration off: the classical image, whatever the speed.

@@ -45,6 +45,16 @@ pub use render::{Film, render, render_into};
 pub use scene::Scene;
 
 impl Scene {
+    /// Triangles of the static world and of every moving object.
+    pub fn triangle_count(&self) -> usize {
+        self.world.accel.len()
+            + self
+                .movers
+                .iter()
+                .map(|m| m.world.accel.len())
+                .sum::<usize>()
+    }
+
     /// The parameters that reproduce this image, for the EXR header and reports.
     pub fn metadata(&self) -> Vec<(String, String)> {
         let b = &self.observer;
@@ -84,7 +94,12 @@ impl Scene {
                 "colour",
                 "linear sRGB primaries (D65), world-frame radiance unless headlight".into(),
             ),
-            ("triangles", self.world.accel.len().to_string()),
+            ("triangles", self.triangle_count().to_string()),
+            (
+                "camera.time",
+                format!("{:.17e}", self.camera_time / self.speed_of_light),
+            ),
+            ("moving_objects", self.movers.len().to_string()),
         ]
         .into_iter()
         .map(|(k, v)| (k.to_owned(), v))

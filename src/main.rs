@@ -56,6 +56,7 @@ fn overrides(args: &RenderArgs) -> Overrides {
         speed,
         direction: args.direction.map(glam::DVec3::from),
         aberration: args.no_aberration.then_some(false),
+        time: args.time,
         ..args.look.overrides()
     }
 }
@@ -102,14 +103,18 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         output::write_exr(&film, &scene.metadata(), &exr)?;
         let rays = film.width as f64 * film.height as f64 * scene.settings.spp as f64;
         eprintln!(
-            "{} and {}: {}×{}, {} spp, β = {:.6}, {} triangles; scene {:.2} s, render {:.2} s ({:.2} M camera rays/s)",
+            "{} and {}: {}×{}, {} spp, β = {:.6}, {} triangles{}; scene {:.2} s, render {:.2} s ({:.2} M camera rays/s)",
             png.display(),
             exr.display(),
             film.width,
             film.height,
             scene.settings.spp,
             scene.observer.beta(),
-            scene.world.accel.len(),
+            scene.triangle_count(),
+            match scene.movers.len() {
+                0 => String::new(),
+                n => format!(" ({n} moving world lines)"),
+            },
             loaded.as_secs_f64(),
             rendered.as_secs_f64(),
             rays / rendered.as_secs_f64() / 1e6

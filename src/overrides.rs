@@ -32,6 +32,8 @@ pub struct Overrides {
     pub headlight: Option<bool>,
     pub doppler: Option<bool>,
     pub doppler_model: Option<crate::scene::DopplerModel>,
+    /// World time of the camera event, s (where moving objects are seen).
+    pub time: Option<f64>,
 }
 
 fn bad(option: &'static str, message: impl Into<String>) -> Error {
@@ -81,6 +83,12 @@ impl Overrides {
                 ));
             }
             scene.camera.tan_half_fov = (fov.to_radians() * 0.5).tan();
+        }
+        if let Some(t) = self.time {
+            if !t.is_finite() {
+                return Err(bad("--time", format!("must be a finite number, found {t}")));
+            }
+            scene.camera_time = t * scene.speed_of_light;
         }
         if let Some(e) = self.exposure {
             scene.settings.display.exposure = e;

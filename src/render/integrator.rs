@@ -84,23 +84,25 @@ pub struct Integrator<'a> {
 impl<'a> Integrator<'a> {
     pub fn new(scene: &'a Scene) -> Self {
         let moving = (!scene.observer.is_identity()).then_some(scene.observer);
+        // Light can change frequency on its way to the camera if the camera or any object moves.
+        let shifted = moving.is_some() || !scene.movers.is_empty();
         let map = match moving {
             Some(b) if scene.effects.aberration => CameraMap::Aberrated(b),
             _ => CameraMap::Classical,
         };
         let e = &scene.effects;
-        let transfer = match (moving, e.doppler, e.headlight, e.headlight_model) {
-            (None, ..) => Transfer::Unchanged,
-            (Some(_), true, headlight, _) if e.doppler_model == DopplerModel::ThreeLineRgb => {
+        let transfer = match (shifted, e.doppler, e.headlight, e.headlight_model) {
+            (false, ..) => Transfer::Unchanged,
+            (true, true, headlight, _) if e.doppler_model == DopplerModel::ThreeLineRgb => {
                 Transfer::ThreeLine { headlight }
             }
-            (Some(_), true, headlight, _) => Transfer::Spectral {
+            (true, true, headlight, _) => Transfer::Spectral {
                 wavelengths: scene.settings.wavelengths,
                 headlight,
             },
-            (Some(_), false, true, HeadlightModel::Radiance) => Transfer::Bolometric,
-            (Some(_), false, true, HeadlightModel::ThesisEq26) => Transfer::ThesisEq26,
-            (Some(_), false, false, _) => Transfer::Unchanged,
+            (true, false, true, HeadlightModel::Radiance) => Transfer::Bolometric,
+            (true, false, true, HeadlightModel::ThesisEq26) => Transfer::ThesisEq26,
+            (true, false, false, _) => Transfer::Unchanged,
         };
         Integrator {
             scene,
@@ -335,7 +337,7 @@ impl<'a> Integrator<'a> {
             )
         };
 
-        let mut radiance = r.emission(material.emission);
+        let mut radiance = r.emission(material.emission_at(uv, &world.textures));
         for light in &self.scene.lights {
             let Some(inc) = light.incidence(p_world.into()) else {
                 continue;

@@ -9,6 +9,7 @@ pub const SCENES: &[(&str, &str)] = &[
     ("hollow-cube", include_str!("../../scenes/hollow-cube.toml")),
     ("grid-flight", include_str!("../../scenes/grid-flight.toml")),
     ("stars", include_str!("../../scenes/stars.toml")),
+    ("passing", include_str!("../../scenes/passing.toml")),
     (
         "journey-towers",
         include_str!("../../scenes/journey-towers.toml"),

@@ -310,11 +310,17 @@ impl Loader<'_> {
             },
             None => Albedo::Constant(factor),
         };
+        // The emissive factor scales the emissive texture (sRGB, like the base colour).
+        let emission_texture = match m.emissive_texture() {
+            Some(info) => Some(self.texture(&info.texture())?),
+            None => None,
+        };
         let material = Material {
             albedo,
             roughness: pbr.roughness_factor().clamp(0.02, 1.0),
             specular: 0.04 + 0.96 * metallic,
             emission: Vec3::from(m.emissive_factor()),
+            emission_texture,
         };
         let id = self.world.add_material(material);
         self.materials.insert(m.index(), id);

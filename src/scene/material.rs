@@ -67,8 +67,9 @@ pub struct Material {
     pub roughness: f32,
     /// Specular reflectance at normal incidence, F0.
     pub specular: f32,
-    /// Emitted radiance (linear RGB).
+    /// Emitted radiance (linear RGB), times `emission_texture` where there is one.
     pub emission: Vec3,
+    pub emission_texture: Option<u32>,
 }
 
 impl Default for Material {
@@ -78,6 +79,7 @@ impl Default for Material {
             roughness: 0.6,
             specular: 0.04,
             emission: Vec3::ZERO,
+            emission_texture: None,
         }
     }
 }
@@ -135,6 +137,14 @@ fn wrap_index(i: i64, n: i64, wrap: Wrap) -> i64 {
 }
 
 impl Material {
+    /// The emitted radiance at texture coordinates `uv`.
+    pub fn emission_at(&self, uv: Vec2, textures: &[Texture]) -> Vec3 {
+        match self.emission_texture {
+            None => self.emission,
+            Some(t) => self.emission * textures[t as usize].sample(uv),
+        }
+    }
+
     /// The base colour at texture coordinates `uv` of a surface seen at its own `time`
     /// (light-travel units; only animated patterns use it).
     pub fn albedo_at(&self, uv: Vec2, textures: &[Texture], time: f64) -> Vec3 {

@@ -616,6 +616,7 @@ impl Validator<'_> {
                 None => Vec3::ZERO,
                 Some(e) => self.radiance(e)?,
             },
+            emission_texture: None,
         })
     }
 
