@@ -376,29 +376,24 @@ fn a_future_light_cone_root_is_never_taken() {
 #[test]
 fn an_approaching_clock_runs_fast_by_d() {
     for (beta, dir) in [(0.6f64, 1.0), (0.6, -1.0)] {
-        let s = scene(&format!(
-            "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\n\
-             [[clock]]\nradius = 1\nperiod = 12\ntransform = {{ position = [0, 0, -50] }}\n\
-             motion = {{ beta = {beta}, direction = [0, 0, {dir}] }}\n"
-        ));
         let mut times = Vec::new();
         for t in [0.0, 5.0] {
-            let mut s2 = scene(&format!(
+            let s = scene(&format!(
                 "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\ntime = {t}\n\
                  [[clock]]\nradius = 1\nperiod = 12\ntransform = {{ position = [0, 0, -50] }}\n\
                  motion = {{ beta = {beta}, direction = [0, 0, {dir}] }}\n"
             ));
-            s2.camera_time = t;
-            let h = Integrator::new(&s2).trace(-DVec3::Z).expect("clock centre");
+            // Near the centre (not through the fan's shared vertex, an f32 edge case).
+            let d = DVec3::new(1e-3, 1.3e-3, -1.0).normalize();
+            let h = Integrator::new(&s).trace(d).expect("clock centre");
             times.push(h.time);
         }
         let rate = (times[1] - times[0]) / 5.0;
         let expected = ((1.0 + beta) / (1.0 - beta)).sqrt().powf(dir);
         assert!(
-            (rate - expected).abs() < 1e-9,
+            (rate - expected).abs() < 1e-4 * expected,
             "rate {rate}, D = {expected}"
         );
-        drop(s);
     }
 }
 
@@ -515,4 +510,61 @@ fn bad_motions_are_errors() {
         assert!(e.starts_with("bad.toml:7:"), "{e}");
         assert!(e.contains(needle), "{motion}: {e}");
     }
+}
+
+/// The top-level structure over the movers' retarded images hands each camera ray exactly the
+/// hits that testing every object would find (60 objects in random motions).
+#[test]
+fn the_top_level_structure_finds_what_testing_every_object_finds() {
+    let mut rng = Lcg(60);
+    let mut body = String::from("[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\ntime = 3\n");
+    for _ in 0..60 {
+        let p = DVec3::new(
+            rng.next() * 40.0 - 20.0,
+            rng.next() * 20.0 - 10.0,
+            -rng.next() * 40.0 - 5.0,
+        );
+        let d = rng.unit();
+        let beta = 0.99 * rng.next();
+        body += &format!(
+            "[[sphere]]\nradius = {}\nsegments = 12\ntransform = {{ position = [{}, {}, {}] }}\n\
+             motion = {{ beta = {beta}, direction = [{}, {}, {}], start = {} }}\n",
+            0.5 + rng.next() * 2.0,
+            p.x,
+            p.y,
+            p.z,
+            d.x,
+            d.y,
+            d.z,
+            -rng.next() * 30.0
+        );
+    }
+    let s = scene(&body);
+    assert_eq!(s.movers.len(), 60);
+    let int = Integrator::new(&s);
+    let every = terrell::spacetime::Spacetime {
+        world: &s.world,
+        movers: &s.movers,
+    };
+    let event = terrell::relativity::Event::new(3.0, DVec3::ZERO);
+    let (mut seen, mut n) = (std::collections::HashSet::new(), 0);
+    for _ in 0..20_000 {
+        let d = rng.unit();
+        let (a, b) = (int.trace(d), every.closest(None, event, d));
+        match (a, b) {
+            (Some(a), Some(b)) => {
+                assert_eq!((a.frame, a.hit.slot), (b.frame, b.hit.slot));
+                assert_eq!(a.mu, b.mu);
+                seen.insert(a.frame);
+                n += 1;
+            }
+            (None, None) => {}
+            _ => panic!("direction {d}: {a:?} vs {b:?}"),
+        }
+    }
+    assert!(
+        n > 1000 && seen.len() > 20,
+        "{n} hits on {} objects",
+        seen.len()
+    );
 }

@@ -13,7 +13,7 @@ use super::radiometry::{Colour, Incoming, Radiometry, Rgb, Spectral};
 use super::sampler::{Dimension, PixelSampler};
 use crate::relativity::{Boost, Event, ObserverDir, WorldDir, radiance};
 use crate::scene::{DopplerModel, HeadlightModel, Scene, Shading};
-use crate::spacetime::{Frame, Own, Spacetime, SpacetimeHit, offset_origin};
+use crate::spacetime::{Frame, Own, Spacetime, SpacetimeHit, Tlas, offset_origin};
 use crate::spectrum::{self, Wavelengths};
 use glam::{DVec3, Vec3, Vec3A};
 use obvhs::ray::Ray;
@@ -79,6 +79,8 @@ pub struct Integrator<'a> {
     origin: Vec3A,
     /// The camera event in the world frame (time in light-travel units).
     event: Event,
+    /// The moving objects' retarded images seen from the camera event, in a BVH.
+    tlas: Option<Tlas>,
 }
 
 impl<'a> Integrator<'a> {
@@ -117,6 +119,10 @@ impl<'a> Integrator<'a> {
             },
             origin: scene.camera.position.as_vec3a(),
             event: Event::new(scene.camera_time, scene.camera.position),
+            tlas: Tlas::build(
+                &scene.movers,
+                Event::new(scene.camera_time, scene.camera.position),
+            ),
         }
     }
 
@@ -163,7 +169,8 @@ impl<'a> Integrator<'a> {
                     time: self.event.t - hit.t as f64,
                 });
         }
-        self.spacetime().closest(self.event, dir_world)
+        self.spacetime()
+            .closest(self.tlas.as_ref(), self.event, dir_world)
     }
 
     /// The observer-frame direction's world direction and the camera's Doppler factor

@@ -12,6 +12,7 @@
 //!
 //! A scene without moving objects never calls into this module.
 
+mod tlas;
 pub mod worldline;
 
 use crate::accel::Hit;
@@ -19,6 +20,8 @@ use crate::geometry::World;
 use crate::relativity::{Event, WorldDir};
 use glam::{DVec3, Vec3A};
 use obvhs::ray::Ray;
+use obvhs::ray::RayHit;
+pub use tlas::{Tlas, light_cone_delay};
 pub use worldline::{Keyframe, Piece, WorldLine};
 
 /// A moving object (or several that share one world line): rest-frame geometry and motion.
@@ -34,7 +37,7 @@ pub struct Mover {
 }
 
 /// Which geometry a hit lies on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Frame {
     /// The static world (world frame).
     Static,
@@ -141,8 +144,9 @@ impl Mover {
 
 impl Spacetime<'_> {
     /// The hit with the latest emission time along the past-directed null ray from `from`
-    /// with world viewing direction `dir` (unit, f64).
-    pub fn closest(&self, from: Event, dir: DVec3) -> Option<SpacetimeHit> {
+    /// with world viewing direction `dir` (unit, f64). `tlas`, built for the event `from`,
+    /// hands the ray only the moving objects it can reach; without it every object is tested.
+    pub fn closest(&self, tlas: Option<&Tlas>, from: Event, dir: DVec3) -> Option<SpacetimeHit> {
         let ray = Ray::new(from.x.as_vec3a(), dir.as_vec3a(), 0.0, f32::INFINITY);
         let mut best = self.world.accel.closest_hit(ray).map(|hit| SpacetimeHit {
             frame: Frame::Static,
@@ -152,33 +156,73 @@ impl Spacetime<'_> {
             doppler: 1.0,
             time: from.t - hit.t as f64,
         });
-        for (i, m) in self.movers.iter().enumerate() {
-            for (j, p) in m.line.pieces.iter().enumerate() {
-                let mu_max = best.map_or(f64::INFINITY, |b| b.mu);
-                let Some(local) = m.local_ray(p, from, dir, mu_max) else {
-                    continue;
-                };
-                let Some(hit) = m.world.accel.closest_hit(local.ray) else {
-                    continue;
-                };
-                let s = local.s_start + hit.t as f64;
-                let mu = s / local.doppler;
-                if mu < mu_max && p.covers(from.t - mu) {
-                    best = Some(SpacetimeHit {
-                        frame: Frame::Moving {
-                            mover: i as u32,
-                            piece: j as u32,
-                        },
-                        hit,
-                        ray: local.ray,
-                        mu,
-                        doppler: local.doppler,
-                        time: local.time - s,
-                    });
+        match tlas {
+            None => {
+                for (i, m) in self.movers.iter().enumerate() {
+                    for j in 0..m.line.pieces.len() {
+                        self.test_piece(i, j, from, dir, &mut best);
+                    }
                 }
+            }
+            Some(t) => {
+                // The traversal prunes by the f32 world distance it is handed back (slightly
+                // enlarged, so that rounding never prunes a hit); `best` keeps the f64 result.
+                let tmax = best.map_or(f32::INFINITY, |b| (b.mu * (1.0 + 1e-6)) as f32);
+                let mut top = RayHit::none();
+                let order = &t.bvh.primitive_indices;
+                t.bvh.ray_traverse(
+                    Ray::new(ray.origin, ray.direction, 0.0, tmax),
+                    &mut top,
+                    |_, slot| {
+                        let (i, j) = t.entries[order[slot] as usize];
+                        if self.test_piece(i as usize, j as usize, from, dir, &mut best) {
+                            best.map_or(f32::INFINITY, |b| (b.mu * (1.0 + 1e-6)) as f32)
+                        } else {
+                            f32::INFINITY
+                        }
+                    },
+                );
             }
         }
         best
+    }
+
+    /// Tests piece `j` of mover `i`, replacing `best` if it is hit at a smaller world distance
+    /// (a later emission); returns whether it was.
+    fn test_piece(
+        &self,
+        i: usize,
+        j: usize,
+        from: Event,
+        dir: DVec3,
+        best: &mut Option<SpacetimeHit>,
+    ) -> bool {
+        let m = &self.movers[i];
+        let p = &m.line.pieces[j];
+        let mu_max = best.map_or(f64::INFINITY, |b| b.mu);
+        let Some(local) = m.local_ray(p, from, dir, mu_max) else {
+            return false;
+        };
+        let Some(hit) = m.world.accel.closest_hit(local.ray) else {
+            return false;
+        };
+        let s = local.s_start + hit.t as f64;
+        let mu = s / local.doppler;
+        if !(mu < mu_max && p.covers(from.t - mu)) {
+            return false;
+        }
+        *best = Some(SpacetimeHit {
+            frame: Frame::Moving {
+                mover: i as u32,
+                piece: j as u32,
+            },
+            hit,
+            ray: local.ray,
+            mu,
+            doppler: local.doppler,
+            time: local.time - s,
+        });
+        true
     }
 
     /// Whether anything blocks the null ray from world event `from` along world direction
