@@ -545,6 +545,7 @@ fn the_top_level_structure_finds_what_testing_every_object_finds() {
     let every = terrell::spacetime::Spacetime {
         world: &s.world,
         movers: &s.movers,
+        light_travel_time: true,
     };
     let event = terrell::relativity::Event::new(3.0, DVec3::ZERO);
     let (mut seen, mut n) = (std::collections::HashSet::new(), 0);
@@ -567,4 +568,50 @@ fn the_top_level_structure_finds_what_testing_every_object_finds() {
         "{n} hits on {} objects",
         seen.len()
     );
+}
+
+/// With light-travel time switched off (the emulation of renderers without it), a moving
+/// sphere is seen "now": the Lorentz-contracted ellipsoid at its current position, whose
+/// outline from a point at distance d subtends tan θ = a/√(d² − b²) for the semi-axis a across
+/// the view and b along it.
+#[test]
+fn without_light_travel_time_a_sphere_is_seen_contracted_where_it_is_now() {
+    let (beta, radius, d): (f64, f64, f64) = (0.9, 1.0, 10.0);
+    let gamma = 1.0 / (1.0 - beta * beta).sqrt();
+    let s = scene(&format!(
+        "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\n\
+         [effects]\nlight_travel_time = false\n\
+         [[sphere]]\nradius = {radius}\nsegments = 400\ntransform = {{ position = [0, 0, {}] }}\n\
+         motion = {{ beta = {beta}, direction = [1, 0, 0] }}\n",
+        -d
+    ));
+    let int = Integrator::new(&s);
+    // Widths from a centre just off the axis (a ray through the mesh's vertex there is an f32
+    // edge case); to first order the sum of both sides does not depend on the offset.
+    let c = DVec3::new(1e-5, 1.3e-5, -1.0).normalize();
+    let (ux, uy) = (
+        (DVec3::X - c * c.x).normalize(),
+        (DVec3::Y - c * c.y).normalize(),
+    );
+    let half_x = 0.5 * (boundary(&int, c, ux, 0.5) + boundary(&int, c, -ux, 0.5));
+    let half_y = 0.5 * (boundary(&int, c, uy, 0.5) + boundary(&int, c, -uy, 0.5));
+    let b2 = (d * d - radius * radius).sqrt();
+    let expect_x = (radius / gamma / b2).atan();
+    let expect_y = (radius / b2).atan();
+    assert!(
+        (half_x - expect_x).abs() < 2e-5 * expect_x,
+        "{half_x} vs {expect_x}"
+    );
+    assert!(
+        (half_y - expect_y).abs() < 2e-5 * expect_y,
+        "{half_y} vs {expect_y}"
+    );
+    // With light-travel time it is a circle instead, elsewhere (T6).
+    let with = scene(&format!(
+        "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\n\
+         [[sphere]]\nradius = {radius}\nsegments = 64\ntransform = {{ position = [0, 0, {}] }}\n\
+         motion = {{ beta = {beta}, direction = [1, 0, 0] }}\n",
+        -d
+    ));
+    assert!(!hits(&Integrator::new(&with), -DVec3::Z));
 }

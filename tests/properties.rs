@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 use proptest::prelude::*;
-use terrell::relativity::{Boost, ObserverDir, WorldDir};
+use terrell::relativity::{Boost, Event, Lorentz, ObserverDir, WorldDir};
 
 const EPS: f64 = f64::EPSILON;
 
@@ -131,6 +131,58 @@ proptest! {
         let b = Boost::from_one_minus_beta(a, delta).unwrap();
         prop_assert!((b.one_minus_beta() / delta - 1.0).abs() < 1e-13);
         prop_assert!(b.gamma().is_finite() && b.gamma() >= 1.0);
+    }
+
+    /// Moving objects (physics.md §5.1): camera → world → object with the stable forms is the
+    /// composite Λ_o Λ_c⁻¹ of the 4×4 matrices (Wigner rotation included), and the frequency
+    /// ratio ν_camera/ν_object is D_c/D_o either way. Matrices cancel at high speed, so the
+    /// comparison stays at η ≤ 4 (β ≤ 0.9993); the stable path alone is checked beyond.
+    #[test]
+    fn camera_to_object_is_the_composite_lorentz_map(
+        ac in axis(), ec in 0.0f64..4.0, ao in axis(), eo in 0.0f64..4.0,
+        z in -1.0f64..1.0, phi in 0.0f64..std::f64::consts::TAU,
+    ) {
+        let cam = Boost::from_rapidity(ac, ec).unwrap();
+        let obj = Boost::from_rapidity(ao, eo).unwrap();
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        let d = DVec3::new(r * phi.cos(), r * phi.sin(), z);
+        let (w, dc) = cam.observer_to_world(ObserverDir::new(d).unwrap());
+        let (o, d_o) = obj.world_to_observer(w);
+        let composite = Lorentz::boost(&obj) * Lorentz::boost(&cam).inverse();
+        let (m, ratio) = composite.view(d);
+        // Conditioning: each matrix entry is up to e^η, so errors scale like ε·e^{2(ηc+ηo)}.
+        let tol = 1e-13 * (2.0 * (ec + eo)).exp();
+        prop_assert!(angle(o.get(), m) < tol, "{} vs {m}", o.get());
+        prop_assert!(((dc / d_o) * ratio - 1.0).abs() < tol);
+    }
+
+    /// Events round-trip through a boost and its inverse, and the interval is invariant.
+    #[test]
+    fn lorentz_events_round_trip(a in axis(), eta in 0.0f64..6.0, t in -1e3f64..1e3,
+                                 x in -1e3f64..1e3, y in -1e3f64..1e3, zz in -1e3f64..1e3) {
+        let l = Lorentz::boost(&Boost::from_rapidity(a, eta).unwrap());
+        let e = Event::new(t, DVec3::new(x, y, zz));
+        let back = l.inverse().apply(l.apply(e));
+        let scale = 1e-13 * (2.0 * eta).exp() * (t.abs() + e.x.length() + 1.0);
+        prop_assert!((back.t - e.t).abs() < scale && (back.x - e.x).length() < scale);
+        let i = |e: Event| e.t * e.t - e.x.length_squared();
+        let e2 = l.apply(e);
+        prop_assert!((i(e) - i(e2)).abs() < scale * (t.abs() + e.x.length() + 1.0));
+    }
+
+    /// The rest-frame ray of a moving object stays finite and unit for every speed up to
+    /// 1−β = 1e-15 and any direction, including exactly along ±motion.
+    #[test]
+    fn object_frame_rays_stay_finite_at_extreme_speeds((b, d) in boost_and_direction(),
+                                                       (c, e) in boost_and_direction()) {
+        let (w, dc) = c.observer_to_world(ObserverDir::new(e).unwrap());
+        let (o, d_o) = b.world_to_observer(w);
+        let _ = d;
+        prop_assert!(o.get().is_finite() && (o.get().length() - 1.0).abs() < 1e-12);
+        prop_assert!(d_o > 0.0 && d_o.is_finite() && dc > 0.0 && dc.is_finite());
+        prop_assert!((dc / d_o).is_finite() && dc / d_o > 0.0);
+        let (o2, d2) = b.world_to_observer(WorldDir::new(d).unwrap());
+        prop_assert!(o2.get().is_finite() && d2 > 0.0 && d2.is_finite());
     }
 }
 

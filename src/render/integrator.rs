@@ -122,6 +122,7 @@ impl<'a> Integrator<'a> {
             tlas: Tlas::build(
                 &scene.movers,
                 Event::new(scene.camera_time, scene.camera.position),
+                scene.effects.light_travel_time,
             ),
         }
     }
@@ -146,6 +147,7 @@ impl<'a> Integrator<'a> {
         Spacetime {
             world: &self.scene.world,
             movers: &self.scene.movers,
+            light_travel_time: self.scene.effects.light_travel_time,
         }
     }
 
@@ -265,7 +267,7 @@ impl<'a> Integrator<'a> {
     #[inline]
     fn radiance<R: Radiometry>(&self, r: &R, seen: &Seen) -> R::C {
         match &seen.hit {
-            None => r.emitter(&self.scene.sky.emitter(seen.dir_world.as_vec3().into())),
+            None => r.emitter(&self.scene.sky.emitter(seen.dir_world.as_vec3())),
             Some(h) => self.shade(r, seen, h),
         }
     }
@@ -288,7 +290,10 @@ impl<'a> Integrator<'a> {
         let w = 1.0 - u - v;
         // The hit point in its own frame, and the emission event in the world frame.
         let p = ray.origin + dir * hit.t;
-        let event = self.event.back_along(seen.dir_world, h.mu);
+        let event = Event::new(
+            spacetime.emission_time(self.event, h.mu),
+            self.event.x + seen.dir_world * h.mu,
+        );
         let p_world = match moving {
             None => p,
             Some(_) => event.x.as_vec3a(),

@@ -92,7 +92,7 @@ pub struct CameraFile {
     pub height: Option<Spanned<u64>>,
     /// World time of the image, s (default 0): when moving objects are where they are seen
     /// from (the camera event is (time, position)).
-    pub time: Option<Num>,
+    pub time: Option<Spanned<Num>>,
 }
 
 /// `[observer]`: how the observer (the camera) moves relative to the world frame.

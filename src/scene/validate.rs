@@ -132,7 +132,10 @@ impl Validator<'_> {
             Some(j) => Some(self.journey(j, speed_of_light)?),
         };
         let (world, movers, warnings) = self.world(&f, speed_of_light)?;
-        let camera_time = f.camera.time.map_or(0.0, |t| t.0) * speed_of_light;
+        let camera_time = match &f.camera.time {
+            None => 0.0,
+            Some(t) => self.light_time(t.get_ref().0, speed_of_light, t.span())?,
+        };
         let journey = journey.map(|j| crate::journey::Journey {
             start_time: camera_time,
             ..j
@@ -153,6 +156,19 @@ impl Validator<'_> {
             journey,
             warnings,
         })
+    }
+
+    /// A time in seconds as light-travel distance (c = 1), which must stay finite.
+    fn light_time(&self, seconds: f64, c: f64, span: Range<usize>) -> Result<f64> {
+        let t = seconds * c;
+        if t.is_finite() {
+            Ok(t)
+        } else {
+            Err(self.err(
+                span,
+                format!("{seconds:e} s is beyond the range of light-travel distances at this speed_of_light; use a smaller time"),
+            ))
+        }
     }
 
     fn journey(&self, j: &file::JourneyFile, c: f64) -> Result<crate::journey::Journey> {

@@ -70,8 +70,12 @@ struct LocalRay {
     s_start: f64,
     /// ν_rest/ν_world.
     doppler: f64,
-    /// Rest-frame time of the event the ray starts from.
+    /// Rest-frame distance per world distance along the ray: D on the light cone.
+    scale: f64,
+    /// Rest-frame time of the event the ray starts from, and its change per rest-frame
+    /// distance along the ray (−1 on the past light cone).
     time: f64,
+    time_rate: f64,
 }
 
 /// A shadow ray's own object, traced in its own frame rather than through the world frame
@@ -86,19 +90,34 @@ pub struct Own {
 pub struct Spacetime<'a> {
     pub world: &'a World,
     pub movers: &'a [Mover],
+    /// `false` emulates renderers without light-travel time: rays are lines of constant
+    /// world time, so moving objects are seen Lorentz-contracted where they are "now".
+    pub light_travel_time: bool,
 }
 
 impl Mover {
     /// The null ray from world event `from` with world viewing direction `dir`, in piece `p`'s
     /// rest frame, for world distances μ in (0, `mu_max`]; `None` if it cannot reach the
     /// object's bounding sphere on that piece.
-    fn local_ray(&self, p: &Piece, from: Event, dir: DVec3, mu_max: f64) -> Option<LocalRay> {
+    fn local_ray(
+        &self,
+        p: &Piece,
+        from: Event,
+        dir: DVec3,
+        mu_max: f64,
+        light_travel_time: bool,
+    ) -> Option<LocalRay> {
         let r = self.radius;
         // Cull in the world frame: relative to the moving anchor, the ray's events (at world
         // times t − μ) lie on the straight line q + μ(d + v); the contracted object stays
-        // inside the sphere of its rest radius about the anchor.
+        // inside the sphere of its rest radius about the anchor. (Without light-travel time
+        // the events are simultaneous: q + μd.)
         let q = from.x - p.anchor_at(from.t);
-        let w = dir + p.velocity;
+        let w = if light_travel_time {
+            dir + p.velocity
+        } else {
+            dir
+        };
         let (a, b, c) = (w.length_squared(), q.dot(w), q.length_squared() - r * r);
         if a > 0.0 {
             let disc = b * b - a * c;
@@ -110,7 +129,17 @@ impl Mover {
         // by the stable aberration (physics.md §1.3), with its frequency ratio D.
         let e = p.to_rest(from, self.anchor);
         let (d_rest, doppler) = p.boost.world_to_observer(WorldDir::new_unchecked(dir));
-        let d_rest = d_rest.get();
+        let (d_rest, scale, time_rate) = if light_travel_time {
+            (d_rest.get(), doppler, -1.0)
+        } else {
+            // The spacelike line (t, x + μd) in the rest frame: x′ = x + μ[d + (γ−1)(n·d)n],
+            // t′ = t − μγβ(n·d).
+            let n = p.boost.axis();
+            let eta = p.boost.rapidity();
+            let u = dir + n * (2.0 * (0.5 * eta).sinh().powi(2) * n.dot(dir));
+            let len = u.length();
+            (u / len, len, -eta.sinh() * n.dot(dir) / len)
+        };
         let o = e.x - self.anchor;
         let pad = 1e-3 * r;
         let (b, c) = (o.dot(d_rest), o.length_squared() - (r + pad) * (r + pad));
@@ -119,12 +148,14 @@ impl Mover {
             return None;
         }
         let sq = disc.sqrt();
-        // s > 0 only: the past light cone (physics.md §5.2, "future light cone").
-        let s_start = (-b - sq).max(0.0).max((from.t - p.to) * doppler);
-        let s_end = (-b + sq)
-            .min(mu_max * doppler)
-            .min((from.t - p.from) * doppler);
-        if !(s_end > s_start) {
+        // s > 0 only: the past light cone (physics.md §5.2, "future light cone"); the piece's
+        // time interval bounds it too (on the light cone, world time is t − s/D).
+        let (mut s_start, mut s_end) = ((-b - sq).max(0.0), (-b + sq).min(mu_max * scale));
+        if light_travel_time {
+            s_start = s_start.max((from.t - p.to) * scale);
+            s_end = s_end.min((from.t - p.from) * scale);
+        }
+        if s_end.is_nan() || s_end <= s_start {
             return None;
         }
         let origin = e.x + d_rest * s_start;
@@ -137,7 +168,9 @@ impl Mover {
             ),
             s_start,
             doppler,
+            scale,
             time: e.t,
+            time_rate,
         })
     }
 }
@@ -154,7 +187,7 @@ impl Spacetime<'_> {
             ray,
             mu: hit.t as f64,
             doppler: 1.0,
-            time: from.t - hit.t as f64,
+            time: self.emission_time(from, hit.t as f64),
         });
         match tlas {
             None => {
@@ -200,15 +233,16 @@ impl Spacetime<'_> {
         let m = &self.movers[i];
         let p = &m.line.pieces[j];
         let mu_max = best.map_or(f64::INFINITY, |b| b.mu);
-        let Some(local) = m.local_ray(p, from, dir, mu_max) else {
+        let ltt = self.light_travel_time;
+        let Some(local) = m.local_ray(p, from, dir, mu_max, ltt) else {
             return false;
         };
         let Some(hit) = m.world.accel.closest_hit(local.ray) else {
             return false;
         };
         let s = local.s_start + hit.t as f64;
-        let mu = s / local.doppler;
-        if !(mu < mu_max && p.covers(from.t - mu)) {
+        let mu = s / local.scale;
+        if !(mu < mu_max && p.covers(self.emission_time(from, mu))) {
             return false;
         }
         *best = Some(SpacetimeHit {
@@ -220,7 +254,7 @@ impl Spacetime<'_> {
             ray: local.ray,
             mu,
             doppler: local.doppler,
-            time: local.time - s,
+            time: local.time + local.time_rate * s,
         });
         true
     }
@@ -243,10 +277,20 @@ impl Spacetime<'_> {
         self.movers.iter().enumerate().any(|(i, m)| match own {
             Some(o) if o.mover == i as u32 => m.world.accel.occluded(o.ray),
             _ => m.line.pieces.iter().any(|p| {
-                m.local_ray(p, from, dir, mu_max)
+                m.local_ray(p, from, dir, mu_max, self.light_travel_time)
                     .is_some_and(|l| m.world.accel.occluded(l.ray))
             }),
         })
+    }
+
+    /// The world time at which light seen from `from` left a point `mu` away.
+    #[inline]
+    pub fn emission_time(&self, from: Event, mu: f64) -> f64 {
+        if self.light_travel_time {
+            from.t - mu
+        } else {
+            from.t
+        }
     }
 
     /// The piece of mover `mover` a hit lies on.

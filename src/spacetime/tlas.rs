@@ -37,8 +37,18 @@ pub fn light_cone_delay(r0: DVec3, v: DVec3, one_minus_beta2: f64) -> f64 {
 }
 
 /// The ball (centre, radius) holding the retarded image of piece `p` of `m` seen from `from`,
-/// or `None` when the piece's time interval cannot be on `from`'s past light cone.
-fn retarded_ball(m: &Mover, p: &Piece, from: Event) -> Option<(DVec3, f64)> {
+/// or `None` when the piece's time interval cannot be on `from`'s past light cone (without
+/// light-travel time: where it is at `from`'s time).
+fn retarded_ball(
+    m: &Mover,
+    p: &Piece,
+    from: Event,
+    light_travel_time: bool,
+) -> Option<(DVec3, f64)> {
+    if !light_travel_time {
+        // Seen "now": where the anchor is at the event's time, if this piece holds it.
+        return p.covers(from.t).then(|| (p.anchor_at(from.t), m.radius));
+    }
     let omb = p.boost.one_minus_beta();
     // 1 − β² = (1−β)(1+β), with 1−β from the rapidity (never by subtraction).
     let omb2 = omb * (2.0 - omb);
@@ -57,12 +67,12 @@ fn retarded_ball(m: &Mover, p: &Piece, from: Event) -> Option<(DVec3, f64)> {
 
 impl Tlas {
     /// The structure for rays from `from`; `None` if no moving object can be seen from it.
-    pub fn build(movers: &[Mover], from: Event) -> Option<Tlas> {
+    pub fn build(movers: &[Mover], from: Event, light_travel_time: bool) -> Option<Tlas> {
         let mut boxes = Vec::new();
         let mut entries = Vec::new();
         for (i, m) in movers.iter().enumerate() {
             for (j, p) in m.line.pieces.iter().enumerate() {
-                let Some((centre, radius)) = retarded_ball(m, p, from) else {
+                let Some((centre, radius)) = retarded_ball(m, p, from, light_travel_time) else {
                     continue;
                 };
                 // In f32, padded by its rounding and capped to stay finite.

@@ -95,7 +95,7 @@ impl WorldLine {
             let (a, b) = (w[0], w[1]);
             let dt = b.t - a.t;
             let dx = b.position - a.position;
-            if !(dt > 0.0) || dx.length() >= dt {
+            if dt.is_nan() || dt <= 0.0 || dx.length() >= dt {
                 return None;
             }
             let boost = if dx == DVec3::ZERO {

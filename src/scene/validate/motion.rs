@@ -98,7 +98,7 @@ impl Validator<'_> {
             }
             (Some(k), None) => self.keyframes(k, c)?,
             (None, Some(boost)) => {
-                let start = f.start.map_or(0.0, |s| s.0) * c;
+                let start = self.light_time(f.start.map_or(0.0, |s| s.0), c, span.clone())?;
                 WorldLine::inertial(boost, start, anchor)
             }
             (None, None) => {
@@ -113,14 +113,16 @@ impl Validator<'_> {
     }
 
     fn keyframes(&self, k: &Spanned<Vec<[Num; 4]>>, c: f64) -> Result<WorldLine> {
-        let keys: Vec<Keyframe> = k
+        let keys = k
             .get_ref()
             .iter()
-            .map(|[t, x, y, z]| Keyframe {
-                t: t.0 * c,
-                position: DVec3::new(x.0, y.0, z.0),
+            .map(|[t, x, y, z]| {
+                Ok(Keyframe {
+                    t: self.light_time(t.0, c, k.span())?,
+                    position: DVec3::new(x.0, y.0, z.0),
+                })
             })
-            .collect();
+            .collect::<Result<Vec<_>>>()?;
         if keys.is_empty() {
             return Err(self.err(k.span(), "keyframes must list at least one [t, x, y, z]"));
         }
