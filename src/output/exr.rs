@@ -4,13 +4,17 @@
 //! - `R`, `G`, `B`: linear radiance (linear sRGB primaries), unscaled by the PNG exposure;
 //! - `Z`: world-frame distance to the visible surface (3.4e38 for sky);
 //! - `D`: Doppler factor ν_observed/ν_emitted;
-//! - `dir.X`, `dir.Y`, `dir.Z`: world-frame viewing direction (camera toward scene).
+//! - `dir.X`, `dir.Y`, `dir.Z`: world-frame viewing direction (camera toward scene);
+//! - `id`: the object seen by the pixel's first sample (−1 for sky);
+//! - `albedo.R/G/B`: mean base colour of the surfaces seen;
+//! - `N.X/Y/Z`: mean shading normal, in the seen surface's own rest frame.
 //!
 //! The scene's parameters go into the header as `terrell.*` text attributes.
 
 use super::write_atomically;
 use crate::error::{Error, Result};
 use crate::render::Film;
+use crate::render::film::NO_OBJECT;
 use exr::prelude::*;
 use std::path::Path;
 
@@ -19,7 +23,8 @@ pub fn write_exr(film: &Film, metadata: &[(String, String)], path: &Path) -> Res
     let size = (film.width as usize, film.height as usize);
     let channel = |name: &str, values: Vec<f32>| AnyChannel::new(name, FlatSamples::F32(values));
     let rgb = |k: usize| film.color.iter().map(|c| c[k]).collect::<Vec<f32>>();
-    let dir = |k: usize| film.direction.iter().map(|d| d[k]).collect::<Vec<f32>>();
+    let pick = |v: &[glam::Vec3], k: usize| v.iter().map(|d| d[k]).collect::<Vec<f32>>();
+    let dir = |k: usize| pick(&film.direction, k);
     let channels = AnyChannels::sort(SmallVec::from_vec(vec![
         channel("R", rgb(0)),
         channel("G", rgb(1)),
@@ -29,6 +34,20 @@ pub fn write_exr(film: &Film, metadata: &[(String, String)], path: &Path) -> Res
         channel("dir.X", dir(0)),
         channel("dir.Y", dir(1)),
         channel("dir.Z", dir(2)),
+        // Object ids as floats (exact below 2^24); sky is -1.
+        channel(
+            "id",
+            film.object
+                .iter()
+                .map(|&o| if o == NO_OBJECT { -1.0 } else { o as f32 })
+                .collect(),
+        ),
+        channel("albedo.R", pick(&film.albedo, 0)),
+        channel("albedo.G", pick(&film.albedo, 1)),
+        channel("albedo.B", pick(&film.albedo, 2)),
+        channel("N.X", pick(&film.normal, 0)),
+        channel("N.Y", pick(&film.normal, 1)),
+        channel("N.Z", pick(&film.normal, 2)),
     ]));
     let mut attributes = LayerAttributes::named("terrell");
     for (key, value) in metadata {

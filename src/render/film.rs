@@ -16,14 +16,25 @@ pub struct Film {
     pub doppler: Vec<f32>,
     /// Normalised mean world-frame viewing direction (camera toward scene) of the samples.
     pub direction: Vec<Vec3>,
+    /// The object the pixel's first sample hit ([`NO_OBJECT`] for sky): static objects are
+    /// numbered first, then the moving ones.
+    pub object: Vec<u32>,
+    /// Mean base colour (linear RGB) of the surfaces the samples hit (0 for sky).
+    pub albedo: Vec<Vec3>,
+    /// Normalised mean shading normal of the surfaces hit, in each surface's own rest frame
+    /// (the world frame for static geometry; 0 for sky).
+    pub normal: Vec<Vec3>,
 }
+
+/// The object id of a pixel that saw only sky.
+pub const NO_OBJECT: u32 = u32::MAX;
 
 /// The depth of a pixel that saw only sky: the largest f32 rather than +∞, so that layers stay
 /// finite and any threshold test (`depth < far`) still works.
 pub const NO_SURFACE: f32 = f32::MAX;
 
 /// Bytes of memory a film (and its 8-bit copy) needs per pixel, for up-front limits.
-pub const BYTES_PER_PIXEL: u64 = (3 + 1 + 1 + 3) * 4 + 4;
+pub const BYTES_PER_PIXEL: u64 = (3 + 1 + 1 + 3 + 1 + 3 + 3) * 4 + 4;
 
 /// Everything one pixel accumulates over its samples.
 #[derive(Clone, Copy, Debug, Default)]
@@ -33,6 +44,11 @@ pub struct PixelSum {
     pub hits: u32,
     pub doppler: f64,
     pub direction: Vec3,
+    /// The first sample's object (`None` until a sample has been taken, then `NO_OBJECT` for
+    /// sky).
+    pub object: Option<u32>,
+    pub albedo: Vec3,
+    pub normal: Vec3,
 }
 
 impl Film {
@@ -46,6 +62,9 @@ impl Film {
             depth: vec![NO_SURFACE; n],
             doppler: vec![1.0; n],
             direction: vec![Vec3::ZERO; n],
+            object: vec![NO_OBJECT; n],
+            albedo: vec![Vec3::ZERO; n],
+            normal: vec![Vec3::ZERO; n],
         }
     }
 
@@ -63,6 +82,9 @@ pub struct Band<'a> {
     pub depth: &'a mut [f32],
     pub doppler: &'a mut [f32],
     pub direction: &'a mut [Vec3],
+    pub object: &'a mut [u32],
+    pub albedo: &'a mut [Vec3],
+    pub normal: &'a mut [Vec3],
 }
 
 impl Band<'_> {
@@ -84,6 +106,9 @@ impl Band<'_> {
         } else {
             sum.direction.normalize_or_zero()
         };
+        self.object[i] = sum.object.unwrap_or(NO_OBJECT);
+        self.albedo[i] = sum.albedo * inv_samples as f32;
+        self.normal[i] = sum.normal.normalize_or_zero();
     }
 }
 
@@ -96,14 +121,22 @@ impl Film {
             .zip(self.depth.chunks_mut(stride))
             .zip(self.doppler.chunks_mut(stride))
             .zip(self.direction.chunks_mut(stride))
+            .zip(self.object.chunks_mut(stride))
+            .zip(self.albedo.chunks_mut(stride))
+            .zip(self.normal.chunks_mut(stride))
             .enumerate()
-            .map(|(k, (((color, depth), doppler), direction))| Band {
-                first_row: k as u32 * rows,
-                color,
-                depth,
-                doppler,
-                direction,
-            })
+            .map(
+                |(k, ((((((color, depth), doppler), direction), object), albedo), normal))| Band {
+                    first_row: k as u32 * rows,
+                    color,
+                    depth,
+                    doppler,
+                    direction,
+                    object,
+                    albedo,
+                    normal,
+                },
+            )
             .collect()
     }
 }

@@ -8,7 +8,7 @@
 //! λ = D·λ′ ([`Radiometry`]); the frame change of radiance is applied once, at the camera.
 
 use super::brdf::Surface;
-use super::film::PixelSum;
+use super::film::{NO_OBJECT, PixelSum};
 use super::radiometry::{Colour, Incoming, Radiometry, Rgb, Spectral};
 use super::sampler::{Dimension, PixelSampler};
 use crate::relativity::{Boost, Event, ObserverDir, WorldDir, radiance};
@@ -81,6 +81,8 @@ pub struct Integrator<'a> {
     event: Event,
     /// The moving objects' retarded images seen from the camera event, in a BVH.
     tlas: Option<Tlas>,
+    /// The film id of each mover's first object.
+    object_base: Vec<u32>,
 }
 
 impl<'a> Integrator<'a> {
@@ -124,6 +126,15 @@ impl<'a> Integrator<'a> {
                 Event::new(scene.camera_time, scene.camera.position),
                 scene.effects.light_travel_time,
             ),
+            object_base: scene
+                .movers
+                .iter()
+                .scan(scene.world.objects.len() as u32, |next, m| {
+                    let base = *next;
+                    *next += m.world.objects.len() as u32;
+                    Some(base)
+                })
+                .collect(),
         }
     }
 
@@ -208,6 +219,7 @@ impl<'a> Integrator<'a> {
             hit,
             sampler,
             s,
+            aov: std::cell::Cell::new((Vec3::ZERO, Vec3::ZERO)),
         };
         if self.scene.settings.shading == Shading::Direct {
             sum.color += match self.transfer {
@@ -236,9 +248,26 @@ impl<'a> Integrator<'a> {
         }
         sum.doppler += doppler;
         sum.direction += dir_world.as_vec3();
+        let (albedo, normal) = seen.aov.get();
+        sum.albedo += albedo;
+        sum.normal += normal;
+        if sum.object.is_none() {
+            sum.object = Some(hit.map_or(NO_OBJECT, |h| self.object_id(&h)));
+        }
         if let Some(h) = hit {
             sum.depth += h.mu;
             sum.hits += 1;
+        }
+    }
+
+    /// The film's object id of a hit: static objects first, then each mover's objects.
+    fn object_id(&self, h: &SpacetimeHit) -> u32 {
+        match h.frame {
+            Frame::Static => self.scene.world.attributes[h.hit.slot as usize].object,
+            Frame::Moving { mover, .. } => {
+                let m = &self.scene.movers[mover as usize];
+                self.object_base[mover as usize] + m.world.attributes[h.hit.slot as usize].object
+            }
         }
     }
 
@@ -316,6 +345,7 @@ impl<'a> Integrator<'a> {
             roughness: material.roughness,
             specular: material.specular,
         };
+        seen.aov.set((surface.albedo, n.into()));
         let albedo = r.reflectance(surface.albedo);
         let p_off = offset_origin(p, n_geo);
         // A world-frame direction toward a light, in this surface's frame, with the frequency
@@ -417,12 +447,14 @@ impl<'a> Integrator<'a> {
     }
 }
 
-/// One camera sample's ray and what it hit, for shading.
+/// One camera sample's ray and what it hit, for shading; shading leaves the surface's albedo
+/// and normal in `aov` for the film.
 struct Seen<'s> {
     dir_world: DVec3,
     hit: Option<SpacetimeHit>,
     sampler: &'s PixelSampler,
     s: u32,
+    aov: std::cell::Cell<(Vec3, Vec3)>,
 }
 
 /// Two unit tangents completing `n` to an orthonormal basis (Duff et al. 2017, "Building an
