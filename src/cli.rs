@@ -25,9 +25,41 @@ pub enum Command {
     /// Render a journey (the scene's [journey]) as a numbered frame sequence, resumably, and
     /// encode it with ffmpeg when that is installed.
     Animate(Box<AnimateArgs>),
+    /// Compare the ground truth with the thesis's real-time techniques, emulated: images side by
+    /// side, FLIP and ΔE2000 heatmaps, and metrics (FLIP, PSNR, SSIM, ΔE2000, object mismatch,
+    /// edge displacement) as JSON and CSV in renders/compare/<scene>/.
+    Compare(Box<CompareArgs>),
     /// Render contact sheets: scenes at several speeds, each image and a 2-column sheet, into
     /// renders/gallery/ (the thesis-like scenes at β = 0, 0.5, 0.9, 0.99 by default).
     Gallery(Box<GalleryArgs>),
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// A scene file or the name of a built-in scene.
+    pub scene: String,
+    /// Techniques besides the ground truth: vertex-morph[:EDGE|:Ndeg] (tessellated to edges of
+    /// at most EDGE world units, or N degrees seen from the camera),
+    /// cubemap[:SIZE[:nearest|bilinear]]. Repeat or separate by commas.
+    #[arg(
+        long = "technique",
+        value_delimiter = ',',
+        value_parser = terrell::techniques::Technique::parse,
+        default_value = "vertex-morph,cubemap:1024:bilinear"
+    )]
+    pub techniques: Vec<terrell::techniques::Technique>,
+    /// Output folder (default: renders/compare/<scene name>).
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub size: SizeArgs,
+    #[command(flatten)]
+    pub speed: SpeedArgs,
+    /// Direction of motion in world coordinates, e.g. 0,0,-1.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub direction: Option<[f64; 3]>,
+    #[command(flatten)]
+    pub look: LookArgs,
 }
 
 #[derive(Debug, Args)]

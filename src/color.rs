@@ -25,6 +25,33 @@ pub fn luminance(rgb: glam::Vec3) -> f32 {
     0.212_6 * rgb.x + 0.715_2 * rgb.y + 0.072_2 * rgb.z
 }
 
+/// Linear sRGB → CIE XYZ (IEC 61966-2-1 matrix, D65 white).
+pub fn linear_srgb_to_xyz(c: glam::DVec3) -> glam::DVec3 {
+    glam::DVec3::new(
+        0.412_4 * c.x + 0.357_6 * c.y + 0.180_5 * c.z,
+        0.212_6 * c.x + 0.715_2 * c.y + 0.072_2 * c.z,
+        0.019_3 * c.x + 0.119_2 * c.y + 0.950_5 * c.z,
+    )
+}
+
+/// CIE XYZ → CIELAB relative to `white` (CIE 15:2004, with the exact 216/24389 and 24389/27
+/// constants of the CIE's 2004 correction).
+pub fn xyz_to_lab(xyz: glam::DVec3, white: glam::DVec3) -> [f32; 3] {
+    let f = |t: f64| {
+        if t > 216.0 / 24389.0 {
+            t.cbrt()
+        } else {
+            (24389.0 / 27.0 * t + 16.0) / 116.0
+        }
+    };
+    let (fx, fy, fz) = (f(xyz.x / white.x), f(xyz.y / white.y), f(xyz.z / white.z));
+    [
+        (116.0 * fy - 16.0) as f32,
+        (500.0 * (fx - fy)) as f32,
+        (200.0 * (fy - fz)) as f32,
+    ]
+}
+
 /// The 256 linear values of 8-bit sRGB codes.
 pub fn srgb8_table() -> [f32; 256] {
     std::array::from_fn(|i| srgb_to_linear(i as f32 / 255.0))

@@ -26,11 +26,13 @@
 pub mod accel;
 pub mod camera;
 pub mod color;
+pub mod compare;
 pub mod error;
 pub mod gallery;
 pub mod geometry;
 pub mod journey;
 pub mod memory;
+pub mod metrics;
 pub mod output;
 pub mod overrides;
 pub mod relativity;
@@ -38,6 +40,7 @@ pub mod render;
 pub mod scene;
 pub mod spacetime;
 pub mod spectrum;
+pub mod techniques;
 
 pub use error::{Error, Result};
 pub use overrides::{Overrides, Speed};

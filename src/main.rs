@@ -22,6 +22,7 @@ fn main() -> ExitCode {
     let result = match command {
         Command::Render(args) => render(&args),
         Command::Gallery(args) => gallery(&args),
+        Command::Compare(args) => compare(&args),
         Command::Animate(args) => animate(&args),
         Command::Scenes => {
             for (name, _) in terrell::scene::builtin::SCENES {
@@ -208,6 +209,68 @@ fn encode_video(dir: &std::path::Path, name: &str, frames: u32) {
         Ok(s) if s.success() => eprintln!("{}", video.display()),
         _ => eprintln!("ffmpeg failed to encode {}", video.display()),
     }
+}
+
+fn compare(args: &cli::CompareArgs) -> Result<(), Error> {
+    let mut scene = Scene::open(&args.scene)?;
+    let s = &args.speed;
+    Overrides {
+        width: args.size.width,
+        height: args.size.height,
+        spp: args.size.spp,
+        speed: s
+            .beta
+            .map(Speed::Beta)
+            .or(s.gamma.map(Speed::Gamma))
+            .or(s.rapidity.map(Speed::Rapidity))
+            .or(s.one_minus_beta.map(Speed::OneMinusBeta)),
+        direction: args.direction.map(glam::DVec3::from),
+        ..args.look.overrides()
+    }
+    .apply(&mut scene)?;
+    let dir = args
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("renders/compare").join(&scene.name));
+    let report = terrell::compare::compare(&mut scene, &args.techniques, &dir, &|label| {
+        eprintln!("rendering {label}")
+    })?;
+    println!(
+        "{:<28} {:>8} {:>7} {:>8} {:>6} {:>8} {:>8} {:>9} {:>8}",
+        "technique",
+        "time s",
+        "FLIP",
+        "PSNR dB",
+        "SSIM",
+        "ΔE mean",
+        "ΔE p95",
+        "mismatch",
+        "edge px"
+    );
+    for e in &report.entries {
+        match e.metrics {
+            None => println!("{:<28} {:>8.3}", e.label, e.seconds),
+            Some(m) => println!(
+                "{:<28} {:>8.3} {:>7.4} {:>8.2} {:>6.3} {:>8.3} {:>8.3} {:>9.4} {:>8.3}",
+                e.label,
+                e.seconds,
+                m.flip,
+                m.psnr_db,
+                m.ssim,
+                m.de2000_mean,
+                m.de2000_p95,
+                m.object_mismatch,
+                m.edge_displacement_px
+            ),
+        }
+    }
+    eprintln!(
+        "{}, {}, {}",
+        report.plate.display(),
+        report.json.display(),
+        report.csv.display()
+    );
+    Ok(())
 }
 
 fn gallery(args: &cli::GalleryArgs) -> Result<(), Error> {

@@ -12,34 +12,16 @@ use terrell::spectrum::{Sampled, Wavelengths, xyz, xyz_to_linear_srgb};
 
 /// CIE L*a*b* of `xyz` relative to a D65 white of luminance `white_y`.
 fn lab(xyz: DVec3, white_y: f64) -> [f32; 3] {
-    let white = DVec3::new(0.950_47, 1.0, 1.088_83) * white_y;
-    let f = |t: f64| {
-        if t > 216.0 / 24389.0 {
-            t.cbrt()
-        } else {
-            (24389.0 / 27.0 * t + 16.0) / 116.0
-        }
-    };
-    let (fx, fy, fz) = (f(xyz.x / white.x), f(xyz.y / white.y), f(xyz.z / white.z));
-    [
-        (116.0 * fy - 16.0) as f32,
-        (500.0 * (fx - fy)) as f32,
-        (200.0 * (fy - fz)) as f32,
-    ]
+    terrell::color::xyz_to_lab(xyz, DVec3::new(0.950_47, 1.0, 1.088_83) * white_y)
 }
 
 fn delta_e(a: DVec3, b: DVec3, white_y: f64) -> f32 {
     empfindung::cie00::diff(lab(a, white_y), lab(b, white_y))
 }
 
-/// linear sRGB → XYZ (inverse of the library's matrix, IEC 61966-2-1).
+/// linear sRGB → XYZ (IEC 61966-2-1).
 fn rgb_to_xyz(c: Vec3) -> DVec3 {
-    let c = c.as_dvec3();
-    DVec3::new(
-        0.412_4 * c.x + 0.357_6 * c.y + 0.180_5 * c.z,
-        0.212_6 * c.x + 0.715_2 * c.y + 0.072_2 * c.z,
-        0.019_3 * c.x + 0.119_2 * c.y + 0.950_5 * c.z,
-    )
+    terrell::color::linear_srgb_to_xyz(c.as_dvec3())
 }
 
 fn percentile(mut v: Vec<f32>, p: f64) -> f32 {

@@ -46,6 +46,20 @@ impl Default for Display {
     }
 }
 
+impl Display {
+    /// The same display with an automatic exposure fixed to what it would be for `colors`, so
+    /// that several images (a reference and its approximations) are shown alike.
+    pub fn fixed_for(&self, colors: &[Vec3]) -> Display {
+        match self.exposure {
+            Exposure::Auto(ev) => Display {
+                exposure: Exposure::Stops((0.18 / log_average(colors)).log2() + ev),
+                ..*self
+            },
+            Exposure::Stops(_) => *self,
+        }
+    }
+}
+
 /// Display-referred linear sRGB in [0, 1] for every pixel (then sRGB-encoded by the caller),
 /// and, for false colour, the log₁₀ luminance range shown.
 pub fn display(colors: &[Vec3], d: &Display) -> (Vec<Vec3>, Option<(f32, f32)>) {

@@ -15,6 +15,7 @@ use crate::relativity::{Boost, Event, ObserverDir, WorldDir, radiance};
 use crate::scene::{DopplerModel, HeadlightModel, Scene, Shading};
 use crate::spacetime::{Frame, Own, Spacetime, SpacetimeHit, Tlas, offset_origin};
 use crate::spectrum::{self, Wavelengths};
+use crate::techniques::vertex_morph::MorphedWorld;
 use glam::{DVec3, Vec3, Vec3A};
 use obvhs::ray::Ray;
 use std::f32::consts::TAU;
@@ -83,6 +84,8 @@ pub struct Integrator<'a> {
     tlas: Option<Tlas>,
     /// The film id of each mover's first object.
     object_base: Vec<u32>,
+    /// The emulated vertex-morph technique's geometry, seen instead of the exact trace.
+    morph: Option<&'a MorphedWorld>,
 }
 
 impl<'a> Integrator<'a> {
@@ -135,7 +138,23 @@ impl<'a> Integrator<'a> {
                     Some(base)
                 })
                 .collect(),
+            morph: None,
         }
+    }
+
+    /// An integrator that sees `morph`'s morphed geometry with an unaberrated pinhole camera
+    /// (the vertex-morph technique), shading the original surfaces; the sky is still looked up
+    /// along the exact aberrated direction.
+    pub fn with_morph(scene: &'a Scene, morph: &'a MorphedWorld) -> Self {
+        Integrator {
+            morph: Some(morph),
+            ..Integrator::new(scene)
+        }
+    }
+
+    /// The scene this integrator renders.
+    pub fn scene(&self) -> &'a Scene {
+        self.scene
     }
 
     /// The radiance transfer this render uses.
@@ -208,7 +227,10 @@ impl<'a> Integrator<'a> {
     pub fn sample(&self, dir_obs: ObserverDir, sampler: &PixelSampler, s: u32, sum: &mut PixelSum) {
         // Observer frame → world frame (f64), and the Doppler factor of the light received.
         let (dir_world, doppler_camera) = self.to_world(dir_obs);
-        let hit = self.trace(dir_world);
+        let hit = match self.morph {
+            None => self.trace(dir_world),
+            Some(m) => m.trace(dir_obs.get(), self.event.t),
+        };
         // ν_camera/ν_emitter: the camera's factor over the moving emitter's (physics.md §5.1).
         let doppler = match hit {
             Some(h) if h.frame != Frame::Static => doppler_camera / h.doppler,

@@ -49,7 +49,18 @@ pub fn render_into(scene: &Scene, film: &mut Film, progress: &(dyn Fn(usize, usi
         cam.width,
         cam.height
     );
-    let integrator = Integrator::new(scene);
+    render_with(&Integrator::new(scene), film, progress);
+}
+
+/// Renders with a prepared integrator (e.g. one that sees an emulated technique's geometry)
+/// into a film of its scene's camera size.
+pub fn render_with(
+    integrator: &Integrator,
+    film: &mut Film,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) {
+    let scene = integrator.scene();
+    let cam = &scene.camera;
     let rays = cam.rays();
     let spp = scene.settings.spp;
     let seed = scene.settings.seed;
@@ -80,7 +91,7 @@ pub fn render_into(scene: &Scene, film: &mut Film, progress: &(dyn Fn(usize, usi
     });
     drop(bands);
     if !scene.stars.is_empty() && scene.settings.shading == crate::scene::Shading::Direct {
-        stars::splat(scene, &integrator, film);
+        stars::splat(scene, integrator, film);
     }
 }
 

@@ -1,0 +1,255 @@
+//! The thesis's cubemap pixel-morph technique (thesis §7.1, §7.5, eq. 2.4), emulated.
+//!
+//! Six 90° faces of N × N are rendered with classical cameras at rest at the observer's
+//! position (linear radiance: the world-frame light field at the camera event, which for a
+//! static scene is exact). Each output pixel's observer-frame direction is mapped to the world
+//! by the exact inverse aberration and looked up in the cube with GPU-like filtering: nearest
+//! texel, or bilinear with seamless filtering across faces (a tap beyond a face's edge is taken
+//! from the face its direction lands on). The headlight is applied afterwards as a per-pixel
+//! factor (D⁴, or the thesis's eq. 2.6), as the thesis did; the Doppler shift, which an RGB
+//! cube cannot do spectrally, by the three-line RGB shortcut. What remains wrong is the
+//! resampling: texels are magnified where D > 1 (ahead) and aliased where D < 1.
+
+use crate::camera::Camera;
+use crate::relativity::{Boost, ObserverDir, radiance};
+use crate::render::Film;
+use crate::render::film::NO_SURFACE;
+use crate::render::integrator::three_line_rgb;
+use crate::render::sampler::PixelSampler;
+use crate::scene::{HeadlightModel, Scene};
+use glam::{DMat3, DVec3, Vec3};
+use rayon::prelude::*;
+
+/// How the cube is sampled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Filter {
+    Nearest,
+    /// Bilinear, seamless across faces.
+    Bilinear,
+}
+
+/// The six faces: +X, −X, +Y, −Y, +Z, −Z, each rendered at rest from the camera position.
+pub struct Cubemap {
+    pub size: u32,
+    faces: Vec<(Camera, Film)>,
+}
+
+/// The view axis and up vector of each face.
+const FACES: [(DVec3, DVec3); 6] = [
+    (DVec3::X, DVec3::Y),
+    (DVec3::NEG_X, DVec3::Y),
+    (DVec3::Y, DVec3::NEG_Z),
+    (DVec3::NEG_Y, DVec3::Z),
+    (DVec3::Z, DVec3::Y),
+    (DVec3::NEG_Z, DVec3::Y),
+];
+
+/// One texel's layers.
+#[derive(Clone, Copy)]
+struct Texel {
+    color: Vec3,
+    depth: f32,
+    object: u32,
+    albedo: Vec3,
+    normal: Vec3,
+}
+
+impl Cubemap {
+    /// Renders the six N × N faces of `scene` from its camera position with `spp` samples per
+    /// texel, classically (observer at rest, no relativistic effects). The scene is restored
+    /// afterwards.
+    pub fn render(scene: &mut Scene, size: u32, spp: u32) -> Self {
+        let saved = (
+            scene.camera.clone(),
+            scene.observer,
+            scene.effects,
+            scene.settings.spp,
+        );
+        scene.observer = Boost::IDENTITY;
+        scene.effects.aberration = false;
+        scene.effects.headlight = false;
+        scene.effects.doppler = false;
+        scene.settings.spp = spp;
+        let mut faces = Vec::with_capacity(6);
+        for (axis, up) in FACES {
+            let camera = Camera {
+                position: saved.0.position,
+                observer_from_camera: DMat3::from_cols(axis.cross(up), up, -axis),
+                tan_half_fov: 1.0,
+                width: size,
+                height: size,
+            };
+            scene.camera = camera.clone();
+            let mut film = Film::new(size, size);
+            crate::render::render_into(scene, &mut film, &|_, _| {});
+            faces.push((camera, film));
+        }
+        (
+            scene.camera,
+            scene.observer,
+            scene.effects,
+            scene.settings.spp,
+        ) = saved;
+        Cubemap { size, faces }
+    }
+
+    /// The face a world direction falls on: the one whose axis has the largest component.
+    fn face_of(d: DVec3) -> usize {
+        let a = d.abs();
+        if a.x >= a.y && a.x >= a.z {
+            if d.x >= 0.0 { 0 } else { 1 }
+        } else if a.y >= a.z {
+            if d.y >= 0.0 { 2 } else { 3 }
+        } else if d.z >= 0.0 {
+            4
+        } else {
+            5
+        }
+    }
+
+    fn texel(&self, face: usize, x: i64, y: i64) -> Texel {
+        let n = self.size as i64;
+        let (x, y) = (x.clamp(0, n - 1), y.clamp(0, n - 1));
+        let f = &self.faces[face].1;
+        let i = (y * n + x) as usize;
+        Texel {
+            color: f.color[i],
+            depth: f.depth[i],
+            object: f.object[i],
+            albedo: f.albedo[i],
+            normal: f.normal[i],
+        }
+    }
+
+    /// Continuous texel coordinates of `d` on its face (texel centres at half-integers).
+    fn coords(&self, d: DVec3) -> (usize, f64, f64) {
+        let face = Self::face_of(d);
+        let cam = &self.faces[face].0;
+        let (x, y) = cam
+            .project(ObserverDir::new_unchecked(d))
+            .unwrap_or((0.5 * self.size as f64, 0.5 * self.size as f64));
+        (face, x, y)
+    }
+
+    /// The nearest texel to world direction `d`.
+    fn nearest(&self, d: DVec3) -> Texel {
+        let (face, x, y) = self.coords(d);
+        self.texel(face, x.floor() as i64, y.floor() as i64)
+    }
+
+    /// A texel of `face` that may lie beyond its edge: taken from the face its centre's
+    /// direction lands on (seamless cube filtering).
+    fn texel_seamless(&self, face: usize, x: i64, y: i64) -> Texel {
+        let n = self.size as i64;
+        if (0..n).contains(&x) && (0..n).contains(&y) {
+            return self.texel(face, x, y);
+        }
+        let d = self.faces[face]
+            .0
+            .direction(x as f64 + 0.5, y as f64 + 0.5)
+            .get();
+        self.nearest(d)
+    }
+
+    /// Looks up world direction `d` (unit): colour and the layers of the nearest texel.
+    fn lookup(&self, d: DVec3, filter: Filter) -> Texel {
+        match filter {
+            Filter::Nearest => self.nearest(d),
+            Filter::Bilinear => {
+                let (face, x, y) = self.coords(d);
+                let (fx, fy) = (x - 0.5, y - 0.5);
+                let (x0, y0) = (fx.floor(), fy.floor());
+                let (tx, ty) = ((fx - x0) as f32, (fy - y0) as f32);
+                let (x0, y0) = (x0 as i64, y0 as i64);
+                let c = |dx, dy| self.texel_seamless(face, x0 + dx, y0 + dy).color;
+                let top = c(0, 0).lerp(c(1, 0), tx);
+                let bottom = c(0, 1).lerp(c(1, 1), tx);
+                Texel {
+                    color: top.lerp(bottom, ty),
+                    ..self.nearest(d)
+                }
+            }
+        }
+    }
+
+    /// The observer's image: every pixel sample's direction mapped to the world by the exact
+    /// inverse aberration and looked up in the cube, then the headlight (and three-line
+    /// Doppler) applied per pixel as a post-process.
+    pub fn image(&self, scene: &Scene, filter: Filter) -> Film {
+        let cam = &scene.camera;
+        let rays = cam.rays();
+        let boost = scene.observer;
+        let aberrate = scene.effects.aberration && !boost.is_identity();
+        let (w, h) = (cam.width, cam.height);
+        let spp = scene.settings.spp;
+        let mut film = Film::new(w, h);
+        let pixels: Vec<(Vec3, f32, Vec3, Texel)> = (0..w as u64 * h as u64)
+            .into_par_iter()
+            .map(|pixel| {
+                let (x, y) = ((pixel % w as u64) as f64, (pixel / w as u64) as f64);
+                let sampler = PixelSampler::new(scene.settings.seed, pixel);
+                let (mut color, mut doppler, mut direction) = (Vec3::ZERO, 0.0, Vec3::ZERO);
+                let mut first = None;
+                for s in 0..spp {
+                    let (jx, jy) = sampler.pixel(s);
+                    let d_obs = rays.direction(x + jx, y + jy);
+                    let (d, dop) = if aberrate {
+                        let (wd, dop) = boost.observer_to_world(d_obs);
+                        (wd.get(), dop)
+                    } else {
+                        (d_obs.get(), boost.doppler_observer(d_obs))
+                    };
+                    let t = self.lookup(d, filter);
+                    first.get_or_insert(t);
+                    color += post_process(scene, t.color, dop);
+                    doppler += dop;
+                    direction += d.as_vec3();
+                }
+                let inv = 1.0 / spp as f32;
+                (
+                    color * inv,
+                    (doppler / spp as f64) as f32,
+                    direction.normalize_or_zero(),
+                    first.unwrap_or(Texel {
+                        color: Vec3::ZERO,
+                        depth: NO_SURFACE,
+                        object: u32::MAX,
+                        albedo: Vec3::ZERO,
+                        normal: Vec3::ZERO,
+                    }),
+                )
+            })
+            .collect();
+        for (i, (color, doppler, direction, t)) in pixels.into_iter().enumerate() {
+            film.color[i] = color.min(Vec3::splat(f32::MAX));
+            film.doppler[i] = doppler.min(f32::MAX);
+            film.direction[i] = direction;
+            film.depth[i] = t.depth;
+            film.object[i] = t.object;
+            film.albedo[i] = t.albedo;
+            film.normal[i] = t.normal;
+        }
+        film
+    }
+}
+
+/// The thesis's post-process: the headlight factor (and the three-line Doppler shortcut) on a
+/// looked-up world-frame colour, with the pixel's D.
+fn post_process(scene: &Scene, rgb: Vec3, d: f64) -> Vec3 {
+    let e = &scene.effects;
+    if scene.observer.is_identity() {
+        return rgb;
+    }
+    let rgb = if e.doppler {
+        three_line_rgb(rgb, d)
+    } else {
+        rgb
+    };
+    let factor = match (e.headlight, e.headlight_model) {
+        (false, _) => 1.0,
+        (true, HeadlightModel::Radiance) => radiance::bolometric_factor(d),
+        (true, HeadlightModel::ThesisEq26) => d * d / scene.observer.gamma(),
+    };
+    (rgb * factor as f32).clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
+}

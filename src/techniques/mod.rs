@@ -1,0 +1,145 @@
+//! The real-time techniques of the thesis, emulated faithfully (artefacts included) so that
+//! they can be measured against the ground truth: one file per technique, one enum to pick.
+//!
+//! - [`vertex_morph`]: move every vertex to its aberrated direction (thesis §7.4, eq. 2.3),
+//!   then an ordinary pinhole camera;
+//! - [`cubemap`]: render a cube map at rest, look every pixel's aberrated direction up in it
+//!   (thesis §7.1/§7.5, eq. 2.4), headlight as a post-process.
+
+pub mod cubemap;
+pub mod thesis;
+pub mod vertex_morph;
+
+use crate::error::{Error, Result};
+use crate::render::{Film, Integrator};
+use crate::scene::Scene;
+pub use cubemap::{Cubemap, Filter};
+pub use vertex_morph::{EdgeLimit, MorphedWorld};
+
+/// A way of making the observer's image.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[serde(tag = "technique", rename_all = "kebab-case")]
+pub enum Technique {
+    /// terrell's exact per-pixel spacetime ray tracing.
+    GroundTruth,
+    /// Per-vertex aberration, optionally after tessellating to `max_edge`.
+    VertexMorph { max_edge: Option<EdgeLimit> },
+    /// A cube map of `size`² per face with `spp` samples per texel (default: the scene's
+    /// samples per pixel), sampled with `filter`.
+    Cubemap {
+        size: u32,
+        filter: Filter,
+        spp: Option<u32>,
+    },
+}
+
+impl Technique {
+    /// A short label for files and plates, e.g. `cubemap-512-bilinear`.
+    pub fn label(&self) -> String {
+        match self {
+            Technique::GroundTruth => "ground-truth".into(),
+            Technique::VertexMorph { max_edge: None } => "vertex-morph".into(),
+            Technique::VertexMorph {
+                max_edge: Some(EdgeLimit::World(e)),
+            } => format!("vertex-morph-edge-{e}"),
+            Technique::VertexMorph {
+                max_edge: Some(EdgeLimit::Degrees(e)),
+            } => format!("vertex-morph-{e}deg"),
+            Technique::Cubemap { size, filter, .. } => {
+                format!("cubemap-{size}-{}", format!("{filter:?}").to_lowercase())
+            }
+        }
+    }
+
+    /// Parses `ground-truth`, `vertex-morph[:EDGE|:Ndeg]` or
+    /// `cubemap[:SIZE[:nearest|bilinear]]`.
+    pub fn parse(s: &str) -> std::result::Result<Self, String> {
+        let mut parts = s.split(':');
+        let kind = parts.next().unwrap_or("");
+        let rest: Vec<&str> = parts.collect();
+        let number = |v: &str, what: &str| {
+            v.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite() && *x > 0.0)
+                .ok_or_else(|| format!("{what} must be a positive number, found {v:?}"))
+        };
+        match (kind, rest.as_slice()) {
+            ("ground-truth", []) => Ok(Technique::GroundTruth),
+            ("vertex-morph", []) => Ok(Technique::VertexMorph { max_edge: None }),
+            ("vertex-morph", [e]) => Ok(Technique::VertexMorph {
+                max_edge: Some(match e.strip_suffix("deg") {
+                    Some(d) => EdgeLimit::Degrees(number(d, "the tessellation angle")?),
+                    None => EdgeLimit::World(number(e, "the tessellation edge length")?),
+                }),
+            }),
+            ("cubemap", rest) if rest.len() <= 2 => {
+                let size = match rest.first() {
+                    None => 1024,
+                    Some(v) => v
+                        .parse::<u32>()
+                        .ok()
+                        .filter(|n| (1..=8192).contains(n))
+                        .ok_or_else(|| format!("cube face size must be 1..8192, found {v:?}"))?,
+                };
+                let filter = match rest.get(1) {
+                    None | Some(&"bilinear") => Filter::Bilinear,
+                    Some(&"nearest") => Filter::Nearest,
+                    Some(f) => {
+                        return Err(format!("filter must be nearest or bilinear, found {f:?}"));
+                    }
+                };
+                Ok(Technique::Cubemap {
+                    size,
+                    filter,
+                    spp: None,
+                })
+            }
+            _ => Err(format!(
+                "expected ground-truth, vertex-morph[:EDGE|:Ndeg] or cubemap[:SIZE[:nearest|bilinear]], found {s:?}"
+            )),
+        }
+    }
+
+    /// Renders `scene` this way. The scene is borrowed mutably only to render the cube's faces
+    /// and is restored.
+    pub fn render(&self, scene: &mut Scene) -> Result<Film> {
+        match *self {
+            Technique::GroundTruth => crate::render(scene, &|_, _| {}),
+            Technique::VertexMorph { max_edge } => {
+                if !scene.movers.is_empty() {
+                    return Err(Error::Option {
+                        option: "--technique",
+                        message: "the vertex-morph emulation handles static scenes only; \
+                                  moving objects are not morphed yet"
+                            .into(),
+                    });
+                }
+                let morph = MorphedWorld::new(
+                    &scene.world,
+                    scene.camera.position,
+                    if scene.effects.aberration {
+                        scene.observer
+                    } else {
+                        crate::relativity::Boost::IDENTITY
+                    },
+                    max_edge,
+                )
+                .map_err(|message| Error::Option {
+                    option: "--technique",
+                    message,
+                })?;
+                let mut film = Film::new(scene.camera.width, scene.camera.height);
+                crate::render::render_with(
+                    &Integrator::with_morph(scene, &morph),
+                    &mut film,
+                    &|_, _| {},
+                );
+                Ok(film)
+            }
+            Technique::Cubemap { size, filter, spp } => {
+                let cube = Cubemap::render(scene, size, spp.unwrap_or(scene.settings.spp));
+                Ok(cube.image(scene, filter))
+            }
+        }
+    }
+}
