@@ -85,7 +85,13 @@ pub fn compare(
         });
     }
     let plate = dir.join("plate.png");
-    let (pw, ph, pixels) = plate_image(&tiles, w, h);
+    // Tiles of at most 512 pixels across, so that a plate of several stays viewable.
+    let k = w.div_ceil(512).max(1);
+    let tiles: Vec<_> = tiles
+        .into_iter()
+        .map(|(l, a, b)| (l, shrink(&a, w, h, k), shrink(&b, w, h, k)))
+        .collect();
+    let (pw, ph, pixels) = plate_image(&tiles, w / k, h / k);
     save_rgb(&plate, &pixels, pw, ph)?;
     let json = dir.join("metrics.json");
     let text =
@@ -150,6 +156,30 @@ fn save_rgb(path: &Path, pixels: &[u8], w: u32, h: u32) -> Result<()> {
         )
         .map_err(|e| e.to_string())
     })
+}
+
+/// Box-filters an RGB8 image of `w` × `h` by an integer factor `k` (a partial last block is
+/// dropped).
+fn shrink(pixels: &[u8], w: u32, h: u32, k: u32) -> Vec<u8> {
+    if k == 1 {
+        return pixels.to_vec();
+    }
+    let (sw, sh) = (w / k, h / k);
+    let mut out = Vec::with_capacity((sw * sh * 3) as usize);
+    for y in 0..sh {
+        for x in 0..sw {
+            for c in 0..3 {
+                let mut sum = 0u32;
+                for dy in 0..k {
+                    for dx in 0..k {
+                        sum += pixels[(((y * k + dy) * w + x * k + dx) * 3 + c) as usize] as u32;
+                    }
+                }
+                out.push((sum / (k * k)) as u8);
+            }
+        }
+    }
+    out
 }
 
 /// Height of a label strip in pixels (8 × 8 font at scale 2, with margins).
