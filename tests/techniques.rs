@@ -6,7 +6,7 @@ mod common;
 
 use terrell::metrics;
 use terrell::output::tonemap::Display;
-use terrell::techniques::{EdgeLimit, Filter, Technique};
+use terrell::techniques::{EdgeLimit, Filter, MoverMorph, Technique};
 
 /// A small, converged version of the thesis's world (no sky-light noise).
 fn world(beta: f64) -> terrell::Scene {
@@ -44,7 +44,13 @@ fn cube(size: u32, filter: Filter) -> Technique {
 #[test]
 fn at_rest_the_vertex_morph_is_the_ground_truth() {
     let mut s = world(0.0);
-    let m = measure(&mut s, Technique::VertexMorph { max_edge: None });
+    let m = measure(
+        &mut s,
+        Technique::VertexMorph {
+            max_edge: None,
+            movers: MoverMorph::LightCone,
+        },
+    );
     assert!(m.object_mismatch < 1e-3, "{m:?}");
     assert!(m.psnr_db > 45.0 && m.flip < 2e-3, "{m:?}");
 }
@@ -103,6 +109,7 @@ fn the_vertex_morph_error_falls_as_tessellation_grows() {
                 &mut s,
                 Technique::VertexMorph {
                     max_edge: deg.map(EdgeLimit::Degrees),
+                    movers: MoverMorph::LightCone,
                 },
             )
             .flip
@@ -116,12 +123,14 @@ fn the_vertex_morph_error_falls_as_tessellation_grows() {
         &mut s,
         Technique::VertexMorph {
             max_edge: Some(EdgeLimit::World(20.0)),
+            movers: MoverMorph::LightCone,
         },
     );
     let fine = measure(
         &mut s,
         Technique::VertexMorph {
             max_edge: Some(EdgeLimit::World(2.0)),
+            movers: MoverMorph::LightCone,
         },
     );
     assert!(fine.flip < coarse.flip, "{coarse:?} vs {fine:?}");
@@ -133,7 +142,8 @@ fn techniques_parse_and_refuse_nonsense() {
     assert_eq!(
         Technique::parse("vertex-morph:2deg"),
         Ok(Technique::VertexMorph {
-            max_edge: Some(EdgeLimit::Degrees(2.0))
+            max_edge: Some(EdgeLimit::Degrees(2.0)),
+            movers: MoverMorph::LightCone,
         })
     );
     assert_eq!(
@@ -187,4 +197,47 @@ fn thesis_equations_agree_with_the_stable_forms_where_valid() {
     assert!(((printed - stable) / stable).abs() > 1e-6);
     // In f32 at θ = fl32(π) the vertex flips to −π (physics.md §1.5).
     assert!(thesis::eq_2_3_f32(std::f32::consts::PI, 0.9) < 0.0);
+}
+
+/// Moving objects under the vertex morph: the per-vertex light-cone solve matches the ground
+/// truth; the thesis's relative-velocity morph does too when camera and object move along one
+/// line (there it is exact), and misses the Wigner rotation when they do not.
+#[test]
+fn moving_objects_in_the_vertex_morph() {
+    let scene = |observer: &str| {
+        common::scene(&format!(
+            "speed_of_light = 1.0\n[camera]\nposition = [0, 1.5, 0]\nlook_at = [0, 1.5, -14]\n\
+             width = 160\nheight = 120\nfov_deg = 50\n{observer}\
+             [render]\nspp = 2\nsky_samples = 0\n\
+             [sky.uniform]\nradiance = [0.5, 0.6, 0.8]\n\
+             [[sun]]\ndirection = [0.3, 0.8, 0.5]\nirradiance = [2, 2, 2]\n\
+             [[sphere]]\nradius = 1.5\ntransform = {{ position = [-2, 1.5, -14] }}\n\
+             motion = {{ beta = 0.9, direction = [1, 0, 0], start = -14.1 }}\n\
+             [[cuboid]]\nsize = [2, 2, 2]\ntransform = {{ position = [2.5, 1.5, -14] }}\n\
+             motion = {{ beta = 0.9, direction = [1, 0, 0], start = -14.2 }}\n"
+        ))
+    };
+    let morph = |movers| Technique::VertexMorph {
+        max_edge: Some(EdgeLimit::Degrees(1.0)),
+        movers,
+    };
+    let mut at_rest = scene("");
+    let exact = measure(&mut at_rest, morph(MoverMorph::LightCone));
+    let thesis = measure(&mut at_rest, morph(MoverMorph::Thesis));
+    assert!(
+        exact.object_mismatch < 3e-3 && exact.edge_displacement_px < 0.3,
+        "{exact:?}"
+    );
+    assert!(
+        (thesis.object_mismatch - exact.object_mismatch).abs() < 1e-3,
+        "{thesis:?}"
+    );
+    let mut crossing = scene("[observer]\nbeta = 0.6\ndirection = [0, 0, -1]\n");
+    let exact = measure(&mut crossing, morph(MoverMorph::LightCone));
+    let thesis = measure(&mut crossing, morph(MoverMorph::Thesis));
+    assert!(exact.object_mismatch < 3e-3, "{exact:?}");
+    assert!(
+        thesis.object_mismatch > 10.0 * exact.object_mismatch.max(1e-3),
+        "thesis {thesis:?} vs exact {exact:?}"
+    );
 }

@@ -198,7 +198,8 @@ impl<'a> Integrator<'a> {
                     ray,
                     mu: hit.t as f64,
                     doppler: 1.0,
-                    time: self.event.t - hit.t as f64,
+                    time: self.spacetime().emission_time(self.event, hit.t as f64),
+                    emission: None,
                 });
         }
         self.spacetime()
@@ -229,8 +230,22 @@ impl<'a> Integrator<'a> {
         let (dir_world, doppler_camera) = self.to_world(dir_obs);
         let hit = match self.morph {
             None => self.trace(dir_world),
-            Some(m) => m.trace(dir_obs.get(), self.event.t),
+            Some(m) => m.trace(dir_obs.get(), &self.scene.movers),
         };
+        self.record(dir_world, doppler_camera, hit, sampler, s, sum);
+    }
+
+    /// Shades what camera sample `s` saw — `hit` along world direction `dir_world`, with the
+    /// camera's Doppler factor `doppler_camera` — and adds it to `sum`.
+    pub fn record(
+        &self,
+        dir_world: DVec3,
+        doppler_camera: f64,
+        hit: Option<SpacetimeHit>,
+        sampler: &PixelSampler,
+        s: u32,
+        sum: &mut PixelSum,
+    ) {
         // ν_camera/ν_emitter: the camera's factor over the moving emitter's (physics.md §5.1).
         let doppler = match hit {
             Some(h) if h.frame != Frame::Static => doppler_camera / h.doppler,
@@ -341,10 +356,12 @@ impl<'a> Integrator<'a> {
         let w = 1.0 - u - v;
         // The hit point in its own frame, and the emission event in the world frame.
         let p = ray.origin + dir * hit.t;
-        let event = Event::new(
-            spacetime.emission_time(self.event, h.mu),
-            self.event.x + seen.dir_world * h.mu,
-        );
+        let event = h.emission.unwrap_or_else(|| {
+            Event::new(
+                spacetime.emission_time(self.event, h.mu),
+                self.event.x + seen.dir_world * h.mu,
+            )
+        });
         let p_world = match moving {
             None => p,
             Some(_) => event.x.as_vec3a(),

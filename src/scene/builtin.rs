@@ -11,6 +11,22 @@ pub const SCENES: &[(&str, &str)] = &[
     ("stars", include_str!("../../scenes/stars.toml")),
     ("passing", include_str!("../../scenes/passing.toml")),
     (
+        "compare-plane",
+        include_str!("../../scenes/compare-plane.toml"),
+    ),
+    (
+        "compare-tower",
+        include_str!("../../scenes/compare-tower.toml"),
+    ),
+    (
+        "compare-tower-wide",
+        include_str!("../../scenes/compare-tower-wide.toml"),
+    ),
+    (
+        "compare-hollow-cube",
+        include_str!("../../scenes/compare-hollow-cube.toml"),
+    ),
+    (
         "journey-towers",
         include_str!("../../scenes/journey-towers.toml"),
     ),

@@ -60,6 +60,9 @@ pub struct SpacetimeHit {
     /// The time of the emission event in the hit's frame: the object's proper time for a
     /// mover, world time for static geometry (what animated surfaces are evaluated at).
     pub time: f64,
+    /// The emission event in the world frame, when it does not lie `mu` back along the camera
+    /// ray's world direction (emulated techniques that move geometry); `None` otherwise.
+    pub emission: Option<Event>,
 }
 
 /// The ray a world null ray becomes in one piece's rest frame, clipped to the object's bounds.
@@ -188,6 +191,7 @@ impl Spacetime<'_> {
             mu: hit.t as f64,
             doppler: 1.0,
             time: self.emission_time(from, hit.t as f64),
+            emission: None,
         });
         match tlas {
             None => {
@@ -255,6 +259,7 @@ impl Spacetime<'_> {
             mu,
             doppler: local.doppler,
             time: local.time + local.time_rate * s,
+            emission: None,
         });
         true
     }

@@ -12,11 +12,12 @@
 
 use crate::camera::Camera;
 use crate::relativity::{Boost, ObserverDir, radiance};
-use crate::render::Film;
-use crate::render::film::NO_SURFACE;
+use crate::render::film::{NO_SURFACE, PixelSum};
 use crate::render::integrator::three_line_rgb;
 use crate::render::sampler::PixelSampler;
+use crate::render::{Film, Integrator};
 use crate::scene::{HeadlightModel, Scene};
+use crate::techniques::MorphedWorld;
 use glam::{DMat3, DVec3, Vec3};
 use rayon::prelude::*;
 
@@ -57,9 +58,14 @@ struct Texel {
 
 impl Cubemap {
     /// Renders the six N × N faces of `scene` from its camera position with `spp` samples per
-    /// texel, classically (observer at rest, no relativistic effects). The scene is restored
-    /// afterwards.
-    pub fn render(scene: &mut Scene, size: u32, spp: u32) -> Self {
+    /// texel, classically (observer at rest, no relativistic effects); without its moving
+    /// objects if `static_only`. The scene is restored afterwards.
+    pub fn render(scene: &mut Scene, size: u32, spp: u32, static_only: bool) -> Self {
+        let movers = if static_only {
+            std::mem::take(&mut scene.movers)
+        } else {
+            Vec::new()
+        };
         let saved = (
             scene.camera.clone(),
             scene.observer,
@@ -91,6 +97,9 @@ impl Cubemap {
             scene.effects,
             scene.settings.spp,
         ) = saved;
+        if static_only {
+            scene.movers = movers;
+        }
         Cubemap { size, faces }
     }
 
@@ -175,8 +184,11 @@ impl Cubemap {
 
     /// The observer's image: every pixel sample's direction mapped to the world by the exact
     /// inverse aberration and looked up in the cube, then the headlight (and three-line
-    /// Doppler) applied per pixel as a post-process.
-    pub fn image(&self, scene: &Scene, filter: Filter) -> Film {
+    /// Doppler) applied per pixel as a post-process. With `movers`, moving objects drawn by
+    /// the vertex morph are composited over the cube where they are nearer (the thesis's
+    /// combination), shaded by the integrator.
+    pub fn image(&self, scene: &Scene, filter: Filter, movers: Option<&MorphedWorld>) -> Film {
+        let integrator = movers.map(|m| Integrator::with_morph(scene, m));
         let cam = &scene.camera;
         let rays = cam.rays();
         let boost = scene.observer;
@@ -201,8 +213,33 @@ impl Cubemap {
                         (d_obs.get(), boost.doppler_observer(d_obs))
                     };
                     let t = self.lookup(d, filter);
-                    first.get_or_insert(t);
-                    color += post_process(scene, t.color, dop);
+                    let moving = match (movers, &integrator) {
+                        (Some(m), Some(integ)) => m
+                            .trace(d_obs.get(), &scene.movers)
+                            .filter(|h| (h.mu as f32) < t.depth)
+                            .map(|h| {
+                                let mut sum = PixelSum::default();
+                                integ.record(d, dop, Some(h), &sampler, s, &mut sum);
+                                (h, sum)
+                            }),
+                        _ => None,
+                    };
+                    match moving {
+                        Some((h, sum)) => {
+                            first.get_or_insert(Texel {
+                                color: sum.color,
+                                depth: h.mu as f32,
+                                object: sum.object.unwrap_or(u32::MAX),
+                                albedo: sum.albedo,
+                                normal: sum.normal,
+                            });
+                            color += sum.color;
+                        }
+                        None => {
+                            first.get_or_insert(t);
+                            color += post_process(scene, t.color, dop);
+                        }
+                    }
                     doppler += dop;
                     direction += d.as_vec3();
                 }

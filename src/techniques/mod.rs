@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 use crate::render::{Film, Integrator};
 use crate::scene::Scene;
 pub use cubemap::{Cubemap, Filter};
-pub use vertex_morph::{EdgeLimit, MorphedWorld};
+pub use vertex_morph::{EdgeLimit, MorphedWorld, MoverMorph};
 
 /// A way of making the observer's image.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -22,8 +22,12 @@ pub use vertex_morph::{EdgeLimit, MorphedWorld};
 pub enum Technique {
     /// terrell's exact per-pixel spacetime ray tracing.
     GroundTruth,
-    /// Per-vertex aberration, optionally after tessellating to `max_edge`.
-    VertexMorph { max_edge: Option<EdgeLimit> },
+    /// Per-vertex aberration, optionally after tessellating to `max_edge`; moving objects
+    /// as `movers` says.
+    VertexMorph {
+        max_edge: Option<EdgeLimit>,
+        movers: MoverMorph,
+    },
     /// A cube map of `size`² per face with `spp` samples per texel (default: the scene's
     /// samples per pixel), sampled with `filter`.
     Cubemap {
@@ -38,20 +42,25 @@ impl Technique {
     pub fn label(&self) -> String {
         match self {
             Technique::GroundTruth => "ground-truth".into(),
-            Technique::VertexMorph { max_edge: None } => "vertex-morph".into(),
-            Technique::VertexMorph {
-                max_edge: Some(EdgeLimit::World(e)),
-            } => format!("vertex-morph-edge-{e}"),
-            Technique::VertexMorph {
-                max_edge: Some(EdgeLimit::Degrees(e)),
-            } => format!("vertex-morph-{e}deg"),
+            Technique::VertexMorph { max_edge, movers } => {
+                let edge = match max_edge {
+                    None => String::new(),
+                    Some(EdgeLimit::World(e)) => format!("-edge-{e}"),
+                    Some(EdgeLimit::Degrees(e)) => format!("-{e}deg"),
+                };
+                let thesis = match movers {
+                    MoverMorph::LightCone => "",
+                    MoverMorph::Thesis => "-thesis",
+                };
+                format!("vertex-morph{edge}{thesis}")
+            }
             Technique::Cubemap { size, filter, .. } => {
                 format!("cubemap-{size}-{}", format!("{filter:?}").to_lowercase())
             }
         }
     }
 
-    /// Parses `ground-truth`, `vertex-morph[:EDGE|:Ndeg]` or
+    /// Parses `ground-truth`, `vertex-morph[:EDGE|:Ndeg][:thesis]` or
     /// `cubemap[:SIZE[:nearest|bilinear]]`.
     pub fn parse(s: &str) -> std::result::Result<Self, String> {
         let mut parts = s.split(':');
@@ -65,13 +74,23 @@ impl Technique {
         };
         match (kind, rest.as_slice()) {
             ("ground-truth", []) => Ok(Technique::GroundTruth),
-            ("vertex-morph", []) => Ok(Technique::VertexMorph { max_edge: None }),
-            ("vertex-morph", [e]) => Ok(Technique::VertexMorph {
-                max_edge: Some(match e.strip_suffix("deg") {
-                    Some(d) => EdgeLimit::Degrees(number(d, "the tessellation angle")?),
-                    None => EdgeLimit::World(number(e, "the tessellation edge length")?),
-                }),
-            }),
+            ("vertex-morph", rest) if rest.len() <= 2 => {
+                let mut max_edge = None;
+                let mut movers = MoverMorph::LightCone;
+                for part in rest {
+                    if *part == "thesis" {
+                        movers = MoverMorph::Thesis;
+                    } else if let Some(d) = part.strip_suffix("deg") {
+                        max_edge = Some(EdgeLimit::Degrees(number(d, "the tessellation angle")?));
+                    } else {
+                        max_edge = Some(EdgeLimit::World(number(
+                            part,
+                            "the tessellation edge length",
+                        )?));
+                    }
+                }
+                Ok(Technique::VertexMorph { max_edge, movers })
+            }
             ("cubemap", rest) if rest.len() <= 2 => {
                 let size = match rest.first() {
                     None => 1024,
@@ -95,7 +114,7 @@ impl Technique {
                 })
             }
             _ => Err(format!(
-                "expected ground-truth, vertex-morph[:EDGE|:Ndeg] or cubemap[:SIZE[:nearest|bilinear]], found {s:?}"
+                "expected ground-truth, vertex-morph[:EDGE|:Ndeg][:thesis] or cubemap[:SIZE[:nearest|bilinear]], found {s:?}"
             )),
         }
     }
@@ -105,24 +124,18 @@ impl Technique {
     pub fn render(&self, scene: &mut Scene) -> Result<Film> {
         match *self {
             Technique::GroundTruth => crate::render(scene, &|_, _| {}),
-            Technique::VertexMorph { max_edge } => {
-                if !scene.movers.is_empty() {
-                    return Err(Error::Option {
-                        option: "--technique",
-                        message: "the vertex-morph emulation handles static scenes only; \
-                                  moving objects are not morphed yet"
-                            .into(),
-                    });
-                }
+            Technique::VertexMorph { max_edge, movers } => {
                 let morph = MorphedWorld::new(
                     &scene.world,
-                    scene.camera.position,
+                    &scene.movers,
+                    crate::relativity::Event::new(scene.camera_time, scene.camera.position),
                     if scene.effects.aberration {
                         scene.observer
                     } else {
                         crate::relativity::Boost::IDENTITY
                     },
                     max_edge,
+                    movers,
                 )
                 .map_err(|message| Error::Option {
                     option: "--technique",
@@ -137,8 +150,29 @@ impl Technique {
                 Ok(film)
             }
             Technique::Cubemap { size, filter, spp } => {
-                let cube = Cubemap::render(scene, size, spp.unwrap_or(scene.settings.spp));
-                Ok(cube.image(scene, filter))
+                // The thesis's combination: the static scene from the cube, moving objects by
+                // its vertex morph (relative velocity) composited over it.
+                let combine = !scene.movers.is_empty();
+                let cube = Cubemap::render(scene, size, spp.unwrap_or(scene.settings.spp), combine);
+                let movers = if combine {
+                    Some(
+                        MorphedWorld::new(
+                            &crate::geometry::WorldBuilder::default().build(),
+                            &scene.movers,
+                            crate::relativity::Event::new(scene.camera_time, scene.camera.position),
+                            scene.observer,
+                            Some(vertex_morph::EdgeLimit::Degrees(1.0)),
+                            MoverMorph::Thesis,
+                        )
+                        .map_err(|message| Error::Option {
+                            option: "--technique",
+                            message,
+                        })?,
+                    )
+                } else {
+                    None
+                };
+                Ok(cube.image(scene, filter, movers.as_ref()))
             }
         }
     }

@@ -15,9 +15,9 @@
 
 use crate::accel::{Accel, Hit};
 use crate::geometry::World;
-use crate::relativity::{Boost, WorldDir};
-use crate::spacetime::{Frame, SpacetimeHit};
-use glam::{DVec3, Vec3, Vec3A};
+use crate::relativity::{Boost, Event, Lorentz, WorldDir};
+use crate::spacetime::{Frame, Mover, SpacetimeHit, light_cone_delay};
+use glam::{DVec3, Vec3A};
 use obvhs::ray::Ray;
 use obvhs::triangle::Triangle;
 
@@ -47,15 +47,70 @@ impl EdgeLimit {
 /// The most triangles tessellation may create (about 400 bytes each once built).
 pub const MAX_TRIANGLES: usize = 20_000_000;
 
-/// The static world's triangles morphed for one camera event and velocity, in a BVH.
+/// How moving objects' vertices are morphed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MoverMorph {
+    /// Per vertex, solve the past light cone of the camera event for the vertex's world line
+    /// (physics.md §5.4, branch-stable form), then aberrate into the camera frame: exact at
+    /// every vertex (what later real-time systems do).
+    #[default]
+    LightCone,
+    /// The thesis's way: the object's vertices, relative to the camera in the object's rest
+    /// frame, aberrated by the camera's velocity relative to the object as if the object were
+    /// a static scene — exact for collinear motions, but without the Wigner rotation of the
+    /// composite boost (physics.md §5.2).
+    Thesis,
+}
+
+/// The scene's triangles morphed for one camera event and velocity, in a BVH.
 pub struct MorphedWorld {
     accel: Accel,
-    /// Per morphed input triangle: the original BVH slot and the barycentric coordinates
-    /// (of v1, v2) of its three corners on the original triangle.
-    corners: Vec<(u32, [glam::Vec2; 3])>,
-    /// Original triangles in slot order: v0, v1, v2.
-    original: Vec<[Vec3A; 3]>,
+    /// Per morphed input triangle: its source (0: the static world, 1 + i: mover i), the
+    /// source's BVH slot, and the barycentric coordinates (of v1, v2) of its three corners on
+    /// the original triangle.
+    corners: Vec<(u32, u32, [glam::Vec2; 3])>,
+    /// Original triangles of each source in slot order: v0, v1, v2 (rest-frame coordinates
+    /// for movers).
+    original: Vec<Vec<[Vec3A; 3]>>,
     origin: Vec3A,
+    camera: Event,
+}
+
+/// Where the light of rest point `p_rest` of mover `m` that reaches camera event `camera`
+/// left it: the world event, the piece it lies on, the world viewing direction toward it and
+/// the rest-frame time there (physics.md §5.4).
+fn emission(m: &Mover, camera: Event, p_rest: DVec3) -> (Event, usize, DVec3, f64) {
+    let mut j = m
+        .line
+        .pieces
+        .iter()
+        .position(|p| p.covers(camera.t))
+        .unwrap_or(0);
+    let mut result = None;
+    for _ in 0..3 {
+        let p = &m.line.pieces[j];
+        // The world position of the rest point at the camera's time: rest event (τ, y) with
+        // t(τ, y) = t_c, then its straight world line with the piece's velocity.
+        // In the world at time t the object is contracted about its anchor: a rest point y
+        // from the anchor is at anchor(t) + y − (1 − 1/γ)(n·y)n.
+        let y = p_rest - m.anchor;
+        let n = p.boost.axis();
+        let x_now = p.anchor_at(camera.t) + y - n * ((1.0 - 1.0 / p.boost.gamma()) * n.dot(y));
+        let r0 = x_now - camera.x;
+        let omb = p.boost.one_minus_beta();
+        let delay = light_cone_delay(r0, p.velocity, omb * (2.0 - omb));
+        let x_emit = x_now - p.velocity * delay;
+        let event = Event::new(camera.t - delay, x_emit);
+        let dir = (x_emit - camera.x) / delay.max(f64::MIN_POSITIVE);
+        let rest = p.to_rest(event, m.anchor);
+        result = Some((event, j, dir, rest.t));
+        match m.line.pieces.iter().position(|q| q.covers(event.t)) {
+            Some(k) if k != j => j = k,
+            _ => break,
+        }
+    }
+    result.expect("a world line has at least one piece")
 }
 
 /// One sub-triangle during tessellation: world corners and their barycentrics.
@@ -117,59 +172,109 @@ fn tessellate(
 }
 
 impl MorphedWorld {
-    /// Morphs `world` for a camera at `camera` moving with `boost` (thesis eq. 2.3 per vertex,
-    /// in its stable vector form), after tessellating to `max_edge` if given. Errors if the
-    /// tessellation would exceed [`MAX_TRIANGLES`].
+    /// Morphs the scene for its camera event and observer velocity (thesis eq. 2.3 per vertex,
+    /// in its stable vector form; moving objects as `movers` says), after tessellating to
+    /// `max_edge` if given. Errors if the tessellation would exceed [`MAX_TRIANGLES`].
     pub fn new(
         world: &World,
-        camera: DVec3,
+        moving: &[Mover],
+        camera: Event,
         boost: Boost,
         max_edge: Option<EdgeLimit>,
+        movers: MoverMorph,
     ) -> Result<Self, String> {
-        let (_, tris) = world.accel.raw_parts();
         // RtTriangle keeps v0, e1 = v0 − v1 and e2 = v2 − v0.
-        let original: Vec<[Vec3A; 3]> = tris
-            .iter()
-            .map(|t| [t.v0, t.v0 - t.e1, t.v0 + t.e2])
-            .collect();
-        let morph = |p: DVec3| -> Vec3A {
-            let u = p - camera;
-            let r = u.length();
-            match WorldDir::new(u) {
-                Some(d) if r > 0.0 => (camera + boost.world_to_observer(d).0.get() * r).as_vec3a(),
-                _ => p.as_vec3a(),
+        let triangles = |w: &World| -> Vec<[Vec3A; 3]> {
+            let (_, tris) = w.accel.raw_parts();
+            tris.iter()
+                .map(|t| [t.v0, t.v0 - t.e1, t.v0 + t.e2])
+                .collect()
+        };
+        let mut original = vec![triangles(world)];
+        original.extend(moving.iter().map(|m| triangles(&m.world)));
+        let aberrate = |b: &Boost, u: DVec3| -> Option<DVec3> {
+            WorldDir::new(u).map(|d| b.world_to_observer(d).0.get())
+        };
+        let static_morph = |p: DVec3| -> Vec3A {
+            let u = p - camera.x;
+            match aberrate(&boost, u) {
+                Some(d) => (camera.x + d * u.length()).as_vec3a(),
+                None => p.as_vec3a(),
             }
         };
-        let mut morphed = Vec::with_capacity(original.len());
-        let mut corners = Vec::with_capacity(original.len());
-        let limit = |a: DVec3, b: DVec3| max_edge.is_some_and(|l| l.exceeded(a, b, camera));
-        for (slot, tri) in original.iter().enumerate() {
-            let c = |k: usize, bary: glam::DVec2| Corner {
-                p: tri[k].as_dvec3(),
-                bary,
+        let mut morphed = Vec::new();
+        let mut corners = Vec::new();
+        for (source, tris) in original.iter().enumerate() {
+            let mover = source.checked_sub(1).map(|i| &moving[i]);
+            // The camera's position in the source's frame, for the tessellation's angles.
+            let eye = match mover {
+                None => camera.x,
+                Some(m) => m.line.pieces[0].to_rest(camera, m.anchor).x,
             };
-            let t = [
-                c(0, glam::DVec2::ZERO),
-                c(1, glam::DVec2::X),
-                c(2, glam::DVec2::Y),
-            ];
-            let ok = tessellate(t, &limit, 0, &mut |piece| {
-                if morphed.len() >= MAX_TRIANGLES {
-                    return false;
-                }
-                let [a, b, c] = piece.map(|k| morph(k.p));
-                morphed.push(Triangle {
-                    v0: a,
-                    v1: b,
-                    v2: c,
-                });
-                corners.push((slot as u32, piece.map(|k| k.bary.as_vec2())));
-                true
+            let thesis = mover.map(|m| {
+                // The camera's velocity relative to the object, in the object's frame.
+                let p = &m.line.pieces[0];
+                let cam_u = Lorentz::boost(&boost)
+                    .inverse()
+                    .apply(Event::new(1.0, DVec3::ZERO));
+                let u = Lorentz::boost(&p.boost).apply(cam_u);
+                let v = u.x / u.t;
+                let rel =
+                    Boost::from_beta(v, v.length().min(1.0 - 1e-16)).unwrap_or(Boost::IDENTITY);
+                (rel, p.to_rest(camera, m.anchor).x)
             });
-            if !ok {
-                return Err(format!(
-                    "tessellating to {max_edge:?} would make more than {MAX_TRIANGLES} triangles; use a larger edge length"
-                ));
+            let morph = |p: DVec3| -> Vec3A {
+                match (mover, movers) {
+                    (None, _) => static_morph(p),
+                    (Some(m), MoverMorph::LightCone) => {
+                        let (event, _, dir, _) = emission(m, camera, p);
+                        match aberrate(&boost, dir) {
+                            Some(d) => (camera.x + d * (camera.t - event.t)).as_vec3a(),
+                            None => event.x.as_vec3a(),
+                        }
+                    }
+                    (Some(m), MoverMorph::Thesis) => {
+                        // The direction by the relative velocity alone; the distance as in the
+                        // exact mode (world distance, as for static vertices), so that depth
+                        // order between frames is not what is measured.
+                        let (rel, eye) = thesis.expect("set for movers");
+                        let (event, ..) = emission(m, camera, p);
+                        match aberrate(&rel, p - eye) {
+                            Some(d) => (camera.x + d * (camera.t - event.t)).as_vec3a(),
+                            None => event.x.as_vec3a(),
+                        }
+                    }
+                }
+            };
+            let limit = |a: DVec3, b: DVec3| max_edge.is_some_and(|l| l.exceeded(a, b, eye));
+            for (slot, tri) in tris.iter().enumerate() {
+                let c = |k: usize, bary: glam::DVec2| Corner {
+                    p: tri[k].as_dvec3(),
+                    bary,
+                };
+                let t = [
+                    c(0, glam::DVec2::ZERO),
+                    c(1, glam::DVec2::X),
+                    c(2, glam::DVec2::Y),
+                ];
+                let ok = tessellate(t, &limit, 0, &mut |piece| {
+                    if morphed.len() >= MAX_TRIANGLES {
+                        return false;
+                    }
+                    let [a, b, c] = piece.map(|k| morph(k.p));
+                    morphed.push(Triangle {
+                        v0: a,
+                        v1: b,
+                        v2: c,
+                    });
+                    corners.push((source as u32, slot as u32, piece.map(|k| k.bary.as_vec2())));
+                    true
+                });
+                if !ok {
+                    return Err(format!(
+                        "tessellating to {max_edge:?} would make more than {MAX_TRIANGLES} triangles; use a larger edge length"
+                    ));
+                }
             }
         }
         let accel = Accel::build(&morphed);
@@ -182,7 +287,8 @@ impl MorphedWorld {
             accel,
             corners,
             original,
-            origin: camera.as_vec3a(),
+            origin: camera.x.as_vec3a(),
+            camera,
         })
     }
 
@@ -197,33 +303,59 @@ impl MorphedWorld {
     }
 
     /// What the pinhole camera sees along `dir_obs` (observer frame, unaberrated) on the
-    /// morphed mesh, as a hit on the original triangle at the interpolated point, with a ray
-    /// from the camera to it for shading.
-    pub fn trace(&self, dir_obs: DVec3, time: f64) -> Option<SpacetimeHit> {
+    /// morphed mesh, as a hit on the original triangle at the interpolated point — as a
+    /// rasteriser interpolates attributes — with a ray toward it for shading in its frame.
+    pub fn trace(&self, dir_obs: DVec3, movers: &[Mover]) -> Option<SpacetimeHit> {
         let ray = Ray::new(self.origin, dir_obs.as_vec3a(), 0.0, f32::INFINITY);
         let hit = self.accel.closest_hit(ray)?;
         let uv = self.accel.barycentric(hit.slot, &ray);
-        let (slot, [b0, b1, b2]) = self.corners[hit.slot as usize];
-        // Barycentrics on the original triangle, interpolated as a rasteriser would.
+        let (source, slot, [b0, b1, b2]) = self.corners[hit.slot as usize];
         let w = 1.0 - uv.x - uv.y;
         let bary = b0 * w + b1 * uv.x + b2 * uv.y;
-        let [v0, v1, v2] = self.original[slot as usize];
+        let [v0, v1, v2] = self.original[source as usize][slot as usize];
         let p = v0 * (1.0 - bary.x - bary.y) + v1 * bary.x + v2 * bary.y;
-        let to = p - self.origin;
-        let t = to.length();
-        let dir = if t > 0.0 {
-            to / t
-        } else {
-            Vec3A::from(Vec3::Z)
-        };
-        let ray = Ray::new(self.origin, dir, 0.0, f32::INFINITY);
+        if source == 0 {
+            let to = p - self.origin;
+            let t = to.length();
+            let dir = if t > 0.0 { to / t } else { Vec3A::Z };
+            return Some(SpacetimeHit {
+                frame: Frame::Static,
+                hit: Hit { slot, t },
+                ray: Ray::new(self.origin, dir, 0.0, f32::INFINITY),
+                mu: t as f64,
+                doppler: 1.0,
+                time: self.camera.t - t as f64,
+                emission: None,
+            });
+        }
+        // A moving surface: shaded in its rest frame, seen along the direction its light
+        // really arrives from (the exact emission of that rest point).
+        let mover = source - 1;
+        let m = &movers[mover as usize];
+        let (event, piece, dir, time) = emission(m, self.camera, p.as_dvec3());
+        let pc = &m.line.pieces[piece];
+        let (d_rest, doppler) = pc.boost.world_to_observer(WorldDir::new(dir)?);
+        let back = 1.0 + m.radius;
+        let origin = p.as_dvec3() - d_rest.get() * back;
         Some(SpacetimeHit {
-            frame: Frame::Static,
-            hit: Hit { slot, t },
-            ray,
-            mu: t as f64,
-            doppler: 1.0,
-            time: time - t as f64,
+            frame: Frame::Moving {
+                mover,
+                piece: piece as u32,
+            },
+            hit: Hit {
+                slot,
+                t: back as f32,
+            },
+            ray: Ray::new(
+                origin.as_vec3a(),
+                d_rest.get().as_vec3a(),
+                0.0,
+                f32::INFINITY,
+            ),
+            mu: self.camera.t - event.t,
+            doppler,
+            time,
+            emission: Some(event),
         })
     }
 }
