@@ -164,17 +164,24 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
         rendered,
         outcomes.len() - rendered
     );
+    let suffix = scene
+        .journey
+        .as_ref()
+        .map_or(String::new(), journey::frame_suffix);
     if let Some(n) = args.sheet {
-        eprintln!("{}", journey::contact_sheet(&dir, frames, n)?.display());
+        eprintln!(
+            "{}",
+            journey::contact_sheet_of(&dir, frames, n, &suffix)?.display()
+        );
     }
-    encode_video(&dir, &scene.name, frames);
+    encode_video(&dir, &scene.name, frames, &suffix);
     Ok(())
 }
 
 /// Encodes `dir/frame_%04d.png` into `dir/NAME.mp4` with ffmpeg when it is installed and every
 /// frame exists; says so when it is not.
-fn encode_video(dir: &std::path::Path, name: &str, frames: u32) {
-    let all = (0..frames).all(|k| dir.join(format!("frame_{k:04}.png")).exists());
+fn encode_video(dir: &std::path::Path, name: &str, frames: u32, suffix: &str) {
+    let all = (0..frames).all(|k| dir.join(format!("frame_{k:04}{suffix}.png")).exists());
     if !all {
         eprintln!("not all {frames} frames exist yet: no video (render the rest, then run again)");
         return;
@@ -192,7 +199,7 @@ fn encode_video(dir: &std::path::Path, name: &str, frames: u32) {
     let video = dir.join(format!("{name}.mp4"));
     let status = std::process::Command::new("ffmpeg")
         .args(["-y", "-loglevel", "error", "-framerate", "24", "-i"])
-        .arg(dir.join("frame_%04d.png"))
+        .arg(dir.join(format!("frame_%04d{suffix}.png")))
         .args([
             "-vf",
             "pad=ceil(iw/2)*2:ceil(ih/2)*2",

@@ -268,3 +268,38 @@ fn negative_light_and_bad_vectors() {
         "{stderr}"
     );
 }
+
+/// `terrell animate` encodes the frames into a video when ffmpeg is installed (CI installs it),
+/// and says so when it is not.
+#[test]
+fn animate_encodes_a_video_with_ffmpeg() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args([
+            "animate",
+            "journey-towers",
+            "--width",
+            "32",
+            "--height",
+            "18",
+        ])
+        .args(["--spp", "1", "--quiet", "-o"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let video = dir.path().join("journey-towers.mp4");
+    let ffmpeg = Command::new("ffmpeg").arg("-version").output();
+    if ffmpeg.is_ok_and(|o| o.status.success()) {
+        let size = std::fs::metadata(&video).map(|m| m.len()).unwrap_or(0);
+        assert!(size > 1000, "no video ({size} bytes): {stderr}");
+    } else {
+        assert!(stderr.contains("ffmpeg is not installed"), "{stderr}");
+        assert!(!video.exists());
+    }
+}

@@ -111,3 +111,63 @@ fn scenes_without_a_journey_and_bad_ranges_are_refused() {
         "{e}"
     );
 }
+
+/// The side-by-side layout is its views rendered separately, pixel for pixel; the traveller's
+/// own views leave its model out, while the observer's view sees it.
+#[test]
+fn the_layout_is_its_views_and_the_traveller_does_not_see_its_model() {
+    use terrell::journey::views::{Layout, View, render_view};
+    let dir = tempfile::tempdir().unwrap();
+    let mut s = small("journey-views");
+    let frame = 10;
+    animate(
+        &mut s,
+        frame..frame + 1,
+        dir.path(),
+        false,
+        false,
+        &|_, _| {},
+    )
+    .unwrap();
+    let wide = image::open(dir.path().join(format!("frame_{frame:04}.png")))
+        .unwrap()
+        .to_rgb8();
+    let mut t = small("journey-views");
+    let j = t.journey.clone().unwrap();
+    assert_eq!(j.layout, Layout::SideBySide);
+    let sep = dir.path().join("separate");
+    let mut js = j.clone();
+    js.layout = Layout::Separate;
+    t.journey = Some(js);
+    animate(&mut t, frame..frame + 1, &sep, false, false, &|_, _| {}).unwrap();
+    let mut x0 = 0;
+    for name in ["traveller", "rear", "observer"] {
+        let part = image::open(sep.join(format!("frame_{frame:04}_{name}.png")))
+            .unwrap()
+            .to_rgb8();
+        for y in 0..part.height() {
+            for x in 0..part.width() {
+                assert_eq!(
+                    part.get_pixel(x, y),
+                    wide.get_pixel(x0 + x, y),
+                    "{name} ({x}, {y})"
+                );
+            }
+        }
+        x0 += part.width();
+    }
+    assert_eq!(x0, wide.width());
+    // The model is one mover; the traveller's view is the same with or without it.
+    assert_eq!(t.movers.len(), 1);
+    let seed = t.settings.seed;
+    let with = render_view(&mut t, &j, frame, &View::Traveller, seed);
+    let model = t.movers.pop().unwrap();
+    let without = render_view(&mut t, &j, frame, &View::Traveller, seed);
+    assert_eq!(with.color, without.color);
+    // The observer sees it: its image changes when the model is taken away.
+    let observer = j.views[2].clone();
+    let bare = render_view(&mut t, &j, frame, &observer, seed);
+    t.movers.push(model);
+    let seen = render_view(&mut t, &j, frame, &observer, seed);
+    assert_ne!(bare.object, seen.object);
+}

@@ -8,6 +8,7 @@
 
 pub mod kinematics;
 pub mod path;
+pub mod views;
 
 use crate::camera::Camera;
 use crate::error::{Error, Result};
@@ -43,6 +44,9 @@ pub struct Journey {
     pub look_at: Option<DVec3>,
     /// World time of the first frame, light-travel units (the scene's camera time).
     pub start_time: f64,
+    /// The views of each frame (the traveller's alone by default) and how they are written.
+    pub views: Vec<views::View>,
+    pub layout: views::Layout,
 }
 
 /// The observer at one frame.
@@ -55,6 +59,11 @@ pub struct FrameState {
 }
 
 impl Journey {
+    /// World time of the last frame since the start, light-travel units.
+    pub fn end_time(&self) -> f64 {
+        self.state(self.frames.saturating_sub(1)).instant.world_time * self.profile.speed_of_light
+    }
+
     /// The instant of frame `k`: times k·duration/(frames − 1).
     pub fn state(&self, k: u32) -> FrameState {
         let time = if self.frames > 1 {
@@ -138,30 +147,16 @@ pub fn animate(
     }
     let base_seed = scene.settings.seed;
     let mut outcomes = Vec::new();
+    let single = journey.views.len() <= 1
+        && journey
+            .views
+            .first()
+            .is_none_or(|v| *v == views::View::Traveller);
     for k in range {
-        let png = dir.join(format!("frame_{k:04}.png"));
-        let exr_path = png.with_extension("exr");
-        let outcome = if !force && png.exists() && (!exr || exr_path.exists()) {
-            FrameOutcome::Skipped(png)
+        let outcome = if single {
+            single_view_frame(scene, &journey, k, dir, exr, force, base_seed)?
         } else {
-            journey.apply(scene, k, base_seed);
-            let film = crate::render(scene, &|_, _| {})?;
-            output::write_png(&film, &scene.settings.display, &png)?;
-            if exr {
-                let mut meta = scene.metadata();
-                let s = journey.state(k);
-                meta.push(("frame".into(), k.to_string()));
-                meta.push((
-                    "journey.world_time".into(),
-                    format!("{:.17e}", s.instant.world_time),
-                ));
-                meta.push((
-                    "journey.proper_time".into(),
-                    format!("{:.17e}", s.instant.proper_time),
-                ));
-                output::write_exr(&film, &meta, &exr_path)?;
-            }
-            FrameOutcome::Rendered(png)
+            views_frame(scene, &journey, k, dir, exr, force, base_seed)?
         };
         done(k, &outcome);
         outcomes.push(outcome);
@@ -170,9 +165,136 @@ pub fn animate(
     Ok(outcomes)
 }
 
+/// Frame `k` of the traveller's view alone: `frame_NNNN.png` (and `.exr`).
+fn single_view_frame(
+    scene: &mut Scene,
+    journey: &Journey,
+    k: u32,
+    dir: &std::path::Path,
+    exr: bool,
+    force: bool,
+    base_seed: u64,
+) -> Result<FrameOutcome> {
+    let png = dir.join(format!("frame_{k:04}.png"));
+    let exr_path = png.with_extension("exr");
+    if !force && png.exists() && (!exr || exr_path.exists()) {
+        return Ok(FrameOutcome::Skipped(png));
+    }
+    journey.apply(scene, k, base_seed);
+    let film = crate::render(scene, &|_, _| {})?;
+    write_frame(scene, journey, k, &film, &png, exr.then_some(&exr_path))?;
+    Ok(FrameOutcome::Rendered(png))
+}
+
+/// Frame `k` with several views: one image per view (`frame_NNNN_<view>.png`, numbered when
+/// a kind repeats) or all side by side (`frame_NNNN.png`).
+fn views_frame(
+    scene: &mut Scene,
+    journey: &Journey,
+    k: u32,
+    dir: &std::path::Path,
+    exr: bool,
+    force: bool,
+    base_seed: u64,
+) -> Result<FrameOutcome> {
+    let names = view_names(&journey.views);
+    let pngs: Vec<PathBuf> = match journey.layout {
+        views::Layout::SideBySide => vec![dir.join(format!("frame_{k:04}.png"))],
+        views::Layout::Separate => names
+            .iter()
+            .map(|n| dir.join(format!("frame_{k:04}_{n}.png")))
+            .collect(),
+    };
+    let done = pngs
+        .iter()
+        .all(|p| p.exists() && (!exr || p.with_extension("exr").exists()));
+    if !force && done {
+        return Ok(FrameOutcome::Skipped(pngs[0].clone()));
+    }
+    let films: Vec<crate::render::Film> = journey
+        .views
+        .iter()
+        .map(|v| views::render_view(scene, journey, k, v, base_seed))
+        .collect();
+    let films = match journey.layout {
+        views::Layout::SideBySide => vec![views::side_by_side(&films)],
+        views::Layout::Separate => films,
+    };
+    journey.apply(scene, k, base_seed);
+    for (film, png) in films.iter().zip(&pngs) {
+        let exr_path = png.with_extension("exr");
+        write_frame(scene, journey, k, film, png, exr.then_some(&exr_path))?;
+    }
+    Ok(FrameOutcome::Rendered(pngs[0].clone()))
+}
+
+/// File names of views: their kind, numbered from the second of a kind on (`observer2`).
+pub fn view_names(views: &[views::View]) -> Vec<String> {
+    let mut seen = std::collections::HashMap::new();
+    views
+        .iter()
+        .map(|v| {
+            let n = seen.entry(v.name()).or_insert(0);
+            *n += 1;
+            if *n == 1 {
+                v.name().to_owned()
+            } else {
+                format!("{}{n}", v.name())
+            }
+        })
+        .collect()
+}
+
+/// Writes one frame's PNG and, if asked, its EXR with the frame's times in the header.
+fn write_frame(
+    scene: &Scene,
+    journey: &Journey,
+    k: u32,
+    film: &crate::render::Film,
+    png: &std::path::Path,
+    exr: Option<&PathBuf>,
+) -> Result<()> {
+    output::write_png(film, &scene.settings.display, png)?;
+    if let Some(exr_path) = exr {
+        let mut meta = scene.metadata();
+        let s = journey.state(k);
+        meta.push(("frame".into(), k.to_string()));
+        meta.push((
+            "journey.world_time".into(),
+            format!("{:.17e}", s.instant.world_time),
+        ));
+        meta.push((
+            "journey.proper_time".into(),
+            format!("{:.17e}", s.instant.proper_time),
+        ));
+        output::write_exr(film, &meta, exr_path)?;
+    }
+    Ok(())
+}
+
 /// Tiles `count` evenly spaced frames of `dir` (0 … frames − 1) into `dir/sheet.png`, two to a
 /// row, for looking at a journey at a glance.
 pub fn contact_sheet(dir: &std::path::Path, frames: u32, count: u32) -> Result<PathBuf> {
+    contact_sheet_of(dir, frames, count, "")
+}
+
+/// The file suffix of the frames that sheets and videos are made of: none for one image per
+/// frame, `_<first view>` when views are written separately.
+pub fn frame_suffix(journey: &Journey) -> String {
+    let several = journey.views.len() > 1;
+    match (several, journey.layout) {
+        (true, views::Layout::Separate) => format!("_{}", view_names(&journey.views)[0]),
+        _ => String::new(),
+    }
+}
+
+/// [`contact_sheet`] of the frames `frame_NNNN<suffix>.png`.
+pub fn contact_sheet_of(
+    dir: &std::path::Path,
+    frames: u32,
+    count: u32,
+    suffix: &str,
+) -> Result<PathBuf> {
     let count = count.clamp(1, frames.max(1));
     let pick = |i: u32| {
         if count > 1 {
@@ -183,7 +305,7 @@ pub fn contact_sheet(dir: &std::path::Path, frames: u32, count: u32) -> Result<P
     };
     let mut tiles = Vec::new();
     for i in 0..count {
-        let path = dir.join(format!("frame_{:04}.png", pick(i)));
+        let path = dir.join(format!("frame_{:04}{suffix}.png", pick(i)));
         let img = image::open(&path)
             .map_err(|e| Error::file(&path, format!("cannot read the frame: {e}")))?;
         tiles.push(img.to_rgb8());

@@ -31,6 +31,10 @@ pub const SCENES: &[(&str, &str)] = &[
         include_str!("../../scenes/journey-towers.toml"),
     ),
     (
+        "journey-views",
+        include_str!("../../scenes/journey-views.toml"),
+    ),
+    (
         "journey-stars",
         include_str!("../../scenes/journey-stars.toml"),
     ),

@@ -130,6 +130,9 @@ pub struct MotionFile {
     /// straight inertial pieces (each slower than light); at rest before the first and after
     /// the last. Exclusive with a speed.
     pub keyframes: Option<Spanned<Vec<[Num; 4]>>>,
+    /// `true`: the object is the traveller's model and follows the scene's `[journey]` (its
+    /// anchor on the path); the traveller's own views leave it out.
+    pub journey: Option<bool>,
 }
 
 /// `[effects]`: which relativistic effects to simulate.
@@ -260,6 +263,31 @@ pub struct JourneyFile {
     pub spacing: Option<crate::journey::Spacing>,
     /// Look at this point instead of along the velocity.
     pub look_at: Option<Vec3>,
+    /// `"separate"` (default: one image per view) or `"side-by-side"` (one wide image).
+    pub layout: Option<crate::journey::views::Layout>,
+    /// Views of each frame (default: the traveller's alone).
+    #[serde(default)]
+    pub view: Vec<Spanned<ViewFile>>,
+}
+
+/// `[[journey.view]]`: one view of each journey frame.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViewFile {
+    /// `"traveller"`, `"rear"` or `"observer"` (a camera at rest at `position`).
+    pub kind: ViewKind,
+    pub position: Option<Vec3>,
+    /// Where an observer looks (default: where the traveller is seen from there).
+    pub look_at: Option<Vec3>,
+    pub fov_deg: Option<Spanned<Num>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViewKind {
+    Traveller,
+    Rear,
+    Observer,
 }
 
 /// `[stars]`: a star catalogue.

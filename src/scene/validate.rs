@@ -127,19 +127,19 @@ impl Validator<'_> {
         let sky = self.sky(&f.sky)?;
         let lights = self.lights(&f)?;
         let stars = self.stars(&f)?;
-        let journey = match &f.journey {
-            None => None,
-            Some(j) => Some(self.journey(j, speed_of_light)?),
-        };
-        let (world, movers, warnings) = self.world(&f, speed_of_light)?;
         let camera_time = match &f.camera.time {
             None => 0.0,
             Some(t) => self.light_time(t.get_ref().0, speed_of_light, t.span())?,
         };
-        let journey = journey.map(|j| crate::journey::Journey {
-            start_time: camera_time,
-            ..j
-        });
+        // A journey starts at the camera's time.
+        let journey = match &f.journey {
+            None => None,
+            Some(j) => Some(crate::journey::Journey {
+                start_time: camera_time,
+                ..self.journey(j, speed_of_light)?
+            }),
+        };
+        let (world, movers, warnings) = self.world(&f, speed_of_light, journey.as_ref())?;
         Ok(Scene {
             name: f.name.unwrap_or_else(|| default_name.to_owned()),
             camera,
@@ -229,7 +229,38 @@ impl Validator<'_> {
             duration,
             look_at: j.look_at.as_ref().map(dv3),
             start_time: 0.0,
+            views: self.views(&j.view)?,
+            layout: j.layout.unwrap_or_default(),
         })
+    }
+
+    fn views(&self, views: &[Spanned<file::ViewFile>]) -> Result<Vec<crate::journey::views::View>> {
+        use crate::journey::views::View;
+        views
+            .iter()
+            .map(|v| {
+                let (f, span) = (v.get_ref(), v.span());
+                let fov_deg = match &f.fov_deg {
+                    None => None,
+                    Some(x) => Some(self.num_in(
+                        x,
+                        |x| x > 0.0 && x < 180.0,
+                        "fov_deg must lie strictly between 0 and 180",
+                    )?),
+                };
+                Ok(match f.kind {
+                    file::ViewKind::Traveller => View::Traveller,
+                    file::ViewKind::Rear => View::Rear,
+                    file::ViewKind::Observer => View::Observer {
+                        position: f.position.as_ref().map(dv3).ok_or_else(|| {
+                            self.err(span, "an observer view needs a position = [x, y, z]")
+                        })?,
+                        look_at: f.look_at.as_ref().map(dv3),
+                        fov_deg,
+                    },
+                })
+            })
+            .collect()
     }
 
     fn camera(&self, c: &file::CameraFile) -> Result<Camera> {
@@ -641,7 +672,7 @@ impl Validator<'_> {
     fn place(
         &self,
         w: &mut Builders,
-        (motion, c): (&Option<Spanned<file::MotionFile>>, f64),
+        (motion, ctx): (&Option<Spanned<file::MotionFile>>, &motion::Context),
         span: Range<usize>,
         name: String,
         mesh: MeshData,
@@ -650,7 +681,7 @@ impl Validator<'_> {
         default_albedo: Vec3,
     ) -> Result<()> {
         let material = self.material(m, default_albedo)?;
-        self.place_material(w, (motion, c), span, name, mesh, t, material)
+        self.place_material(w, (motion, ctx), span, name, mesh, t, material)
     }
 
     /// Adds one built-in object with a material already built.
@@ -658,7 +689,7 @@ impl Validator<'_> {
     fn place_material(
         &self,
         w: &mut Builders,
-        (motion, c): (&Option<Spanned<file::MotionFile>>, f64),
+        (motion, ctx): (&Option<Spanned<file::MotionFile>>, &motion::Context),
         span: Range<usize>,
         name: String,
         mesh: MeshData,
@@ -666,7 +697,7 @@ impl Validator<'_> {
         material: Material,
     ) -> Result<()> {
         let to_world = self.transform(t)?;
-        let motion = self.motion(motion, t, c)?;
+        let motion = self.motion(motion, t, ctx)?;
         let w = w.get(motion, &name);
         let object = w.add_object(name.clone());
         let material = w.add_material(material);
@@ -675,17 +706,22 @@ impl Validator<'_> {
     }
 
     /// The static world and the moving objects; `speed_of_light` (seconds → light
-    /// travel units for motions).
+    /// travel units for motions) and the journey (for the traveller's model).
     fn world(
         &self,
         f: &SceneFile,
         speed_of_light: f64,
+        journey: Option<&crate::journey::Journey>,
     ) -> Result<(
         crate::geometry::World,
         Vec<crate::spacetime::Mover>,
         Vec<String>,
     )> {
         let mut w = Builders::default();
+        let ctx = motion::Context {
+            speed_of_light,
+            journey,
+        };
         let mut warnings = Vec::new();
         let grey = Vec3::splat(0.6);
         for (i, g) in f.ground.iter().enumerate() {
@@ -694,7 +730,7 @@ impl Validator<'_> {
             let mesh = procedural::ground(size);
             self.place(
                 &mut w,
-                (&o.motion, speed_of_light),
+                (&o.motion, &ctx),
                 span,
                 format!("ground[{i}]"),
                 mesh,
@@ -712,7 +748,7 @@ impl Validator<'_> {
             let brown = Vec3::new(0.45, 0.33, 0.22);
             self.place(
                 &mut w,
-                (&o.motion, speed_of_light),
+                (&o.motion, &ctx),
                 span,
                 format!("lattice_tower[{i}]"),
                 mesh,
@@ -731,7 +767,7 @@ impl Validator<'_> {
             let white = Vec3::splat(0.8);
             self.place(
                 &mut w,
-                (&o.motion, speed_of_light),
+                (&o.motion, &ctx),
                 span,
                 format!("twisted_tower[{i}]"),
                 mesh,
@@ -752,7 +788,7 @@ impl Validator<'_> {
             let red = Vec3::new(0.7, 0.15, 0.1);
             self.place(
                 &mut w,
-                (&o.motion, speed_of_light),
+                (&o.motion, &ctx),
                 span,
                 format!("hollow_cube[{i}]"),
                 mesh,
@@ -768,7 +804,7 @@ impl Validator<'_> {
             let mesh = procedural::sphere(radius, bands);
             self.place(
                 &mut w,
-                (&o.motion, speed_of_light),
+                (&o.motion, &ctx),
                 span,
                 format!("sphere[{i}]"),
                 mesh,
@@ -789,7 +825,7 @@ impl Validator<'_> {
             let mesh = procedural::cuboid(size);
             self.place(
                 &mut w,
-                (&o.motion, speed_of_light),
+                (&o.motion, &ctx),
                 span,
                 format!("cuboid[{i}]"),
                 mesh,
@@ -815,7 +851,7 @@ impl Validator<'_> {
             }
             self.place_material(
                 &mut w,
-                (&o.motion, speed_of_light),
+                (&o.motion, &ctx),
                 span,
                 format!("clock[{i}]"),
                 procedural::disc(radius, 96),
@@ -828,7 +864,7 @@ impl Validator<'_> {
             let path = self.path(&o.path)?;
             let to_world = self.transform(&o.transform)?;
             let name = path.display().to_string();
-            let w = w.get(self.motion(&o.motion, &o.transform, speed_of_light)?, &name);
+            let w = w.get(self.motion(&o.motion, &o.transform, &ctx)?, &name);
             let object = w.add_object(name);
             let found = super::gltf::load_into(w, &path, to_world, object)
                 .map_err(|e| self.err(o.path.span(), format!("glTF {}: {e}", path.display())))?;

@@ -18,13 +18,20 @@ pub(in crate::scene) struct Builders {
 }
 
 /// An object's motion: its world line and its anchor (rest-frame coordinates).
-pub(in crate::scene) type Motion = (WorldLine, DVec3);
+pub(in crate::scene) type Motion = (WorldLine, DVec3, bool);
+
+/// What motions are read against: the speed of light (seconds → light-travel units) and the
+/// scene's journey (for the traveller's model).
+pub(in crate::scene) struct Context<'a> {
+    pub speed_of_light: f64,
+    pub journey: Option<&'a crate::journey::Journey>,
+}
 
 impl Builders {
     /// The builder for objects with `motion` (`None`: the static world). `name` names a new
     /// moving object.
     pub fn get(&mut self, motion: Option<Motion>, name: &str) -> &mut WorldBuilder {
-        let Some((line, anchor)) = motion else {
+        let Some((line, anchor, model)) = motion else {
             return &mut self.world;
         };
         let found = self
@@ -32,8 +39,14 @@ impl Builders {
             .iter()
             .position(|(_, l, a, _)| *l == line && *a == anchor);
         let i = found.unwrap_or_else(|| {
+            // The traveller's model is named so that the traveller's own views can leave it out.
+            let name = if model {
+                format!("{}{name}", crate::journey::views::MODEL_PREFIX)
+            } else {
+                name.to_owned()
+            };
             self.movers
-                .push((name.to_owned(), line, anchor, WorldBuilder::default()));
+                .push((name, line, anchor, WorldBuilder::default()));
             self.movers.len() - 1
         });
         &mut self.movers[i].3
@@ -67,8 +80,9 @@ impl Validator<'_> {
         &self,
         motion: &Option<Spanned<MotionFile>>,
         transform: &TransformFile,
-        c: f64,
+        ctx: &Context,
     ) -> Result<Option<Motion>> {
+        let c = ctx.speed_of_light;
         let Some(m) = motion else {
             return Ok(None);
         };
@@ -89,6 +103,23 @@ impl Validator<'_> {
             .as_ref()
             .map_or(DVec3::ZERO, |d| super::dv3(d.get_ref()));
         let boost = self.speed("motion", &speeds, axis, f.direction.as_ref(), c)?;
+        if f.journey == Some(true) {
+            if boost.is_some() || f.keyframes.is_some() {
+                return Err(self.err(
+                    span,
+                    "a motion follows the journey, or a speed, or keyframes: give one",
+                ));
+            }
+            let j = ctx.journey.ok_or_else(|| {
+                self.err(
+                    span.clone(),
+                    "motion.journey = true needs a [journey] in the scene",
+                )
+            })?;
+            let line = crate::journey::views::model_world_line(j, j.end_time(), 512)
+                .ok_or_else(|| self.err(span, "the journey's path cannot be followed"))?;
+            return Ok(Some((line, anchor, true)));
+        }
         let line = match (&f.keyframes, boost) {
             (Some(k), Some(_)) => {
                 return Err(self.err(
@@ -109,7 +140,7 @@ impl Validator<'_> {
                 ));
             }
         };
-        Ok(Some((line, anchor)))
+        Ok(Some((line, anchor, false)))
     }
 
     fn keyframes(&self, k: &Spanned<Vec<[Num; 4]>>, c: f64) -> Result<WorldLine> {

@@ -1,0 +1,179 @@
+//! Several views of one journey frame, as the thesis's monitors showed them: the traveller's
+//! view, a rear view, and static observers watching the traveller's model fly past (a moving
+//! object on the journey's world line, seen with light-travel time) — rendered to separate
+//! files or composited side by side (the thesis's split screen, multi-monitor walls).
+
+use super::Journey;
+use crate::camera::Camera;
+use crate::relativity::Boost;
+use crate::render::Film;
+use crate::scene::Scene;
+use crate::spacetime::{Keyframe, WorldLine};
+use glam::{DMat3, DVec3};
+
+/// One view of a journey frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum View {
+    /// The traveller looking ahead (along the velocity, or at the journey's `look_at`).
+    Traveller,
+    /// The traveller looking back.
+    Rear,
+    /// A camera at rest at `position` with vertical field of view `fov_deg` (default: the
+    /// scene's), looking at `look_at`, or, without one, at where the traveller is *seen* from
+    /// there (its retarded position), so that the model stays in view.
+    Observer {
+        position: DVec3,
+        look_at: Option<DVec3>,
+        fov_deg: Option<f64>,
+    },
+}
+
+impl View {
+    /// A name for files: `traveller`, `rear`, `observer`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            View::Traveller => "traveller",
+            View::Rear => "rear",
+            View::Observer { .. } => "observer",
+        }
+    }
+}
+
+/// How a frame's views are written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Layout {
+    /// One image per view: `frame_NNNN_<view>.png`.
+    #[default]
+    Separate,
+    /// All views in a row in one image `frame_NNNN.png` (the thesis's split screen; three
+    /// 1920 × 1200 views make a 5760 × 1200 wall).
+    SideBySide,
+}
+
+/// The world line of the traveller's model: the journey's path sampled at `samples` instants
+/// of world time from the start to `t_end` (light-travel units), joined by inertial pieces, at
+/// rest at the start before it and coasting on after.
+pub fn model_world_line(j: &Journey, t_end: f64, samples: usize) -> Option<WorldLine> {
+    let c = j.profile.speed_of_light;
+    let at = |t_light: f64| {
+        let i = j.profile.at_world_time(t_light / c);
+        j.path.at(i.distance).0
+    };
+    let n = samples.max(2);
+    let mut keys: Vec<Keyframe> = (0..=n)
+        .map(|k| {
+            let t = t_end * k as f64 / n as f64;
+            Keyframe {
+                t: j.start_time + t,
+                position: at(t),
+            }
+        })
+        .collect();
+    // Coast on for as long again, so that observers see the model keep moving.
+    let last = *keys.last()?;
+    let v = (last.position - keys[keys.len() - 2].position) / (t_end / n as f64);
+    keys.push(Keyframe {
+        t: last.t + 10.0 * t_end,
+        position: last.position + v * (10.0 * t_end),
+    });
+    WorldLine::keyframed(&keys)
+}
+
+/// Where the journey's traveller is seen from `position` at world time `t` (light-travel
+/// units): the path point whose light, leaving at t_e = t − |x(t_e) − position|, arrives then.
+/// The fixed-point iteration contracts because the traveller is slower than light.
+fn retarded_position(j: &Journey, position: DVec3, t: f64) -> DVec3 {
+    let c = j.profile.speed_of_light;
+    let x_at = |t_light: f64| {
+        let i = j
+            .profile
+            .at_world_time(((t_light - j.start_time) / c).max(0.0));
+        j.path.at(i.distance).0
+    };
+    let mut t_e = t;
+    for _ in 0..200 {
+        let next = t - (x_at(t_e) - position).length();
+        if (next - t_e).abs() < 1e-12 * (1.0 + t.abs()) {
+            break;
+        }
+        t_e = next;
+    }
+    x_at(t_e)
+}
+
+/// Renders view `view` of frame `k` into a new film: the scene is set to the view (camera,
+/// observer, and, for the traveller's own views, without its model) and restored after.
+pub fn render_view(scene: &mut Scene, j: &Journey, k: u32, view: &View, seed: u64) -> Film {
+    let saved = (scene.camera.clone(), scene.observer, scene.camera_time);
+    j.apply(scene, k, seed);
+    // The traveller does not see its own model: it is set aside (in order) for this view.
+    let own_view = !matches!(view, View::Observer { .. });
+    let mut set_aside = Vec::new();
+    if own_view {
+        let (models, others): (Vec<_>, Vec<_>) = std::mem::take(&mut scene.movers)
+            .into_iter()
+            .enumerate()
+            .partition(|(_, m)| m.name.starts_with(MODEL_PREFIX));
+        set_aside = models;
+        scene.movers = others.into_iter().map(|(_, m)| m).collect();
+    }
+    match view {
+        View::Traveller => {}
+        View::Rear => {
+            // Turned around about its up axis (the boost, a velocity, is unchanged).
+            let m = scene.camera.observer_from_camera;
+            scene.camera.observer_from_camera = DMat3::from_cols(-m.x_axis, m.y_axis, -m.z_axis);
+        }
+        View::Observer {
+            position,
+            look_at,
+            fov_deg,
+        } => {
+            let target =
+                look_at.unwrap_or_else(|| retarded_position(j, *position, scene.camera_time));
+            scene.camera.position = *position;
+            if let Some(m) = Camera::look_at(*position, target, DVec3::Y) {
+                scene.camera.observer_from_camera = m;
+            }
+            if let Some(f) = fov_deg {
+                scene.camera.tan_half_fov = (f.to_radians() * 0.5).tan();
+            }
+            scene.observer = Boost::IDENTITY;
+        }
+    }
+    let mut film = Film::new(scene.camera.width, scene.camera.height);
+    crate::render::render_into(scene, &mut film, &|_, _| {});
+    for (i, m) in set_aside {
+        scene.movers.insert(i, m);
+    }
+    (scene.camera, scene.observer, scene.camera_time) = saved;
+    film
+}
+
+/// The name prefix of movers that represent the traveller (`motion = { journey = true }`).
+pub const MODEL_PREFIX: &str = "journey model: ";
+
+/// Films of equal height side by side, left to right.
+pub fn side_by_side(films: &[Film]) -> Film {
+    let h = films.first().map_or(1, |f| f.height);
+    let w: u32 = films.iter().map(|f| f.width).sum();
+    let mut out = Film::new(w, h);
+    let mut x0 = 0;
+    for f in films {
+        for y in 0..h.min(f.height) {
+            for x in 0..f.width {
+                let (i, o) = (f.index(x, y), out.index(x0 + x, y));
+                out.color[o] = f.color[i];
+                out.depth[o] = f.depth[i];
+                out.doppler[o] = f.doppler[i];
+                out.direction[o] = f.direction[i];
+                out.object[o] = f.object[i];
+                out.albedo[o] = f.albedo[i];
+                out.normal[o] = f.normal[i];
+            }
+        }
+        x0 += f.width;
+    }
+    out
+}
