@@ -546,6 +546,7 @@ fn the_top_level_structure_finds_what_testing_every_object_finds() {
         world: &s.world,
         movers: &s.movers,
         light_travel_time: true,
+        hide_models: true,
     };
     let event = terrell::relativity::Event::new(3.0, DVec3::ZERO);
     let (mut seen, mut n) = (std::collections::HashSet::new(), 0);

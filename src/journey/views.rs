@@ -107,17 +107,8 @@ fn retarded_position(j: &Journey, position: DVec3, t: f64) -> DVec3 {
 pub fn render_view(scene: &mut Scene, j: &Journey, k: u32, view: &View, seed: u64) -> Film {
     let saved = (scene.camera.clone(), scene.observer, scene.camera_time);
     j.apply(scene, k, seed);
-    // The traveller does not see its own model: it is set aside (in order) for this view.
-    let own_view = !matches!(view, View::Observer { .. });
-    let mut set_aside = Vec::new();
-    if own_view {
-        let (models, others): (Vec<_>, Vec<_>) = std::mem::take(&mut scene.movers)
-            .into_iter()
-            .enumerate()
-            .partition(|(_, m)| m.name.starts_with(MODEL_PREFIX));
-        set_aside = models;
-        scene.movers = others.into_iter().map(|(_, m)| m).collect();
-    }
+    // The traveller does not see its own model; observers do.
+    scene.show_traveller_model = matches!(view, View::Observer { .. });
     match view {
         View::Traveller => {}
         View::Rear => {
@@ -144,15 +135,10 @@ pub fn render_view(scene: &mut Scene, j: &Journey, k: u32, view: &View, seed: u6
     }
     let mut film = Film::new(scene.camera.width, scene.camera.height);
     crate::render::render_into(scene, &mut film, &|_, _| {});
-    for (i, m) in set_aside {
-        scene.movers.insert(i, m);
-    }
+    scene.show_traveller_model = false;
     (scene.camera, scene.observer, scene.camera_time) = saved;
     film
 }
-
-/// The name prefix of movers that represent the traveller (`motion = { journey = true }`).
-pub const MODEL_PREFIX: &str = "journey model: ";
 
 /// Films of equal height side by side, left to right.
 pub fn side_by_side(films: &[Film]) -> Film {

@@ -128,6 +128,7 @@ impl<'a> Integrator<'a> {
                 &scene.movers,
                 Event::new(scene.camera_time, scene.camera.position),
                 scene.effects.light_travel_time,
+                !scene.show_traveller_model,
             ),
             object_base: scene
                 .movers
@@ -178,6 +179,7 @@ impl<'a> Integrator<'a> {
             world: &self.scene.world,
             movers: &self.scene.movers,
             light_travel_time: self.scene.effects.light_travel_time,
+            hide_models: !self.scene.show_traveller_model,
         }
     }
 

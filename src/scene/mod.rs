@@ -107,6 +107,9 @@ pub struct Scene {
     pub movers: Vec<crate::spacetime::Mover>,
     /// World time of the camera event, in light-travel units (scene units; c = 1).
     pub camera_time: f64,
+    /// Whether the camera sees the journey traveller's model (it is the traveller unless a
+    /// journey view makes it an observer).
+    pub show_traveller_model: bool,
     pub lights: Vec<Light>,
     pub sky: Sky,
     /// Point sources on the celestial sphere, splatted after the render.

@@ -150,6 +150,7 @@ impl Validator<'_> {
             world,
             movers,
             camera_time,
+            show_traveller_model: false,
             lights,
             sky,
             stars,

@@ -34,6 +34,9 @@ pub struct Mover {
     pub anchor: DVec3,
     /// Radius of a sphere about the anchor that holds all the geometry (rest frame).
     pub radius: f64,
+    /// The journey traveller's model (`motion = { journey = true }`): the traveller's own
+    /// camera does not see it (see [`Spacetime::hide_models`]).
+    pub traveller_model: bool,
 }
 
 /// Which geometry a hit lies on.
@@ -96,6 +99,8 @@ pub struct Spacetime<'a> {
     /// `false` emulates renderers without light-travel time: rays are lines of constant
     /// world time, so moving objects are seen Lorentz-contracted where they are "now".
     pub light_travel_time: bool,
+    /// Leave the traveller's models out (the traveller's own views).
+    pub hide_models: bool,
 }
 
 impl Mover {
@@ -196,6 +201,9 @@ impl Spacetime<'_> {
         match tlas {
             None => {
                 for (i, m) in self.movers.iter().enumerate() {
+                    if self.hide_models && m.traveller_model {
+                        continue;
+                    }
                     for j in 0..m.line.pieces.len() {
                         self.test_piece(i, j, from, dir, &mut best);
                     }
@@ -280,6 +288,7 @@ impl Spacetime<'_> {
             return true;
         }
         self.movers.iter().enumerate().any(|(i, m)| match own {
+            _ if self.hide_models && m.traveller_model => false,
             Some(o) if o.mover == i as u32 => m.world.accel.occluded(o.ray),
             _ => m.line.pieces.iter().any(|p| {
                 m.local_ray(p, from, dir, mu_max, self.light_travel_time)

@@ -67,10 +67,18 @@ fn retarded_ball(
 
 impl Tlas {
     /// The structure for rays from `from`; `None` if no moving object can be seen from it.
-    pub fn build(movers: &[Mover], from: Event, light_travel_time: bool) -> Option<Tlas> {
+    pub fn build(
+        movers: &[Mover],
+        from: Event,
+        light_travel_time: bool,
+        hide_models: bool,
+    ) -> Option<Tlas> {
         let mut boxes = Vec::new();
         let mut entries = Vec::new();
         for (i, m) in movers.iter().enumerate() {
+            if hide_models && m.traveller_model {
+                continue;
+            }
             for (j, p) in m.line.pieces.iter().enumerate() {
                 let Some((centre, radius)) = retarded_ball(m, p, from, light_travel_time) else {
                     continue;

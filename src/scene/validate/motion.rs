@@ -14,7 +14,7 @@ use toml::Spanned;
 #[derive(Default)]
 pub(in crate::scene) struct Builders {
     pub world: WorldBuilder,
-    movers: Vec<(String, WorldLine, DVec3, WorldBuilder)>,
+    movers: Vec<(String, WorldLine, DVec3, WorldBuilder, bool)>,
 }
 
 /// An object's motion: its world line and its anchor (rest-frame coordinates).
@@ -37,16 +37,15 @@ impl Builders {
         let found = self
             .movers
             .iter()
-            .position(|(_, l, a, _)| *l == line && *a == anchor);
+            .position(|(_, l, a, _, m)| *l == line && *a == anchor && *m == model);
         let i = found.unwrap_or_else(|| {
-            // The traveller's model is named so that the traveller's own views can leave it out.
-            let name = if model {
-                format!("{}{name}", crate::journey::views::MODEL_PREFIX)
-            } else {
-                name.to_owned()
-            };
-            self.movers
-                .push((name, line, anchor, WorldBuilder::default()));
+            self.movers.push((
+                name.to_owned(),
+                line,
+                anchor,
+                WorldBuilder::default(),
+                model,
+            ));
             self.movers.len() - 1
         });
         &mut self.movers[i].3
@@ -57,8 +56,8 @@ impl Builders {
         let movers = self
             .movers
             .into_iter()
-            .filter(|(.., b)| b.triangle_count() > 0)
-            .map(|(name, line, anchor, b)| {
+            .filter(|(.., b, _)| b.triangle_count() > 0)
+            .map(|(name, line, anchor, b, traveller_model)| {
                 let radius = b.bounding_radius(anchor);
                 Mover {
                     name,
@@ -66,6 +65,7 @@ impl Builders {
                     line,
                     anchor,
                     radius,
+                    traveller_model,
                 }
             })
             .collect();
