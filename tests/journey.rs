@@ -65,7 +65,10 @@ fn a_frame_alone_equals_the_frame_of_a_full_run_and_runs_resume() {
 fn frames_follow_hyperbolic_motion() {
     let s = small("journey-stars");
     let j = s.journey.as_ref().unwrap();
-    let (a, c) = (j.profile.acceleration, j.profile.speed_of_light);
+    let terrell::journey::kinematics::Kinematics::Accelerate(p) = &j.profile else {
+        panic!("journey-stars accelerates");
+    };
+    let (a, c) = (p.acceleration, p.speed_of_light);
     let mut last_eta = -1.0;
     for k in 0..j.frames {
         let st = j.state(k);
@@ -170,4 +173,45 @@ fn the_layout_is_its_views_and_the_traveller_does_not_see_its_model() {
     t.movers.push(model);
     let seen = render_view(&mut t, &j, frame, &observer, seed);
     assert_ne!(bare.object, seen.object);
+}
+
+/// A journey may give its speed as [t, β] keys instead of an acceleration: frames follow the
+/// keyed rapidity, linear in world time.
+#[test]
+fn keyed_speeds_drive_a_journey() {
+    let text = std::fs::read_to_string(common::root().join("scenes/journey-towers.toml"))
+        .unwrap()
+        .replace(
+            "acceleration = 22.0\nmax_beta = 0.99",
+            "speeds = [[0.0, 0.0], [4.0, 0.9], [10.0, 0.5]]",
+        );
+    assert!(text.contains("speeds"));
+    let s = common::scene(&text);
+    let j = s.journey.as_ref().unwrap();
+    let mut last = 0.0;
+    for k in 0..j.frames {
+        let st = j.state(k);
+        let t = st.instant.world_time;
+        let eta = if t < 4.0 {
+            0.9f64.atanh() * t / 4.0
+        } else if t < 10.0 {
+            0.9f64.atanh() + (0.5f64.atanh() - 0.9f64.atanh()) * (t - 4.0) / 6.0
+        } else {
+            0.5f64.atanh()
+        };
+        assert!(
+            (st.instant.rapidity - eta).abs() < 1e-9,
+            "frame {k} at t = {t}"
+        );
+        assert!(st.instant.distance >= last);
+        last = st.instant.distance;
+    }
+    let bad = text.replace(
+        "[[0.0, 0.0], [4.0, 0.9], [10.0, 0.5]]",
+        "[[0.0, 0.0], [4.0, 1.0]]",
+    );
+    let e = terrell::Scene::from_toml(&bad, "j.toml", "j", std::path::Path::new("."))
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("journey.speeds"), "{e}");
 }

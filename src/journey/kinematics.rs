@@ -128,3 +128,196 @@ mod tests {
         assert!((p.at_world_time(late.world_time).distance / late.distance - 1.0).abs() < 1e-12);
     }
 }
+
+/// A speed profile given as (world time, rapidity) keys: the rapidity is linear in world time
+/// between keys and constant before the first and after the last (from rest when the first
+/// key is β = 0). Distance and proper time have closed forms on each piece, with
+/// η(t) = η_a + b(t − t_a): s = (c/b)[ln cosh η]_a^t, τ = (1/b)[gd η]_a^t, gd η = 2 atan tanh(η/2)
+/// the Gudermannian; for b = 0, s = c tanh(η_a)Δt and τ = Δt/cosh η_a.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedKeys {
+    /// (world time since the start, s; rapidity), times increasing, the first at t ≥ 0.
+    keys: Vec<(f64, f64)>,
+    speed_of_light: f64,
+    /// World time, distance and proper time at each key, from the start (t = 0).
+    knots: Vec<(f64, f64, f64)>,
+}
+
+/// ln cosh x without overflow: |x| + ln(1 + e^{−2|x|}) − ln 2.
+fn ln_cosh(x: f64) -> f64 {
+    let a = x.abs();
+    a + (-2.0 * a).exp().ln_1p() - std::f64::consts::LN_2
+}
+
+/// The Gudermannian gd x = 2 atan(tanh(x/2)) and its inverse 2 atanh(tan(y/2)).
+fn gd(x: f64) -> f64 {
+    2.0 * (0.5 * x).tanh().atan()
+}
+fn gd_inv(y: f64) -> f64 {
+    2.0 * (0.5 * y).tan().atanh()
+}
+
+impl SpeedKeys {
+    /// From (time, rapidity) keys; `None` unless the times increase from t ≥ 0.
+    pub fn new(mut keys: Vec<(f64, f64)>, speed_of_light: f64) -> Option<Self> {
+        if keys.is_empty() || keys[0].0 < 0.0 || keys.windows(2).any(|w| w[1].0 <= w[0].0) {
+            return None;
+        }
+        if keys[0].0 > 0.0 {
+            // Constant at the first key's rapidity from the start.
+            keys.insert(0, (0.0, keys[0].1));
+        }
+        let mut p = SpeedKeys {
+            keys,
+            speed_of_light,
+            knots: vec![(0.0, 0.0, 0.0)],
+        };
+        for i in 1..p.keys.len() {
+            let (_, s, tau) = p.piece_to(i - 1, p.keys[i].0);
+            p.knots.push((p.keys[i].0, s, tau));
+        }
+        Some(p)
+    }
+
+    /// Rapidity, distance and proper time at world time `t` on piece `i` (which starts at
+    /// key i and runs to key i + 1, or for ever after the last key).
+    fn piece_to(&self, i: usize, t: f64) -> (f64, f64, f64) {
+        let c = self.speed_of_light;
+        let (t_a, eta_a) = self.keys[i];
+        let (s_a, tau_a) = self.knots.get(i).map_or((0.0, 0.0), |k| (k.1, k.2));
+        let b = match self.keys.get(i + 1) {
+            Some(&(t_b, eta_b)) => (eta_b - eta_a) / (t_b - t_a),
+            None => 0.0,
+        };
+        let dt = t - t_a;
+        let eta = eta_a + b * dt;
+        if b.abs() < 1e-12 {
+            (
+                eta_a,
+                s_a + c * eta_a.tanh() * dt,
+                tau_a + dt / eta_a.cosh(),
+            )
+        } else {
+            (
+                eta,
+                s_a + c / b * (ln_cosh(eta) - ln_cosh(eta_a)),
+                tau_a + (gd(eta) - gd(eta_a)) / b,
+            )
+        }
+    }
+
+    /// The piece holding world time `t`.
+    fn piece_of(&self, t: f64) -> usize {
+        self.keys.partition_point(|k| k.0 <= t).saturating_sub(1)
+    }
+
+    /// The instant at world time `t` (≥ 0).
+    pub fn at_world_time(&self, t: f64) -> Instant {
+        let t = t.max(0.0);
+        let (eta, s, tau) = self.piece_to(self.piece_of(t), t);
+        Instant {
+            world_time: t,
+            proper_time: tau,
+            distance: s,
+            rapidity: eta,
+        }
+    }
+
+    /// The instant at proper time `tau` (≥ 0).
+    pub fn at_proper_time(&self, tau: f64) -> Instant {
+        let tau = tau.max(0.0);
+        let i = self.knots.partition_point(|k| k.2 <= tau).saturating_sub(1);
+        let (t_a, eta_a) = self.keys[i];
+        let tau_a = self.knots[i].2;
+        let b = match self.keys.get(i + 1) {
+            Some(&(t_b, eta_b)) => (eta_b - eta_a) / (t_b - t_a),
+            None => 0.0,
+        };
+        let t = if b.abs() < 1e-12 {
+            t_a + (tau - tau_a) * eta_a.cosh()
+        } else {
+            let eta = gd_inv(gd(eta_a) + b * (tau - tau_a));
+            t_a + (eta - eta_a) / b
+        };
+        self.at_world_time(t)
+    }
+}
+
+/// How the traveller's speed changes: constant proper acceleration, or keyed speeds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Kinematics {
+    Accelerate(Profile),
+    Keyed(SpeedKeys),
+}
+
+impl Kinematics {
+    pub fn speed_of_light(&self) -> f64 {
+        match self {
+            Kinematics::Accelerate(p) => p.speed_of_light,
+            Kinematics::Keyed(k) => k.speed_of_light,
+        }
+    }
+    pub fn at_world_time(&self, t: f64) -> Instant {
+        match self {
+            Kinematics::Accelerate(p) => p.at_world_time(t),
+            Kinematics::Keyed(k) => k.at_world_time(t),
+        }
+    }
+    pub fn at_proper_time(&self, tau: f64) -> Instant {
+        match self {
+            Kinematics::Accelerate(p) => p.at_proper_time(tau),
+            Kinematics::Keyed(k) => k.at_proper_time(tau),
+        }
+    }
+}
+
+#[cfg(test)]
+mod keyed_tests {
+    use super::*;
+
+    /// Keyed speeds against midpoint integration of ds = c tanh η dt, dτ = dt/cosh η.
+    #[test]
+    fn keyed_speeds_match_numerical_integration_and_invert() {
+        let keys = vec![(0.0, 0.0), (2.0, 1.5), (5.0, 1.5), (6.0, 0.3)];
+        let p = SpeedKeys::new(keys.clone(), 3.0).unwrap();
+        let eta_at = |t: f64| {
+            let i = keys.partition_point(|k| k.0 <= t).saturating_sub(1);
+            match keys.get(i + 1) {
+                Some(&(tb, eb)) => {
+                    keys[i].1 + (eb - keys[i].1) * (t - keys[i].0) / (tb - keys[i].0)
+                }
+                None => keys[i].1,
+            }
+        };
+        let (mut s, mut tau) = (0.0, 0.0);
+        let dt = 1e-5;
+        let n = 800_000;
+        for i in 0..n {
+            let eta = eta_at((i as f64 + 0.5) * dt);
+            s += 3.0 * eta.tanh() * dt;
+            tau += dt / eta.cosh();
+        }
+        let at = p.at_world_time(n as f64 * dt);
+        assert!(
+            (at.distance / s - 1.0).abs() < 1e-8,
+            "{} vs {s}",
+            at.distance
+        );
+        assert!(
+            (at.proper_time / tau - 1.0).abs() < 1e-8,
+            "{} vs {tau}",
+            at.proper_time
+        );
+        assert!((at.rapidity - 0.3).abs() < 1e-12);
+        for t in [0.5, 2.0, 3.7, 5.5, 7.0, 20.0] {
+            let i = p.at_world_time(t);
+            let back = p.at_proper_time(i.proper_time);
+            assert!(
+                (back.world_time - t).abs() < 1e-9 * t.max(1.0),
+                "{t}: {}",
+                back.world_time
+            );
+        }
+        assert!(SpeedKeys::new(vec![(1.0, 0.1), (0.5, 0.2)], 1.0).is_none());
+    }
+}

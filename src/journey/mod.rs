@@ -16,7 +16,7 @@ use crate::output;
 use crate::relativity::Boost;
 use crate::scene::Scene;
 use glam::DVec3;
-use kinematics::{Instant, Profile};
+use kinematics::{Instant, Kinematics};
 use path::Path;
 use std::ops::Range;
 use std::path::PathBuf;
@@ -35,7 +35,7 @@ pub enum Spacing {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Journey {
     pub path: Path,
-    pub profile: Profile,
+    pub profile: Kinematics,
     pub frames: u32,
     pub spacing: Spacing,
     /// Time covered by the frames, s (world or proper, as `spacing` says).
@@ -61,7 +61,7 @@ pub struct FrameState {
 impl Journey {
     /// World time of the last frame since the start, light-travel units.
     pub fn end_time(&self) -> f64 {
-        self.state(self.frames.saturating_sub(1)).instant.world_time * self.profile.speed_of_light
+        self.state(self.frames.saturating_sub(1)).instant.world_time * self.profile.speed_of_light()
     }
 
     /// The instant of frame `k`: times k·duration/(frames − 1).
@@ -89,7 +89,7 @@ impl Journey {
         let s = self.state(k);
         scene.camera.position = s.position;
         // The camera event's time, for moving objects (world time in light-travel units).
-        scene.camera_time = self.start_time + s.instant.world_time * self.profile.speed_of_light;
+        scene.camera_time = self.start_time + s.instant.world_time * self.profile.speed_of_light();
         // The view direction is built from directions, not from `position + direction`: far
         // along a journey (1e17 m at γ = 100 under 1 g) adding a unit vector is lost to rounding.
         let view = match self.look_at {

@@ -55,7 +55,7 @@ pub enum Layout {
 /// of world time from the start to `t_end` (light-travel units), joined by inertial pieces, at
 /// rest at the start before it and coasting on after.
 pub fn model_world_line(j: &Journey, t_end: f64, samples: usize) -> Option<WorldLine> {
-    let c = j.profile.speed_of_light;
+    let c = j.profile.speed_of_light();
     let at = |t_light: f64| {
         let i = j.profile.at_world_time(t_light / c);
         j.path.at(i.distance).0
@@ -84,7 +84,7 @@ pub fn model_world_line(j: &Journey, t_end: f64, samples: usize) -> Option<World
 /// units): the path point whose light, leaving at t_e = t − |x(t_e) − position|, arrives then.
 /// The fixed-point iteration contracts because the traveller is slower than light.
 fn retarded_position(j: &Journey, position: DVec3, t: f64) -> DVec3 {
-    let c = j.profile.speed_of_light;
+    let c = j.profile.speed_of_light();
     let x_at = |t_light: f64| {
         let i = j
             .profile

@@ -243,14 +243,18 @@ impl Default for SkyFile {
     }
 }
 
-/// `[journey]`: constant proper acceleration from rest along a spline, up to a top speed.
+/// `[journey]`: along a spline, with constant proper acceleration from rest up to a top speed,
+/// or with keyed speeds.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JourneyFile {
     /// Key positions the path passes through (a centripetal Catmull–Rom spline), world frame.
     pub path: Spanned<Vec<Vec3>>,
-    /// Proper acceleration, scene units per s² (felt by the traveller).
-    pub acceleration: Spanned<Num>,
+    /// Proper acceleration, scene units per s² (felt by the traveller); exclusive with `speeds`.
+    pub acceleration: Option<Spanned<Num>>,
+    /// `[[t, beta], ...]`: the speed at world times t (s from the start, increasing), the
+    /// rapidity linear in time between them; exclusive with `acceleration`.
+    pub speeds: Option<Spanned<Vec<[Num; 2]>>>,
     /// Top speed, at most one of these (default max_beta = 0.99); then the traveller coasts.
     pub max_beta: Option<Spanned<Num>>,
     pub max_gamma: Option<Spanned<Num>>,

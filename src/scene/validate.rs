@@ -173,7 +173,7 @@ impl Validator<'_> {
     }
 
     fn journey(&self, j: &file::JourneyFile, c: f64) -> Result<crate::journey::Journey> {
-        use crate::journey::{Journey, Spacing, kinematics::Profile, path::Path};
+        use crate::journey::{Journey, Spacing, kinematics::Kinematics, path::Path};
         let keys: Vec<DVec3> = j.path.get_ref().iter().map(dv3).collect();
         let path = Path::through(&keys).ok_or_else(|| {
             self.err(
@@ -181,11 +181,44 @@ impl Validator<'_> {
                 "the path needs at least two key positions, consecutive ones distinct",
             )
         })?;
-        let acceleration = self.num_in(
-            &j.acceleration,
-            |x| x > 0.0,
-            "acceleration must be positive",
-        )?;
+        let profile = match (&j.acceleration, &j.speeds) {
+            (Some(a), None) => Kinematics::Accelerate(self.acceleration(j, a, c)?),
+            (None, Some(k)) => Kinematics::Keyed(self.speed_keys(k, c)?),
+            (Some(_), Some(k)) => {
+                return Err(self.err(
+                    k.span(),
+                    "give acceleration or speeds for a journey, not both",
+                ));
+            }
+            (None, None) => {
+                return Err(self.err(
+                    j.path.span(),
+                    "a journey needs acceleration = … (proper, from rest) or speeds = [[t, beta], …]",
+                ));
+            }
+        };
+        let duration = self.num_in(&j.duration, |x| x > 0.0, "duration must be positive")?;
+        Ok(Journey {
+            path,
+            profile,
+            frames: self.count(&j.frames, 48, 1..MAX_FRAMES + 1, "journey.frames")? as u32,
+            spacing: j.spacing.unwrap_or(Spacing::WorldTime),
+            duration,
+            look_at: j.look_at.as_ref().map(dv3),
+            start_time: 0.0,
+            views: self.views(&j.view)?,
+            layout: j.layout.unwrap_or_default(),
+        })
+    }
+
+    /// Constant proper acceleration `a` up to the journey's top speed.
+    fn acceleration(
+        &self,
+        j: &file::JourneyFile,
+        a: &Spanned<Num>,
+        c: f64,
+    ) -> Result<crate::journey::kinematics::Profile> {
+        let acceleration = self.num_in(a, |x| x > 0.0, "acceleration must be positive")?;
         let tops = [
             ("max_beta", &j.max_beta),
             ("max_gamma", &j.max_gamma),
@@ -217,21 +250,33 @@ impl Validator<'_> {
                 ));
             }
         };
-        let duration = self.num_in(&j.duration, |x| x > 0.0, "duration must be positive")?;
-        Ok(Journey {
-            path,
-            profile: Profile {
-                acceleration,
-                max_rapidity,
-                speed_of_light: c,
-            },
-            frames: self.count(&j.frames, 48, 1..MAX_FRAMES + 1, "journey.frames")? as u32,
-            spacing: j.spacing.unwrap_or(Spacing::WorldTime),
-            duration,
-            look_at: j.look_at.as_ref().map(dv3),
-            start_time: 0.0,
-            views: self.views(&j.view)?,
-            layout: j.layout.unwrap_or_default(),
+        Ok(crate::journey::kinematics::Profile {
+            acceleration,
+            max_rapidity,
+            speed_of_light: c,
+        })
+    }
+
+    /// Keyed speeds `[[t, beta], ...]`.
+    fn speed_keys(
+        &self,
+        k: &Spanned<Vec<[Num; 2]>>,
+        c: f64,
+    ) -> Result<crate::journey::kinematics::SpeedKeys> {
+        let keys = k
+            .get_ref()
+            .iter()
+            .map(|[t, beta]| {
+                Boost::from_beta(DVec3::X, beta.0)
+                    .map(|b| (t.0, b.rapidity()))
+                    .map_err(|e| self.err(k.span(), format!("journey.speeds: {e}")))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        crate::journey::kinematics::SpeedKeys::new(keys, c).ok_or_else(|| {
+            self.err(
+                k.span(),
+                "journey.speeds needs [t, beta] pairs with times increasing from t >= 0",
+            )
         })
     }
 
