@@ -215,3 +215,26 @@ fn keyed_speeds_drive_a_journey() {
         .unwrap();
     assert!(e.to_string().contains("journey.speeds"), "{e}");
 }
+
+/// Keyed orientations: the camera looks at the interpolated target of the frame's time.
+#[test]
+fn keyed_look_at_targets_orient_the_camera() {
+    let text = std::fs::read_to_string(common::root().join("scenes/journey-towers.toml"))
+        .unwrap()
+        .replace(
+            "spacing = \"world-time\"",
+            "spacing = \"world-time\"\nlook_at_keys = [[0.0, 0.0, 20.0, -60.0], [14.0, 100.0, 0.0, -200.0]]",
+        );
+    let mut s = common::scene(&text);
+    let j = s.journey.clone().unwrap();
+    for k in [0, 10, 47] {
+        j.apply(&mut s, k, 0);
+        let st = j.state(k);
+        let f = (st.instant.world_time / 14.0).clamp(0.0, 1.0);
+        let target =
+            glam::DVec3::new(0.0, 20.0, -60.0).lerp(glam::DVec3::new(100.0, 0.0, -200.0), f);
+        let want = (target - st.position).normalize();
+        let got = -s.camera.observer_from_camera.z_axis;
+        assert!((got - want).length() < 1e-9, "frame {k}: {got} vs {want}");
+    }
+}

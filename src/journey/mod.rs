@@ -42,6 +42,9 @@ pub struct Journey {
     pub duration: f64,
     /// Where the camera looks; `None`: along the velocity.
     pub look_at: Option<DVec3>,
+    /// Keyed look-at targets (world time since the start, s; point), linearly interpolated
+    /// and held before the first and after the last; used when not empty.
+    pub look_keys: Vec<(f64, DVec3)>,
     /// World time of the first frame, light-travel units (the scene's camera time).
     pub start_time: f64,
     /// The views of each frame (the traveller's alone by default) and how they are written.
@@ -92,7 +95,11 @@ impl Journey {
         scene.camera_time = self.start_time + s.instant.world_time * self.profile.speed_of_light();
         // The view direction is built from directions, not from `position + direction`: far
         // along a journey (1e17 m at γ = 100 under 1 g) adding a unit vector is lost to rounding.
-        let view = match self.look_at {
+        let target = match self.look_keys.as_slice() {
+            [] => self.look_at,
+            keys => Some(interpolate(keys, s.instant.world_time)),
+        };
+        let view = match target {
             Some(target) => (target - s.position).try_normalize().unwrap_or(s.direction),
             None => s.direction,
         };
@@ -110,6 +117,17 @@ impl Journey {
             Boost::IDENTITY
         };
         scene.settings.seed = base_seed.wrapping_add(k as u64);
+    }
+}
+
+/// The point of `keys` (times increasing) at time `t`, linear between keys, held outside.
+fn interpolate(keys: &[(f64, DVec3)], t: f64) -> DVec3 {
+    let i = keys.partition_point(|k| k.0 <= t);
+    match (i.checked_sub(1).map(|j| keys[j]), keys.get(i)) {
+        (Some((ta, a)), Some(&(tb, b))) => a.lerp(b, (t - ta) / (tb - ta)),
+        (Some((_, a)), None) => a,
+        (None, Some(&(_, b))) => b,
+        (None, None) => DVec3::ZERO,
     }
 }
 

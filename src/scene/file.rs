@@ -267,6 +267,9 @@ pub struct JourneyFile {
     pub spacing: Option<crate::journey::Spacing>,
     /// Look at this point instead of along the velocity.
     pub look_at: Option<Vec3>,
+    /// `[[t, x, y, z], ...]`: look-at points at world times t (s from the start, increasing),
+    /// interpolated between; exclusive with `look_at`.
+    pub look_at_keys: Option<Spanned<Vec<[Num; 4]>>>,
     /// `"separate"` (default: one image per view) or `"side-by-side"` (one wide image).
     pub layout: Option<crate::journey::views::Layout>,
     /// Views of each frame (default: the traveller's alone).

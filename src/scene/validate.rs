@@ -205,6 +205,7 @@ impl Validator<'_> {
             spacing: j.spacing.unwrap_or(Spacing::WorldTime),
             duration,
             look_at: j.look_at.as_ref().map(dv3),
+            look_keys: self.look_keys(j)?,
             start_time: 0.0,
             views: self.views(&j.view)?,
             layout: j.layout.unwrap_or_default(),
@@ -255,6 +256,28 @@ impl Validator<'_> {
             max_rapidity,
             speed_of_light: c,
         })
+    }
+
+    /// Keyed look-at points `[[t, x, y, z], ...]`, times increasing.
+    fn look_keys(&self, j: &file::JourneyFile) -> Result<Vec<(f64, DVec3)>> {
+        let Some(k) = &j.look_at_keys else {
+            return Ok(Vec::new());
+        };
+        if j.look_at.is_some() {
+            return Err(self.err(k.span(), "give look_at or look_at_keys, not both"));
+        }
+        let keys: Vec<(f64, DVec3)> = k
+            .get_ref()
+            .iter()
+            .map(|[t, x, y, z]| (t.0, DVec3::new(x.0, y.0, z.0)))
+            .collect();
+        if keys.is_empty() || keys.windows(2).any(|w| w[1].0 <= w[0].0) {
+            return Err(self.err(
+                k.span(),
+                "look_at_keys needs [t, x, y, z] entries with increasing times",
+            ));
+        }
+        Ok(keys)
     }
 
     /// Keyed speeds `[[t, beta], ...]`.
