@@ -238,3 +238,34 @@ fn keyed_look_at_targets_orient_the_camera() {
         assert!((got - want).length() < 1e-9, "frame {k}: {got} vs {want}");
     }
 }
+
+/// The thesis's slowed light: keyed speeds in scene units per second and a keyed speed of
+/// light; each frame's observer moves at β = v/c of that moment.
+#[test]
+fn slowed_light_along_a_journey() {
+    let text = std::fs::read_to_string(common::root().join("scenes/journey-towers.toml"))
+        .unwrap()
+        .replace(
+            "acceleration = 22.0\nmax_beta = 0.99",
+            "velocities = [[0.0, 0.0], [14.0, 20.0]]\nspeed_of_light_keys = [[0.0, 300.0], [14.0, 21.0]]",
+        );
+    let mut s = common::scene(&text);
+    let j = s.journey.clone().unwrap();
+    for k in [0, 20, 47] {
+        j.apply(&mut s, k, 0);
+        let t = j.state(k).instant.world_time;
+        let (v, c) = (20.0 * t / 14.0, 300.0 + (21.0 - 300.0) * t / 14.0);
+        assert!((s.speed_of_light - c).abs() < 1e-9, "frame {k}");
+        assert!(
+            (s.observer.beta() - v / c).abs() < 1e-9,
+            "frame {k}: {}",
+            s.observer.beta()
+        );
+    }
+    // Faster than the slowed light is refused.
+    let bad = text.replace("[14.0, 21.0]", "[14.0, 19.0]");
+    let e = terrell::Scene::from_toml(&bad, "j.toml", "j", std::path::Path::new("."))
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("below the speed of light"), "{e}");
+}

@@ -243,30 +243,153 @@ impl SpeedKeys {
     }
 }
 
-/// How the traveller's speed changes: constant proper acceleration, or keyed speeds.
+/// The thesis's slowed light: a speed v(t) in scene units per second and a speed of light
+/// c(t), both keyed at world times and linear between keys (held outside), so that β = v/c
+/// changes as either does. World-frame distance is ∫v dt (exact: trapezoids on linear
+/// pieces); proper time ∫√(1 − v²/c²) dt by Simpson's rule on 256 steps per piece.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlowLight {
+    speeds: Vec<(f64, f64)>,
+    light: Vec<(f64, f64)>,
+    /// (t, s, τ) at every piece boundary and sub-step, from t = 0.
+    table: Vec<(f64, f64, f64)>,
+}
+
+/// A keyed value at `t`: linear between keys, held outside.
+fn keyed(keys: &[(f64, f64)], t: f64) -> f64 {
+    let i = keys.partition_point(|k| k.0 <= t);
+    match (i.checked_sub(1).map(|j| keys[j]), keys.get(i)) {
+        (Some((ta, a)), Some(&(tb, b))) => a + (b - a) * (t - ta) / (tb - ta),
+        (Some((_, a)), None) => a,
+        (None, Some(&(_, b))) => b,
+        (None, None) => 0.0,
+    }
+}
+
+impl SlowLight {
+    /// From keyed speeds and speeds of light (times increasing from ≥ 0); `None` if the times
+    /// do not increase or the speed reaches the speed of light anywhere (it is linear
+    /// between the merged keys, so checking them is enough).
+    pub fn new(speeds: Vec<(f64, f64)>, light: Vec<(f64, f64)>) -> Option<Self> {
+        let increasing = |k: &[(f64, f64)]| {
+            !k.is_empty() && k[0].0 >= 0.0 && k.windows(2).all(|w| w[1].0 > w[0].0)
+        };
+        if !increasing(&speeds) || !increasing(&light) {
+            return None;
+        }
+        let mut knots: Vec<f64> = speeds.iter().chain(&light).map(|k| k.0).collect();
+        knots.push(0.0);
+        knots.sort_by(f64::total_cmp);
+        knots.dedup();
+        let beta = |t: f64| keyed(&speeds, t) / keyed(&light, t);
+        if knots.iter().any(|&t| {
+            !(keyed(&light, t) > 0.0) || !(beta(t).abs() < 1.0) || keyed(&speeds, t) < 0.0
+        }) {
+            return None;
+        }
+        let mut table = vec![(0.0, 0.0, 0.0)];
+        let dilation = |t: f64| (1.0 - beta(t).powi(2)).max(0.0).sqrt();
+        for w in knots.windows(2) {
+            const STEPS: usize = 256;
+            let h = (w[1] - w[0]) / STEPS as f64;
+            for k in 0..STEPS {
+                let (t0, s0, tau0) = *table.last().expect("starts with t = 0");
+                let t1 = w[0] + h * (k + 1) as f64;
+                let s1 = s0 + 0.5 * h * (keyed(&speeds, t0) + keyed(&speeds, t1));
+                let tau1 = tau0
+                    + h / 6.0 * (dilation(t0) + 4.0 * dilation(0.5 * (t0 + t1)) + dilation(t1));
+                table.push((t1, s1, tau1));
+            }
+        }
+        Some(SlowLight {
+            speeds,
+            light,
+            table,
+        })
+    }
+
+    /// The speed of light at world time `t`.
+    pub fn light_at(&self, t: f64) -> f64 {
+        keyed(&self.light, t)
+    }
+
+    /// The instant at world time `t` (≥ 0).
+    pub fn at_world_time(&self, t: f64) -> Instant {
+        let t = t.max(0.0);
+        let i = self.table.partition_point(|e| e.0 <= t).max(1);
+        let (t0, s0, tau0) = self.table[i - 1];
+        let v = |t: f64| keyed(&self.speeds, t);
+        let beta = v(t) / self.light_at(t);
+        // Within one sub-step (or beyond the table, where v and c are constant).
+        let dt = t - t0;
+        let s = s0 + 0.5 * dt * (v(t0) + v(t));
+        let dil = |t: f64| (1.0 - (v(t) / self.light_at(t)).powi(2)).max(0.0).sqrt();
+        let tau = tau0 + 0.5 * dt * (dil(t0) + dil(t));
+        Instant {
+            world_time: t,
+            proper_time: tau,
+            distance: s,
+            rapidity: beta.atanh(),
+        }
+    }
+
+    /// The instant at proper time `tau` (≥ 0), by bisection on world time.
+    pub fn at_proper_time(&self, tau: f64) -> Instant {
+        let (mut lo, mut hi) = (0.0, 1.0);
+        while self.at_world_time(hi).proper_time < tau && hi < 1e300 {
+            hi *= 2.0;
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if self.at_world_time(mid).proper_time < tau {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        self.at_world_time(0.5 * (lo + hi))
+    }
+}
+
+/// How the traveller's speed changes: constant proper acceleration, keyed speeds, or keyed
+/// speeds with a keyed speed of light.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Kinematics {
     Accelerate(Profile),
     Keyed(SpeedKeys),
+    SlowLight(SlowLight),
 }
 
 impl Kinematics {
+    /// The speed of light the world times are measured with (scene units per second; for
+    /// slowed light, its value at the start).
     pub fn speed_of_light(&self) -> f64 {
         match self {
             Kinematics::Accelerate(p) => p.speed_of_light,
             Kinematics::Keyed(k) => k.speed_of_light,
+            Kinematics::SlowLight(l) => l.light_at(0.0),
+        }
+    }
+
+    /// The speed of light at world time `t` (s): constant unless light is slowed by keys.
+    pub fn speed_of_light_at(&self, t: f64) -> f64 {
+        match self {
+            Kinematics::SlowLight(l) => l.light_at(t),
+            _ => self.speed_of_light(),
         }
     }
     pub fn at_world_time(&self, t: f64) -> Instant {
         match self {
             Kinematics::Accelerate(p) => p.at_world_time(t),
             Kinematics::Keyed(k) => k.at_world_time(t),
+            Kinematics::SlowLight(l) => l.at_world_time(t),
         }
     }
     pub fn at_proper_time(&self, tau: f64) -> Instant {
         match self {
             Kinematics::Accelerate(p) => p.at_proper_time(tau),
             Kinematics::Keyed(k) => k.at_proper_time(tau),
+            Kinematics::SlowLight(l) => l.at_proper_time(tau),
         }
     }
 }
@@ -319,5 +442,26 @@ mod keyed_tests {
             );
         }
         assert!(SpeedKeys::new(vec![(1.0, 0.1), (0.5, 0.2)], 1.0).is_none());
+    }
+
+    /// Slowed light: constant v and c give β = v/c, s = vt and τ = t/γ exactly; a linear v
+    /// gives s = ∫v dt; speeds at or above c are refused.
+    #[test]
+    fn slowed_light_kinematics() {
+        let l = SlowLight::new(vec![(0.0, 6.0)], vec![(0.0, 10.0)]).unwrap();
+        let i = l.at_world_time(5.0);
+        assert!((i.rapidity - 0.6f64.atanh()).abs() < 1e-12);
+        assert!((i.distance - 30.0).abs() < 1e-9 && (i.proper_time - 4.0).abs() < 1e-9);
+        // Light slows from 10 to 5 while the speed rises from 0 to 4: β = 0.8 at t = 2.
+        let l =
+            SlowLight::new(vec![(0.0, 0.0), (2.0, 4.0)], vec![(0.0, 10.0), (2.0, 5.0)]).unwrap();
+        let i = l.at_world_time(2.0);
+        assert!((i.rapidity - 0.8f64.atanh()).abs() < 1e-12);
+        assert!((i.distance - 4.0).abs() < 1e-9);
+        let back = l.at_proper_time(i.proper_time);
+        assert!((back.world_time - 2.0).abs() < 1e-9);
+        assert!(
+            SlowLight::new(vec![(0.0, 0.0), (2.0, 5.0)], vec![(0.0, 10.0), (2.0, 5.0)]).is_none()
+        );
     }
 }

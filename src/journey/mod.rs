@@ -111,6 +111,8 @@ impl Journey {
         if let Some(m) = Camera::look_at(DVec3::ZERO, view, up) {
             scene.camera.observer_from_camera = m;
         }
+        // Slowed light: the frame's speed of light (β = v/c already holds it).
+        scene.speed_of_light = self.profile.speed_of_light_at(s.instant.world_time);
         scene.observer = if s.instant.rapidity > 0.0 {
             Boost::from_rapidity(s.direction, s.instant.rapidity).unwrap_or(Boost::IDENTITY)
         } else {

@@ -255,6 +255,11 @@ pub struct JourneyFile {
     /// `[[t, beta], ...]`: the speed at world times t (s from the start, increasing), the
     /// rapidity linear in time between them; exclusive with `acceleration`.
     pub speeds: Option<Spanned<Vec<[Num; 2]>>>,
+    /// `[[t, v], ...]`: speeds in scene units per second at world times t, linear between;
+    /// with `speed_of_light_keys`, the thesis's slowed light (β = v/c per frame).
+    pub velocities: Option<Spanned<Vec<[Num; 2]>>>,
+    /// `[[t, c], ...]`: the speed of light at world times t (scene units per second).
+    pub speed_of_light_keys: Option<Spanned<Vec<[Num; 2]>>>,
     /// Top speed, at most one of these (default max_beta = 0.99); then the traveller coasts.
     pub max_beta: Option<Spanned<Num>>,
     pub max_gamma: Option<Spanned<Num>>,

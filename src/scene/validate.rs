@@ -140,6 +140,18 @@ impl Validator<'_> {
             }),
         };
         let (world, movers, warnings) = self.world(&f, speed_of_light, journey.as_ref())?;
+        if let (Some(k), false) = (
+            f.journey
+                .as_ref()
+                .and_then(|j| j.speed_of_light_keys.as_ref()),
+            movers.is_empty(),
+        ) {
+            return Err(self.err(
+                k.span(),
+                "a speed of light that changes along the journey cannot be combined with moving \
+                 objects (their light-travel times assume one speed of light)",
+            ));
+        }
         Ok(Scene {
             name: f.name.unwrap_or_else(|| default_name.to_owned()),
             camera,
@@ -181,22 +193,54 @@ impl Validator<'_> {
                 "the path needs at least two key positions, consecutive ones distinct",
             )
         })?;
-        let profile = match (&j.acceleration, &j.speeds) {
-            (Some(a), None) => Kinematics::Accelerate(self.acceleration(j, a, c)?),
-            (None, Some(k)) => Kinematics::Keyed(self.speed_keys(k, c)?),
-            (Some(_), Some(k)) => {
-                return Err(self.err(
-                    k.span(),
-                    "give acceleration or speeds for a journey, not both",
-                ));
+        let given = [
+            j.acceleration.as_ref().map(|a| a.span()),
+            j.speeds.as_ref().map(|a| a.span()),
+            j.velocities.as_ref().map(|a| a.span()),
+        ];
+        if let Some(second) = given.iter().flatten().nth(1) {
+            return Err(self.err(
+                second.clone(),
+                "give one of acceleration, speeds or velocities for a journey",
+            ));
+        }
+        let profile = match (&j.acceleration, &j.speeds, &j.velocities) {
+            (Some(a), ..) => Kinematics::Accelerate(self.acceleration(j, a, c)?),
+            (_, Some(k), _) => Kinematics::Keyed(self.speed_keys(k, c)?),
+            (.., Some(v)) => {
+                let pairs = |k: &Spanned<Vec<[Num; 2]>>| -> Vec<(f64, f64)> {
+                    k.get_ref().iter().map(|[t, x]| (t.0, x.0)).collect()
+                };
+                let light = match &j.speed_of_light_keys {
+                    Some(l) => pairs(l),
+                    None => vec![(0.0, c)],
+                };
+                Kinematics::SlowLight(
+                    crate::journey::kinematics::SlowLight::new(pairs(v), light).ok_or_else(
+                        || {
+                            self.err(
+                            v.span(),
+                            "journey.velocities and speed_of_light_keys need increasing times from \
+                             t >= 0, speeds >= 0 and below the speed of light at every key",
+                        )
+                        },
+                    )?,
+                )
             }
-            (None, None) => {
+            _ => {
                 return Err(self.err(
                     j.path.span(),
-                    "a journey needs acceleration = … (proper, from rest) or speeds = [[t, beta], …]",
+                    "a journey needs acceleration = … (proper, from rest), speeds = [[t, beta], …] \
+                     or velocities = [[t, v], …]",
                 ));
             }
         };
+        if let (Some(l), None) = (&j.speed_of_light_keys, &j.velocities) {
+            return Err(self.err(
+                l.span(),
+                "speed_of_light_keys go with velocities = [[t, v], …] (speeds in scene units)",
+            ));
+        }
         let duration = self.num_in(&j.duration, |x| x > 0.0, "duration must be positive")?;
         Ok(Journey {
             path,
