@@ -283,7 +283,8 @@ impl SlowLight {
         knots.dedup();
         let beta = |t: f64| keyed(&speeds, t) / keyed(&light, t);
         if knots.iter().any(|&t| {
-            !(keyed(&light, t) > 0.0) || !(beta(t).abs() < 1.0) || keyed(&speeds, t) < 0.0
+            let ok = keyed(&light, t) > 0.0 && beta(t).abs() < 1.0 && keyed(&speeds, t) >= 0.0;
+            !ok
         }) {
             return None;
         }
