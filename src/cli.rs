@@ -29,9 +29,34 @@ pub enum Command {
     /// side, FLIP and ΔE2000 heatmaps, and metrics (FLIP, PSNR, SSIM, ΔE2000, object mismatch,
     /// edge displacement) as JSON and CSV in renders/compare/<scene>/.
     Compare(Box<CompareArgs>),
+    /// What accuracy costs in time: sweep samples, wavelengths, cube-map size and filter,
+    /// vertex-morph tessellation, BVH quality and f32 rays against a reference; CSV, plots
+    /// with the Pareto front, the cost of each effect, and a report in renders/study/<scene>/.
+    Study(Box<StudyArgs>),
     /// Render contact sheets: scenes at several speeds, each image and a 2-column sheet, into
     /// renders/gallery/ (the thesis-like scenes at β = 0, 0.5, 0.9, 0.99 by default).
     Gallery(Box<GalleryArgs>),
+}
+
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// A scene file or the name of a built-in scene.
+    pub scene: String,
+    /// A minute-long run: fewer points, small references, one timing each.
+    #[arg(long)]
+    pub quick: bool,
+    /// Output folder (default: renders/study/<scene name>).
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    /// Image width (default 480, 160 with --quick).
+    #[arg(long, value_name = "W")]
+    pub width: Option<u32>,
+    /// Image height (default 270, 90 with --quick).
+    #[arg(long, value_name = "H")]
+    pub height: Option<u32>,
+    /// Speed of the observer, if the scene's should be replaced.
+    #[command(flatten)]
+    pub speed: SpeedArgs,
 }
 
 #[derive(Debug, Args)]

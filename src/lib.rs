@@ -40,6 +40,7 @@ pub mod render;
 pub mod scene;
 pub mod spacetime;
 pub mod spectrum;
+pub mod study;
 pub mod techniques;
 
 pub use error::{Error, Result};

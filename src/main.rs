@@ -23,6 +23,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render(&args),
         Command::Gallery(args) => gallery(&args),
         Command::Compare(args) => compare(&args),
+        Command::Study(args) => study(&args),
         Command::Animate(args) => animate(&args),
         Command::Scenes => {
             for (name, _) in terrell::scene::builtin::SCENES {
@@ -216,6 +217,45 @@ fn encode_video(dir: &std::path::Path, name: &str, frames: u32, suffix: &str) {
         Ok(s) if s.success() => eprintln!("{}", video.display()),
         _ => eprintln!("ffmpeg failed to encode {}", video.display()),
     }
+}
+
+fn study(args: &cli::StudyArgs) -> Result<(), Error> {
+    let mut scene = Scene::open(&args.scene)?;
+    let s = &args.speed;
+    let (w, h) = if args.quick { (160, 90) } else { (480, 270) };
+    Overrides {
+        width: Some(args.width.unwrap_or(w)),
+        height: Some(args.height.unwrap_or(h)),
+        speed: s
+            .beta
+            .map(Speed::Beta)
+            .or(s.gamma.map(Speed::Gamma))
+            .or(s.rapidity.map(Speed::Rapidity))
+            .or(s.one_minus_beta.map(Speed::OneMinusBeta)),
+        ..Overrides::default()
+    }
+    .apply(&mut scene)?;
+    let dir = args
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("renders/study").join(&scene.name));
+    let bar = ProgressBar::new_spinner().with_style(
+        ProgressStyle::with_template("{spinner} study [{elapsed_precise}] {msg}")
+            .expect("a valid template"),
+    );
+    bar.enable_steady_tick(Duration::from_millis(200));
+    let plan = terrell::study::Plan::new(args.quick);
+    let report = terrell::study::study(&mut scene, &dir, plan, &|what| {
+        bar.set_message(what.to_owned())
+    })?;
+    bar.finish_and_clear();
+    eprintln!(
+        "{}: {} settings measured; {}",
+        dir.display(),
+        report.points.len(),
+        report.report.display()
+    );
+    Ok(())
 }
 
 fn compare(args: &cli::CompareArgs) -> Result<(), Error> {

@@ -205,6 +205,29 @@ impl Boost {
         (WorldDir::new_unchecked(world), doppler)
     }
 
+    /// [`Boost::observer_to_world`] computed entirely in f32, as a GPU shader or an f32 ray
+    /// generator would: the same stable formula, only the precision differs. Kept to measure
+    /// what f64 buys at extreme speeds (physics.md §4.1); the renderer uses the f64 form.
+    pub fn observer_to_world_f32(&self, dir: glam::Vec3) -> (glam::Vec3, f32) {
+        let axis = self.axis.as_vec3();
+        let (en, ep) = (self.exp_neg as f32, self.exp_pos as f32);
+        let z = dir.dot(axis);
+        let perp = dir - axis * z;
+        let rho2 = perp.length_squared();
+        let (cos2_t, sin2_t, t) = if z >= 0.0 {
+            let t = 2.0 * (1.0 + z);
+            (0.25 * t * t, rho2, t)
+        } else {
+            let t = 2.0 * (1.0 - z);
+            (rho2, 0.25 * t * t, t)
+        };
+        let (a, b) = (en * cos2_t, ep * sin2_t);
+        let inv = 1.0 / (a + b);
+        let doppler = t * inv;
+        let world = perp * doppler + axis * ((a - b) * inv);
+        (world.normalize_or(axis), doppler)
+    }
+
     /// World → observer aberration (physics.md §1.3, stable form; thesis eq. 2.3):
     /// D = e^{η}c² + e^{−η}s², d' = [d⊥ + (e^{η}c² − e^{−η}s²) n] / D.
     #[inline]

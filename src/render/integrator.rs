@@ -28,6 +28,8 @@ pub enum CameraMap {
     Classical,
     /// d_world from the exact inverse aberration (physics.md §1.3, observer → world).
     Aberrated(Boost),
+    /// The same formula in f32 (an emulation, for measuring what f64 buys: `terrell study`).
+    AberratedF32(Boost),
 }
 
 /// How radiance reaches the camera, decided once per render from the scene's effects.
@@ -94,6 +96,9 @@ impl<'a> Integrator<'a> {
         // Light can change frequency on its way to the camera if the camera or any object moves.
         let shifted = moving.is_some() || !scene.movers.is_empty();
         let map = match moving {
+            Some(b) if scene.effects.aberration && scene.settings.camera_f32 => {
+                CameraMap::AberratedF32(b)
+            }
             Some(b) if scene.effects.aberration => CameraMap::Aberrated(b),
             _ => CameraMap::Classical,
         };
@@ -220,6 +225,10 @@ impl<'a> Integrator<'a> {
             CameraMap::Aberrated(boost) => {
                 let (w, d) = boost.observer_to_world(dir_obs);
                 (w.get(), d)
+            }
+            CameraMap::AberratedF32(boost) => {
+                let (w, d) = boost.observer_to_world_f32(dir_obs.get().as_vec3());
+                (w.as_dvec3().normalize(), d as f64)
             }
         }
     }

@@ -24,7 +24,7 @@ pub fn splat(scene: &Scene, integrator: &Integrator, film: &mut Film) {
         let world = WorldDir::new_unchecked(star.direction);
         // World → observer: where the star is seen, and the Doppler factor of its light.
         let (seen, doppler) = match integrator.map() {
-            CameraMap::Aberrated(b) => b.world_to_observer(world),
+            CameraMap::Aberrated(b) | CameraMap::AberratedF32(b) => b.world_to_observer(world),
             CameraMap::Classical => (
                 ObserverDir::new_unchecked(star.direction),
                 integrator.moving().map_or(1.0, |b| b.doppler_world(world)),

@@ -88,6 +88,8 @@ pub struct RenderSettings {
     pub sky_samples: u32,
     /// Camera-frame wavelengths per sample on the spectral path.
     pub wavelengths: u32,
+    /// Generate and aberrate camera rays in f32 instead of f64 (an emulation for the study).
+    pub camera_f32: bool,
 }
 
 /// A validated scene, ready to render.

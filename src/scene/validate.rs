@@ -558,6 +558,7 @@ impl Validator<'_> {
                 *WAVELENGTHS.start()..*WAVELENGTHS.end() + 1,
                 "render.wavelengths",
             )? as u32,
+            camera_f32: false,
         })
     }
 

@@ -1,0 +1,677 @@
+//! `terrell study`: what accuracy costs in time. Each setting of each sweep is rendered (wall
+//! time: the median of repeats), compared with a high-quality reference of the same frame
+//! (the metrics of `terrell compare`), and the trade-off is written out as CSV, plots with the
+//! Pareto front, and a markdown report that names the cheapest setting reaching an error
+//! target.
+//!
+//! Sweeps: samples per pixel; wavelengths per sample (the spectral path); cube-map face size
+//! and filter; vertex-morph tessellation; BVH build quality (obvhs presets); f32 against f64
+//! ray generation at extreme speeds; and the thesis's cost curve, time against resolution for
+//! the three techniques. Then the cost of each effect on its own.
+
+pub mod pareto;
+pub mod plot;
+
+use crate::error::{Error, Result};
+use crate::metrics::{self, Metrics};
+use crate::relativity::Boost;
+use crate::render::Film;
+use crate::scene::Scene;
+use crate::techniques::{EdgeLimit, Filter, MoverMorph, Technique};
+use pareto::{Candidate, cheapest_below, median, pareto_front};
+use plot::{Series, plot};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// One measured setting.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Point {
+    pub sweep: String,
+    pub setting: String,
+    /// The swept parameter's value (samples, wavelengths, face size, ...).
+    pub value: f64,
+    /// Median wall time of the render, s.
+    pub seconds: f64,
+    /// Camera rays (pixels × samples) per second.
+    pub rays_per_second: f64,
+    pub metrics: Metrics,
+}
+
+/// The cost of one effect.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct EffectCost {
+    pub effect: String,
+    pub seconds: f64,
+    /// Over the previous line (the effects are switched on one after the other).
+    pub added_seconds: f64,
+}
+
+/// How thorough a study is.
+#[derive(Clone, Copy, Debug)]
+pub struct Plan {
+    pub quick: bool,
+    /// Timing repeats per point (their median is reported).
+    pub repeats: u32,
+}
+
+impl Plan {
+    pub fn new(quick: bool) -> Self {
+        Plan {
+            quick,
+            repeats: if quick { 1 } else { 3 },
+        }
+    }
+    fn pick<T: Clone>(&self, quick: &[T], full: &[T]) -> Vec<T> {
+        if self.quick { quick } else { full }.to_vec()
+    }
+    fn reference_spp(&self) -> u32 {
+        if self.quick { 16 } else { 128 }
+    }
+    fn base_spp(&self) -> u32 {
+        if self.quick { 2 } else { 8 }
+    }
+}
+
+/// What a study wrote.
+pub struct Report {
+    pub points: Vec<Point>,
+    pub effects: Vec<EffectCost>,
+    pub report: PathBuf,
+}
+
+/// Renders with `technique` `repeats` times: the last film and the median time.
+fn timed(scene: &mut Scene, technique: Technique, repeats: u32) -> Result<(Film, f64)> {
+    let mut times = Vec::new();
+    let mut film = None;
+    for _ in 0..repeats.max(1) {
+        let start = Instant::now();
+        film = Some(technique.render(scene)?);
+        times.push(start.elapsed().as_secs_f64());
+    }
+    Ok((film.expect("at least one render"), median(&times)))
+}
+
+/// A reference and the display every comparison against it uses.
+struct Reference {
+    film: Film,
+    srgb: Vec<u8>,
+    display: crate::output::tonemap::Display,
+}
+
+impl Reference {
+    fn new(scene: &mut Scene, spp: u32) -> Result<Self> {
+        let saved = scene.settings.spp;
+        scene.settings.spp = spp;
+        let film = Technique::GroundTruth.render(scene);
+        scene.settings.spp = saved;
+        let film = film?;
+        let display = scene.settings.display.fixed_for(&film.color);
+        let srgb = crate::output::to_srgb8(&film, &display);
+        Ok(Reference {
+            film,
+            srgb,
+            display,
+        })
+    }
+
+    fn compare(&self, film: &Film) -> Metrics {
+        let srgb = crate::output::to_srgb8(film, &self.display);
+        metrics::compare(&self.film, &self.srgb, film, &srgb).0
+    }
+}
+
+/// Runs the study on `scene` and writes it into `dir`. `progress` hears each setting.
+pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str)) -> Result<Report> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Error::file(dir, format!("cannot create the folder: {e}")))?;
+    let pixels = scene.camera.width as f64 * scene.camera.height as f64;
+    let base = plan.base_spp();
+    progress("reference");
+    let reference = Reference::new(scene, plan.reference_spp())?;
+    let mut points = Vec::new();
+    let add = |points: &mut Vec<Point>,
+               sweep: &str,
+               setting: String,
+               value: f64,
+               film: &Film,
+               seconds: f64,
+               spp: u32,
+               reference: &Reference| {
+        points.push(Point {
+            sweep: sweep.into(),
+            setting,
+            value,
+            seconds,
+            rays_per_second: pixels * spp as f64 / seconds,
+            metrics: reference.compare(film),
+        });
+    };
+    let saved_spp = scene.settings.spp;
+
+    // Samples per pixel.
+    for spp in plan.pick(&[1, 2, 4], &[1, 2, 4, 8, 16, 32]) {
+        progress(&format!("spp {spp}"));
+        scene.settings.spp = spp;
+        let (film, t) = timed(scene, Technique::GroundTruth, plan.repeats)?;
+        add(
+            &mut points,
+            "spp",
+            format!("{spp} spp"),
+            spp as f64,
+            &film,
+            t,
+            spp,
+            &reference,
+        );
+    }
+    scene.settings.spp = base;
+
+    // Cube-map face size and filter.
+    for filter in [Filter::Nearest, Filter::Bilinear] {
+        for size in plan.pick(&[64, 256], &[128, 256, 512, 1024]) {
+            // Two samples per texel: a cube's faces hold 6N² texels, far more than the image's
+            // pixels, so they are sampled less than the image.
+            let t = Technique::Cubemap {
+                size,
+                filter,
+                spp: Some(if plan.quick { 1 } else { 2 }),
+            };
+            progress(&t.label());
+            let (film, secs) = timed(scene, t, plan.repeats)?;
+            add(
+                &mut points,
+                &format!("cubemap-{}", format!("{filter:?}").to_lowercase()),
+                t.label(),
+                size as f64,
+                &film,
+                secs,
+                base,
+                &reference,
+            );
+        }
+    }
+
+    // Vertex-morph tessellation (degrees per edge seen from the camera; 0 = none).
+    for deg in plan.pick(&[0.0, 8.0, 2.0], &[0.0, 16.0, 8.0, 4.0, 2.0, 1.0]) {
+        let t = Technique::VertexMorph {
+            max_edge: (deg > 0.0).then_some(EdgeLimit::Degrees(deg)),
+            movers: MoverMorph::LightCone,
+        };
+        progress(&t.label());
+        let (film, secs) = timed(scene, t, plan.repeats)?;
+        add(
+            &mut points,
+            "vertex-morph",
+            t.label(),
+            deg,
+            &film,
+            secs,
+            base,
+            &reference,
+        );
+    }
+
+    // BVH build quality: build time plus render time (the image is the same).
+    for (name, params) in bvh_presets(plan) {
+        progress(&format!("bvh {name}"));
+        let start = Instant::now();
+        rebuild_bvh(scene, params);
+        let build = start.elapsed().as_secs_f64();
+        let (film, secs) = timed(scene, Technique::GroundTruth, plan.repeats)?;
+        add(
+            &mut points,
+            "bvh",
+            format!("{name} (build {build:.3} s)"),
+            build,
+            &film,
+            secs,
+            base,
+            &reference,
+        );
+    }
+    rebuild_bvh(scene, obvhs::BvhBuildParams::medium_build());
+
+    // Wavelengths per sample, on the spectral path (headlight and Doppler on), against a
+    // 64-wavelength reference; only for a moving observer.
+    if !scene.observer.is_identity() {
+        let saved = scene.effects;
+        scene.effects.doppler = true;
+        scene.effects.headlight = true;
+        scene.effects.headlight_model = crate::scene::HeadlightModel::Radiance;
+        scene.effects.doppler_model = crate::scene::DopplerModel::Spectral;
+        let saved_n = scene.settings.wavelengths;
+        scene.settings.wavelengths = 64;
+        progress("spectral reference");
+        let spectral_ref = Reference::new(scene, plan.reference_spp())?;
+        for n in plan.pick(&[8, 32], &[8, 16, 24, 32, 48, 64]) {
+            progress(&format!("{n} wavelengths"));
+            scene.settings.wavelengths = n;
+            let (film, secs) = timed(scene, Technique::GroundTruth, plan.repeats)?;
+            add(
+                &mut points,
+                "wavelengths",
+                format!("{n} wavelengths"),
+                n as f64,
+                &film,
+                secs,
+                base,
+                &spectral_ref,
+            );
+        }
+        scene.settings.wavelengths = saved_n;
+        scene.effects = saved;
+    }
+
+    // f32 against f64 ray generation, at 1−β = 10⁻ᵏ along the scene's direction of motion
+    // (or the view): the f32 image against the f64 one.
+    let saved_observer = scene.observer;
+    let axis = if saved_observer.is_identity() {
+        -scene.camera.observer_from_camera.z_axis
+    } else {
+        saved_observer.axis()
+    };
+    for k in plan.pick(&[4.0, 8.0], &[2.0, 4.0, 6.0, 8.0, 10.0]) {
+        let boost = Boost::from_one_minus_beta(axis, 10f64.powf(-k)).unwrap_or(saved_observer);
+        scene.observer = boost;
+        progress(&format!("f32 camera at 1-beta = 1e-{k}"));
+        let exact = Reference::new(scene, base)?;
+        scene.settings.camera_f32 = true;
+        let (film, secs) = timed(scene, Technique::GroundTruth, plan.repeats)?;
+        scene.settings.camera_f32 = false;
+        add(
+            &mut points,
+            "camera-f32",
+            format!("f32 rays at 1-beta = 1e-{k}"),
+            k,
+            &film,
+            secs,
+            base,
+            &exact,
+        );
+    }
+    scene.observer = saved_observer;
+
+    // The thesis's cost curve: time against resolution for the three techniques.
+    let (w0, h0) = (scene.camera.width, scene.camera.height);
+    let sizes = plan.pick(
+        &[(160, 120), (320, 240)],
+        &[(320, 240), (640, 480), (1024, 768)],
+    );
+    for t in [
+        Technique::GroundTruth,
+        Technique::VertexMorph {
+            max_edge: None,
+            movers: MoverMorph::LightCone,
+        },
+        Technique::Cubemap {
+            size: 512,
+            filter: Filter::Bilinear,
+            spp: None,
+        },
+    ] {
+        for &(w, h) in &sizes {
+            progress(&format!("{} at {w}×{h}", t.label()));
+            scene.camera.width = w;
+            scene.camera.height = h;
+            let (_, secs) = timed(scene, t, plan.repeats)?;
+            points.push(Point {
+                sweep: format!("resolution-{}", t.label()),
+                setting: format!("{w}×{h}"),
+                value: (w * h) as f64,
+                seconds: secs,
+                rays_per_second: (w * h * base) as f64 / secs,
+                metrics: Metrics {
+                    flip: f64::NAN,
+                    psnr_db: f64::NAN,
+                    ssim: f64::NAN,
+                    de2000_mean: f64::NAN,
+                    de2000_p95: f64::NAN,
+                    object_mismatch: f64::NAN,
+                    edge_displacement_px: f64::NAN,
+                },
+            });
+        }
+    }
+    (scene.camera.width, scene.camera.height) = (w0, h0);
+
+    let effects = effect_costs(scene, plan, progress)?;
+    scene.settings.spp = saved_spp;
+    let report = write_outputs(scene, dir, plan, &points, &effects)?;
+    Ok(Report {
+        points,
+        effects,
+        report,
+    })
+}
+
+fn bvh_presets(plan: Plan) -> Vec<(&'static str, obvhs::BvhBuildParams)> {
+    use obvhs::BvhBuildParams as P;
+    let all = [
+        ("fastest", P::fastest_build()),
+        ("fast", P::fast_build()),
+        ("medium", P::medium_build()),
+        ("slow", P::slow_build()),
+    ];
+    if plan.quick {
+        vec![all[0], all[2]]
+    } else {
+        all.to_vec()
+    }
+}
+
+/// Rebuilds the static world's BVH with other obvhs parameters, keeping each triangle's
+/// attributes with it (the new slots permute the old ones).
+fn rebuild_bvh(scene: &mut Scene, params: obvhs::BvhBuildParams) {
+    let world = &mut scene.world;
+    let (_, tris) = world.accel.raw_parts();
+    let input: Vec<obvhs::triangle::Triangle> = tris
+        .iter()
+        .map(|t| obvhs::triangle::Triangle {
+            v0: t.v0,
+            v1: t.v0 - t.e1,
+            v2: t.v0 + t.e2,
+        })
+        .collect();
+    let accel = crate::accel::Accel::build_with(&input, params);
+    world.attributes = accel
+        .slot_to_input()
+        .iter()
+        .map(|&i| world.attributes[i as usize])
+        .collect();
+    world.accel = accel;
+}
+
+/// One change to a scene (switching an effect on).
+type Step = Box<dyn Fn(&mut Scene)>;
+
+/// The time each effect adds, switched on one after the other at the base sample count.
+fn effect_costs(scene: &mut Scene, plan: Plan, progress: &dyn Fn(&str)) -> Result<Vec<EffectCost>> {
+    let saved = (scene.observer, scene.effects, scene.settings.spp);
+    scene.settings.spp = plan.base_spp();
+    let moving = if saved.0.is_identity() {
+        Boost::from_beta(-scene.camera.observer_from_camera.z_axis, 0.9).unwrap_or(saved.0)
+    } else {
+        saved.0
+    };
+    let mut steps: Vec<(&str, Step)> = vec![
+        (
+            "classical (observer at rest)",
+            Box::new(|s: &mut Scene| {
+                s.observer = Boost::IDENTITY;
+                s.effects.headlight = false;
+                s.effects.doppler = false;
+            }),
+        ),
+        (
+            "+ aberration",
+            Box::new(move |s: &mut Scene| s.observer = moving),
+        ),
+        (
+            "+ headlight (D⁴)",
+            Box::new(|s: &mut Scene| s.effects.headlight = true),
+        ),
+        (
+            "+ Doppler (spectral, D⁵)",
+            Box::new(|s: &mut Scene| s.effects.doppler = true),
+        ),
+    ];
+    if !scene.stars.is_empty() {
+        steps.insert(
+            1,
+            ("stars (all of them, at rest)", Box::new(|_: &mut Scene| {})),
+        );
+    }
+    let mut out: Vec<EffectCost> = Vec::new();
+    for (name, step) in steps {
+        progress(name);
+        step(scene);
+        let (_, secs) = timed(scene, Technique::GroundTruth, plan.repeats)?;
+        let added = out.last().map_or(0.0, |l| secs - l.seconds);
+        out.push(EffectCost {
+            effect: name.into(),
+            seconds: secs,
+            added_seconds: added,
+        });
+    }
+    if !scene.stars.is_empty() {
+        progress("without the star sky");
+        let stars = std::mem::take(&mut scene.stars);
+        let (_, without) = timed(scene, Technique::GroundTruth, plan.repeats)?;
+        let count = stars.len();
+        scene.stars = stars;
+        let with = out.last().map_or(0.0, |l| l.seconds);
+        out.push(EffectCost {
+            effect: format!("star sky ({count} stars)"),
+            seconds: with,
+            added_seconds: with - without,
+        });
+    }
+    if !scene.movers.is_empty() {
+        progress("without moving objects");
+        let movers = std::mem::take(&mut scene.movers);
+        let (_, without) = timed(scene, Technique::GroundTruth, plan.repeats)?;
+        scene.movers = movers;
+        let with = out.last().map_or(0.0, |l| l.seconds);
+        out.push(EffectCost {
+            effect: format!("moving objects ({} world lines)", scene.movers.len()),
+            seconds: with,
+            added_seconds: with - without,
+        });
+    }
+    (scene.observer, scene.effects, scene.settings.spp) = saved;
+    Ok(out)
+}
+
+fn write_outputs(
+    scene: &Scene,
+    dir: &Path,
+    plan: Plan,
+    points: &[Point],
+    effects: &[EffectCost],
+) -> Result<PathBuf> {
+    let write = |name: &str, text: String| {
+        let path = dir.join(name);
+        crate::output::write_atomically(&path, |tmp| {
+            std::fs::write(tmp, &text).map_err(|e| e.to_string())
+        })
+    };
+    let mut csv = String::from(
+        "sweep,setting,value,seconds,rays_per_second,flip,psnr_db,ssim,de2000_mean,de2000_p95,object_mismatch,edge_displacement_px\n",
+    );
+    for p in points {
+        let m = &p.metrics;
+        let _ = writeln!(
+            csv,
+            "{},{},{},{:.6},{:.0},{:.5},{:.3},{:.5},{:.4},{:.4},{:.5},{:.4}",
+            p.sweep,
+            p.setting.replace(',', ";"),
+            p.value,
+            p.seconds,
+            p.rays_per_second,
+            m.flip,
+            m.psnr_db,
+            m.ssim,
+            m.de2000_mean,
+            m.de2000_p95,
+            m.object_mismatch,
+            m.edge_displacement_px
+        );
+    }
+    write("study.csv", csv)?;
+    let mut ecsv = String::from("effect,seconds,added_seconds\n");
+    for e in effects {
+        let _ = writeln!(ecsv, "{},{:.6},{:.6}", e.effect, e.seconds, e.added_seconds);
+    }
+    write("effects.csv", ecsv)?;
+
+    // Plots: error against time with the Pareto front of the image sweeps, error against
+    // each sweep's parameter, and time against resolution.
+    let sweeps: Vec<String> = {
+        let mut s: Vec<String> = points.iter().map(|p| p.sweep.clone()).collect();
+        s.dedup();
+        s
+    };
+    let image_sweeps: Vec<&String> = sweeps
+        .iter()
+        .filter(|s| !s.starts_with("resolution"))
+        .collect();
+    let candidates: Vec<Candidate> = points
+        .iter()
+        .filter(|p| {
+            !p.sweep.starts_with("resolution")
+                && p.sweep != "camera-f32"
+                && p.sweep != "wavelengths"
+        })
+        .map(|p| Candidate {
+            label: p.setting.clone(),
+            seconds: p.seconds,
+            error: p.metrics.flip,
+        })
+        .collect();
+    let front = pareto_front(&candidates);
+    let series_of = |sweep: &str, x: &dyn Fn(&Point) -> f64, y: &dyn Fn(&Point) -> f64| Series {
+        name: sweep.to_owned(),
+        points: points
+            .iter()
+            .filter(|p| p.sweep == sweep)
+            .map(|p| (x(p), y(p)))
+            .collect(),
+    };
+    let comparable: Vec<Series> = image_sweeps
+        .iter()
+        .filter(|s| s.as_str() != "camera-f32" && s.as_str() != "wavelengths")
+        .map(|s| series_of(s, &|p| p.seconds, &|p| p.metrics.flip))
+        .collect();
+    plot(
+        &dir.join("flip_vs_time"),
+        &format!("{}: FLIP against render time", scene.name),
+        ("seconds (log)", "FLIP (mean)"),
+        &comparable,
+        &front,
+        true,
+    )?;
+    for s in &image_sweeps {
+        let x_name = match s.as_str() {
+            "spp" => "samples per pixel",
+            "wavelengths" => "wavelengths per sample",
+            "vertex-morph" => "max edge, degrees (0 = none)",
+            "bvh" => "build seconds",
+            "camera-f32" => "k in 1-beta = 10^-k",
+            _ => "face size",
+        };
+        let log = matches!(s.as_str(), "spp" | "wavelengths") || s.starts_with("cubemap");
+        plot(
+            &dir.join(format!("{s}_flip")),
+            &format!("{}: {s}", scene.name),
+            (x_name, "FLIP (mean)"),
+            &[series_of(s, &|p| p.value.max(1e-3), &|p| p.metrics.flip)],
+            &[],
+            log,
+        )?;
+    }
+    let resolution: Vec<Series> = sweeps
+        .iter()
+        .filter(|s| s.starts_with("resolution"))
+        .map(|s| series_of(s, &|p| p.value, &|p| p.seconds))
+        .collect();
+    plot(
+        &dir.join("time_vs_resolution"),
+        &format!("{}: time per frame against resolution", scene.name),
+        ("pixels", "seconds"),
+        &resolution,
+        &[],
+        false,
+    )?;
+
+    let json = serde_json::json!({ "points": points, "effects": effects });
+    write(
+        "study.json",
+        serde_json::to_string_pretty(&json).unwrap_or_default(),
+    )?;
+
+    // The report.
+    let mut md = format!(
+        "# Study: {}\n\n{} × {}, reference: the ground truth at {} samples per pixel; points at \
+         {} unless swept; times are medians of {} run(s) on this machine ({} threads).{}\n\n",
+        scene.name,
+        scene.camera.width,
+        scene.camera.height,
+        plan.reference_spp(),
+        plan.base_spp(),
+        plan.repeats,
+        rayon::current_num_threads(),
+        if plan.quick { " Quick mode." } else { "" }
+    );
+    md += "![](flip_vs_time.png)\n\n";
+    for (target_name, target, metric) in [
+        ("FLIP < 0.05", 0.05, 0usize),
+        ("ΔE2000 p95 < 1", 1.0, 1usize),
+    ] {
+        let c: Vec<Candidate> = points
+            .iter()
+            .filter(|p| {
+                !p.sweep.starts_with("resolution")
+                    && p.sweep != "camera-f32"
+                    && p.sweep != "wavelengths"
+            })
+            .map(|p| Candidate {
+                label: p.setting.clone(),
+                seconds: p.seconds,
+                error: if metric == 0 {
+                    p.metrics.flip
+                } else {
+                    p.metrics.de2000_p95
+                },
+            })
+            .collect();
+        md += &match cheapest_below(&c, target) {
+            Some(best) => format!(
+                "- Cheapest setting with **{target_name}**: {} ({:.3} s, {} = {:.4}).\n",
+                best.label,
+                best.seconds,
+                if metric == 0 { "FLIP" } else { "ΔE2000 p95" },
+                best.error
+            ),
+            None => format!("- No setting reached {target_name}.\n"),
+        };
+    }
+    md += "\nPareto front (FLIP against time):\n\n| setting | seconds | FLIP |\n|---|---|---|\n";
+    for c in &front {
+        let _ = writeln!(md, "| {} | {:.3} | {:.4} |", c.label, c.seconds, c.error);
+    }
+    for s in &sweeps {
+        let _ = write!(md, "\n## {s}\n\n");
+        if !s.starts_with("resolution") {
+            let _ = writeln!(md, "![]({s}_flip.png)\n");
+        }
+        md += "| setting | seconds | Mrays/s | FLIP | PSNR dB | SSIM | ΔE2000 mean | ΔE2000 p95 | object mismatch | edge px |\n|---|---|---|---|---|---|---|---|---|---|\n";
+        for p in points.iter().filter(|p| &p.sweep == s) {
+            let m = &p.metrics;
+            let _ = writeln!(
+                md,
+                "| {} | {:.3} | {:.2} | {:.4} | {:.2} | {:.3} | {:.3} | {:.3} | {:.4} | {:.3} |",
+                p.setting,
+                p.seconds,
+                p.rays_per_second / 1e6,
+                m.flip,
+                m.psnr_db,
+                m.ssim,
+                m.de2000_mean,
+                m.de2000_p95,
+                m.object_mismatch,
+                m.edge_displacement_px
+            );
+        }
+    }
+    md += "\n![](time_vs_resolution.png)\n\n## Cost of each effect\n\n| effect | seconds | added |\n|---|---|---|\n";
+    for e in effects {
+        let _ = writeln!(
+            md,
+            "| {} | {:.3} | {:+.3} |",
+            e.effect, e.seconds, e.added_seconds
+        );
+    }
+    write("report.md", md)?;
+    Ok(dir.join("report.md"))
+}

@@ -1,0 +1,163 @@
+//! Plots of a study (plotters, PNG and SVG, with the DejaVu Sans font compiled in so that
+//! plots do not depend on the machine's fonts).
+
+use super::pareto::Candidate;
+use crate::error::{Error, Result};
+use plotters::prelude::*;
+use std::path::Path;
+
+const SIZE: (u32, u32) = (720, 480);
+
+/// One series of a plot: its name and (x, y) points.
+pub struct Series {
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+    });
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    series: &[Series],
+    front: &[Candidate],
+    log_x: bool,
+) -> std::result::Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let all: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.points.iter().copied())
+        .filter(|(x, y)| x.is_finite() && y.is_finite() && *x > 0.0)
+        .collect();
+    if all.is_empty() {
+        return Ok(());
+    }
+    let (x0, x1) = all
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
+    let (y0, y1) = all
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let pad = |a: f64, b: f64| {
+        if a == b {
+            (a * 0.9, b * 1.1 + 1e-9)
+        } else {
+            (a, b)
+        }
+    };
+    let (x0, x1) = pad(x0, x1);
+    let (y0, y1) = pad(y0.min(0.0), y1 * 1.05);
+    let mut builder = ChartBuilder::on(&root);
+    let chart = builder
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60);
+    let colours = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
+    macro_rules! body {
+        ($chart:expr) => {{
+            let mut c = $chart;
+            c.configure_mesh()
+                .x_desc(x_label)
+                .y_desc(y_label)
+                .label_style(("sans-serif", 13))
+                .draw()
+                .map_err(e)?;
+            for (k, s) in series.iter().enumerate() {
+                let colour = colours[k % colours.len()];
+                let pts: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|(x, y)| x.is_finite() && y.is_finite() && *x > 0.0)
+                    .collect();
+                c.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(1)))
+                    .map_err(e)?
+                    .label(s.name.clone())
+                    .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], colour));
+                c.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
+                    .map_err(e)?;
+            }
+            if !front.is_empty() {
+                let pts: Vec<(f64, f64)> = front.iter().map(|c| (c.seconds, c.error)).collect();
+                c.draw_series(LineSeries::new(pts, BLACK.stroke_width(2)))
+                    .map_err(e)?
+                    .label("Pareto front")
+                    .legend(|(x, y)| {
+                        PathElement::new([(x, y), (x + 16, y)], BLACK.stroke_width(2))
+                    });
+            }
+            c.configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 13))
+                .draw()
+                .map_err(e)?;
+        }};
+    }
+    if log_x {
+        body!(
+            chart
+                .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+                .map_err(e)?
+        );
+    } else {
+        body!(chart.build_cartesian_2d(x0..x1, y0..y1).map_err(e)?);
+    }
+    root.present().map_err(e)
+}
+
+/// Writes `stem.png` and `stem.svg`: `series` as lines with points, and optionally a Pareto
+/// front in black; x on a log scale if `log_x`.
+pub fn plot(
+    stem: &Path,
+    title: &str,
+    labels: (&str, &str),
+    series: &[Series],
+    front: &[Candidate],
+    log_x: bool,
+) -> Result<()> {
+    register_font();
+    let svg_path = stem.with_extension("svg");
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        draw(root, title, labels, series, front, log_x)
+            .map_err(|m| Error::file(&svg_path, format!("cannot draw the plot: {m}")))?;
+    }
+    crate::output::write_atomically(&svg_path, |tmp| {
+        std::fs::write(tmp, &svg).map_err(|e| e.to_string())
+    })?;
+    let png_path = stem.with_extension("png");
+    let mut pixels = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, SIZE).into_drawing_area();
+        draw(root, title, labels, series, front, log_x)
+            .map_err(|m| Error::file(&png_path, format!("cannot draw the plot: {m}")))?;
+    }
+    crate::output::write_atomically(&png_path, |tmp| {
+        image::save_buffer_with_format(
+            tmp,
+            &pixels,
+            SIZE.0,
+            SIZE.1,
+            image::ColorType::Rgb8,
+            image::ImageFormat::Png,
+        )
+        .map_err(|e| e.to_string())
+    })
+}
