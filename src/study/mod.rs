@@ -675,3 +675,20 @@ fn write_outputs(
     write("report.md", md)?;
     Ok(dir.join("report.md"))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The reference is better sampled than every point it judges, in both modes.
+    #[test]
+    fn the_reference_outsamples_every_point() {
+        for quick in [true, false] {
+            let plan = Plan::new(quick);
+            let swept = plan.pick(&[1, 2, 4], &[1, 2, 4, 8, 16, 32]);
+            assert!(swept.iter().all(|&s| s < plan.reference_spp()));
+            assert!(plan.base_spp() < plan.reference_spp());
+            assert!(plan.repeats >= 1 && (quick || plan.repeats >= 3));
+        }
+    }
+}
