@@ -139,7 +139,11 @@ impl Embree {
             inst_id: [INVALID],
         };
         unsafe { rtcIntersect1(self.scene, &mut ctx, &mut rh) };
-        if rh.hit.geom_id == INVALID { f32::INFINITY } else { rh.ray.tfar }
+        if rh.hit.geom_id == INVALID {
+            f32::INFINITY
+        } else {
+            rh.ray.tfar
+        }
     }
 
     fn occluded(&self, r: &Ray) -> bool {
@@ -191,7 +195,9 @@ fn rays(kind: &str) -> Vec<Ray> {
     let origin = c.position.as_vec3a();
     let primary: Vec<Ray> = (0..256 * 256)
         .map(|i| {
-            let d = r.direction((i % 256) as f64 + 0.5, (i / 256) as f64 + 0.5).get();
+            let d = r
+                .direction((i % 256) as f64 + 0.5, (i / 256) as f64 + 0.5)
+                .get();
             Ray::new(origin, d.as_vec3a(), 0.0, f32::INFINITY)
         })
         .collect();
@@ -222,10 +228,16 @@ fn embree(bencher: Bencher, kind: &str) {
                 b + s.world.accel.closest_hit(*r).is_some() as i64,
             )
         } else {
-            (a + e.occluded(r) as i64, b + s.world.accel.occluded(*r) as i64)
+            (
+                a + e.occluded(r) as i64,
+                b + s.world.accel.occluded(*r) as i64,
+            )
         }
     });
-    assert!((a - b).abs() <= 1 + rs.len() as i64 / 1000, "Embree {a} hits, obvhs {b}");
+    assert!(
+        (a - b).abs() <= 1 + rs.len() as i64 / 1000,
+        "Embree {a} hits, obvhs {b}"
+    );
     bencher.counter(ItemsCount::new(rs.len())).bench_local(|| {
         let mut n = 0u32;
         for r in &rs {
