@@ -77,6 +77,9 @@ fn the_cubemap_error_falls_as_its_faces_grow() {
         .map(|n| measure(&mut s, cube(n, Filter::Bilinear)).flip)
         .collect();
     assert!(errors[0] > errors[1] && errors[1] > errors[2], "{errors:?}");
+    // Mipmapped (trilinear) sampling converges too.
+    let tri = [64, 1024].map(|n| measure(&mut s, cube(n, Filter::Trilinear)).flip);
+    assert!(tri[1] < tri[0], "{tri:?}");
     // Nearest sampling converges too. (FLIP does not prefer bilinear: at 64² it scores the
     // blur of magnified texels above nearest's blockiness, 0.054 vs 0.049.)
     let nearest = [64, 1024].map(|n| measure(&mut s, cube(n, Filter::Nearest)).flip);
@@ -90,7 +93,7 @@ fn a_constant_environment_is_exact_in_the_cubemap() {
          [observer]\nbeta = 0.9\n[render]\nspp = 1\n\
          [sky.uniform]\nradiance = [0.3, 0.5, 0.7]\n",
     );
-    for filter in [Filter::Nearest, Filter::Bilinear] {
+    for filter in [Filter::Nearest, Filter::Bilinear, Filter::Trilinear] {
         let truth = Technique::GroundTruth.render(&mut s).unwrap();
         let cube = cube(16, filter).render(&mut s).unwrap();
         for (a, b) in truth.color.iter().zip(&cube.color) {
@@ -150,9 +153,13 @@ fn techniques_parse_and_refuse_nonsense() {
         Technique::parse("cubemap:512:nearest"),
         Ok(cube(512, Filter::Nearest))
     );
+    assert_eq!(
+        Technique::parse("cubemap:64:trilinear"),
+        Ok(cube(64, Filter::Trilinear))
+    );
     for bad in [
         "cubemap:0",
-        "cubemap:64:trilinear",
+        "cubemap:64:anisotropic",
         "vertex-morph:-1",
         "raster",
         "cubemap:1:2:3",

@@ -28,12 +28,39 @@ pub enum Filter {
     Nearest,
     /// Bilinear, seamless across faces.
     Bilinear,
+    /// Mipmapped (trilinear between bilinear levels), the level chosen from the pixel's
+    /// footprint in the world, D × its angle in the observer's frame (the aberration is
+    /// conformal with local scale 1/D: physics.md §1.2), over the texel's angle.
+    Trilinear,
 }
 
 /// The six faces: +X, −X, +Y, −Y, +Z, −Z, each rendered at rest from the camera position.
 pub struct Cubemap {
     pub size: u32,
     faces: Vec<(Camera, Film)>,
+    /// Per face, the colour mip chain: level l is (size >> l)² box-filtered texels.
+    mips: Vec<Vec<Vec<Vec3>>>,
+}
+
+/// The colour mip chain of one N × N face (2 × 2 box filter; odd sizes drop their last row
+/// and column).
+fn mip_chain(level0: &[Vec3], n: u32) -> Vec<Vec<Vec3>> {
+    let mut chain = vec![level0.to_vec()];
+    let mut size = n;
+    while size > 1 {
+        let half = size / 2;
+        let prev = chain.last().expect("level 0");
+        let next = (0..half * half)
+            .map(|i| {
+                let (x, y) = ((i % half) * 2, (i / half) * 2);
+                let at = |dx: u32, dy: u32| prev[((y + dy) * size + x + dx) as usize];
+                (at(0, 0) + at(1, 0) + at(0, 1) + at(1, 1)) * 0.25
+            })
+            .collect();
+        chain.push(next);
+        size = half;
+    }
+    chain
 }
 
 /// The view axis and up vector of each face.
@@ -100,7 +127,11 @@ impl Cubemap {
         if static_only {
             scene.movers = movers;
         }
-        Cubemap { size, faces }
+        let mips = faces
+            .iter()
+            .map(|(_, f)| mip_chain(&f.color, size))
+            .collect();
+        Cubemap { size, faces, mips }
     }
 
     /// The face a world direction falls on: the one whose axis has the largest component.
@@ -161,10 +192,68 @@ impl Cubemap {
         self.nearest(d)
     }
 
+    /// Bilinear colour at mip `level` of `face`, at level-0 texel coordinates (x, y); taps
+    /// beyond the face are taken from the face their direction lands on.
+    fn bilinear_at(&self, face: usize, x: f64, y: f64, level: usize) -> Vec3 {
+        let level = level.min(self.mips[face].len() - 1);
+        let n = (self.size >> level).max(1) as i64;
+        let scale = (1u64 << level) as f64;
+        let (fx, fy) = (x / scale - 0.5, y / scale - 0.5);
+        let (x0, y0) = (fx.floor(), fy.floor());
+        let (tx, ty) = ((fx - x0) as f32, (fy - y0) as f32);
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let tap = |xi: i64, yi: i64| -> Vec3 {
+            if (0..n).contains(&xi) && (0..n).contains(&yi) {
+                return self.mips[face][level][(yi * n + xi) as usize];
+            }
+            // The tap's centre direction, then that face's texel at this level.
+            let c = (xi as f64 + 0.5) * scale;
+            let r = (yi as f64 + 0.5) * scale;
+            let d = self.faces[face].0.direction(c, r).get();
+            let (f2, x2, y2) = self.coords(d);
+            let n2 = (self.size >> level).max(1) as i64;
+            let (u, v) = (
+                ((x2 / scale) as i64).clamp(0, n2 - 1),
+                ((y2 / scale) as i64).clamp(0, n2 - 1),
+            );
+            self.mips[f2][level.min(self.mips[f2].len() - 1)][(v * n2 + u) as usize]
+        };
+        let top = tap(x0, y0).lerp(tap(x0 + 1, y0), tx);
+        let bottom = tap(x0, y0 + 1).lerp(tap(x0 + 1, y0 + 1), tx);
+        top.lerp(bottom, ty)
+    }
+
+    /// The angle one level-0 texel subtends at direction `d` (face-plane texel 2/N, seen at
+    /// 1/(1 + s² + t²)^(3/4) of it off the face's centre).
+    fn texel_angle(&self, d: DVec3) -> f64 {
+        let a = d.abs();
+        let m = a.max_element().max(1e-12);
+        let (s2, t2) = {
+            let mut o = [a.x, a.y, a.z];
+            o.sort_by(f64::total_cmp);
+            ((o[0] / m).powi(2), (o[1] / m).powi(2))
+        };
+        2.0 / self.size as f64 / (1.0 + s2 + t2).powf(0.75)
+    }
+
     /// Looks up world direction `d` (unit): colour and the layers of the nearest texel.
-    fn lookup(&self, d: DVec3, filter: Filter) -> Texel {
+    /// `footprint` is the world-frame angle the pixel covers there (for mipmapping).
+    fn lookup(&self, d: DVec3, filter: Filter, footprint: f64) -> Texel {
         match filter {
             Filter::Nearest => self.nearest(d),
+            Filter::Trilinear => {
+                let (face, x, y) = self.coords(d);
+                let lod = (footprint / self.texel_angle(d)).max(1.0).log2();
+                let l0 = lod.floor() as usize;
+                let c = self.bilinear_at(face, x, y, l0).lerp(
+                    self.bilinear_at(face, x, y, l0 + 1),
+                    (lod - l0 as f64) as f32,
+                );
+                Texel {
+                    color: c,
+                    ..self.nearest(d)
+                }
+            }
             Filter::Bilinear => {
                 let (face, x, y) = self.coords(d);
                 let (fx, fy) = (x - 0.5, y - 0.5);
@@ -212,7 +301,11 @@ impl Cubemap {
                     } else {
                         (d_obs.get(), boost.doppler_observer(d_obs))
                     };
-                    let t = self.lookup(d, filter);
+                    // The pixel's angle in the observer's frame (pinhole: the image-plane
+                    // pixel, foreshortened), then ×D in the world (physics.md §1.2).
+                    let cz = (cam.observer_from_camera.transpose() * d_obs.get()).z.abs();
+                    let pixel_angle = 2.0 * cam.tan_half_fov / h as f64 * cz * cz;
+                    let t = self.lookup(d, filter, pixel_angle * dop);
                     let moving = match (movers, &integrator) {
                         (Some(m), Some(integ)) => m
                             .trace(d_obs.get(), &scene.movers)

@@ -61,7 +61,7 @@ impl Technique {
     }
 
     /// Parses `ground-truth`, `vertex-morph[:EDGE|:Ndeg][:thesis]` or
-    /// `cubemap[:SIZE[:nearest|bilinear]]`.
+    /// `cubemap[:SIZE[:nearest|bilinear|trilinear]]`.
     pub fn parse(s: &str) -> std::result::Result<Self, String> {
         let mut parts = s.split(':');
         let kind = parts.next().unwrap_or("");
@@ -103,8 +103,11 @@ impl Technique {
                 let filter = match rest.get(1) {
                     None | Some(&"bilinear") => Filter::Bilinear,
                     Some(&"nearest") => Filter::Nearest,
+                    Some(&"trilinear") => Filter::Trilinear,
                     Some(f) => {
-                        return Err(format!("filter must be nearest or bilinear, found {f:?}"));
+                        return Err(format!(
+                            "filter must be nearest, bilinear or trilinear, found {f:?}"
+                        ));
                     }
                 };
                 Ok(Technique::Cubemap {
@@ -114,7 +117,7 @@ impl Technique {
                 })
             }
             _ => Err(format!(
-                "expected ground-truth, vertex-morph[:EDGE|:Ndeg][:thesis] or cubemap[:SIZE[:nearest|bilinear]], found {s:?}"
+                "expected ground-truth, vertex-morph[:EDGE|:Ndeg][:thesis] or cubemap[:SIZE[:nearest|bilinear|trilinear]], found {s:?}"
             )),
         }
     }
