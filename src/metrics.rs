@@ -26,6 +26,21 @@ pub struct Metrics {
     pub edge_displacement_px: f64,
 }
 
+impl Metrics {
+    /// No comparison made (a timing-only measurement): every field NaN.
+    pub fn unmeasured() -> Self {
+        Metrics {
+            flip: f64::NAN,
+            psnr_db: f64::NAN,
+            ssim: f64::NAN,
+            de2000_mean: f64::NAN,
+            de2000_p95: f64::NAN,
+            object_mismatch: f64::NAN,
+            edge_displacement_px: f64::NAN,
+        }
+    }
+}
+
 /// Per-pixel error images of one comparison.
 pub struct ErrorMaps {
     pub flip: Vec<f32>,

@@ -321,19 +321,41 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
                 value: (w * h) as f64,
                 seconds: secs,
                 rays_per_second: (w * h * base) as f64 / secs,
-                metrics: Metrics {
-                    flip: f64::NAN,
-                    psnr_db: f64::NAN,
-                    ssim: f64::NAN,
-                    de2000_mean: f64::NAN,
-                    de2000_p95: f64::NAN,
-                    object_mismatch: f64::NAN,
-                    edge_displacement_px: f64::NAN,
-                },
+                metrics: Metrics::unmeasured(),
             });
         }
     }
     (scene.camera.width, scene.camera.height) = (w0, h0);
+
+    // The thesis's other cost curve: time against the number of vertices, on a generated
+    // scene (a tessellated sphere over a ground) at this study's size and speed.
+    for segments in plan.pick(&[32u32, 128], &[32, 128, 256, 512]) {
+        let mut field = vertex_scene(scene, segments)?;
+        let vertices = (segments + 1) * (2 * segments + 1);
+        for t in [
+            Technique::GroundTruth,
+            Technique::VertexMorph {
+                max_edge: None,
+                movers: MoverMorph::LightCone,
+            },
+            Technique::Cubemap {
+                size: 512,
+                filter: Filter::Bilinear,
+                spp: None,
+            },
+        ] {
+            progress(&format!("{} with {vertices} vertices", t.label()));
+            let (_, secs) = timed(&mut field, t, plan.repeats)?;
+            points.push(Point {
+                sweep: format!("vertices-{}", t.label()),
+                setting: format!("{vertices} vertices"),
+                value: vertices as f64,
+                seconds: secs,
+                rays_per_second: pixels * base as f64 / secs,
+                metrics: Metrics::unmeasured(),
+            });
+        }
+    }
 
     let effects = effect_costs(scene, plan, progress)?;
     scene.settings.spp = saved_spp;
@@ -343,6 +365,22 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
         effects,
         report,
     })
+}
+
+/// A sphere of `segments` latitude bands (2·segments longitude) over a ground, seen like
+/// `scene` (its size, samples and observer speed along the view).
+fn vertex_scene(scene: &Scene, segments: u32) -> Result<Scene> {
+    let beta = scene.observer.beta();
+    let text = format!(
+        "[camera]\nposition = [0, 3, 12]\nlook_at = [0, 2, 0]\nwidth = {}\nheight = {}\n\
+         [observer]\nbeta = {beta}\n[render]\nspp = {}\nsky_samples = 0\n\
+         [sky.gradient]\nzenith = [0.2, 0.3, 0.8]\nhorizon = [0.8, 0.8, 0.9]\nground = [0.3, 0.3, 0.3]\n\
+         [[sun]]\ndirection = [0.3, 0.8, 0.5]\nirradiance = [2, 2, 2]\n\
+         [[ground]]\nsize = 400\n\
+         [[sphere]]\nradius = 2\nsegments = {segments}\ntransform = {{ position = [0, 2, 0] }}\n",
+        scene.camera.width, scene.camera.height, scene.settings.spp,
+    );
+    Scene::from_toml(&text, "<study vertex scene>", "vertices", Path::new("."))
 }
 
 fn bvh_presets(plan: Plan) -> Vec<(&'static str, obvhs::BvhBuildParams)> {
@@ -463,6 +501,11 @@ fn effect_costs(scene: &mut Scene, plan: Plan, progress: &dyn Fn(&str)) -> Resul
     Ok(out)
 }
 
+/// Sweeps that measure time only (no image is compared).
+fn timing_only(sweep: &str) -> bool {
+    sweep.starts_with("resolution") || sweep.starts_with("vertices")
+}
+
 fn write_outputs(
     scene: &Scene,
     dir: &Path,
@@ -507,22 +550,17 @@ fn write_outputs(
 
     // Plots: error against time with the Pareto front of the image sweeps, error against
     // each sweep's parameter, and time against resolution.
-    let sweeps: Vec<String> = {
-        let mut s: Vec<String> = points.iter().map(|p| p.sweep.clone()).collect();
-        s.dedup();
-        s
-    };
-    let image_sweeps: Vec<&String> = sweeps
-        .iter()
-        .filter(|s| !s.starts_with("resolution"))
-        .collect();
+    // Sweep names in order of first appearance.
+    let sweeps: Vec<String> = points.iter().fold(Vec::new(), |mut seen, p| {
+        if !seen.contains(&p.sweep) {
+            seen.push(p.sweep.clone());
+        }
+        seen
+    });
+    let image_sweeps: Vec<&String> = sweeps.iter().filter(|s| !timing_only(s)).collect();
     let candidates: Vec<Candidate> = points
         .iter()
-        .filter(|p| {
-            !p.sweep.starts_with("resolution")
-                && p.sweep != "camera-f32"
-                && p.sweep != "wavelengths"
-        })
+        .filter(|p| !timing_only(&p.sweep) && p.sweep != "camera-f32" && p.sweep != "wavelengths")
         .map(|p| Candidate {
             label: p.setting.clone(),
             seconds: p.seconds,
@@ -583,6 +621,19 @@ fn write_outputs(
         &[],
         false,
     )?;
+    let vertices: Vec<Series> = sweeps
+        .iter()
+        .filter(|s| s.starts_with("vertices"))
+        .map(|s| series_of(s, &|p| p.value, &|p| p.seconds))
+        .collect();
+    plot(
+        &dir.join("time_vs_vertices"),
+        "time per frame against vertices (generated sphere scene)",
+        ("vertices (log)", "seconds"),
+        &vertices,
+        &[],
+        true,
+    )?;
 
     let json = serde_json::json!({ "points": points, "effects": effects });
     write(
@@ -611,9 +662,7 @@ fn write_outputs(
         let c: Vec<Candidate> = points
             .iter()
             .filter(|p| {
-                !p.sweep.starts_with("resolution")
-                    && p.sweep != "camera-f32"
-                    && p.sweep != "wavelengths"
+                !timing_only(&p.sweep) && p.sweep != "camera-f32" && p.sweep != "wavelengths"
             })
             .map(|p| Candidate {
                 label: p.setting.clone(),
@@ -642,7 +691,7 @@ fn write_outputs(
     }
     for s in &sweeps {
         let _ = write!(md, "\n## {s}\n\n");
-        if !s.starts_with("resolution") {
+        if !timing_only(s) {
             let _ = writeln!(md, "![]({s}_flip.png)\n");
         }
         md += "| setting | seconds | Mrays/s | FLIP | PSNR dB | SSIM | ΔE2000 mean | ΔE2000 p95 | object mismatch | edge px |\n|---|---|---|---|---|---|---|---|---|---|\n";
@@ -664,7 +713,7 @@ fn write_outputs(
             );
         }
     }
-    md += "\n![](time_vs_resolution.png)\n\n## Cost of each effect\n\n| effect | seconds | added |\n|---|---|---|\n";
+    md += "\n![](time_vs_resolution.png)\n\n![](time_vs_vertices.png)\n\n## Cost of each effect\n\n| effect | seconds | added |\n|---|---|---|\n";
     for e in effects {
         let _ = writeln!(
             md,
