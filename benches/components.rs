@@ -6,6 +6,8 @@
 //! `cargo bench --bench components` (the bunny needs TERRELL_SHARED); compare numbers within
 //! one run.
 
+#[path = "scenes.rs"]
+mod scenes;
 use divan::{Bencher, black_box, counter::ItemsCount};
 use glam::{DVec3, Vec3, Vec3A};
 use obvhs::ray::Ray;
@@ -74,19 +76,7 @@ fn spectral_reflectance_per_wavelength(bencher: Bencher) {
     });
 }
 
-const MILLION: &str = r#"
-    [camera]
-    position = [0.0, 30.0, 90.0]
-    look_at = [0.0, 25.0, 0.0]
-    [[ground]]
-    [[sphere]]
-    radius = 25.0
-    segments = 512
-    transform = { position = [0.0, 25.0, 0.0] }
-    [[lattice_tower]]
-    height = 120.0
-    transform = { position = [-60.0, 0.0, -60.0] }
-"#;
+use scenes::MILLION;
 
 static MILLION_SCENE: LazyLock<Scene> = LazyLock::new(|| {
     Scene::from_toml(MILLION, "million", "million", std::path::Path::new(".")).unwrap()

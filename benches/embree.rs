@@ -9,6 +9,8 @@
 //! The renderer never links Embree; only this benchmark does, through the few C functions
 //! below (embree3/rtcore.h, 3.13).
 
+#[path = "scenes.rs"]
+mod scenes;
 use divan::{Bencher, black_box, counter::ItemsCount};
 use glam::{DVec3, Vec3A};
 use obvhs::ray::Ray;
@@ -165,19 +167,7 @@ impl Embree {
     }
 }
 
-const MILLION: &str = r#"
-    [camera]
-    position = [0.0, 30.0, 90.0]
-    look_at = [0.0, 25.0, 0.0]
-    [[ground]]
-    [[sphere]]
-    radius = 25.0
-    segments = 512
-    transform = { position = [0.0, 25.0, 0.0] }
-    [[lattice_tower]]
-    height = 120.0
-    transform = { position = [-60.0, 0.0, -60.0] }
-"#;
+use scenes::MILLION;
 
 static SCENE: LazyLock<(Scene, Embree)> = LazyLock::new(|| {
     let s = Scene::from_toml(MILLION, "million", "million", std::path::Path::new(".")).unwrap();

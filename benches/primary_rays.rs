@@ -11,6 +11,8 @@
 //!
 //! Run with `cargo bench`; compare the numbers within one run (the machine is shared and noisy).
 
+#[path = "scenes.rs"]
+mod scenes;
 use divan::{Bencher, counter::ItemsCount};
 use obvhs::ray::{Ray, RayHit};
 use rayon::prelude::*;
@@ -28,24 +30,7 @@ fn main() {
     divan::main();
 }
 
-const MILLION: &str = r#"
-    name = "million"
-    [camera]
-    position = [0.0, 30.0, 90.0]
-    look_at = [0.0, 25.0, 0.0]
-    fov_deg = 50.0
-    [[ground]]
-    [[sphere]]
-    radius = 25.0
-    segments = 512
-    transform = { position = [0.0, 25.0, 0.0] }
-    [[lattice_tower]]
-    height = 120.0
-    transform = { position = [-60.0, 0.0, -60.0] }
-    [[twisted_tower]]
-    height = 90.0
-    transform = { position = [60.0, 0.0, -60.0] }
-"#;
+use scenes::MILLION;
 
 /// The camera inside a million-triangle sphere: every ray hits it whatever its direction, so
 /// aberration changes *which* triangles are hit but not the traversal work, and the

@@ -6,7 +6,7 @@
 
 use crate::error::{Error, Result};
 use crate::metrics::{self, Metrics};
-use crate::output::{self, write_atomically};
+use crate::output;
 use crate::render::Film;
 use crate::scene::Scene;
 use crate::techniques::Technique;
@@ -96,13 +96,9 @@ pub fn compare(
     let json = dir.join("metrics.json");
     let text =
         serde_json::to_string_pretty(&entries).map_err(|e| Error::file(&json, e.to_string()))?;
-    write_atomically(&json, |tmp| {
-        std::fs::write(tmp, &text).map_err(|e| e.to_string())
-    })?;
+    output::write_text(&json, &text)?;
     let csv = dir.join("metrics.csv");
-    write_atomically(&csv, |tmp| {
-        std::fs::write(tmp, csv_text(&entries)).map_err(|e| e.to_string())
-    })?;
+    output::write_text(&csv, &csv_text(&entries))?;
     Ok(Report {
         entries,
         plate,
@@ -145,17 +141,7 @@ fn heatmap(values: &[f32], max: f32) -> Vec<u8> {
 }
 
 fn save_rgb(path: &Path, pixels: &[u8], w: u32, h: u32) -> Result<()> {
-    write_atomically(path, |tmp| {
-        image::save_buffer_with_format(
-            tmp,
-            pixels,
-            w,
-            h,
-            image::ColorType::Rgb8,
-            image::ImageFormat::Png,
-        )
-        .map_err(|e| e.to_string())
-    })
+    output::write_rgb8(path, pixels, w, h)
 }
 
 /// Box-filters an RGB8 image of `w` × `h` by an integer factor `k` (a partial last block is

@@ -7,7 +7,7 @@ mod png;
 pub mod tonemap;
 
 pub use self::exr::{ExrLayers, read_layers, write_exr};
-pub use self::png::{to_srgb8, write_png};
+pub use self::png::{to_srgb8, write_png, write_rgb8};
 
 use crate::error::{Error, Result};
 use std::path::Path;
@@ -33,4 +33,11 @@ pub fn write_atomically(
         return Err(Error::file(path, format!("cannot write: {message}")));
     }
     Ok(())
+}
+
+/// Writes `text` to `path`, atomically.
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    write_atomically(path, |tmp| {
+        std::fs::write(tmp, text).map_err(|e| e.to_string())
+    })
 }

@@ -20,13 +20,17 @@ pub fn to_srgb8(film: &Film, d: &Display) -> Vec<u8> {
 
 /// Writes the film as a PNG, displayed as `d` says, atomically.
 pub fn write_png(film: &Film, d: &Display, path: &Path) -> Result<()> {
-    let bytes = to_srgb8(film, d);
+    write_rgb8(path, &to_srgb8(film, d), film.width, film.height)
+}
+
+/// Writes 8-bit RGB pixels (row-major) of `width` × `height` as a PNG, atomically.
+pub fn write_rgb8(path: &Path, pixels: &[u8], width: u32, height: u32) -> Result<()> {
     write_atomically(path, |tmp| {
         image::save_buffer_with_format(
             tmp,
-            &bytes,
-            film.width,
-            film.height,
+            pixels,
+            width,
+            height,
             image::ColorType::Rgb8,
             image::ImageFormat::Png,
         )

@@ -513,12 +513,7 @@ fn write_outputs(
     points: &[Point],
     effects: &[EffectCost],
 ) -> Result<PathBuf> {
-    let write = |name: &str, text: String| {
-        let path = dir.join(name);
-        crate::output::write_atomically(&path, |tmp| {
-            std::fs::write(tmp, &text).map_err(|e| e.to_string())
-        })
-    };
+    let write = |name: &str, text: String| crate::output::write_text(&dir.join(name), &text);
     let mut csv = String::from(
         "sweep,setting,value,seconds,rays_per_second,flip,psnr_db,ssim,de2000_mean,de2000_p95,object_mismatch,edge_displacement_px\n",
     );

@@ -139,9 +139,7 @@ pub fn plot(
         draw(root, title, labels, series, front, log_x)
             .map_err(|m| Error::file(&svg_path, format!("cannot draw the plot: {m}")))?;
     }
-    crate::output::write_atomically(&svg_path, |tmp| {
-        std::fs::write(tmp, &svg).map_err(|e| e.to_string())
-    })?;
+    crate::output::write_text(&svg_path, &svg)?;
     let png_path = stem.with_extension("png");
     let mut pixels = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
     {
@@ -149,15 +147,5 @@ pub fn plot(
         draw(root, title, labels, series, front, log_x)
             .map_err(|m| Error::file(&png_path, format!("cannot draw the plot: {m}")))?;
     }
-    crate::output::write_atomically(&png_path, |tmp| {
-        image::save_buffer_with_format(
-            tmp,
-            &pixels,
-            SIZE.0,
-            SIZE.1,
-            image::ColorType::Rgb8,
-            image::ImageFormat::Png,
-        )
-        .map_err(|e| e.to_string())
-    })
+    crate::output::write_rgb8(&png_path, &pixels, SIZE.0, SIZE.1)
 }
