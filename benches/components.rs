@@ -142,15 +142,7 @@ fn any_hit_million(bencher: Bencher, kind: &str) {
 #[divan::bench(sample_count = 5, sample_size = 1)]
 fn bvh_build_per_million_triangles(bencher: Bencher) {
     let s = &*MILLION_SCENE;
-    let (_, tris) = s.world.accel.raw_parts();
-    let input: Vec<obvhs::triangle::Triangle> = tris
-        .iter()
-        .map(|t| obvhs::triangle::Triangle {
-            v0: t.v0,
-            v1: t.v0 - t.e1,
-            v2: t.v0 + t.e2,
-        })
-        .collect();
+    let input = s.world.accel.triangles();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()

@@ -85,6 +85,27 @@ unsafe extern "C" {
     fn rtcOccluded1(scene: *mut c_void, context: *mut RtcContext, ray: *mut RtcRay);
 }
 
+/// Embree's ray for an obvhs one.
+fn rtc_ray(r: &Ray) -> RtcRay {
+    RtcRay {
+        org: r.origin.to_array(),
+        tnear: r.tmin,
+        dir: r.direction.to_array(),
+        tfar: r.tmax,
+        mask: u32::MAX,
+        ..Default::default()
+    }
+}
+
+/// rtcInitIntersectContext (an inline function in the C header): incoherent, no filter.
+fn context() -> RtcContext {
+    RtcContext {
+        flags: 0,
+        filter: std::ptr::null(),
+        inst_id: [INVALID],
+    }
+}
+
 /// An Embree scene of the same triangles as a terrell world.
 struct Embree {
     scene: *mut c_void,
@@ -94,7 +115,7 @@ unsafe impl Sync for Embree {}
 
 impl Embree {
     fn new(s: &Scene) -> Self {
-        let (_, tris) = s.world.accel.raw_parts();
+        let tris = s.world.accel.triangles();
         unsafe {
             let device = rtcNewDevice(c"threads=1".as_ptr());
             let scene = rtcNewScene(device);
@@ -105,8 +126,7 @@ impl Embree {
             let indices =
                 rtcSetNewGeometryBuffer(geometry, 0, 0, 0x5003, 12, tris.len()) as *mut [u32; 3];
             for (i, t) in tris.iter().enumerate() {
-                let (v0, v1, v2) = (t.v0, t.v0 - t.e1, t.v0 + t.e2);
-                for (k, v) in [v0, v1, v2].into_iter().enumerate() {
+                for (k, v) in [t.v0, t.v1, t.v2].into_iter().enumerate() {
                     *vertices.add(3 * i + k) = v.to_array();
                 }
                 *indices.add(i) = [3 * i as u32, 3 * i as u32 + 1, 3 * i as u32 + 2];
@@ -121,26 +141,14 @@ impl Embree {
 
     fn closest(&self, r: &Ray) -> f32 {
         let mut rh = RtcRayHit {
-            ray: RtcRay {
-                org: r.origin.to_array(),
-                tnear: r.tmin,
-                dir: r.direction.to_array(),
-                tfar: r.tmax,
-                mask: u32::MAX,
-                ..Default::default()
-            },
+            ray: rtc_ray(r),
             hit: RtcHit {
                 geom_id: INVALID,
                 inst_id: [INVALID],
                 ..Default::default()
             },
         };
-        let mut ctx = RtcContext {
-            flags: 0,
-            filter: std::ptr::null(),
-            inst_id: [INVALID],
-        };
-        unsafe { rtcIntersect1(self.scene, &mut ctx, &mut rh) };
+        unsafe { rtcIntersect1(self.scene, &mut context(), &mut rh) };
         if rh.hit.geom_id == INVALID {
             f32::INFINITY
         } else {
@@ -149,20 +157,8 @@ impl Embree {
     }
 
     fn occluded(&self, r: &Ray) -> bool {
-        let mut ray = RtcRay {
-            org: r.origin.to_array(),
-            tnear: r.tmin,
-            dir: r.direction.to_array(),
-            tfar: r.tmax,
-            mask: u32::MAX,
-            ..Default::default()
-        };
-        let mut ctx = RtcContext {
-            flags: 0,
-            filter: std::ptr::null(),
-            inst_id: [INVALID],
-        };
-        unsafe { rtcOccluded1(self.scene, &mut ctx, &mut ray) };
+        let mut ray = rtc_ray(r);
+        unsafe { rtcOccluded1(self.scene, &mut context(), &mut ray) };
         ray.tfar == f32::NEG_INFINITY
     }
 }

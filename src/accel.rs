@@ -78,6 +78,19 @@ impl Accel {
         (&self.bvh, &self.triangles)
     }
 
+    /// The triangles in slot order, as vertices again (for rebuilding or re-meshing).
+    pub fn triangles(&self) -> Vec<Triangle> {
+        // RtTriangle keeps v0, e1 = v0 − v1 and e2 = v2 − v0.
+        self.triangles
+            .iter()
+            .map(|t| Triangle {
+                v0: t.v0,
+                v1: t.v0 - t.e1,
+                v2: t.v0 + t.e2,
+            })
+            .collect()
+    }
+
     /// For each BVH slot, the index of the input triangle it holds.
     pub fn slot_to_input(&self) -> &[u32] {
         &self.bvh.primitive_indices

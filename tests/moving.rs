@@ -4,7 +4,7 @@
 
 mod common;
 
-use glam::{DMat3, DVec3};
+use glam::DVec3;
 use terrell::relativity::{Boost, Lorentz, ObserverDir, WorldDir, lorentz::rotation_angle};
 use terrell::render::Integrator;
 use terrell::spacetime::Frame;
@@ -41,7 +41,7 @@ fn scene(body: &str) -> terrell::Scene {
     ))
 }
 
-/// Whether the world direction `d` hits anything, and where, for a camera at rest.
+/// Whether the world direction `d` hits anything, for a camera at rest.
 fn hits(int: &Integrator, d: DVec3) -> bool {
     int.trace(d).is_some()
 }
@@ -302,7 +302,6 @@ fn wigner_rotation_of_perpendicular_boosts() {
         worst_pure > 0.5,
         "a pure relative boost differs by only {worst_pure}"
     );
-    let _ = DMat3::IDENTITY;
 }
 
 /// The Terrell rotation: a small cube passing side-on at β shows its trailing face, as if

@@ -118,12 +118,17 @@ impl WorldLine {
         Some(WorldLine { pieces })
     }
 
-    /// The piece on which world time `t` lies.
-    pub fn piece_at(&self, t: f64) -> &Piece {
+    /// The index of the piece on which world time `t` lies (the pieces cover all times).
+    pub fn piece_index(&self, t: f64) -> usize {
         self.pieces
             .iter()
-            .find(|p| p.covers(t))
-            .unwrap_or(&self.pieces[self.pieces.len() - 1])
+            .position(|p| p.covers(t))
+            .unwrap_or(self.pieces.len() - 1)
+    }
+
+    /// The piece on which world time `t` lies.
+    pub fn piece_at(&self, t: f64) -> &Piece {
+        &self.pieces[self.piece_index(t)]
     }
 }
 

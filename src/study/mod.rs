@@ -402,16 +402,7 @@ fn bvh_presets(plan: Plan) -> Vec<(&'static str, obvhs::BvhBuildParams)> {
 /// attributes with it (the new slots permute the old ones).
 fn rebuild_bvh(scene: &mut Scene, params: obvhs::BvhBuildParams) {
     let world = &mut scene.world;
-    let (_, tris) = world.accel.raw_parts();
-    let input: Vec<obvhs::triangle::Triangle> = tris
-        .iter()
-        .map(|t| obvhs::triangle::Triangle {
-            v0: t.v0,
-            v1: t.v0 - t.e1,
-            v2: t.v0 + t.e2,
-        })
-        .collect();
-    let accel = crate::accel::Accel::build_with(&input, params);
+    let accel = crate::accel::Accel::build_with(&world.accel.triangles(), params);
     world.attributes = accel
         .slot_to_input()
         .iter()

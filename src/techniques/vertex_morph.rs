@@ -81,12 +81,7 @@ pub struct MorphedWorld {
 /// left it: the world event, the piece it lies on, the world viewing direction toward it and
 /// the rest-frame time there (physics.md §5.4).
 fn emission(m: &Mover, camera: Event, p_rest: DVec3) -> (Event, usize, DVec3, f64) {
-    let mut j = m
-        .line
-        .pieces
-        .iter()
-        .position(|p| p.covers(camera.t))
-        .unwrap_or(0);
+    let mut j = m.line.piece_index(camera.t);
     let mut result = None;
     for _ in 0..3 {
         let p = &m.line.pieces[j];
@@ -105,8 +100,8 @@ fn emission(m: &Mover, camera: Event, p_rest: DVec3) -> (Event, usize, DVec3, f6
         let dir = (x_emit - camera.x) / delay.max(f64::MIN_POSITIVE);
         let rest = p.to_rest(event, m.anchor);
         result = Some((event, j, dir, rest.t));
-        match m.line.pieces.iter().position(|q| q.covers(event.t)) {
-            Some(k) if k != j => j = k,
+        match m.line.piece_index(event.t) {
+            k if k != j => j = k,
             _ => break,
         }
     }
@@ -183,7 +178,6 @@ impl MorphedWorld {
         max_edge: Option<EdgeLimit>,
         movers: MoverMorph,
     ) -> Result<Self, String> {
-        // RtTriangle keeps v0, e1 = v0 − v1 and e2 = v2 − v0.
         let triangles = |w: &World| -> Vec<[Vec3A; 3]> {
             let (_, tris) = w.accel.raw_parts();
             tris.iter()
