@@ -114,6 +114,44 @@ impl Accel {
         })
     }
 
+    /// The closest hit along `ray` among the intersections `keep(slot, t)` accepts (the others
+    /// are passed through, as if the triangle were absent at that point).
+    #[inline]
+    pub fn closest_hit_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> Option<Hit> {
+        let mut hit = RayHit::none();
+        let triangles = &self.triangles[..];
+        let test = |r: &Ray, slot: usize| {
+            let t = triangles[slot].intersect(r);
+            if t < f32::INFINITY && !keep(slot as u32, t) {
+                f32::INFINITY
+            } else {
+                t
+            }
+        };
+        if !self.bvh.ray_traverse(ray, &mut hit, test) {
+            return None;
+        }
+        Some(Hit {
+            slot: hit.primitive_id,
+            t: hit.t,
+        })
+    }
+
+    /// Whether an intersection that `keep` accepts blocks `ray`.
+    #[inline]
+    pub fn occluded_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> bool {
+        let triangles = &self.triangles[..];
+        let test = |r: &Ray, slot: usize| {
+            let t = triangles[slot].intersect(r);
+            if t < f32::INFINITY && !keep(slot as u32, t) {
+                f32::INFINITY
+            } else {
+                t
+            }
+        };
+        !self.bvh.ray_traverse_miss(ray, test)
+    }
+
     /// The barycentric coordinates (u, v) of `ray`'s hit on the triangle in `slot`, such that
     /// p = (1−u−v)·v0 + u·v1 + v·v2.
     #[inline]

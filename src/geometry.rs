@@ -5,18 +5,23 @@
 //! builds the BVH. Shading attributes are stored per triangle in BVH slot order, next to nothing
 //! else, so a hit touches one contiguous record.
 
-use crate::accel::Accel;
-use crate::scene::material::{Material, Texture};
-use glam::{Affine3A, Vec2, Vec3, Vec3A};
+use crate::accel::{Accel, Hit};
+use crate::scene::material::{AlphaMode, Material, Texture};
+use glam::{Affine3A, Vec2, Vec3, Vec3A, Vec4};
+use obvhs::ray::Ray;
 use obvhs::triangle::Triangle;
 
-/// An indexed triangle mesh in object coordinates. `normals` and `uvs` are either empty or have
-/// one entry per position.
+/// An indexed triangle mesh in object coordinates. `normals`, `uvs`, `uvs1` and `tangents` are
+/// either empty or have one entry per position.
 #[derive(Clone, Debug, Default)]
 pub struct MeshData {
     pub positions: Vec<Vec3>,
     pub normals: Vec<Vec3>,
     pub uvs: Vec<Vec2>,
+    /// The second texture coordinate set (glTF TEXCOORD_1).
+    pub uvs1: Vec<Vec2>,
+    /// Tangents (xyz) with the bitangent's handedness (w = ±1): B = w · N × T (glTF 2.0).
+    pub tangents: Vec<Vec4>,
     pub indices: Vec<[u32; 3]>,
 }
 
@@ -33,11 +38,14 @@ impl MeshData {
         if !self.normals.is_empty() && self.normals.len() != n {
             return Err(format!("{} normals for {n} positions", self.normals.len()));
         }
-        if !self.uvs.is_empty() && self.uvs.len() != n {
-            return Err(format!(
-                "{} texture coordinates for {n} positions",
-                self.uvs.len()
-            ));
+        for (len, what) in [
+            (self.uvs.len(), "texture coordinates"),
+            (self.uvs1.len(), "second texture coordinates"),
+            (self.tangents.len(), "tangents"),
+        ] {
+            if len != 0 && len != n {
+                return Err(format!("{len} {what} for {n} positions"));
+            }
         }
         if let Some(p) = self.positions.iter().find(|p| !p.is_finite()) {
             return Err(format!("non-finite vertex position {p}"));
@@ -64,15 +72,108 @@ pub struct TriangleAttributes {
     pub object: u32,
 }
 
+/// What only some meshes have (normal-mapped or two-UV-set glTF meshes), kept apart so that
+/// the others do not pay for it.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct TriangleExtras {
+    /// World-frame tangents with handedness w, or zero where the mesh has none.
+    pub tangents: [Vec4; 3],
+    pub uvs1: [Vec2; 3],
+}
+
 /// The static scene: world-frame triangles in a BVH, their attributes, materials and textures.
 pub struct World {
     pub accel: Accel,
     /// Indexed by BVH slot.
     pub attributes: Vec<TriangleAttributes>,
+    /// Indexed by BVH slot; empty when no mesh has tangents or a second UV set.
+    pub extras: Vec<TriangleExtras>,
+    /// Whether some material lets rays through (alpha mask or blend, single-sided): only then
+    /// are intersections filtered.
+    pub see_through: bool,
     pub materials: Vec<Material>,
     pub textures: Vec<Texture>,
     /// Object names, indexed by object id.
     pub objects: Vec<String>,
+}
+
+impl World {
+    /// The closest surface `ray` meets. Surfaces that let rays through (alpha cut-outs and
+    /// blending, culled back faces) are tested only when the world has some.
+    #[inline]
+    pub fn closest_hit(&self, ray: Ray) -> Option<Hit> {
+        if !self.see_through {
+            return self.accel.closest_hit(ray);
+        }
+        self.accel
+            .closest_hit_where(ray, |slot, t| self.stops(slot, &ray, t))
+    }
+
+    /// Whether any surface blocks `ray` (shadow rays), with the same see-through rules.
+    #[inline]
+    pub fn occluded(&self, ray: Ray) -> bool {
+        if !self.see_through {
+            return self.accel.occluded(ray);
+        }
+        self.accel
+            .occluded_where(ray, |slot, t| self.stops(slot, &ray, t))
+    }
+
+    /// The texture coordinates (sets 0 and 1) at barycentric point `bary` of the triangle in
+    /// `slot`; set 1 repeats set 0 where the mesh has none.
+    #[inline]
+    pub fn uv_at(&self, slot: u32, bary: Vec2) -> [Vec2; 2] {
+        let w = 1.0 - bary.x - bary.y;
+        let lerp = |c: &[Vec2; 3]| c[0] * w + c[1] * bary.x + c[2] * bary.y;
+        let uv0 = lerp(&self.attributes[slot as usize].uvs);
+        let uv1 = self
+            .extras
+            .get(slot as usize)
+            .map_or(uv0, |e| lerp(&e.uvs1));
+        [uv0, uv1]
+    }
+
+    /// Whether the triangle in `slot` stops `ray` where it meets it at distance `t`: a back
+    /// face of a single-sided material does not (glTF's back-face culling), a masked material
+    /// only where alpha reaches the cutoff, a blended one with probability alpha (a hash of the
+    /// ray and the hit, so that the same ray always decides the same way).
+    fn stops(&self, slot: u32, ray: &Ray, t: f32) -> bool {
+        let m = &self.materials[self.attributes[slot as usize].material as usize];
+        if !m.see_through() {
+            return true;
+        }
+        if !m.double_sided && self.accel.geometric_normal(slot).dot(ray.direction) > 0.0 {
+            return false;
+        }
+        let alpha = || {
+            m.alpha_at(
+                self.uv_at(slot, self.accel.barycentric(slot, ray)),
+                &self.textures,
+            )
+        };
+        match m.alpha_mode {
+            AlphaMode::Opaque => true,
+            AlphaMode::Mask { cutoff } => alpha() >= cutoff,
+            AlphaMode::Blend => alpha() > coverage_hash(slot, ray, t),
+        }
+    }
+}
+
+/// A uniform number in [0, 1) that depends only on the ray and where it meets the triangle.
+fn coverage_hash(slot: u32, ray: &Ray, t: f32) -> f32 {
+    let mut h = 0x9e37_79b9_7f4a_7c15u64 ^ slot as u64;
+    for v in [
+        t,
+        ray.origin.x,
+        ray.origin.y,
+        ray.origin.z,
+        ray.direction.x,
+        ray.direction.y,
+    ] {
+        h = (h ^ v.to_bits() as u64).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        h ^= h >> 31;
+    }
+    (h >> 40) as f32 * (1.0 / (1u64 << 24) as f32)
 }
 
 /// Bytes one triangle costs once built: input triangle, attributes, BVH-order copy and the
@@ -84,6 +185,9 @@ pub const BYTES_PER_TRIANGLE: u64 = 400;
 pub struct WorldBuilder {
     triangles: Vec<Triangle>,
     attributes: Vec<TriangleAttributes>,
+    /// Parallel to `triangles` once any mesh has extras (filled with defaults before).
+    extras: Vec<TriangleExtras>,
+    with_extras: bool,
     pub materials: Vec<Material>,
     pub textures: Vec<Texture>,
     objects: Vec<String>,
@@ -128,8 +232,15 @@ impl WorldBuilder {
                 budget as f64 / (1u64 << 30) as f64
             ));
         }
-        // Normals transform with the inverse transpose of the linear part.
+        // Normals transform with the inverse transpose of the linear part, tangents with the
+        // linear part; a mirroring transform flips the bitangent's handedness.
         let normal_from_object = world_from_object.matrix3.inverse().transpose();
+        let handedness = world_from_object.matrix3.determinant().signum();
+        let has_extras = !mesh.tangents.is_empty() || !mesh.uvs1.is_empty();
+        if has_extras && !self.with_extras {
+            self.with_extras = true;
+            self.extras = vec![TriangleExtras::default(); self.triangles.len()];
+        }
         let positions: Vec<Vec3A> = mesh
             .positions
             .iter()
@@ -143,7 +254,12 @@ impl WorldBuilder {
         self.triangles.reserve(mesh.indices.len());
         self.attributes.reserve(mesh.indices.len());
         for tri in &mesh.indices {
-            let [a, b, c] = tri.map(|i| i as usize);
+            // A mirroring transform reverses the winding (glTF 2.0 §3.7.2.1); swapping two
+            // corners keeps (v1 − v0) × (v2 − v0) pointing out of the front face.
+            let [a, mut b, mut c] = tri.map(|i| i as usize);
+            if handedness < 0.0 {
+                std::mem::swap(&mut b, &mut c);
+            }
             let (v0, v1, v2) = (positions[a], positions[b], positions[c]);
             let face = (v1 - v0).cross(v2 - v0).normalize_or_zero();
             let normals = if mesh.normals.is_empty() {
@@ -164,6 +280,21 @@ impl WorldBuilder {
             // leave them out.
             if (v1 - v0).cross(v2 - v0) == Vec3A::ZERO {
                 continue;
+            }
+            if self.with_extras {
+                let tangent = |i: usize| match mesh.tangents.get(i) {
+                    Some(t) => {
+                        let xyz = (world_from_object.matrix3 * Vec3A::from(t.truncate()))
+                            .normalize_or_zero();
+                        Vec3::from(xyz).extend(t.w.signum() * handedness)
+                    }
+                    None => Vec4::ZERO,
+                };
+                let uv1 = |i: usize| mesh.uvs1.get(i).copied().unwrap_or(Vec2::ZERO);
+                self.extras.push(TriangleExtras {
+                    tangents: [tangent(a), tangent(b), tangent(c)],
+                    uvs1: [uv1(a), uv1(b), uv1(c)],
+                });
             }
             self.triangles.push(Triangle { v0, v1, v2 });
             self.attributes.push(TriangleAttributes {
@@ -198,9 +329,19 @@ impl WorldBuilder {
             .iter()
             .map(|&i| self.attributes[i as usize])
             .collect();
+        let extras = match self.with_extras {
+            false => Vec::new(),
+            true => accel
+                .slot_to_input()
+                .iter()
+                .map(|&i| self.extras[i as usize])
+                .collect(),
+        };
         World {
             accel,
             attributes,
+            extras,
+            see_through: self.materials.iter().any(Material::see_through),
             materials: self.materials,
             textures: self.textures,
             objects: self.objects,

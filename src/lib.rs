@@ -37,6 +37,7 @@ pub mod output;
 pub mod overrides;
 pub mod relativity;
 pub mod render;
+pub mod sampling;
 pub mod scene;
 pub mod spacetime;
 pub mod spectrum;

@@ -7,18 +7,21 @@
 //! or, when the scene asks for the Doppler shift, as a spectrum at the source wavelengths
 //! λ = D·λ′ ([`Radiometry`]); the frame change of radiance is applied once, at the camera.
 
-use super::brdf::Surface;
+use super::bsdf::{Bsdf, Lobes};
 use super::film::{NO_OBJECT, PixelSum};
 use super::radiometry::{Colour, Incoming, Radiometry, Rgb, Spectral};
 use super::sampler::{Dimension, PixelSampler};
+use crate::geometry::TriangleAttributes;
 use crate::relativity::{Boost, Event, ObserverDir, WorldDir, radiance};
+use crate::sampling::balance;
+use crate::scene::limits::MAX_SKY_SAMPLES;
+use crate::scene::sky::Sky;
 use crate::scene::{DopplerModel, HeadlightModel, Scene, Shading};
 use crate::spacetime::{Frame, Own, Spacetime, SpacetimeHit, Tlas, offset_origin};
 use crate::spectrum::{self, Wavelengths};
 use crate::techniques::vertex_morph::MorphedWorld;
-use glam::{DVec3, Vec3, Vec3A};
+use glam::{DVec3, Vec2, Vec3, Vec3A};
 use obvhs::ray::Ray;
-use std::f32::consts::TAU;
 
 /// How an observer-frame viewing direction becomes a world-frame one. Decided once per render,
 /// so a scene without aberration (or an observer at rest) runs the classical camera exactly.
@@ -88,6 +91,8 @@ pub struct Integrator<'a> {
     object_base: Vec<u32>,
     /// The emulated vertex-morph technique's geometry, seen instead of the exact trace.
     morph: Option<&'a MorphedWorld>,
+    /// The angle one pixel spans at the image centre (radians), for texture filtering.
+    pixel_angle: f64,
 }
 
 impl<'a> Integrator<'a> {
@@ -145,6 +150,7 @@ impl<'a> Integrator<'a> {
                 })
                 .collect(),
             morph: None,
+            pixel_angle: 2.0 * scene.camera.tan_half_fov / scene.camera.height.max(1) as f64,
         }
     }
 
@@ -194,20 +200,15 @@ impl<'a> Integrator<'a> {
     pub fn trace(&self, dir_world: DVec3) -> Option<SpacetimeHit> {
         if self.scene.movers.is_empty() {
             let ray = Ray::new(self.origin, dir_world.as_vec3a(), 0.0, f32::INFINITY);
-            return self
-                .scene
-                .world
-                .accel
-                .closest_hit(ray)
-                .map(|hit| SpacetimeHit {
-                    frame: Frame::Static,
-                    hit,
-                    ray,
-                    mu: hit.t as f64,
-                    doppler: 1.0,
-                    time: self.spacetime().emission_time(self.event, hit.t as f64),
-                    emission: None,
-                });
+            return self.scene.world.closest_hit(ray).map(|hit| SpacetimeHit {
+                frame: Frame::Static,
+                hit,
+                ray,
+                mu: hit.t as f64,
+                doppler: 1.0,
+                time: self.spacetime().emission_time(self.event, hit.t as f64),
+                emission: None,
+            });
         }
         self.spacetime()
             .closest(self.tlas.as_ref(), self.event, dir_world)
@@ -264,6 +265,7 @@ impl<'a> Integrator<'a> {
         };
         let seen = Seen {
             dir_world,
+            spread: (self.pixel_angle * doppler_camera) as f32,
             hit,
             sampler,
             s,
@@ -350,10 +352,11 @@ impl<'a> Integrator<'a> {
     }
 
     /// Radiance leaving the hit point toward the camera, in the surface's rest frame:
-    /// emission, sun and point lights with shadow rays, and sky light from cosine-weighted
-    /// directions with occlusion. On a moving surface every world-frame light is seen with
-    /// its direction aberrated, its flux scaled and its spectrum shifted (physics.md §5.3),
-    /// and shadow rays are null rays through the moving occluders too.
+    /// emission, sun and point lights with shadow rays, and sky light (BSDF-sampled, and with
+    /// an environment map also light-sampled, combined by multiple importance sampling) with
+    /// occlusion. On a moving surface every world-frame light is seen with its direction
+    /// aberrated, its flux scaled and its spectrum shifted (physics.md §5.3), and shadow rays
+    /// are null rays through the moving occluders too.
     fn shade<R: Radiometry>(&self, r: &R, seen: &Seen, h: &SpacetimeHit) -> R::C {
         let spacetime = self.spacetime();
         let moving = spacetime.piece(h.frame);
@@ -378,8 +381,10 @@ impl<'a> Integrator<'a> {
             Some(_) => event.x.as_vec3a(),
         };
         let wo = -dir;
-        // Surfaces are double-sided: face both normals toward the viewer.
-        let mut n_geo = world.accel.geometric_normal(hit.slot).normalize_or_zero();
+        // Double-sided surfaces face both normals toward the viewer (a single-sided one is only
+        // ever hit from the front).
+        let n_raw = world.accel.geometric_normal(hit.slot);
+        let mut n_geo = n_raw.normalize_or_zero();
         if n_geo.dot(wo) < 0.0 {
             n_geo = -n_geo;
         }
@@ -388,15 +393,30 @@ impl<'a> Integrator<'a> {
         if n.dot(n_geo) < 0.0 {
             n = -n;
         }
-        let uv = attr.uvs[0] * w + attr.uvs[1] * u + attr.uvs[2] * v;
-        let surface = Surface {
-            normal: n.into(),
-            albedo: material.albedo_at(uv, &world.textures, h.time),
-            roughness: material.roughness,
-            specular: material.specular,
+        let uv = world.uv_at(hit.slot, bary);
+        let lod = texture_lod(attr, n_raw, seen.spread * h.mu as f32, n_geo.dot(wo));
+        let point = material.at(uv, lod, &world.textures, h.time);
+        if let (Some(ts), Some(extras)) = (point.normal_ts, world.extras.get(hit.slot as usize)) {
+            let t = extras.tangents;
+            let tangent = t[0] * w + t[1] * u + t[2] * v;
+            n = normal_mapped(n, tangent, ts, n_geo);
+        }
+        let bsdf = Bsdf {
+            normal: n,
+            base: point.base,
+            metallic: point.metallic,
+            roughness: point.roughness,
+            f0: point.f0,
+            weight: point.specular_weight,
         };
-        seen.aov.set((surface.albedo, n.into()));
-        let albedo = r.reflectance(surface.albedo);
+        seen.aov.set((point.base, n.into()));
+        let base = r.reflectance(point.base);
+        let tint = if point.f0.x == point.f0.y && point.f0.y == point.f0.z {
+            r.grey(point.f0.x)
+        } else {
+            r.reflectance(point.f0)
+        };
+        let f = |l: Lobes| base * l.base + tint * l.tint + r.grey(l.grey);
         let p_off = offset_origin(p, n_geo);
         // A world-frame direction toward a light, in this surface's frame, with the frequency
         // ratio ν_surface/ν_world of the light arriving from it (physics.md §5.3).
@@ -429,7 +449,7 @@ impl<'a> Integrator<'a> {
             )
         };
 
-        let mut radiance = r.emission(material.emission_at(uv, &world.textures));
+        let mut radiance = r.emission(point.emission);
         for light in &self.scene.lights {
             let Some(inc) = light.incidence(p_world.into()) else {
                 continue;
@@ -446,8 +466,6 @@ impl<'a> Integrator<'a> {
                 f32::INFINITY
             };
             if !blocked(wi, wi_world, ratio, tmax) {
-                let (diffuse, specular) = surface.lobes(wo.into(), wi.into());
-                let f = albedo * diffuse + r.grey(specular);
                 let e = match moving {
                     None => r.emitter(&inc.emitter),
                     Some(_) => {
@@ -455,66 +473,136 @@ impl<'a> Integrator<'a> {
                         rl.emitter(&inc.emitter) * factor
                     }
                 };
-                radiance += f * e * (inc.attenuation * cos);
+                radiance += f(bsdf.eval(wo, wi)) * e * (inc.attenuation * cos);
             }
         }
 
         let k = self.scene.settings.sky_samples;
-        if k > 0 {
-            // Cosine-weighted sampling makes the Lambert estimator albedo·L_sky (pdf = cos/π).
-            let (t, b) = orthonormal_basis(n);
-            let mut sky = R::C::ZERO;
-            for j in 0..k {
-                let (u1, u2) = seen.sampler.get_2d(seen.s, Dimension::SkyLight as u32 + j);
-                let r1 = u1.sqrt();
-                let phi = TAU * u2;
-                let wi =
-                    t * (r1 * phi.cos()) + b * (r1 * phi.sin()) + n * (1.0 - u1).max(0.0).sqrt();
-                if n_geo.dot(wi) <= 0.0 {
-                    continue;
-                }
-                match moving {
-                    None => {
-                        if !blocked(wi, wi, 1.0, f32::INFINITY) {
-                            sky += r.emitter(&self.scene.sky.emitter(wi.into()));
-                        }
-                    }
-                    Some((_, piece)) => {
-                        // The sky direction in the world, and ν_surface/ν_world for its light.
-                        let local = ObserverDir::new_unchecked(wi.as_dvec3().normalize());
-                        let (world_dir, ratio) = piece.boost.observer_to_world(local);
-                        let wi_world = world_dir.get().as_vec3a();
-                        if !blocked(wi, wi_world, ratio, f32::INFINITY) {
-                            let (rl, factor) = r.incoming(ratio, Incoming::Radiance);
-                            sky += rl.emitter(&self.scene.sky.emitter(wi_world.into())) * factor;
-                        }
-                    }
+        if k == 0 {
+            return radiance;
+        }
+        // Light sampling of an environment map, for static surfaces (a moving surface sees
+        // the map aberrated; BSDF sampling alone stays unbiased there).
+        let env = match (&self.scene.sky, moving) {
+            (Sky::Map { map, rotation, .. }, None) => Some((map, *rotation)),
+            _ => None,
+        };
+        let mut sky = R::C::ZERO;
+        for j in 0..k {
+            let (u1, u2) = seen.sampler.get_2d(seen.s, Dimension::SkyLight as u32 + j);
+            // The first coordinate picks the lobe and, rescaled, the direction within it.
+            let (lobe, rest) = split_unit(u1, bsdf.specular_probability(wo));
+            if let Some(wi) = bsdf.sample(wo, lobe, Vec2::new(rest, u2))
+                && n_geo.dot(wi) > 0.0
+            {
+                let pdf = bsdf.pdf(wo, wi);
+                let mis = env.map_or(1.0, |(m, rot)| balance(pdf, m.pdf(wi.into(), rot)));
+                let weight = mis * n.dot(wi) / pdf;
+                if weight > 0.0 && weight.is_finite() {
+                    sky += f(bsdf.eval(wo, wi)) * self.sky_along(r, wi, moving, &blocked) * weight;
                 }
             }
-            radiance += albedo * sky * (1.0 / k as f32);
+            if let Some((m, rot)) = env {
+                let pair = Dimension::SkyLight as u32 + MAX_SKY_SAMPLES as u32 + j;
+                let (e1, e2) = seen.sampler.get_2d(seen.s, pair);
+                let (wi, pdf) = m.sample(Vec2::new(e1, e2), rot);
+                let wi = Vec3A::from(wi);
+                let cos = n.dot(wi);
+                if pdf > 0.0 && cos > 0.0 && n_geo.dot(wi) > 0.0 {
+                    let weight = balance(pdf, bsdf.pdf(wo, wi)) * cos / pdf;
+                    sky += f(bsdf.eval(wo, wi)) * self.sky_along(r, wi, moving, &blocked) * weight;
+                }
+            }
         }
-        radiance
+        // Occlusion maps darken indirect light only (glTF 2.0 §3.9.3).
+        radiance + sky * (point.occlusion / k as f32)
     }
+
+    /// Sky radiance arriving along the shading point's local direction `wi`, zero if blocked:
+    /// for a moving surface the world direction it comes from and its frame change.
+    #[inline]
+    fn sky_along<R: Radiometry>(
+        &self,
+        r: &R,
+        wi: Vec3A,
+        moving: Option<(&crate::spacetime::Mover, &crate::spacetime::Piece)>,
+        blocked: &impl Fn(Vec3A, Vec3A, f64, f32) -> bool,
+    ) -> R::C {
+        match moving {
+            None => {
+                if blocked(wi, wi, 1.0, f32::INFINITY) {
+                    return R::C::ZERO;
+                }
+                r.emitter(&self.scene.sky.emitter(wi.into()))
+            }
+            Some((_, piece)) => {
+                // The sky direction in the world, and ν_surface/ν_world for its light.
+                let local = ObserverDir::new_unchecked(wi.as_dvec3().normalize());
+                let (world_dir, ratio) = piece.boost.observer_to_world(local);
+                let wi_world = world_dir.get().as_vec3a();
+                if blocked(wi, wi_world, ratio, f32::INFINITY) {
+                    return R::C::ZERO;
+                }
+                let (rl, factor) = r.incoming(ratio, Incoming::Radiance);
+                rl.emitter(&self.scene.sky.emitter(wi_world.into())) * factor
+            }
+        }
+    }
+}
+
+/// Splits a uniform number into a choice (< `p` or not, returned as a number below or above
+/// `p`) and a fresh uniform number in [0, 1) — so one stratified coordinate serves both.
+#[inline]
+fn split_unit(u: f32, p: f32) -> (f32, f32) {
+    if u < p {
+        (u, (u / p).min(1.0 - f32::EPSILON))
+    } else {
+        (u, ((u - p) / (1.0 - p)).min(1.0 - f32::EPSILON))
+    }
+}
+
+/// The texture footprint at a hit, as log2 of its width in texture-coordinate units: the ray
+/// cone's width `width` there (world units), widened by 1/√cos on a slanted surface, over the
+/// triangle's world-to-UV scale (Akenine-Möller et al. 2021, "Improved Shader and Texture
+/// Level of Detail Using Ray Cones", JCGT 10(1)). `n_raw` is the unnormalised geometric
+/// normal (twice the triangle's area).
+#[inline]
+fn texture_lod(attr: &TriangleAttributes, n_raw: Vec3A, width: f32, cos: f32) -> f32 {
+    let [a, b, c] = attr.uvs;
+    let uv_area2 = (b - a).perp_dot(c - a).abs();
+    let world_area2 = n_raw.length();
+    if !(width > 0.0 && uv_area2 > 0.0 && world_area2 > 0.0) {
+        return f32::NEG_INFINITY;
+    }
+    width.log2() - 0.5 * cos.abs().max(1e-3).log2() + 0.5 * (uv_area2 / world_area2).log2()
+}
+
+/// The normal-mapped shading normal: the tangent-space normal `ts` (x along the tangent, y
+/// along the bitangent B = w · N × T, z along N; glTF 2.0 §3.9.3) in the frame of the
+/// interpolated normal `n` and `tangent` (xyz, handedness w), kept on the viewer's side of the
+/// geometric normal `n_geo`. A triangle without tangents keeps `n`.
+#[inline]
+fn normal_mapped(n: Vec3A, tangent: glam::Vec4, ts: Vec3, n_geo: Vec3A) -> Vec3A {
+    let t = Vec3A::from(tangent.truncate());
+    // Gram–Schmidt: interpolation leaves the tangent slightly off the normal's plane.
+    let t = (t - n * n.dot(t)).normalize_or_zero();
+    if t == Vec3A::ZERO {
+        return n;
+    }
+    let b = n.cross(t) * tangent.w.signum();
+    let mapped = (t * ts.x + b * ts.y + n * ts.z).normalize_or(n);
+    if mapped.dot(n_geo) <= 0.0 { n } else { mapped }
 }
 
 /// One camera sample's ray and what it hit, for shading; shading leaves the surface's albedo
 /// and normal in `aov` for the film.
 struct Seen<'s> {
     dir_world: DVec3,
+    /// The world-frame angle the pixel spans along the ray: D × its angle in the observer's
+    /// frame (the aberration's local scale is 1/D, physics.md §1.2), for texture filtering.
+    spread: f32,
     hit: Option<SpacetimeHit>,
     sampler: &'s PixelSampler,
     s: u32,
     aov: std::cell::Cell<(Vec3, Vec3)>,
-}
-
-/// Two unit tangents completing `n` to an orthonormal basis (Duff et al. 2017, "Building an
-/// Orthonormal Basis, Revisited", JCGT 6(1)).
-fn orthonormal_basis(n: Vec3A) -> (Vec3A, Vec3A) {
-    let sign = 1f32.copysign(n.z);
-    let a = -1.0 / (sign + n.z);
-    let b = n.x * n.y * a;
-    (
-        Vec3A::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x),
-        Vec3A::new(b, sign + n.y * n.y * a, -n.y),
-    )
 }

@@ -1,7 +1,7 @@
 //! Rendering: row bands of the film in parallel (rayon), a deterministic stratified sampler
 //! per pixel, and the [`Integrator`] per sample.
 
-mod brdf;
+mod bsdf;
 pub mod film;
 pub mod integrator;
 mod radiometry;

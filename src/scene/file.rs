@@ -368,8 +368,10 @@ pub struct MaterialFile {
     pub pattern: Option<PatternFile>,
     /// GGX roughness in (0, 1] (default 0.6).
     pub roughness: Option<Spanned<Num>>,
-    /// Normal-incidence specular reflectance F0 in [0, 1] (default 0.04).
+    /// Normal-incidence specular reflectance F0 in [0, 1] of the dielectric layer (default 0.04).
     pub specular: Option<Spanned<Num>>,
+    /// Metalness in [0, 1] (default 0): a metal reflects its albedo as F0 and has no diffuse part.
+    pub metallic: Option<Spanned<Num>>,
     /// Emitted radiance, linear RGB (default black).
     pub emission: Option<Spanned<Vec3>>,
 }

@@ -1,17 +1,33 @@
-//! glTF 2.0 geometry and base colours (via the `gltf` crate): the node hierarchy with its
-//! transforms, indexed and non-indexed triangle primitives, vertex normals, texture coordinate
-//! set 0, base colour factor and texture (sRGB, decoded to linear), roughness, metallic and
-//! emissive factors. glTF is Y-up, right-handed, in metres, like terrell's world.
+//! glTF 2.0 import (via the `gltf` crate): the node hierarchy with its transforms, indexed and
+//! non-indexed triangle primitives, normals, tangents (generated with MikkTSpace where a
+//! normal map needs them and the file has none), both texture coordinate sets, and the full
+//! material: metallic-roughness, normal, occlusion and emissive maps, alpha modes, sidedness,
+//! samplers, and the extensions `KHR_texture_transform`, `KHR_materials_specular`,
+//! `KHR_materials_pbrSpecularGlossiness`, `KHR_materials_emissive_strength` and
+//! `KHR_materials_ior`. A file that *requires* another extension is refused with its name;
+//! other extensions it merely uses are ignored with a warning. glTF is Y-up, right-handed, in
+//! metres, like terrell's world.
 
-use super::material::{Albedo, Material, Texture, Wrap};
-use crate::color::srgb8_table;
+use super::material::{
+    Albedo, AlphaMode, Encoding, Filter, Material, Specular, Texture, TextureRef, UvTransform,
+    Workflow, Wrap,
+};
 use crate::geometry::{MeshData, WorldBuilder};
-use glam::{Affine3A, Mat4, Vec2, Vec3};
+use glam::{Affine3A, Mat4, Vec2, Vec3, Vec4};
 use std::collections::HashMap;
 use std::path::Path;
 
 /// Deepest node hierarchy accepted (real files have a handful of levels).
 const MAX_NODE_DEPTH: usize = 256;
+
+/// The extensions terrell implements (enabled as features of the `gltf` crate).
+pub const SUPPORTED_EXTENSIONS: [&str; 5] = [
+    "KHR_texture_transform",
+    "KHR_materials_specular",
+    "KHR_materials_pbrSpecularGlossiness",
+    "KHR_materials_emissive_strength",
+    "KHR_materials_ior",
+];
 
 /// Loads every triangle primitive of the file's default scene into `world`, placed with
 /// `world_from_file`, as object `object`. Returns warnings about what was skipped.
@@ -21,11 +37,13 @@ pub fn load_into(
     world_from_file: Affine3A,
     object: u32,
 ) -> Result<Vec<String>, String> {
-    precheck(path)?;
+    let mut warnings = precheck(path)?;
     // The gltf crate can still panic on malformed data we do not pre-check (its reader has
     // `unreachable!()` arms); such a panic becomes this error.
-    quiet_catch(|| load_checked(world, path, world_from_file, object))
-        .map_err(|_| "the glTF importer failed on malformed data in this file".to_owned())?
+    let loaded = quiet_catch(|| load_checked(world, path, world_from_file, object))
+        .map_err(|_| "the glTF importer failed on malformed data in this file".to_owned())??;
+    warnings.extend(loaded);
+    Ok(warnings)
 }
 
 fn load_checked(
@@ -64,10 +82,24 @@ fn load_checked(
 /// the model refers to. A model may use buffers and images beside it (or embedded), but not
 /// files outside its own folder: a downloaded model should not make the renderer read
 /// `/etc/passwd` or `../../secrets`.
-fn precheck(path: &Path) -> Result<(), String> {
+fn precheck(path: &Path) -> Result<Vec<String>, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read the file: {e}"))?;
     let gltf = gltf::Gltf::from_slice_without_validation(&bytes).map_err(describe)?;
     let root = gltf.document.as_json();
+    let supported = |e: &String| SUPPORTED_EXTENSIONS.contains(&e.as_str());
+    if let Some(e) = root.extensions_required.iter().find(|e| !supported(e)) {
+        return Err(format!(
+            "the file requires the glTF extension {e}, which terrell does not implement \
+             (it implements {})",
+            SUPPORTED_EXTENSIONS.join(", ")
+        ));
+    }
+    let warnings = root
+        .extensions_used
+        .iter()
+        .filter(|e| !supported(e))
+        .map(|e| format!("ignored the optional glTF extension {e}"))
+        .collect();
     let accessors = root.accessors.len();
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, prim) in mesh.primitives.iter().enumerate() {
@@ -103,7 +135,7 @@ fn precheck(path: &Path) -> Result<(), String> {
             ));
         }
     }
-    Ok(())
+    Ok(warnings)
 }
 
 /// Runs `f`, turning a panic into `Err` without printing it: the last line of defence against
@@ -138,6 +170,7 @@ fn check_types(prim: &gltf::Primitive) -> Result<(), String> {
             Semantic::Positions | Semantic::Normals => {
                 a.data_type() == T::F32 && a.dimensions() == Dim::Vec3
             }
+            Semantic::Tangents => a.data_type() == T::F32 && a.dimensions() == Dim::Vec4,
             Semantic::TexCoords(_) => {
                 matches!(a.data_type(), T::F32 | T::U8 | T::U16) && a.dimensions() == Dim::Vec2
             }
@@ -195,8 +228,8 @@ struct Loader<'a> {
     images: &'a [gltf::image::Data],
     /// glTF material index (None = default material) → world material index.
     materials: HashMap<Option<usize>, u32>,
-    /// (image index, wrap modes) → world texture index.
-    textures: HashMap<(usize, [Wrap; 2]), u32>,
+    /// (image index, encoding, sampler) → world texture index.
+    textures: HashMap<(usize, Encoding, [Wrap; 2], Filter), u32>,
     object: u32,
     warnings: Vec<String>,
     triangles: usize,
@@ -269,22 +302,48 @@ impl Loader<'_> {
             .read_normals()
             .map(|n| n.map(Vec3::from).collect())
             .unwrap_or_default();
-        let uvs = reader
-            .read_tex_coords(0)
-            .map(|t| t.into_f32().map(Vec2::from).collect())
+        let uv_set = |set| {
+            reader
+                .read_tex_coords(set)
+                .map(|t| t.into_f32().map(Vec2::from).collect())
+                .unwrap_or_default()
+        };
+        let (uvs, uvs1): (Vec<Vec2>, Vec<Vec2>) = (uv_set(0), uv_set(1));
+        let tangents = reader
+            .read_tangents()
+            .map(|t| t.map(Vec4::from).collect())
             .unwrap_or_default();
         let flat: Vec<u32> = match reader.read_indices() {
             Some(ix) => ix.into_u32().collect(),
             None => (0..positions.len() as u32).collect(),
         };
         let indices = flat.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
-        let data = MeshData {
+        let mut data = MeshData {
             positions,
             normals,
             uvs,
+            uvs1,
+            tangents,
             indices,
         };
         data.check().map_err(|e| format!("{name}: {e}"))?;
+        // A normal map needs tangents: generate them (per corner) when the file has none.
+        if let Some(normal) = prim.material().normal_texture()
+            && data.tangents.is_empty()
+        {
+            let set = if normal.tex_coord() == 1 {
+                &data.uvs1
+            } else {
+                &data.uvs
+            };
+            if set.is_empty() {
+                self.warnings.push(format!(
+                    "{name}: the normal map's texture coordinates are missing; it is ignored"
+                ));
+            } else {
+                data = with_generated_tangents(&data, normal.tex_coord() == 1);
+            }
+        }
         let material = self.material(prim.material())?;
         let to_world = Affine3A::from_mat4(world_from_node);
         self.world
@@ -299,44 +358,181 @@ impl Loader<'_> {
             return Ok(id);
         }
         let pbr = m.pbr_metallic_roughness();
-        let [r, g, b, _a] = pbr.base_color_factor();
-        let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
-        // Until full glTF materials land: metals lose their diffuse part and gain a grey F0.
-        let factor = Vec3::new(r, g, b) * (1.0 - metallic);
-        let albedo = match pbr.base_color_texture() {
-            Some(info) => Albedo::Texture {
-                factor,
-                texture: self.texture(&info.texture())?,
-            },
-            None => Albedo::Constant(factor),
+        let spec_gloss = m.pbr_specular_glossiness();
+        // The base colour, or the specular-glossiness workflow's diffuse colour.
+        let (factor, texture) = match &spec_gloss {
+            Some(sg) => (sg.diffuse_factor(), sg.diffuse_texture()),
+            None => (pbr.base_color_factor(), pbr.base_color_texture()),
         };
-        // The emissive factor scales the emissive texture (sRGB, like the base colour).
-        let emission_texture = match m.emissive_texture() {
-            Some(info) => Some(self.texture(&info.texture())?),
+        let [r, g, b, a] = factor;
+        let albedo = match texture {
+            Some(info) => Albedo::Texture {
+                factor: Vec3::new(r, g, b),
+                texture: self.info(&info, Encoding::Srgb)?,
+            },
+            None => Albedo::Constant(Vec3::new(r, g, b)),
+        };
+        let workflow = match &spec_gloss {
+            Some(sg) => Workflow::SpecularGlossiness {
+                specular: Vec3::from(sg.specular_factor()),
+                glossiness: sg.glossiness_factor(),
+                texture: self.optional(sg.specular_glossiness_texture(), Encoding::Srgb)?,
+            },
+            None => Workflow::MetallicRoughness {
+                texture: self.optional(pbr.metallic_roughness_texture(), Encoding::Linear)?,
+            },
+        };
+        // F0 from the index of refraction (KHR_materials_ior; 1.5 by default), coloured and
+        // weighted by KHR_materials_specular.
+        let ior = m.ior().unwrap_or(1.5);
+        let mut specular = Specular {
+            f0: ((ior - 1.0) / (ior + 1.0)).powi(2),
+            ..Specular::default()
+        };
+        if let Some(ks) = m.specular() {
+            specular.weight = ks.specular_factor();
+            specular.color = Vec3::from(ks.specular_color_factor());
+            specular.weight_texture = self.optional(ks.specular_texture(), Encoding::Linear)?;
+            specular.color_texture = self.optional(ks.specular_color_texture(), Encoding::Srgb)?;
+        }
+        let normal_map = match m.normal_texture() {
+            Some(t) => Some((
+                self.reference(
+                    &t.texture(),
+                    t.tex_coord(),
+                    t.extensions(),
+                    Encoding::Linear,
+                )?,
+                t.scale(),
+            )),
             None => None,
+        };
+        let occlusion = match m.occlusion_texture() {
+            Some(t) => Some((
+                self.reference(
+                    &t.texture(),
+                    t.tex_coord(),
+                    t.extensions(),
+                    Encoding::Linear,
+                )?,
+                t.strength(),
+            )),
+            None => None,
+        };
+        let alpha_mode = match m.alpha_mode() {
+            gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+            gltf::material::AlphaMode::Mask => AlphaMode::Mask {
+                cutoff: m.alpha_cutoff().unwrap_or(0.5),
+            },
+            gltf::material::AlphaMode::Blend => AlphaMode::Blend,
         };
         let material = Material {
             albedo,
-            roughness: pbr.roughness_factor().clamp(0.02, 1.0),
-            specular: 0.04 + 0.96 * metallic,
-            emission: Vec3::from(m.emissive_factor()),
-            emission_texture,
+            opacity: a,
+            alpha_mode,
+            double_sided: m.double_sided(),
+            roughness: pbr.roughness_factor().clamp(0.0, 1.0),
+            metallic: pbr.metallic_factor().clamp(0.0, 1.0),
+            workflow,
+            specular,
+            normal_map,
+            occlusion,
+            emission: Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0),
+            emission_texture: self.optional(m.emissive_texture(), Encoding::Srgb)?,
         };
         let id = self.world.add_material(material);
         self.materials.insert(m.index(), id);
         Ok(id)
     }
 
-    fn texture(&mut self, t: &gltf::Texture) -> Result<u32, String> {
+    fn optional(
+        &mut self,
+        info: Option<gltf::texture::Info>,
+        encoding: Encoding,
+    ) -> Result<Option<TextureRef>, String> {
+        info.map(|i| self.info(&i, encoding)).transpose()
+    }
+
+    /// A texture reference from a `textureInfo` (which the crate parses transforms of).
+    fn info(
+        &mut self,
+        info: &gltf::texture::Info,
+        encoding: Encoding,
+    ) -> Result<TextureRef, String> {
+        let mut r = TextureRef {
+            texture: self.texture(&info.texture(), encoding)?,
+            texcoord: info.tex_coord().min(1) as u8,
+            transform: None,
+        };
+        if let Some(t) = info.texture_transform() {
+            r.transform = Some(UvTransform {
+                offset: Vec2::from(t.offset()),
+                rotation: t.rotation(),
+                scale: Vec2::from(t.scale()),
+            });
+            if let Some(set) = t.tex_coord() {
+                r.texcoord = set.min(1) as u8;
+            }
+        }
+        Ok(r)
+    }
+
+    /// A texture reference from a normal or occlusion texture, whose `KHR_texture_transform`
+    /// the crate leaves as raw JSON.
+    fn reference(
+        &mut self,
+        texture: &gltf::Texture,
+        tex_coord: u32,
+        extensions: Option<&serde_json::Map<String, serde_json::Value>>,
+        encoding: Encoding,
+    ) -> Result<TextureRef, String> {
+        let mut r = TextureRef {
+            texture: self.texture(texture, encoding)?,
+            texcoord: tex_coord.min(1) as u8,
+            transform: None,
+        };
+        if let Some(t) = extensions.and_then(|e| e.get("KHR_texture_transform")) {
+            let pair = |key: &str, default: [f32; 2]| match t.get(key) {
+                Some(serde_json::Value::Array(v)) if v.len() == 2 => Vec2::new(
+                    v[0].as_f64().unwrap_or(default[0] as f64) as f32,
+                    v[1].as_f64().unwrap_or(default[1] as f64) as f32,
+                ),
+                _ => Vec2::from(default),
+            };
+            r.transform = Some(UvTransform {
+                offset: pair("offset", [0.0, 0.0]),
+                rotation: t.get("rotation").and_then(|v| v.as_f64()).unwrap_or(0.0) as f32,
+                scale: pair("scale", [1.0, 1.0]),
+            });
+            if let Some(set) = t.get("texCoord").and_then(|v| v.as_u64()) {
+                r.texcoord = set.min(1) as u8;
+            }
+        }
+        Ok(r)
+    }
+
+    fn texture(&mut self, t: &gltf::Texture, encoding: Encoding) -> Result<u32, String> {
+        use gltf::texture::{MagFilter, MinFilter};
         let wrap = |w: gltf::texture::WrappingMode| match w {
             gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
             gltf::texture::WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
             gltf::texture::WrappingMode::ClampToEdge => Wrap::ClampToEdge,
         };
         let sampler = t.sampler();
+        // An undefined minification filter gets mipmaps, as glTF's viewers do; an explicit
+        // NEAREST or LINEAR asks for level 0 only.
+        let filter = Filter {
+            nearest: sampler.mag_filter() == Some(MagFilter::Nearest),
+            mipmaps: !matches!(
+                sampler.min_filter(),
+                Some(MinFilter::Nearest | MinFilter::Linear)
+            ),
+        };
         let key = (
             t.source().index(),
+            encoding,
             [wrap(sampler.wrap_s()), wrap(sampler.wrap_t())],
+            filter,
         );
         if let Some(&id) = self.textures.get(&key) {
             return Ok(id);
@@ -345,22 +541,61 @@ impl Loader<'_> {
             .images
             .get(key.0)
             .ok_or_else(|| format!("texture refers to missing image {}", key.0))?;
-        let texels = srgb_texels(image)?;
-        let id = self.world.add_texture(Texture {
-            width: image.width,
-            height: image.height,
+        let texels = rgba8_texels(image)?;
+        let id = self.world.add_texture(Texture::new(
+            image.width,
+            image.height,
             texels,
-            wrap: key.1,
-        });
+            encoding,
+            key.2,
+            filter,
+        ));
         self.textures.insert(key, id);
         Ok(id)
     }
 }
 
-/// Decodes an sRGB-encoded base colour image to linear RGB (alpha is ignored for now).
-fn srgb_texels(image: &gltf::image::Data) -> Result<Vec<Vec3>, String> {
+/// `mesh` unindexed (three vertices per triangle) with MikkTSpace tangents for texture
+/// coordinate set 0 or, with `second_set`, 1.
+fn with_generated_tangents(mesh: &MeshData, second_set: bool) -> MeshData {
+    let uvs = if second_set { &mesh.uvs1 } else { &mesh.uvs };
+    let corners = super::tangents::per_corner(mesh, uvs);
+    let spread = |v: &[Vec2]| -> Vec<Vec2> {
+        if v.is_empty() {
+            return Vec::new();
+        }
+        mesh.indices
+            .iter()
+            .flat_map(|t| t.map(|i| v[i as usize]))
+            .collect()
+    };
+    MeshData {
+        positions: mesh
+            .indices
+            .iter()
+            .flat_map(|t| t.map(|i| mesh.positions[i as usize]))
+            .collect(),
+        normals: match mesh.normals.is_empty() {
+            true => Vec::new(),
+            false => mesh
+                .indices
+                .iter()
+                .flat_map(|t| t.map(|i| mesh.normals[i as usize]))
+                .collect(),
+        },
+        uvs: spread(&mesh.uvs),
+        uvs1: spread(&mesh.uvs1),
+        tangents: corners.into_iter().flatten().collect(),
+        indices: (0..mesh.indices.len() as u32)
+            .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+            .collect(),
+    }
+}
+
+/// The image as 8-bit RGBA (grey repeated into RGB, missing alpha opaque, 16-bit channels
+/// rounded to 8 bits); the texture decodes sRGB or linear at lookup.
+fn rgba8_texels(image: &gltf::image::Data) -> Result<Vec<[u8; 4]>, String> {
     use gltf::image::Format::*;
-    let lut = srgb8_table();
     let (channels, bytes) = match image.format {
         R8 => (1, 1),
         R8G8 => (2, 1),
@@ -370,28 +605,29 @@ fn srgb_texels(image: &gltf::image::Data) -> Result<Vec<Vec3>, String> {
         R16G16 => (2, 2),
         R16G16B16 => (3, 2),
         R16G16B16A16 => (4, 2),
-        other => return Err(format!("unsupported base colour image format {other:?}")),
+        other => return Err(format!("unsupported texture image format {other:?}")),
     };
     let n = image.width as usize * image.height as usize;
     if n == 0 || image.pixels.len() < n * channels * bytes {
         return Err("a texture image is empty or truncated".into());
     }
-    let value = |i: usize, c: usize| -> f32 {
-        let at = (i * channels + c.min(channels - 1)) * bytes;
+    // The most significant byte of a little-endian 16-bit value, rounded.
+    let code = |at: usize| -> u8 {
         if bytes == 1 {
-            lut[image.pixels[at] as usize]
+            image.pixels[at]
         } else {
             let v = u16::from_le_bytes([image.pixels[at], image.pixels[at + 1]]);
-            crate::color::srgb_to_linear(v as f32 / 65535.0)
+            ((v as u32 * 255 + 32767) / 65535) as u8
         }
     };
-    // Grey-alpha images repeat their one colour channel.
-    let rgb = |i: usize| {
-        if channels <= 2 {
-            Vec3::splat(value(i, 0))
-        } else {
-            Vec3::new(value(i, 0), value(i, 1), value(i, 2))
+    let texel = |i: usize| {
+        let c = |k: usize| code((i * channels + k) * bytes);
+        match channels {
+            1 => [c(0), c(0), c(0), 255],
+            2 => [c(0), c(0), c(0), c(1)],
+            3 => [c(0), c(1), c(2), 255],
+            _ => [c(0), c(1), c(2), c(3)],
         }
     };
-    Ok((0..n).map(rgb).collect())
+    Ok((0..n).map(texel).collect())
 }

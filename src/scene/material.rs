@@ -1,9 +1,12 @@
 //! Surface materials and their textures (world-frame reflectance, linear RGB).
 //!
-//! A material is a base colour (constant, a procedural pattern, or a texture times a factor)
-//! plus the two numbers of the specular lobe. glTF's full material model is a later issue.
+//! A material is glTF 2.0's: a base colour (constant, a procedural pattern, or a texture times
+//! a factor), metallic and roughness or the specular-glossiness workflow, the dielectric
+//! specular layer, normal, occlusion and emissive maps, alpha mode and sidedness. The BSDF
+//! they feed is `render::bsdf`.
 
-use glam::{Vec2, Vec3};
+pub use super::texture::{Encoding, Filter, Texture, TextureRef, UvTransform, Wrap};
+use glam::{Vec2, Vec3, Vec4};
 
 /// How the base colour varies over a surface.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,10 +25,10 @@ pub enum Albedo {
         a: Vec3,
         b: Vec3,
     },
-    /// `factor` × an image texture.
+    /// `factor` × an image texture (its alpha is the material's coverage).
     Texture {
         factor: Vec3,
-        texture: u32,
+        texture: TextureRef,
     },
     /// A clock face on the unit disc of texture coordinates (centre 0, 12 o'clock at +v): a
     /// hand of colour `hand` on `face`, turning once per `period` of the surface's own time
@@ -59,99 +62,156 @@ fn on_clock_mark(uv: Vec2, angle: f64) -> bool {
     (0.85..0.97).contains(&r) && off < 0.03
 }
 
-/// A world-frame surface material.
+/// How a material's alpha (base colour alpha × factor) is used (glTF `alphaMode`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AlphaMode {
+    /// Alpha is ignored: the surface is opaque.
+    Opaque,
+    /// The surface exists where alpha ≥ the cutoff and is absent elsewhere (leaves, fences).
+    Mask { cutoff: f32 },
+    /// Partial coverage: a ray meets the surface with probability alpha (stochastic
+    /// transparency: the mean over samples is alpha·surface + (1 − alpha)·behind, the
+    /// ray-traced equivalent of "over" compositing, in any order).
+    Blend,
+}
+
+/// The two glTF shading workflows. Both end in the same BSDF (`render::bsdf`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Workflow {
+    /// Core glTF: base colour, metallic and roughness; the texture's G channel scales
+    /// roughness and its B channel metallic.
+    MetallicRoughness { texture: Option<TextureRef> },
+    /// `KHR_materials_pbrSpecularGlossiness`: the base colour is the diffuse colour, the
+    /// specular colour is F0, roughness = 1 − glossiness; the texture holds specular (RGB,
+    /// sRGB) and glossiness (A).
+    SpecularGlossiness {
+        specular: Vec3,
+        glossiness: f32,
+        texture: Option<TextureRef>,
+    },
+}
+
+/// The dielectric specular layer: F0 = min(F0(ior) · colour, 1), weighted by `weight`
+/// (core glTF with `KHR_materials_ior` and `KHR_materials_specular`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Specular {
+    /// F0 at normal incidence before the colour, ((ior − 1)/(ior + 1))² = 0.04 for ior 1.5.
+    pub f0: f32,
+    pub color: Vec3,
+    pub weight: f32,
+    /// Specular colour texture (RGB, sRGB).
+    pub color_texture: Option<TextureRef>,
+    /// Specular weight texture (A channel).
+    pub weight_texture: Option<TextureRef>,
+}
+
+impl Default for Specular {
+    fn default() -> Self {
+        Specular {
+            f0: 0.04,
+            color: Vec3::ONE,
+            weight: 1.0,
+            color_texture: None,
+            weight_texture: None,
+        }
+    }
+}
+
+/// A world-frame surface material: glTF 2.0's, which the procedural objects share.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
+    /// Base colour (the diffuse colour in the specular-glossiness workflow), linear RGB.
     pub albedo: Albedo,
-    /// GGX roughness α = roughness² is used for the lobe; `roughness` is perceptual, in (0, 1].
+    /// The base colour factor's alpha.
+    pub opacity: f32,
+    pub alpha_mode: AlphaMode,
+    /// Both faces are visible; otherwise a ray meeting the back face passes through, as back-
+    /// face culling makes it in a rasteriser.
+    pub double_sided: bool,
+    /// Perceptual roughness in [0, 1]; the GGX α is its square.
     pub roughness: f32,
-    /// Specular reflectance at normal incidence, F0.
-    pub specular: f32,
-    /// Emitted radiance (linear RGB), times `emission_texture` where there is one.
+    pub metallic: f32,
+    pub workflow: Workflow,
+    pub specular: Specular,
+    /// Tangent-space normal map and its scale on X and Y.
+    pub normal_map: Option<(TextureRef, f32)>,
+    /// Ambient occlusion (R channel) and its strength; it darkens indirect light only.
+    pub occlusion: Option<(TextureRef, f32)>,
+    /// Emitted radiance (linear RGB, strength included), times `emission_texture` if any.
     pub emission: Vec3,
-    pub emission_texture: Option<u32>,
+    pub emission_texture: Option<TextureRef>,
 }
 
 impl Default for Material {
     fn default() -> Self {
         Material {
             albedo: Albedo::Constant(Vec3::splat(0.7)),
+            opacity: 1.0,
+            alpha_mode: AlphaMode::Opaque,
+            double_sided: true,
             roughness: 0.6,
-            specular: 0.04,
+            metallic: 0.0,
+            workflow: Workflow::MetallicRoughness { texture: None },
+            specular: Specular::default(),
+            normal_map: None,
+            occlusion: None,
             emission: Vec3::ZERO,
             emission_texture: None,
         }
     }
 }
 
-/// Texture coordinate wrapping (glTF sampler modes).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Wrap {
-    Repeat,
-    MirroredRepeat,
-    ClampToEdge,
-}
-
-/// An RGB image texture in linear values, sampled bilinearly.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Texture {
-    pub width: u32,
-    pub height: u32,
-    /// Row-major, top row first (glTF's UV origin is the top-left corner).
-    pub texels: Vec<Vec3>,
-    pub wrap: [Wrap; 2],
-}
-
-impl Texture {
-    /// Bilinear lookup at texture coordinates `uv` (texel centres at half-integers).
-    pub fn sample(&self, uv: Vec2) -> Vec3 {
-        let (w, h) = (self.width as i64, self.height as i64);
-        let x = uv.x * self.width as f32 - 0.5;
-        let y = uv.y * self.height as f32 - 0.5;
-        if !(x.is_finite() && y.is_finite()) {
-            return self.texels[0];
-        }
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let (x0, y0) = (x0 as i64, y0 as i64);
-        let at = |xi: i64, yi: i64| {
-            let xi = wrap_index(xi, w, self.wrap[0]);
-            let yi = wrap_index(yi, h, self.wrap[1]);
-            self.texels[(yi * w + xi) as usize]
-        };
-        let top = at(x0, y0).lerp(at(x0 + 1, y0), fx);
-        let bottom = at(x0, y0 + 1).lerp(at(x0 + 1, y0 + 1), fx);
-        top.lerp(bottom, fy)
-    }
-}
-
-fn wrap_index(i: i64, n: i64, wrap: Wrap) -> i64 {
-    match wrap {
-        Wrap::Repeat => i.rem_euclid(n),
-        Wrap::ClampToEdge => i.clamp(0, n - 1),
-        Wrap::MirroredRepeat => {
-            let m = i.rem_euclid(2 * n);
-            if m < n { m } else { 2 * n - 1 - m }
-        }
-    }
+/// Everything shading needs of a material at one point, textures read.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// Base (or diffuse) colour.
+    pub base: Vec3,
+    pub metallic: f32,
+    pub roughness: f32,
+    /// The dielectric layer's F0 colour (≤ 1) and weight (its F90).
+    pub f0: Vec3,
+    pub specular_weight: f32,
+    /// Multiplier of indirect light, 1 without an occlusion map.
+    pub occlusion: f32,
+    pub emission: Vec3,
+    /// The normal map's tangent-space normal (scaled, not normalised), if the material has one.
+    pub normal_ts: Option<Vec3>,
 }
 
 impl Material {
-    /// The emitted radiance at texture coordinates `uv`.
-    pub fn emission_at(&self, uv: Vec2, textures: &[Texture]) -> Vec3 {
-        match self.emission_texture {
-            None => self.emission,
-            Some(t) => self.emission * textures[t as usize].sample(uv),
+    /// Whether a ray can pass through parts of this surface (cut-outs, blending, or culled back
+    /// faces), so that its intersections must be filtered.
+    pub fn see_through(&self) -> bool {
+        !self.double_sided || self.alpha_mode != AlphaMode::Opaque
+    }
+
+    /// Alpha at texture coordinates `uv` (base colour alpha × factor).
+    pub fn alpha_at(&self, uv: [Vec2; 2], textures: &[Texture]) -> f32 {
+        match &self.albedo {
+            Albedo::Texture { texture, .. } => {
+                self.opacity * texture.sample(uv, f32::NEG_INFINITY, textures).w
+            }
+            _ => self.opacity,
         }
     }
 
-    /// The base colour at texture coordinates `uv` of a surface seen at its own `time`
-    /// (light-travel units; only animated patterns use it).
-    pub fn albedo_at(&self, uv: Vec2, textures: &[Texture], time: f64) -> Vec3 {
+    /// The emitted radiance at texture coordinates `uv`.
+    pub fn emission_at(&self, uv: [Vec2; 2], lod: f32, textures: &[Texture]) -> Vec3 {
+        match &self.emission_texture {
+            None => self.emission,
+            Some(t) => self.emission * t.sample(uv, lod, textures).truncate(),
+        }
+    }
+
+    /// The base colour at texture coordinates `uv`, with a footprint of 2^`lod` coordinate
+    /// units, of a surface seen at its own `time` (light-travel units; only animated patterns
+    /// use it).
+    pub fn albedo_at(&self, uv: [Vec2; 2], lod: f32, textures: &[Texture], time: f64) -> Vec3 {
+        let p = uv[0];
         match &self.albedo {
             Albedo::Constant(c) => *c,
             Albedo::Checker { size, a, b } => {
-                let cell = (uv / *size).floor();
+                let cell = (p / *size).floor();
                 if (cell.x + cell.y).rem_euclid(2.0) < 1.0 {
                     *a
                 } else {
@@ -164,14 +224,16 @@ impl Material {
                 a,
                 b,
             } => {
-                let f = (uv / *size).fract_gl() * *size;
+                let f = (p / *size).fract_gl() * *size;
                 let half = 0.5 * line_width;
                 let on = |v: f32| v < half || v > size - half;
                 if on(f.x) || on(f.y) { *b } else { *a }
             }
-            Albedo::Texture { factor, texture } => *factor * textures[*texture as usize].sample(uv),
+            Albedo::Texture { factor, texture } => {
+                *factor * texture.sample(uv, lod, textures).truncate()
+            }
             Albedo::Clock { period, face, hand } => {
-                if on_clock_mark(uv, clock_hand_angle(time, *period)) {
+                if on_clock_mark(p, clock_hand_angle(time, *period)) {
                     *hand
                 } else {
                     *face
@@ -179,39 +241,60 @@ impl Material {
             }
         }
     }
+
+    /// Reads every map at the shading point (glTF 2.0 §3.9 and the extensions' definitions).
+    pub fn at(&self, uv: [Vec2; 2], lod: f32, textures: &[Texture], time: f64) -> SurfacePoint {
+        let read = |t: &Option<TextureRef>| t.map(|t| t.sample(uv, lod, textures));
+        let base = self.albedo_at(uv, lod, textures, time);
+        let s = &self.specular;
+        let weight = s.weight * read(&s.weight_texture).map_or(1.0, |t| t.w);
+        let colour = s.color * read(&s.color_texture).map_or(Vec3::ONE, |t| t.truncate());
+        let (metallic, roughness, f0) = match &self.workflow {
+            Workflow::MetallicRoughness { texture } => {
+                let mr = read(texture).unwrap_or(Vec4::ONE);
+                (
+                    self.metallic * mr.z,
+                    self.roughness * mr.y,
+                    (colour * s.f0).min(Vec3::ONE),
+                )
+            }
+            Workflow::SpecularGlossiness {
+                specular,
+                glossiness,
+                texture,
+            } => {
+                let sg = read(texture).unwrap_or(Vec4::ONE);
+                (
+                    0.0,
+                    1.0 - glossiness * sg.w,
+                    (*specular * sg.truncate()).min(Vec3::ONE),
+                )
+            }
+        };
+        let occlusion = self.occlusion.map_or(1.0, |(t, strength)| {
+            1.0 + strength * (t.sample(uv, lod, textures).x - 1.0)
+        });
+        let normal_ts = self.normal_map.map(|(t, scale)| {
+            let c = t.sample(uv, lod, textures);
+            let n = Vec3::new(c.x, c.y, c.z) * 2.0 - Vec3::ONE;
+            Vec3::new(n.x * scale, n.y * scale, n.z)
+        });
+        SurfacePoint {
+            base,
+            metallic: metallic.clamp(0.0, 1.0),
+            roughness: roughness.clamp(0.0, 1.0),
+            f0,
+            specular_weight: weight.clamp(0.0, 1.0),
+            occlusion,
+            emission: self.emission_at(uv, lod, textures),
+            normal_ts,
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn tex(wrap: Wrap) -> Texture {
-        Texture {
-            width: 2,
-            height: 1,
-            texels: vec![Vec3::ZERO, Vec3::ONE],
-            wrap: [wrap, wrap],
-        }
-    }
-
-    #[test]
-    fn bilinear_between_texel_centres() {
-        let t = tex(Wrap::ClampToEdge);
-        assert_eq!(t.sample(Vec2::new(0.25, 0.5)), Vec3::ZERO);
-        assert_eq!(t.sample(Vec2::new(0.75, 0.5)), Vec3::ONE);
-        assert!((t.sample(Vec2::new(0.5, 0.5)) - Vec3::splat(0.5)).length() < 1e-6);
-    }
-
-    #[test]
-    fn wrap_modes() {
-        assert_eq!(wrap_index(-1, 4, Wrap::Repeat), 3);
-        assert_eq!(wrap_index(-1, 4, Wrap::ClampToEdge), 0);
-        assert_eq!(wrap_index(-1, 4, Wrap::MirroredRepeat), 0);
-        assert_eq!(wrap_index(5, 4, Wrap::MirroredRepeat), 2);
-        // Repeat wraps the right edge onto the left texel.
-        let t = tex(Wrap::Repeat);
-        assert!((t.sample(Vec2::new(1.0, 0.5)) - Vec3::splat(0.5)).length() < 1e-6);
-    }
 
     #[test]
     fn checker_alternates() {
@@ -223,9 +306,18 @@ mod tests {
             },
             ..Material::default()
         };
-        assert_eq!(m.albedo_at(Vec2::new(0.5, 0.5), &[], 0.0), Vec3::ZERO);
-        assert_eq!(m.albedo_at(Vec2::new(1.5, 0.5), &[], 0.0), Vec3::ONE);
-        assert_eq!(m.albedo_at(Vec2::new(-0.5, 0.5), &[], 0.0), Vec3::ONE);
+        assert_eq!(
+            m.albedo_at([Vec2::new(0.5, 0.5); 2], 0.0, &[], 0.0),
+            Vec3::ZERO
+        );
+        assert_eq!(
+            m.albedo_at([Vec2::new(1.5, 0.5); 2], 0.0, &[], 0.0),
+            Vec3::ONE
+        );
+        assert_eq!(
+            m.albedo_at([Vec2::new(-0.5, 0.5); 2], 0.0, &[], 0.0),
+            Vec3::ONE
+        );
     }
 
     #[test]
@@ -239,11 +331,26 @@ mod tests {
             ..Material::default()
         };
         // At time 0 the hand points to 12 (+v); a quarter period later to 3 (+u).
-        assert_eq!(m.albedo_at(Vec2::new(0.0, 0.5), &[], 0.0), Vec3::ZERO);
-        assert_eq!(m.albedo_at(Vec2::new(0.5, 0.0), &[], 0.0), Vec3::ONE);
-        assert_eq!(m.albedo_at(Vec2::new(0.5, 0.0), &[], 3.0), Vec3::ZERO);
-        assert_eq!(m.albedo_at(Vec2::new(0.0, 0.5), &[], 3.0), Vec3::ONE);
-        assert_eq!(m.albedo_at(Vec2::new(0.0, 0.5), &[], 12.0), Vec3::ZERO);
+        assert_eq!(
+            m.albedo_at([Vec2::new(0.0, 0.5); 2], 0.0, &[], 0.0),
+            Vec3::ZERO
+        );
+        assert_eq!(
+            m.albedo_at([Vec2::new(0.5, 0.0); 2], 0.0, &[], 0.0),
+            Vec3::ONE
+        );
+        assert_eq!(
+            m.albedo_at([Vec2::new(0.5, 0.0); 2], 0.0, &[], 3.0),
+            Vec3::ZERO
+        );
+        assert_eq!(
+            m.albedo_at([Vec2::new(0.0, 0.5); 2], 0.0, &[], 3.0),
+            Vec3::ONE
+        );
+        assert_eq!(
+            m.albedo_at([Vec2::new(0.0, 0.5); 2], 0.0, &[], 12.0),
+            Vec3::ZERO
+        );
         assert!((clock_hand_angle(-3.0, 12.0) - 1.5 * std::f64::consts::PI).abs() < 1e-12);
     }
 }

@@ -13,6 +13,8 @@ pub mod material;
 pub mod procedural;
 pub mod sky;
 pub mod stars;
+pub mod tangents;
+pub mod texture;
 mod validate;
 
 /// Limits that keep a render's memory bounded and its parameters meaningful.
@@ -22,7 +24,7 @@ pub mod limits {
     /// Samples per pixel cost time, not memory; the sampler's sequences hold 2^16.
     pub const MAX_SPP: u64 = crate::render::sampler::MAX_SAMPLES as u64;
     /// Sky-light directions per camera sample (each uses one 2-D sampler dimension).
-    pub const MAX_SKY_SAMPLES: u64 = 64;
+    pub const MAX_SKY_SAMPLES: u64 = 63;
     /// Frames of a journey.
     pub const MAX_FRAMES: u64 = 100_000;
     /// Wavelengths per spectral sample (physics.md §3.6: 32 give p95 ΔE2000 ≈ 0.2).

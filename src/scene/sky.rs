@@ -2,15 +2,22 @@
 //! World convention: +Y is up (as in glTF).
 
 use super::light::Emitter;
-use super::material::{Texture, Wrap};
+use super::texture::{Wrap, wrap_index};
+use crate::sampling::Distribution2D;
 use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
 use std::path::Path;
 
-/// An equirectangular (latitude–longitude) radiance map, linear RGB, top row = zenith:
-/// a texture that repeats in longitude and clamps at the poles.
+/// An equirectangular (latitude–longitude) radiance map, linear RGB, top row = zenith,
+/// repeating in longitude and clamped at the poles, with the distribution that importance-
+/// samples it (texel luminance × sin θ, so that samples follow the light per solid angle).
 #[derive(Clone, Debug)]
-pub struct EnvMap(pub Texture);
+pub struct EnvMap {
+    width: u32,
+    height: u32,
+    texels: Vec<Vec3>,
+    distribution: Distribution2D,
+}
 
 /// Where sky light comes from.
 #[derive(Clone, Debug)]
@@ -70,13 +77,101 @@ impl Sky {
 }
 
 impl EnvMap {
+    /// A map from `width × height` linear RGB texels (top row first); non-finite or negative
+    /// texels become black, since they would poison every pixel that sees them.
+    pub fn new(width: u32, height: u32, texels: Vec<Vec3>) -> Result<EnvMap, String> {
+        if width == 0 || height == 0 || texels.len() != width as usize * height as usize {
+            return Err("the image is empty".into());
+        }
+        let texels: Vec<Vec3> = texels
+            .into_iter()
+            .map(|t| {
+                if t.is_finite() {
+                    t.max(Vec3::ZERO)
+                } else {
+                    Vec3::ZERO
+                }
+            })
+            .collect();
+        let weights: Vec<f32> = texels
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let theta = PI * ((i / width as usize) as f32 + 0.5) / height as f32;
+                crate::color::luminance(*t) * theta.sin()
+            })
+            .collect();
+        let distribution = Distribution2D::new(&weights, width as usize, height as usize);
+        Ok(EnvMap {
+            width,
+            height,
+            texels,
+            distribution,
+        })
+    }
+
     /// Bilinear lookup of direction `dir`. The map's horizontal centre looks along −Z; `u`
     /// increases toward +X (seen from inside), `v` from the zenith (top row) to the nadir.
     pub fn lookup(&self, dir: Vec3, rotation: f32) -> Vec3 {
+        self.texel_bilinear(Self::uv_of(dir, rotation))
+    }
+
+    /// The map coordinates of direction `dir` (unit).
+    fn uv_of(dir: Vec3, rotation: f32) -> Vec2 {
         let phi = dir.x.atan2(-dir.z) - rotation;
-        let u = 0.5 + phi / (2.0 * PI);
-        let v = dir.y.clamp(-1.0, 1.0).acos() / PI;
-        self.0.sample(Vec2::new(u, v))
+        Vec2::new(
+            (0.5 + phi / (2.0 * PI)).rem_euclid(1.0),
+            dir.y.clamp(-1.0, 1.0).acos() / PI,
+        )
+    }
+
+    /// The direction of map coordinates `uv`, inverse of [`Self::uv_of`], and sin θ.
+    fn dir_of(uv: Vec2, rotation: f32) -> (Vec3, f32) {
+        let phi = (uv.x - 0.5) * 2.0 * PI + rotation;
+        let (st, ct) = (uv.y * PI).sin_cos();
+        let (sp, cp) = phi.sin_cos();
+        (Vec3::new(st * sp, ct, -st * cp), st)
+    }
+
+    /// A direction drawn in proportion to the map's luminance per solid angle, its radiance and
+    /// its density per unit solid angle (pdf_uv / (2π² sin θ)).
+    pub fn sample(&self, u: Vec2, rotation: f32) -> (Vec3, f32) {
+        let (uv, pdf_uv) = self.distribution.sample(u);
+        let (dir, sin_theta) = Self::dir_of(uv, rotation);
+        if sin_theta <= 1e-6 {
+            return (dir, 0.0);
+        }
+        (dir, pdf_uv / (2.0 * PI * PI * sin_theta))
+    }
+
+    /// The density of [`Self::sample`] at direction `dir`.
+    pub fn pdf(&self, dir: Vec3, rotation: f32) -> f32 {
+        let uv = Self::uv_of(dir, rotation);
+        let sin_theta = (uv.y * PI).sin();
+        if sin_theta <= 1e-6 {
+            return 0.0;
+        }
+        self.distribution.density(uv) / (2.0 * PI * PI * sin_theta)
+    }
+
+    fn texel_bilinear(&self, uv: Vec2) -> Vec3 {
+        let (w, h) = (self.width as i64, self.height as i64);
+        let x = uv.x * self.width as f32 - 0.5;
+        let y = uv.y * self.height as f32 - 0.5;
+        if !(x.is_finite() && y.is_finite()) {
+            return self.texels[0];
+        }
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let at = |xi: i64, yi: i64| {
+            let xi = wrap_index(xi, w, Wrap::Repeat);
+            let yi = wrap_index(yi, h, Wrap::ClampToEdge);
+            self.texels[(yi * w + xi) as usize]
+        };
+        let top = at(x0, y0).lerp(at(x0 + 1, y0), fx);
+        let bottom = at(x0, y0 + 1).lerp(at(x0 + 1, y0 + 1), fx);
+        top.lerp(bottom, fy)
     }
 
     /// Reads an equirectangular map from OpenEXR (first RGBA layer) or Radiance HDR.
@@ -121,26 +216,10 @@ fn load_hdr(path: &Path) -> Result<EnvMap, String> {
 }
 
 fn finish(width: usize, height: usize, texels: Vec<Vec3>) -> Result<EnvMap, String> {
-    if width == 0 || height == 0 {
-        return Err("the image is empty".into());
-    }
-    // Non-finite texels would poison every pixel that sees them.
-    let texels = texels
-        .into_iter()
-        .map(|t| {
-            if t.is_finite() {
-                t.max(Vec3::ZERO)
-            } else {
-                Vec3::ZERO
-            }
-        })
-        .collect();
-    Ok(EnvMap(Texture {
-        width: width as u32,
-        height: height as u32,
-        texels,
-        wrap: [Wrap::Repeat, Wrap::ClampToEdge],
-    }))
+    let (Ok(w), Ok(h)) = (u32::try_from(width), u32::try_from(height)) else {
+        return Err("the image is too large".into());
+    };
+    EnvMap::new(w, h, texels)
 }
 
 #[cfg(test)]
@@ -151,18 +230,59 @@ mod tests {
     fn equirect_axes() {
         // 4×2 map: each texel its own value, so the looked-up texel is identifiable.
         let texels = (0..8).map(|i| Vec3::splat(i as f32)).collect();
-        let m = EnvMap(Texture {
-            width: 4,
-            height: 2,
-            texels,
-            wrap: [Wrap::Repeat, Wrap::ClampToEdge],
-        });
+        let m = EnvMap::new(4, 2, texels).unwrap();
         // −Z lies at u = 0.5, between texels 1 and 2 of the top row at the horizon's edge.
         let l = m.lookup(Vec3::new(0.0, 0.0, -1.0), 0.0);
         assert!((l.x - 3.5).abs() < 1e-5, "{l}");
         // Zenith is the top row, nadir the bottom row.
         assert!(m.lookup(Vec3::Y, 0.0).x < 4.0);
         assert!(m.lookup(-Vec3::Y, 0.0).x >= 4.0);
+    }
+
+    /// Importance sampling is unbiased: E[L/pdf] over the map's samples is ∫ L dω, computed
+    /// independently by midpoint quadrature in (θ, φ); and `pdf` agrees with `sample`.
+    #[test]
+    fn importance_sampling_integrates_the_map() {
+        // A dim map with one bright texel off the equator, rotated.
+        let (w, h) = (16, 8);
+        let mut texels = vec![Vec3::splat(0.1); w * h];
+        texels[2 * w + 5] = Vec3::splat(50.0);
+        let m = EnvMap::new(w as u32, h as u32, texels).unwrap();
+        let rot = 0.7;
+        let (nt, np) = (400, 800);
+        let mut exact = 0.0f64;
+        for i in 0..nt {
+            let theta = (i as f32 + 0.5) / nt as f32 * PI;
+            for j in 0..np {
+                let phi = (j as f32 + 0.5) / np as f32 * 2.0 * PI;
+                let d = Vec3::new(
+                    theta.sin() * phi.sin(),
+                    theta.cos(),
+                    -theta.sin() * phi.cos(),
+                );
+                exact += (m.lookup(d, rot).x * theta.sin()) as f64;
+            }
+        }
+        exact *= (PI as f64 / nt as f64) * (2.0 * PI as f64 / np as f64);
+        let n = 200_000;
+        let (mut est, mut mismatched) = (0.0f64, 0);
+        for k in 0..n {
+            let u = Vec2::new(
+                ((k as f64 + 0.5) / n as f64) as f32,
+                ((k as f64 * 0.618_033_988_7).fract()) as f32,
+            );
+            let (d, pdf) = m.sample(u, rot);
+            if pdf > 0.0 {
+                // (On a cell's edge, rounding may put the direction back in its neighbour.)
+                if (m.pdf(d, rot) / pdf - 1.0).abs() > 1e-2 {
+                    mismatched += 1;
+                }
+                est += (m.lookup(d, rot).x / pdf) as f64;
+            }
+        }
+        est /= n as f64;
+        assert!((est / exact - 1.0).abs() < 0.02, "{est} vs {exact}");
+        assert!(mismatched < n / 1000, "{mismatched} densities disagree");
     }
 
     #[test]

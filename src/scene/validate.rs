@@ -3,7 +3,7 @@
 
 use super::file::{self, MaterialFile, Num, PatternFile, SceneFile, SkyFile, TransformFile};
 use super::light::{Emitter, Light};
-use super::material::{Albedo, Material};
+use super::material::{Albedo, Material, Specular};
 use super::sky::{EnvMap, Sky};
 use super::{Effects, RenderSettings, SPEED_OF_LIGHT_SI, Scene, procedural};
 use crate::camera::Camera;
@@ -761,23 +761,29 @@ impl Validator<'_> {
                 self.num_in(r, |x| x > 0.0 && x <= 1.0, "roughness must lie in (0, 1]")? as f32
             }
         };
-        let specular = match &m.specular {
-            None => defaults.specular,
-            Some(s) => self.num_in(
-                s,
-                |x| (0.0..=1.0).contains(&x),
-                "specular must lie in [0, 1]",
-            )? as f32,
+        let unit = |v: &Option<Spanned<file::Num>>, default: f32, what: &str| match v {
+            None => Ok(default),
+            Some(s) => self
+                .num_in(
+                    s,
+                    |x| (0.0..=1.0).contains(&x),
+                    &format!("{what} must lie in [0, 1]"),
+                )
+                .map(|x| x as f32),
         };
         Ok(Material {
             albedo,
             roughness,
-            specular,
+            metallic: unit(&m.metallic, defaults.metallic, "metallic")?,
+            specular: Specular {
+                f0: unit(&m.specular, defaults.specular.f0, "specular")?,
+                ..Specular::default()
+            },
             emission: match &m.emission {
                 None => Vec3::ZERO,
                 Some(e) => self.radiance(e)?,
             },
-            emission_texture: None,
+            ..defaults
         })
     }
 

@@ -189,7 +189,7 @@ impl Spacetime<'_> {
     /// hands the ray only the moving objects it can reach; without it every object is tested.
     pub fn closest(&self, tlas: Option<&Tlas>, from: Event, dir: DVec3) -> Option<SpacetimeHit> {
         let ray = Ray::new(from.x.as_vec3a(), dir.as_vec3a(), 0.0, f32::INFINITY);
-        let mut best = self.world.accel.closest_hit(ray).map(|hit| SpacetimeHit {
+        let mut best = self.world.closest_hit(ray).map(|hit| SpacetimeHit {
             frame: Frame::Static,
             hit,
             ray,
@@ -249,7 +249,7 @@ impl Spacetime<'_> {
         let Some(local) = m.local_ray(p, from, dir, mu_max, ltt) else {
             return false;
         };
-        let Some(hit) = m.world.accel.closest_hit(local.ray) else {
+        let Some(hit) = m.world.closest_hit(local.ray) else {
             return false;
         };
         let s = local.s_start + hit.t as f64;
@@ -284,15 +284,15 @@ impl Spacetime<'_> {
         static_ray: Ray,
         own: Option<Own>,
     ) -> bool {
-        if self.world.accel.occluded(static_ray) {
+        if self.world.occluded(static_ray) {
             return true;
         }
         self.movers.iter().enumerate().any(|(i, m)| match own {
             _ if self.hide_models && m.traveller_model => false,
-            Some(o) if o.mover == i as u32 => m.world.accel.occluded(o.ray),
+            Some(o) if o.mover == i as u32 => m.world.occluded(o.ray),
             _ => m.line.pieces.iter().any(|p| {
                 m.local_ray(p, from, dir, mu_max, self.light_travel_time)
-                    .is_some_and(|l| m.world.accel.occluded(l.ray))
+                    .is_some_and(|l| m.world.occluded(l.ray))
             }),
         })
     }
