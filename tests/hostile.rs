@@ -344,3 +344,68 @@ fn regression_float_indices() {
         &["indices have elements of type F32"],
     );
 }
+
+/// A glTF whose one material uses the image `image_uri` (written as `image_bytes` beside it).
+fn textured_model(dir: &Path, image_bytes: &[u8]) -> PathBuf {
+    std::fs::write(dir.join("tex.png"), image_bytes).unwrap();
+    let json = r#"{ "asset": { "version": "2.0" }, "scene": 0, "scenes": [ { "nodes": [0] } ],
+      "nodes": [ { "mesh": 0 } ],
+      "meshes": [ { "primitives": [ { "attributes": { "POSITION": 0 }, "material": 0 } ] } ],
+      "materials": [ { "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } } ],
+      "textures": [ { "source": 0 } ], "images": [ { "uri": "tex.png" } ],
+      "accessors": [ { "bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 0] } ],
+      "bufferViews": [ { "buffer": 0, "byteOffset": 0, "byteLength": 36 } ],
+      "buffers": [ { "byteLength": 36, "uri": "tri.bin" } ] }"#;
+    std::fs::write(
+        dir.join("tri.bin"),
+        f32_bytes(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]),
+    )
+    .unwrap();
+    let path = dir.join("textured.gltf");
+    std::fs::write(&path, json).unwrap();
+    path
+}
+
+#[test]
+fn texture_that_fails_to_decode() {
+    let dir = tempfile::tempdir().unwrap();
+    // A PNG signature followed by garbage.
+    let mut bytes = b"\x89PNG\r\n\x1a\n".to_vec();
+    bytes.extend((0..200u32).map(|i| (i * 37 % 251) as u8));
+    let path = textured_model(dir.path(), &bytes);
+    let result = load_scene_with(
+        &format!("[[gltf]]\npath = {:?}\n", path.display().to_string()),
+        dir.path(),
+    );
+    expect_error(result, &["glTF"]);
+}
+
+#[test]
+fn required_extensions_terrell_lacks_are_named_and_optional_ones_warned_about() {
+    let json = triangle_json(3, None, ONE_NODE, 44);
+    let with = |used: &str, required: &str| {
+        json.replacen(
+            r#"{ "asset""#,
+            &format!(r#"{{ "extensionsUsed": [{used}], "extensionsRequired": [{required}], "asset""#),
+            1,
+        )
+    };
+    let draco = with(r#""KHR_draco_mesh_compression""#, r#""KHR_draco_mesh_compression""#);
+    expect_error(
+        load_model("draco.glb", &glb(&draco, &good_bin())),
+        &["KHR_draco_mesh_compression", "does not implement"],
+    );
+    // Optional: loads, with a warning naming it.
+    let sheen = with(r#""KHR_materials_sheen""#, "");
+    let s = load_model("sheen.glb", &glb(&sheen, &good_bin())).unwrap();
+    assert!(
+        s.warnings.iter().any(|w| w.contains("KHR_materials_sheen")),
+        "{:?}",
+        s.warnings
+    );
+    // A supported extension, even required, loads silently.
+    let tt = with(r#""KHR_texture_transform""#, r#""KHR_texture_transform""#);
+    let s = load_model("tt.glb", &glb(&tt, &good_bin())).unwrap();
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+}

@@ -10,6 +10,7 @@
 use super::bsdf::{Bsdf, Lobes};
 use super::film::{NO_OBJECT, PixelSum};
 use super::radiometry::{Colour, Incoming, Radiometry, Rgb, Spectral};
+use crate::scene::material::SurfacePoint;
 use super::sampler::{Dimension, PixelSampler};
 use crate::geometry::TriangleAttributes;
 use crate::relativity::{Boost, Event, ObserverDir, WorldDir, radiance};
@@ -358,29 +359,48 @@ impl<'a> Integrator<'a> {
     /// aberrated, its flux scaled and its spectrum shifted (physics.md §5.3), and shadow rays
     /// are null rays through the moving occluders too.
     fn shade<R: Radiometry>(&self, r: &R, seen: &Seen, h: &SpacetimeHit) -> R::C {
+        let v = self.vertex(h, self.event, seen.dir_world, seen.spread * h.mu as f32);
+        seen.aov.set((v.point.base, v.n.into()));
+        let refl = Reflectances::new(r, &v.point);
+        let mut radiance = r.emission(v.point.emission) + self.lights(r, &v, &refl);
+        let k = self.scene.settings.sky_samples;
+        if k == 0 {
+            return radiance;
+        }
+        let mut sky = R::C::ZERO;
+        for j in 0..k {
+            let u = seen.sampler.get_2d(seen.s, Dimension::SkyLight as u32 + j);
+            let pair = Dimension::SkyLight as u32 + MAX_SKY_SAMPLES as u32 + j;
+            let e = seen.sampler.get_2d(seen.s, pair);
+            sky += self.sky_light(r, &v, &refl, u, e);
+        }
+        // Occlusion maps darken indirect light only (glTF 2.0 §3.9.3).
+        radiance += sky * (v.point.occlusion / k as f32);
+        radiance
+    }
+
+    /// The surface point `h` that a ray from world event `from` along world direction
+    /// `dir_world` met, in its own rest frame, with its BSDF read from the material's maps.
+    /// `width` is the ray cone's width there (world units), for texture filtering.
+    fn vertex(&self, h: &SpacetimeHit, from: Event, dir_world: DVec3, width: f32) -> Vertex<'a> {
         let spacetime = self.spacetime();
         let moving = spacetime.piece(h.frame);
         let world = moving.map_or(&self.scene.world, |(m, _)| &m.world);
         let (ray, hit) = (&h.ray, &h.hit);
         let attr = &world.attributes[hit.slot as usize];
         let material = &world.materials[attr.material as usize];
-        let dir = ray.direction;
         let bary = world.accel.barycentric(hit.slot, ray);
         let (u, v) = (bary.x, bary.y);
         let w = 1.0 - u - v;
-        // The hit point in its own frame, and the emission event in the world frame.
-        let p = ray.origin + dir * hit.t;
+        // The hit point in its own frame, and the event in the world frame.
+        let p = ray.origin + ray.direction * hit.t;
         let event = h.emission.unwrap_or_else(|| {
             Event::new(
-                spacetime.emission_time(self.event, h.mu),
-                self.event.x + seen.dir_world * h.mu,
+                spacetime.emission_time(from, h.mu),
+                from.x + dir_world * h.mu,
             )
         });
-        let p_world = match moving {
-            None => p,
-            Some(_) => event.x.as_vec3a(),
-        };
-        let wo = -dir;
+        let wo = -ray.direction;
         // Double-sided surfaces face both normals toward the viewer (a single-sided one is only
         // ever hit from the front).
         let n_raw = world.accel.geometric_normal(hit.slot);
@@ -394,70 +414,70 @@ impl<'a> Integrator<'a> {
             n = -n;
         }
         let uv = world.uv_at(hit.slot, bary);
-        let lod = texture_lod(attr, n_raw, seen.spread * h.mu as f32, n_geo.dot(wo));
+        let lod = texture_lod(attr, n_raw, width, n_geo.dot(wo));
         let point = material.at(uv, lod, &world.textures, h.time);
         if let (Some(ts), Some(extras)) = (point.normal_ts, world.extras.get(hit.slot as usize)) {
             let t = extras.tangents;
-            let tangent = t[0] * w + t[1] * u + t[2] * v;
-            n = normal_mapped(n, tangent, ts, n_geo);
+            n = normal_mapped(n, t[0] * w + t[1] * u + t[2] * v, ts, n_geo);
         }
-        let bsdf = Bsdf {
-            normal: n,
-            base: point.base,
-            metallic: point.metallic,
-            roughness: point.roughness,
-            f0: point.f0,
-            weight: point.specular_weight,
-        };
-        seen.aov.set((point.base, n.into()));
-        let base = r.reflectance(point.base);
-        let tint = if point.f0.x == point.f0.y && point.f0.y == point.f0.z {
-            r.grey(point.f0.x)
-        } else {
-            r.reflectance(point.f0)
-        };
-        let f = |l: Lobes| base * l.base + tint * l.tint + r.grey(l.grey);
-        let p_off = offset_origin(p, n_geo);
-        // A world-frame direction toward a light, in this surface's frame, with the frequency
-        // ratio ν_surface/ν_world of the light arriving from it (physics.md §5.3).
-        let to_local = |wi_world: Vec3A| match moving {
-            None => (wi_world, 1.0),
-            Some((_, piece)) => {
-                let (d, ratio) = piece
-                    .boost
-                    .world_to_observer(WorldDir::new_unchecked(wi_world.as_dvec3().normalize()));
-                (d.get().as_vec3a(), ratio)
-            }
-        };
-        // Shadow test along local direction `wi` (world `wi_world`) within world distance
-        // `tmax` (world frame) — rest-frame distances are `tmax`·ratio.
-        let blocked = |wi: Vec3A, wi_world: Vec3A, ratio: f64, tmax: f32| {
-            let own = match h.frame {
-                Frame::Static => None,
-                Frame::Moving { mover, .. } => Some(Own {
-                    mover,
-                    ray: Ray::new(p_off, wi, 0.0, (tmax as f64 * ratio) as f32),
-                }),
-            };
-            let static_origin = if own.is_some() { p_world } else { p_off };
-            spacetime.occluded(
-                event,
-                wi_world.as_dvec3(),
-                tmax as f64,
-                Ray::new(static_origin, wi_world, 0.0, tmax),
-                own,
-            )
-        };
+        Vertex {
+            frame: h.frame,
+            moving,
+            event,
+            p_off: offset_origin(p, n_geo),
+            p_world: match moving {
+                None => p,
+                Some(_) => event.x.as_vec3a(),
+            },
+            wo,
+            n,
+            n_geo,
+            bsdf: Bsdf {
+                normal: n,
+                base: point.base,
+                metallic: point.metallic,
+                roughness: point.roughness,
+                f0: point.f0,
+                weight: point.specular_weight,
+            },
+            point,
+        }
+    }
 
-        let mut radiance = r.emission(point.emission);
+    /// Whether anything blocks the light arriving at `v` along its local direction `wi`
+    /// (world direction `wi_world`, frequency ratio `ratio` = ν_surface/ν_world) within world
+    /// distance `tmax` — rest-frame distances are `tmax`·ratio.
+    fn blocked(&self, v: &Vertex, wi: Vec3A, wi_world: Vec3A, ratio: f64, tmax: f32) -> bool {
+        let own = match v.frame {
+            Frame::Static => None,
+            Frame::Moving { mover, .. } => Some(Own {
+                mover,
+                ray: Ray::new(v.p_off, wi, 0.0, (tmax as f64 * ratio) as f32),
+            }),
+        };
+        let static_origin = if own.is_some() { v.p_world } else { v.p_off };
+        self.spacetime().occluded(
+            v.event,
+            wi_world.as_dvec3(),
+            tmax as f64,
+            Ray::new(static_origin, wi_world, 0.0, tmax),
+            own,
+        )
+    }
+
+    /// Light reflected toward `v.wo` from the sun and point lights, with shadow rays; on a
+    /// moving surface each light's direction is aberrated, its flux scaled and its spectrum
+    /// shifted (physics.md §5.3).
+    fn lights<R: Radiometry>(&self, r: &R, v: &Vertex, refl: &Reflectances<R::C>) -> R::C {
+        let mut radiance = R::C::ZERO;
         for light in &self.scene.lights {
-            let Some(inc) = light.incidence(p_world.into()) else {
+            let Some(inc) = light.incidence(v.p_world.into()) else {
                 continue;
             };
             let wi_world = Vec3A::from(inc.to_light);
-            let (wi, ratio) = to_local(wi_world);
-            let cos = n.dot(wi);
-            if cos <= 0.0 || n_geo.dot(wi) <= 0.0 {
+            let (wi, ratio) = v.to_local(wi_world);
+            let cos = v.n.dot(wi);
+            if cos <= 0.0 || v.n_geo.dot(wi) <= 0.0 {
                 continue;
             }
             let tmax = if inc.distance.is_finite() {
@@ -465,88 +485,169 @@ impl<'a> Integrator<'a> {
             } else {
                 f32::INFINITY
             };
-            if !blocked(wi, wi_world, ratio, tmax) {
-                let e = match moving {
+            if !self.blocked(v, wi, wi_world, ratio, tmax) {
+                let e = match v.moving {
                     None => r.emitter(&inc.emitter),
                     Some(_) => {
                         let (rl, factor) = r.incoming(ratio, Incoming::Flux);
                         rl.emitter(&inc.emitter) * factor
                     }
                 };
-                radiance += f(bsdf.eval(wo, wi)) * e * (inc.attenuation * cos);
+                radiance += refl.eval(r, v.bsdf.eval(v.wo, wi)) * e * (inc.attenuation * cos);
             }
         }
-
-        let k = self.scene.settings.sky_samples;
-        if k == 0 {
-            return radiance;
-        }
-        // Light sampling of an environment map, for static surfaces (a moving surface sees
-        // the map aberrated; BSDF sampling alone stays unbiased there).
-        let env = match (&self.scene.sky, moving) {
-            (Sky::Map { map, rotation, .. }, None) => Some((map, *rotation)),
-            _ => None,
-        };
-        let mut sky = R::C::ZERO;
-        for j in 0..k {
-            let (u1, u2) = seen.sampler.get_2d(seen.s, Dimension::SkyLight as u32 + j);
-            // The first coordinate picks the lobe and, rescaled, the direction within it.
-            let (lobe, rest) = split_unit(u1, bsdf.specular_probability(wo));
-            if let Some(wi) = bsdf.sample(wo, lobe, Vec2::new(rest, u2))
-                && n_geo.dot(wi) > 0.0
-            {
-                let pdf = bsdf.pdf(wo, wi);
-                let mis = env.map_or(1.0, |(m, rot)| balance(pdf, m.pdf(wi.into(), rot)));
-                let weight = mis * n.dot(wi) / pdf;
-                if weight > 0.0 && weight.is_finite() {
-                    sky += f(bsdf.eval(wo, wi)) * self.sky_along(r, wi, moving, &blocked) * weight;
-                }
-            }
-            if let Some((m, rot)) = env {
-                let pair = Dimension::SkyLight as u32 + MAX_SKY_SAMPLES as u32 + j;
-                let (e1, e2) = seen.sampler.get_2d(seen.s, pair);
-                let (wi, pdf) = m.sample(Vec2::new(e1, e2), rot);
-                let wi = Vec3A::from(wi);
-                let cos = n.dot(wi);
-                if pdf > 0.0 && cos > 0.0 && n_geo.dot(wi) > 0.0 {
-                    let weight = balance(pdf, bsdf.pdf(wo, wi)) * cos / pdf;
-                    sky += f(bsdf.eval(wo, wi)) * self.sky_along(r, wi, moving, &blocked) * weight;
-                }
-            }
-        }
-        // Occlusion maps darken indirect light only (glTF 2.0 §3.9.3).
-        radiance + sky * (point.occlusion / k as f32)
+        radiance
     }
 
-    /// Sky radiance arriving along the shading point's local direction `wi`, zero if blocked:
-    /// for a moving surface the world direction it comes from and its frame change.
-    #[inline]
-    fn sky_along<R: Radiometry>(
+    /// One sample of sky light reflected toward `v.wo`: a BSDF-sampled direction (from `u`)
+    /// and, for a static surface under an environment map, a map-sampled one (from `e`),
+    /// weighted by the balance heuristic.
+    fn sky_light<R: Radiometry>(
         &self,
         r: &R,
-        wi: Vec3A,
-        moving: Option<(&crate::spacetime::Mover, &crate::spacetime::Piece)>,
-        blocked: &impl Fn(Vec3A, Vec3A, f64, f32) -> bool,
+        v: &Vertex,
+        refl: &Reflectances<R::C>,
+        u: (f32, f32),
+        e: (f32, f32),
     ) -> R::C {
-        match moving {
-            None => {
-                if blocked(wi, wi, 1.0, f32::INFINITY) {
-                    return R::C::ZERO;
-                }
-                r.emitter(&self.scene.sky.emitter(wi.into()))
+        let mut sky = R::C::ZERO;
+        let env = self.env_map(v);
+        // The first coordinate picks the lobe and, rescaled, the direction within it.
+        let (lobe, rest) = split_unit(u.0, v.bsdf.specular_probability(v.wo));
+        if let Some(wi) = v.bsdf.sample(v.wo, lobe, Vec2::new(rest, u.1))
+            && v.n_geo.dot(wi) > 0.0
+        {
+            let pdf = v.bsdf.pdf(v.wo, wi);
+            let mis = env.map_or(1.0, |(m, rot)| balance(pdf, m.pdf(wi.into(), rot)));
+            let weight = mis * v.n.dot(wi) / pdf;
+            if weight > 0.0 && weight.is_finite() {
+                sky += refl.eval(r, v.bsdf.eval(v.wo, wi)) * self.sky_along(r, v, wi) * weight;
             }
-            Some((_, piece)) => {
-                // The sky direction in the world, and ν_surface/ν_world for its light.
-                let local = ObserverDir::new_unchecked(wi.as_dvec3().normalize());
-                let (world_dir, ratio) = piece.boost.observer_to_world(local);
-                let wi_world = world_dir.get().as_vec3a();
-                if blocked(wi, wi_world, ratio, f32::INFINITY) {
-                    return R::C::ZERO;
-                }
+        }
+        if let Some(nee) = self.env_sample(r, v, refl, e) {
+            sky += nee;
+        }
+        sky
+    }
+
+    /// The environment map a vertex light-samples: the sky's map, for static surfaces (a
+    /// moving surface sees the map aberrated; BSDF sampling alone stays unbiased there).
+    fn env_map(&self, v: &Vertex) -> Option<(&'a crate::scene::sky::EnvMap, f32)> {
+        match (&self.scene.sky, v.moving) {
+            (Sky::Map { map, rotation, .. }, None) => Some((map, *rotation)),
+            _ => None,
+        }
+    }
+
+    /// Next-event estimation of the environment map at `v` from the uniform pair `e`, weighted
+    /// against BSDF sampling by the balance heuristic; `None` without a map.
+    fn env_sample<R: Radiometry>(
+        &self,
+        r: &R,
+        v: &Vertex,
+        refl: &Reflectances<R::C>,
+        e: (f32, f32),
+    ) -> Option<R::C> {
+        let (m, rot) = self.env_map(v)?;
+        let (wi, pdf) = m.sample(Vec2::new(e.0, e.1), rot);
+        let wi = Vec3A::from(wi);
+        let cos = v.n.dot(wi);
+        if !(pdf > 0.0 && cos > 0.0 && v.n_geo.dot(wi) > 0.0) {
+            return Some(R::C::ZERO);
+        }
+        let weight = balance(pdf, v.bsdf.pdf(v.wo, wi)) * cos / pdf;
+        Some(refl.eval(r, v.bsdf.eval(v.wo, wi)) * self.sky_along(r, v, wi) * weight)
+    }
+
+    /// Sky radiance arriving at `v` along its local direction `wi`, zero if blocked: for a
+    /// moving surface from the world direction it comes from, with its frame change.
+    #[inline]
+    fn sky_along<R: Radiometry>(&self, r: &R, v: &Vertex, wi: Vec3A) -> R::C {
+        let (wi_world, ratio) = v.to_world(wi);
+        if self.blocked(v, wi, wi_world, ratio, f32::INFINITY) {
+            return R::C::ZERO;
+        }
+        match v.moving {
+            None => r.emitter(&self.scene.sky.emitter(wi.into())),
+            Some(_) => {
                 let (rl, factor) = r.incoming(ratio, Incoming::Radiance);
                 rl.emitter(&self.scene.sky.emitter(wi_world.into())) * factor
             }
         }
+    }
+}
+
+/// A surface point met by a ray, in its own rest frame, ready for shading.
+pub(super) struct Vertex<'a> {
+    frame: Frame,
+    moving: Option<(&'a crate::spacetime::Mover, &'a crate::spacetime::Piece)>,
+    /// Where and when the light left (or scattered at) the point, in the world frame.
+    event: Event,
+    /// The point in its own frame, nudged off the surface for rays leaving it.
+    p_off: Vec3A,
+    /// The point in the world frame.
+    p_world: Vec3A,
+    /// Toward the previous vertex (the camera, first), in the point's frame.
+    wo: Vec3A,
+    /// Shading normal (after normal mapping) and geometric normal, both facing `wo`.
+    n: Vec3A,
+    n_geo: Vec3A,
+    bsdf: Bsdf,
+    point: SurfacePoint,
+}
+
+impl Vertex<'_> {
+    /// A world-frame direction in this point's frame, with the frequency ratio ν_surface/
+    /// ν_world of light arriving from it (physics.md §5.3).
+    #[inline]
+    fn to_local(&self, wi_world: Vec3A) -> (Vec3A, f64) {
+        match self.moving {
+            None => (wi_world, 1.0),
+            Some((_, piece)) => {
+                let world = WorldDir::new_unchecked(wi_world.as_dvec3().normalize());
+                let (d, ratio) = piece.boost.world_to_observer(world);
+                (d.get().as_vec3a(), ratio)
+            }
+        }
+    }
+
+    /// A direction in this point's frame in the world frame, with ν_surface/ν_world.
+    #[inline]
+    fn to_world(&self, wi: Vec3A) -> (Vec3A, f64) {
+        match self.moving {
+            None => (wi, 1.0),
+            Some((_, piece)) => {
+                let local = ObserverDir::new_unchecked(wi.as_dvec3().normalize());
+                let (world_dir, ratio) = piece.boost.observer_to_world(local);
+                (world_dir.get().as_vec3a(), ratio)
+            }
+        }
+    }
+}
+
+/// A shading point's two reflectance colours in the render's colour type, so that the BSDF's
+/// [`Lobes`] become a colour with two multiplies: base·w_base + F0·w_tint + w_grey.
+pub(super) struct Reflectances<C> {
+    base: C,
+    tint: C,
+}
+
+impl<C: Colour> Reflectances<C> {
+    fn new<R: Radiometry<C = C>>(r: &R, p: &SurfacePoint) -> Self {
+        let tint = if p.f0.x == p.f0.y && p.f0.y == p.f0.z {
+            r.grey(p.f0.x)
+        } else {
+            r.reflectance(p.f0)
+        };
+        Reflectances {
+            base: r.reflectance(p.base),
+            tint,
+        }
+    }
+
+    #[inline]
+    fn eval<R: Radiometry<C = C>>(&self, r: &R, l: Lobes) -> C {
+        self.base * l.base + self.tint * l.tint + r.grey(l.grey)
     }
 }
 

@@ -10,7 +10,7 @@ mod stars;
 
 use crate::error::{Error, Result};
 use crate::scene::Scene;
-pub use film::Film;
+pub use film::{Film, NO_OBJECT, NO_SURFACE};
 use film::{BYTES_PER_PIXEL, PixelSum};
 pub use integrator::{CameraMap, Integrator};
 use rayon::prelude::*;

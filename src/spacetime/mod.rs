@@ -307,12 +307,16 @@ impl Spacetime<'_> {
         }
     }
 
+}
+
+impl<'a> Spacetime<'a> {
     /// The piece of mover `mover` a hit lies on.
-    pub fn piece(&self, frame: Frame) -> Option<(&Mover, &Piece)> {
+    pub fn piece(&self, frame: Frame) -> Option<(&'a Mover, &'a Piece)> {
+        let movers: &'a [Mover] = self.movers;
         match frame {
             Frame::Static => None,
             Frame::Moving { mover, piece } => {
-                let m = &self.movers[mover as usize];
+                let m = &movers[mover as usize];
                 Some((m, &m.line.pieces[piece as usize]))
             }
         }
