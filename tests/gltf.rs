@@ -118,7 +118,11 @@ fn checker_ground(
     for (x, y, p) in img.enumerate_pixels_mut() {
         let white = (x + y) % 2 == 0;
         let a = if alpha && !white { 0 } else { 255 };
-        *p = image::Rgba(if white { [255, 255, 255, a] } else { [0, 0, 0, a] });
+        *p = image::Rgba(if white {
+            [255, 255, 255, a]
+        } else {
+            [0, 0, 0, a]
+        });
     }
     img.save(dir.join("checker.png")).unwrap();
     let mut b = Vec::new();
@@ -127,7 +131,9 @@ fn checker_ground(
         0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, // normals
         0.0, 0.0, 100.0, 0.0, 100.0, 100.0, 0.0, 100.0, // uvs
     ];
-    floats.iter().for_each(|x| b.extend_from_slice(&x.to_le_bytes()));
+    floats
+        .iter()
+        .for_each(|x| b.extend_from_slice(&x.to_le_bytes()));
     for i in [0u16, 3, 2, 0, 2, 1] {
         b.extend_from_slice(&i.to_le_bytes());
     }
@@ -207,7 +213,10 @@ fn mipmaps_keep_distant_textures_from_aliasing() {
     let (m_mip, sd_mip) = stats(&mipmapped, far.clone());
     let (m_l0, sd_l0) = stats(&level0, far);
     assert!(m_mip > 0.0 && m_l0 > 0.0);
-    assert!(sd_l0 > 4.0 * sd_mip, "far: σ {sd_l0} at level 0, {sd_mip} mipmapped");
+    assert!(
+        sd_l0 > 4.0 * sd_mip,
+        "far: σ {sd_l0} at level 0, {sd_mip} mipmapped"
+    );
     // The mean is the squares' mean albedo (one half) times the sun's cosine-weighted light.
     assert!((m_mip / 0.5 - 1.0).abs() < 0.15, "far mean {m_mip}");
     let near = 110..120;
@@ -249,7 +258,11 @@ fn alpha_modes_and_back_face_culling() {
         ));
         let f = common::render(&s);
         let n = f.depth.len() as f64;
-        let empty = f.depth.iter().filter(|&&d| d == terrell::render::NO_SURFACE).count() as f64;
+        let empty = f
+            .depth
+            .iter()
+            .filter(|&&d| d == terrell::render::NO_SURFACE)
+            .count() as f64;
         let luma = f.color.iter().map(|c| c.y as f64).sum::<f64>() / n;
         (empty / n, luma)
     };
@@ -257,8 +270,14 @@ fn alpha_modes_and_back_face_culling() {
     let (mask_empty, _) = look(r#", "alphaMode": "MASK""#, true, 1.0, false);
     let (_, blend) = look(r#", "alphaMode": "BLEND""#, false, 0.3, false);
     assert_eq!(opaque_empty, 0.0);
-    assert!((mask_empty - 0.5).abs() < 0.15, "mask leaves {mask_empty} empty");
-    assert!((blend / opaque - 0.3).abs() < 0.05, "blend {blend} vs opaque {opaque}");
+    assert!(
+        (mask_empty - 0.5).abs() < 0.15,
+        "mask leaves {mask_empty} empty"
+    );
+    assert!(
+        (blend / opaque - 0.3).abs() < 0.05,
+        "blend {blend} vs opaque {opaque}"
+    );
     let (culled, _) = look(r#", "doubleSided": false"#, false, 1.0, true);
     let (double, _) = look(r#", "doubleSided": true"#, false, 1.0, true);
     assert_eq!(culled, 1.0);

@@ -387,11 +387,16 @@ fn required_extensions_terrell_lacks_are_named_and_optional_ones_warned_about() 
     let with = |used: &str, required: &str| {
         json.replacen(
             r#"{ "asset""#,
-            &format!(r#"{{ "extensionsUsed": [{used}], "extensionsRequired": [{required}], "asset""#),
+            &format!(
+                r#"{{ "extensionsUsed": [{used}], "extensionsRequired": [{required}], "asset""#
+            ),
             1,
         )
     };
-    let draco = with(r#""KHR_draco_mesh_compression""#, r#""KHR_draco_mesh_compression""#);
+    let draco = with(
+        r#""KHR_draco_mesh_compression""#,
+        r#""KHR_draco_mesh_compression""#,
+    );
     expect_error(
         load_model("draco.glb", &glb(&draco, &good_bin())),
         &["KHR_draco_mesh_compression", "does not implement"],

@@ -48,6 +48,10 @@ pub fn write_exr(film: &Film, metadata: &[(String, String)], path: &Path) -> Res
         channel("N.X", pick(&film.normal, 0)),
         channel("N.Y", pick(&film.normal, 1)),
         channel("N.Z", pick(&film.normal, 2)),
+        // The variance of each colour channel's estimate (the error estimate).
+        channel("variance.R", pick(&film.variance, 0)),
+        channel("variance.G", pick(&film.variance, 1)),
+        channel("variance.B", pick(&film.variance, 2)),
     ]));
     let mut attributes = LayerAttributes::named("terrell");
     for (key, value) in metadata {

@@ -101,7 +101,7 @@ impl Bsdf {
     }
 
     /// The probability of sampling the specular lobes: their Fresnel weight at the viewing
-    /// angle against the base's, kept in [0.1, 0.9] unless there is no base at all.
+    /// angle against the base's, kept in [0.1, 0.9] unless one of them is absent.
     pub fn specular_probability(&self, wo: Vec3A) -> f32 {
         let w5 = schlick_weight(self.normal.dot(wo).max(0.0));
         let lum = crate::color::luminance;
@@ -112,6 +112,8 @@ impl Bsdf {
         let diffuse = (1.0 - m) * lum(self.base) * (1.0 - self.weight * f0_max);
         if diffuse <= 0.0 {
             1.0
+        } else if spec <= 0.0 {
+            0.0
         } else {
             (spec / (spec + diffuse)).clamp(0.1, 0.9)
         }

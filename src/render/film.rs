@@ -24,6 +24,9 @@ pub struct Film {
     /// Normalised mean shading normal of the surfaces hit, in each surface's own rest frame
     /// (the world frame for static geometry; 0 for sky).
     pub normal: Vec<Vec3>,
+    /// The variance of `color` as an estimate: the samples' variance over their number
+    /// (0 for a single sample).
+    pub variance: Vec<Vec3>,
 }
 
 /// The object id of a pixel that saw only sky.
@@ -34,12 +37,14 @@ pub const NO_OBJECT: u32 = u32::MAX;
 pub const NO_SURFACE: f32 = f32::MAX;
 
 /// Bytes of memory a film (and its 8-bit copy) needs per pixel, for up-front limits.
-pub const BYTES_PER_PIXEL: u64 = (3 + 1 + 1 + 3 + 1 + 3 + 3) * 4 + 4;
+pub const BYTES_PER_PIXEL: u64 = (3 + 1 + 1 + 3 + 1 + 3 + 3 + 3) * 4 + 4;
 
 /// Everything one pixel accumulates over its samples.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PixelSum {
     pub color: Vec3,
+    /// Sum of the squared sample colours (for the variance).
+    pub color2: Vec3,
     pub depth: f64,
     pub hits: u32,
     pub doppler: f64,
@@ -65,6 +70,7 @@ impl Film {
             object: vec![NO_OBJECT; n],
             albedo: vec![Vec3::ZERO; n],
             normal: vec![Vec3::ZERO; n],
+            variance: vec![Vec3::ZERO; n],
         }
     }
 
@@ -85,6 +91,7 @@ pub struct Band<'a> {
     pub object: &'a mut [u32],
     pub albedo: &'a mut [Vec3],
     pub normal: &'a mut [Vec3],
+    pub variance: &'a mut [Vec3],
 }
 
 impl Band<'_> {
@@ -109,6 +116,7 @@ impl Band<'_> {
         self.object[i] = sum.object.unwrap_or(NO_OBJECT);
         self.albedo[i] = sum.albedo * inv_samples as f32;
         self.normal[i] = sum.normal.normalize_or_zero();
+        self.variance[i] = variance_of_mean(sum.color, sum.color2, samples);
     }
 }
 
@@ -124,9 +132,16 @@ impl Film {
             .zip(self.object.chunks_mut(stride))
             .zip(self.albedo.chunks_mut(stride))
             .zip(self.normal.chunks_mut(stride))
+            .zip(self.variance.chunks_mut(stride))
             .enumerate()
             .map(
-                |(k, ((((((color, depth), doppler), direction), object), albedo), normal))| Band {
+                |(
+                    k,
+                    (
+                        ((((((color, depth), doppler), direction), object), albedo), normal),
+                        variance,
+                    ),
+                )| Band {
                     first_row: k as u32 * rows,
                     color,
                     depth,
@@ -135,8 +150,23 @@ impl Film {
                     object,
                     albedo,
                     normal,
+                    variance,
                 },
             )
             .collect()
     }
+}
+
+/// The variance of the mean of `n` samples with sum `sum` and sum of squares `sum2`:
+/// (Σx² − (Σx)²/n) / (n (n − 1)), in f64 (the difference cancels), 0 for n ≤ 1.
+pub fn variance_of_mean(sum: Vec3, sum2: Vec3, n: u32) -> Vec3 {
+    if n <= 1 {
+        return Vec3::ZERO;
+    }
+    let n = n as f64;
+    let (s, s2) = (sum.as_dvec3(), sum2.as_dvec3());
+    ((s2 - s * s / n) / (n * (n - 1.0)))
+        .max(glam::DVec3::ZERO)
+        .as_vec3()
+        .min(Vec3::splat(f32::MAX))
 }

@@ -10,12 +10,12 @@
 use super::bsdf::{Bsdf, Lobes};
 use super::film::{NO_OBJECT, PixelSum};
 use super::radiometry::{Colour, Incoming, Radiometry, Rgb, Spectral};
-use crate::scene::material::SurfacePoint;
 use super::sampler::{Dimension, PixelSampler};
 use crate::geometry::TriangleAttributes;
 use crate::relativity::{Boost, Event, ObserverDir, WorldDir, radiance};
 use crate::sampling::balance;
 use crate::scene::limits::MAX_SKY_SAMPLES;
+use crate::scene::material::SurfacePoint;
 use crate::scene::sky::Sky;
 use crate::scene::{DopplerModel, HeadlightModel, Scene, Shading};
 use crate::spacetime::{Frame, Own, Spacetime, SpacetimeHit, Tlas, offset_origin};
@@ -95,6 +95,8 @@ pub struct Integrator<'a> {
     /// The angle one pixel spans at the image centre (radians), for texture filtering.
     pixel_angle: f64,
 }
+
+mod path;
 
 impl<'a> Integrator<'a> {
     pub fn new(scene: &'a Scene) -> Self {
@@ -272,8 +274,8 @@ impl<'a> Integrator<'a> {
             s,
             aov: std::cell::Cell::new((Vec3::ZERO, Vec3::ZERO)),
         };
-        if self.scene.settings.shading == Shading::Direct {
-            sum.color += match self.transfer {
+        if self.scene.settings.shading != Shading::None {
+            let c = match self.transfer {
                 Transfer::Unchanged => self.radiance(&self.rgb, &seen),
                 Transfer::Bolometric => {
                     self.radiance(&self.rgb, &seen) * radiance::bolometric_factor(doppler) as f32
@@ -296,6 +298,13 @@ impl<'a> Integrator<'a> {
                     (rgb * factor as f32).clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
                 }
             };
+            // The optional firefly clamp scales the whole sample down, keeping its hue.
+            let c = match self.scene.settings.clamp {
+                Some(max) if c.max_element() > max => c * (max / c.max_element()),
+                _ => c,
+            };
+            sum.color += c;
+            sum.color2 += c * c;
         }
         sum.doppler += doppler;
         sum.direction += dir_world.as_vec3();
@@ -348,6 +357,7 @@ impl<'a> Integrator<'a> {
     fn radiance<R: Radiometry>(&self, r: &R, seen: &Seen) -> R::C {
         match &seen.hit {
             None => r.emitter(&self.scene.sky.emitter(seen.dir_world.as_vec3())),
+            Some(h) if self.scene.settings.shading == Shading::Path => self.path(r, seen, h),
             Some(h) => self.shade(r, seen, h),
         }
     }

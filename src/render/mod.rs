@@ -10,8 +10,8 @@ mod stars;
 
 use crate::error::{Error, Result};
 use crate::scene::Scene;
-pub use film::{Film, NO_OBJECT, NO_SURFACE};
 use film::{BYTES_PER_PIXEL, PixelSum};
+pub use film::{Film, NO_OBJECT, NO_SURFACE};
 pub use integrator::{CameraMap, Integrator};
 use rayon::prelude::*;
 use sampler::PixelSampler;
@@ -65,6 +65,7 @@ pub fn render_with(
     let spp = scene.settings.spp;
     let seed = scene.settings.seed;
     let inv_spp = 1.0 / spp as f64;
+    let filter = scene.settings.filter;
     let width = cam.width;
     let mut bands = film.bands(BAND_ROWS);
     let total = bands.len();
@@ -80,6 +81,7 @@ pub fn render_with(
                     let mut sum = PixelSum::default();
                     for s in 0..spp {
                         let (jx, jy) = sampler.pixel(s);
+                        let (jx, jy) = (filter.position(jx), filter.position(jy));
                         let dir = rays.direction(x as f64 + jx, y as f64 + jy);
                         integrator.sample(dir, &sampler, s, &mut sum);
                     }
@@ -90,7 +92,7 @@ pub fn render_with(
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
     });
     drop(bands);
-    if !scene.stars.is_empty() && scene.settings.shading == crate::scene::Shading::Direct {
+    if !scene.stars.is_empty() && scene.settings.shading != crate::scene::Shading::None {
         stars::splat(scene, integrator, film);
     }
 }

@@ -15,18 +15,26 @@ pub trait Colour:
     Copy + Add<Output = Self> + AddAssign + Mul<Output = Self> + Mul<f32, Output = Self>
 {
     const ZERO: Self;
+    /// The largest component (Russian roulette's survival probability).
+    fn max_value(&self) -> f32;
 }
 
 impl Colour for Vec3 {
     const ZERO: Self = Vec3::ZERO;
+    fn max_value(&self) -> f32 {
+        self.max_element()
+    }
 }
 
 impl Colour for Sampled {
     const ZERO: Self = Sampled::ZERO;
+    fn max_value(&self) -> f32 {
+        self.largest()
+    }
 }
 
 /// Turns the scene's RGB descriptions into the render's colour type.
-pub trait Radiometry {
+pub trait Radiometry: Clone {
     type C: Colour;
     /// A reflectance (albedo) given in linear sRGB.
     fn reflectance(&self, rgb: Vec3) -> Self::C;
@@ -75,6 +83,7 @@ impl Incoming {
 
 /// Linear RGB: every conversion is the identity. `headlight` says whether brightness changes
 /// between frames are shown (bolometrically), which matters only for moving surfaces.
+#[derive(Clone)]
 pub struct Rgb {
     pub headlight: bool,
 }
@@ -118,6 +127,7 @@ impl Radiometry for Rgb {
 /// but D⁵ times it (1e16) it can. Radiance is linear in the emitters, so this equals scaling
 /// the result. `headlight` says whether brightness changes between frames are applied (for
 /// light reaching moving surfaces, see [`Radiometry::incoming`]).
+#[derive(Clone)]
 pub struct Spectral {
     source: Wavelengths,
     /// The sRGB white W(λ) at those wavelengths, times `scale`, shared by every RGB emitter.

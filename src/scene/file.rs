@@ -183,8 +183,16 @@ pub struct RenderFile {
     pub exposure: Option<Spanned<ExposureFile>>,
     /// The PNG's tone curve: `"clip"` (default), `"reinhard"` or `"false-colour"`.
     pub tone_map: Option<crate::output::tonemap::ToneMap>,
-    /// `"direct"` (default) or `"none"` (primary visibility only: depth, D, directions).
+    /// `"direct"` (default), `"path"` (path-traced global illumination) or `"none"`
+    /// (primary visibility only: depth, D, directions).
     pub shading: Option<Shading>,
+    /// Longest path (surface interactions) with `shading = "path"` (default 8).
+    pub max_bounces: Option<Spanned<u64>>,
+    /// Firefly clamp: each sample's radiance is scaled down to this maximum component
+    /// (off by default: it biases the image).
+    pub clamp: Option<Spanned<Num>>,
+    /// Pixel reconstruction filter: `"box"` (default), `"gaussian"` or `"blackman-harris"`.
+    pub filter: Option<crate::render::sampler::PixelFilter>,
     /// Sky-light samples per camera sample (default 1; 0 turns sky lighting off).
     pub sky_samples: Option<Spanned<u64>>,
     /// Camera-frame wavelengths per sample on the spectral (Doppler) path (default 32, 8..64).
@@ -204,6 +212,8 @@ pub enum ExposureFile {
 pub enum Shading {
     #[default]
     Direct,
+    /// Path tracing: multiple bounces with next-event estimation and MIS.
+    Path,
     None,
 }
 

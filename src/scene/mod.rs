@@ -25,6 +25,8 @@ pub mod limits {
     pub const MAX_SPP: u64 = crate::render::sampler::MAX_SAMPLES as u64;
     /// Sky-light directions per camera sample (each uses one 2-D sampler dimension).
     pub const MAX_SKY_SAMPLES: u64 = 63;
+    /// Longest path with path tracing.
+    pub const MAX_BOUNCES: u64 = 64;
     /// Frames of a journey.
     pub const MAX_FRAMES: u64 = 100_000;
     /// Wavelengths per spectral sample (physics.md §3.6: 32 give p95 ΔE2000 ≈ 0.2).
@@ -88,6 +90,12 @@ pub struct RenderSettings {
     pub shading: Shading,
     /// Sky-light samples per camera sample.
     pub sky_samples: u32,
+    /// Longest path with path tracing.
+    pub max_bounces: u32,
+    /// Firefly clamp on each sample's radiance (maximum component), if asked for.
+    pub clamp: Option<f32>,
+    /// How samples are spread over (and weighted within) a pixel.
+    pub filter: crate::render::sampler::PixelFilter,
     /// Camera-frame wavelengths per sample on the spectral path.
     pub wavelengths: u32,
     /// Generate and aberrate camera rays in f32 instead of f64 (an emulation for the study).

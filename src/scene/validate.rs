@@ -546,6 +546,13 @@ impl Validator<'_> {
                 tone_map: r.tone_map.unwrap_or_default(),
             },
             shading: r.shading.unwrap_or_default(),
+            max_bounces: self.count(&r.max_bounces, 8, 1..MAX_BOUNCES + 1, "render.max_bounces")?
+                as u32,
+            clamp: match &r.clamp {
+                None => None,
+                Some(c) => Some(self.positive_at(c, "render.clamp")?),
+            },
+            filter: r.filter.unwrap_or_default(),
             sky_samples: self.count(
                 &r.sky_samples,
                 1,
@@ -775,9 +782,17 @@ impl Validator<'_> {
             albedo,
             roughness,
             metallic: unit(&m.metallic, defaults.metallic, "metallic")?,
-            specular: Specular {
-                f0: unit(&m.specular, defaults.specular.f0, "specular")?,
-                ..Specular::default()
+            // `specular = 0` removes the dielectric layer altogether: a pure Lambertian.
+            specular: match unit(&m.specular, defaults.specular.f0, "specular")? {
+                0.0 => Specular {
+                    f0: 0.0,
+                    weight: 0.0,
+                    ..Specular::default()
+                },
+                f0 => Specular {
+                    f0,
+                    ..Specular::default()
+                },
             },
             emission: match &m.emission {
                 None => Vec3::ZERO,

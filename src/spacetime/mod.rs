@@ -306,7 +306,6 @@ impl Spacetime<'_> {
             from.t
         }
     }
-
 }
 
 impl<'a> Spacetime<'a> {

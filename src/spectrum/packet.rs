@@ -115,6 +115,16 @@ impl Sampled {
     }
 }
 
+impl Sampled {
+    /// The largest value of the packet.
+    pub fn largest(&self) -> f32 {
+        self.v[..self.n as usize]
+            .iter()
+            .copied()
+            .fold(f32::MIN, f32::max)
+    }
+}
+
 impl Add for Sampled {
     type Output = Sampled;
     #[inline]

@@ -63,9 +63,23 @@ fn white_exact(lambda_nm: f64) -> f64 {
 pub struct Reflectance([f32; 3]);
 
 impl Reflectance {
-    /// The Jakob–Hanika spectrum of linear sRGB `rgb` (clamped to [0, 1]).
+    /// The Jakob–Hanika spectrum of linear sRGB `rgb` (clamped to [0, 1]). A grey (r = g = b)
+    /// is the flat spectrum of its value, exactly: the table's trilinear interpolation of
+    /// coefficients would otherwise bend it (white dipped to 0.962 at 600 nm), and a white
+    /// furnace must stay white.
     pub fn from_rgb(rgb: Vec3) -> Self {
-        Reflectance(table().fetch(rgb.clamp(Vec3::ZERO, Vec3::ONE).to_array()))
+        let rgb = rgb.clamp(Vec3::ZERO, Vec3::ONE);
+        if rgb.x == rgb.y && rgb.y == rgb.z {
+            // S(λ) = ½ + x / (2√(1 + x²)) = v for the constant polynomial x = (2v − 1)/(2√(v(1 − v))).
+            let v = rgb.x;
+            let x = match v {
+                0.0 => -1e9,
+                1.0 => 1e9,
+                v => (2.0 * v - 1.0) / (2.0 * (v * (1.0 - v)).sqrt()),
+            };
+            return Reflectance([0.0, 0.0, x]);
+        }
+        Reflectance(table().fetch(rgb.to_array()))
     }
     /// S(λ) for any wavelength in nm (constant beyond the fitted 360–830 nm).
     #[inline]
@@ -151,6 +165,16 @@ mod tests {
     use super::*;
     use crate::spectrum::blackbody::xyz_of;
     use crate::spectrum::xyz_to_linear_srgb;
+
+    #[test]
+    fn greys_are_flat_spectra() {
+        for v in [0.0f32, 0.18, 0.5, 0.8, 1.0] {
+            let r = Reflectance::from_rgb(Vec3::splat(v));
+            for l in [300.0, 400.0, 550.0, 600.0, 700.0, 900.0] {
+                assert!((r.eval(l) - v).abs() < 1e-6, "{v} at {l}: {}", r.eval(l));
+            }
+        }
+    }
 
     #[test]
     fn embedded_table_is_what_the_optimiser_makes() {
