@@ -190,9 +190,50 @@ pub struct RenderArgs {
     /// Switch aberration off: the classical image, whatever the speed.
     #[arg(long)]
     pub no_aberration: bool,
+    /// How surfaces are lit: direct (sun, lights, sky; default), path (global illumination)
+    /// or none (primary visibility only).
+    #[arg(long, value_enum)]
+    pub shading: Option<terrell::scene::Shading>,
+    /// Longest path with --shading path.
+    #[arg(long, value_name = "N")]
+    pub max_bounces: Option<u32>,
+    #[command(flatten)]
+    pub progressive: ProgressiveArgs,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
+}
+
+/// Progressive rendering: any of these renders in passes, so that a still can stop on time,
+/// be checkpointed and resumed, or spend its samples where the error is.
+#[derive(Debug, Args, Default)]
+pub struct ProgressiveArgs {
+    /// Stop after the pass that ends past this many seconds; the image so far is written.
+    #[arg(long, value_name = "SECONDS")]
+    pub time_limit: Option<f64>,
+    /// Keep the accumulated samples in this OpenEXR checkpoint (default OUT.checkpoint.exr)
+    /// and resume from it if it exists: a killed render continues where it stopped, and the
+    /// result is bit-identical to an uninterrupted one.
+    #[arg(long, value_name = "PATH", num_args = 0..=1)]
+    #[allow(clippy::option_option)]
+    pub checkpoint: Option<Option<PathBuf>>,
+    /// Seconds between checkpoints (0: after every pass).
+    #[arg(long, value_name = "SECONDS", default_value_t = 30.0)]
+    pub checkpoint_every: f64,
+    /// Adaptive sampling: stop sampling a pixel once the standard error of its mean is below
+    /// this fraction of its value (e.g. 0.01), after at least 16 samples.
+    #[arg(long, value_name = "ERROR")]
+    pub adaptive: Option<f32>,
+    /// Samples added to each pixel per pass.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub pass_spp: u32,
+}
+
+impl ProgressiveArgs {
+    /// Whether any option asks for progressive rendering.
+    pub fn wanted(&self) -> bool {
+        self.time_limit.is_some() || self.checkpoint.is_some() || self.adaptive.is_some()
+    }
 }
 
 /// Image size and samples, replacing the scene's.

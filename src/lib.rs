@@ -94,6 +94,11 @@ impl Scene {
             ),
             ("effects.doppler", e.doppler.to_string()),
             ("wavelengths", self.settings.wavelengths.to_string()),
+            ("shading", format!("{:?}", self.settings.shading)),
+            ("sky_samples", self.settings.sky_samples.to_string()),
+            ("max_bounces", self.settings.max_bounces.to_string()),
+            ("filter", format!("{:?}", self.settings.filter)),
+            ("clamp", format!("{:?}", self.settings.clamp)),
             ("effects.light_travel_time", e.light_travel_time.to_string()),
             (
                 "colour",

@@ -59,6 +59,8 @@ fn overrides(args: &RenderArgs) -> Overrides {
         direction: args.direction.map(glam::DVec3::from),
         aberration: args.no_aberration.then_some(false),
         time: args.time,
+        shading: args.shading,
+        max_bounces: args.max_bounces,
         ..args.look.overrides()
     }
 }
@@ -87,25 +89,35 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         }
         let loaded = start.elapsed();
         let bar = progress_bar(args.quiet);
-        let film = terrell::render(&scene, &|done, total| {
+        let show = |done: usize, total: usize| {
             bar.set_length(total as u64);
             bar.set_position(done as u64);
             if bar.is_hidden() && !args.quiet && bar.elapsed() > Duration::from_secs(1) {
                 bar.set_draw_target(ProgressDrawTarget::stderr());
             }
-        })?;
-        bar.finish_and_clear();
-        let rendered = start.elapsed() - loaded;
+        };
         let stem = args
             .output
             .clone()
             .unwrap_or_else(|| PathBuf::from("renders").join(&scene.name));
+        let (film, samples, note) = if args.progressive.wanted() {
+            progressive(&scene, &args.progressive, &stem, &|d, t| show(d as usize, t as usize))?
+        } else {
+            let film = terrell::render(&scene, &show)?;
+            let n = film.width as u64 * film.height as u64 * scene.settings.spp as u64;
+            (film, n, String::new())
+        };
+        bar.finish_and_clear();
+        let rendered = start.elapsed() - loaded;
         let (png, exr) = output_paths(&stem);
         output::write_png(&film, &scene.settings.display, &png)?;
-        output::write_exr(&film, &scene.metadata(), &exr)?;
-        let rays = film.width as f64 * film.height as f64 * scene.settings.spp as f64;
+        let mut metadata = scene.metadata();
+        metadata.push(("samples_taken".into(), samples.to_string()));
+        metadata.push(("render_seconds".into(), format!("{:.3}", rendered.as_secs_f64())));
+        output::write_exr(&film, &metadata, &exr)?;
+        let rays = samples as f64;
         eprintln!(
-            "{} and {}: {}×{}, {} spp, β = {:.6}, {} triangles{}; scene {:.2} s, render {:.2} s ({:.2} M camera rays/s)",
+            "{} and {}: {}×{}, {} spp{note}, β = {:.6}, {} triangles{}; scene {:.2} s, render {:.2} s ({:.2} M camera rays/s)",
             png.display(),
             exr.display(),
             film.width,
@@ -123,6 +135,113 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         );
         Ok(())
     })
+}
+
+/// A progressive render of `scene`: resumed from its checkpoint if there is one, checkpointed
+/// as it goes, stopped by the time limit or the error target. Returns the film, the samples
+/// taken by this run, and a note for the summary line.
+fn progressive(
+    scene: &Scene,
+    args: &cli::ProgressiveArgs,
+    stem: &std::path::Path,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<(terrell::Film, u64, String), Error> {
+    use terrell::output::checkpoint;
+    use terrell::render::progressive::{self, Accumulation, Ended, Schedule};
+    let bad = |option, message: String| Error::Option { option, message };
+    if args.pass_spp == 0 {
+        return Err(bad("--pass-spp", "must be at least 1".into()));
+    }
+    if let Some(e) = args.adaptive
+        && !(e > 0.0 && e.is_finite())
+    {
+        return Err(bad(
+            "--adaptive",
+            format!("must be a positive fraction, found {e}"),
+        ));
+    }
+    let time_limit = match args.time_limit {
+        Some(t) if !(t >= 0.0 && t.is_finite()) => {
+            return Err(bad(
+                "--time-limit",
+                format!("must be a number of seconds, found {t}"),
+            ));
+        }
+        t => t.map(Duration::from_secs_f64),
+    };
+    if !(args.checkpoint_every >= 0.0 && args.checkpoint_every.is_finite()) {
+        return Err(bad(
+            "--checkpoint-every",
+            "must be a number of seconds".into(),
+        ));
+    }
+    let path = args.checkpoint.as_ref().map(|p| match p {
+        Some(p) => p.clone(),
+        None => {
+            let mut s = stem.as_os_str().to_owned();
+            s.push(".checkpoint.exr");
+            PathBuf::from(s)
+        }
+    });
+    // Everything that fixes the samples' values, but not how many are wanted.
+    let fingerprint: String = scene
+        .metadata()
+        .iter()
+        .filter(|(k, _)| k != "spp")
+        .map(|(k, v)| format!("{k}={v};"))
+        .collect();
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let mut acc = match &path {
+        Some(p) if p.exists() => {
+            let acc = checkpoint::read(p, &fingerprint)?;
+            eprintln!(
+                "resuming from {} ({} of {} samples per pixel)",
+                p.display(),
+                acc.min_samples(),
+                scene.settings.spp
+            );
+            acc
+        }
+        _ => Accumulation::new(w, h),
+    };
+    let before = acc.total_samples();
+    let schedule = Schedule {
+        spp: scene.settings.spp,
+        pass: args.pass_spp,
+        time_limit,
+        target_error: args.adaptive,
+        min_spp: 16.min(scene.settings.spp),
+    };
+    let every = Duration::from_secs_f64(args.checkpoint_every);
+    let mut last = Instant::now();
+    let mut save = |acc: &Accumulation| -> terrell::Result<()> {
+        if let Some(p) = &path
+            && last.elapsed() >= every
+        {
+            checkpoint::write(acc, &fingerprint, p)?;
+            last = Instant::now();
+        }
+        Ok(())
+    };
+    let integrator = terrell::render::Integrator::new(scene);
+    let ended = progressive::render(&integrator, &mut acc, &schedule, &mut save, progress)?;
+    if let Some(p) = &path {
+        checkpoint::write(&acc, &fingerprint, p)?;
+    }
+    let mut film = acc.film();
+    terrell::render::finish(&integrator, &mut film);
+    let note = match ended {
+        Ended::TimeLimit => format!(
+            " (time limit: {} reached by every pixel)",
+            acc.min_samples()
+        ),
+        Ended::Complete if args.adaptive.is_some() => format!(
+            " (adaptive: {:.1} on average)",
+            acc.total_samples() as f64 / (w as f64 * h as f64)
+        ),
+        Ended::Complete => String::new(),
+    };
+    Ok((film, acc.total_samples() - before, note))
 }
 
 fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {

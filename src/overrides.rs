@@ -34,6 +34,8 @@ pub struct Overrides {
     pub doppler_model: Option<crate::scene::DopplerModel>,
     /// World time of the camera event, s (where moving objects are seen).
     pub time: Option<f64>,
+    pub shading: Option<crate::scene::Shading>,
+    pub max_bounces: Option<u32>,
 }
 
 fn bad(option: &'static str, message: impl Into<String>) -> Error {
@@ -92,6 +94,19 @@ impl Overrides {
         }
         if let Some(e) = self.exposure {
             scene.settings.display.exposure = e;
+        }
+        if let Some(shading) = self.shading {
+            scene.settings.shading = shading;
+        }
+        if let Some(b) = self.max_bounces {
+            use crate::scene::limits::MAX_BOUNCES;
+            if b == 0 || b as u64 > MAX_BOUNCES {
+                return Err(bad(
+                    "--max-bounces",
+                    format!("must be between 1 and {MAX_BOUNCES}, found {b}"),
+                ));
+            }
+            scene.settings.max_bounces = b;
         }
         if let Some(t) = self.tone_map {
             scene.settings.display.tone_map = t;

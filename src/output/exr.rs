@@ -52,6 +52,7 @@ pub fn write_exr(film: &Film, metadata: &[(String, String)], path: &Path) -> Res
         channel("variance.R", pick(&film.variance, 0)),
         channel("variance.G", pick(&film.variance, 1)),
         channel("variance.B", pick(&film.variance, 2)),
+        channel("spp", film.samples.iter().map(|&n| n as f32).collect()),
     ]));
     let mut attributes = LayerAttributes::named("terrell");
     for (key, value) in metadata {

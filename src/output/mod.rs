@@ -2,6 +2,7 @@
 //! file beside its destination and renamed into place, so a crash or a full disk never leaves
 //! a half-written image behind.
 
+pub mod checkpoint;
 mod exr;
 mod png;
 pub mod tonemap;

@@ -27,6 +27,8 @@ pub struct Film {
     /// The variance of `color` as an estimate: the samples' variance over their number
     /// (0 for a single sample).
     pub variance: Vec<Vec3>,
+    /// Samples taken in each pixel (all equal unless sampling was adaptive).
+    pub samples: Vec<u32>,
 }
 
 /// The object id of a pixel that saw only sky.
@@ -37,7 +39,7 @@ pub const NO_OBJECT: u32 = u32::MAX;
 pub const NO_SURFACE: f32 = f32::MAX;
 
 /// Bytes of memory a film (and its 8-bit copy) needs per pixel, for up-front limits.
-pub const BYTES_PER_PIXEL: u64 = (3 + 1 + 1 + 3 + 1 + 3 + 3 + 3) * 4 + 4;
+pub const BYTES_PER_PIXEL: u64 = (3 + 1 + 1 + 3 + 1 + 3 + 3 + 3 + 1) * 4 + 4;
 
 /// Everything one pixel accumulates over its samples.
 #[derive(Clone, Copy, Debug, Default)]
@@ -71,6 +73,7 @@ impl Film {
             albedo: vec![Vec3::ZERO; n],
             normal: vec![Vec3::ZERO; n],
             variance: vec![Vec3::ZERO; n],
+            samples: vec![0; n],
         }
     }
 
@@ -92,6 +95,7 @@ pub struct Band<'a> {
     pub albedo: &'a mut [Vec3],
     pub normal: &'a mut [Vec3],
     pub variance: &'a mut [Vec3],
+    pub samples: &'a mut [u32],
 }
 
 impl Band<'_> {
@@ -117,6 +121,7 @@ impl Band<'_> {
         self.albedo[i] = sum.albedo * inv_samples as f32;
         self.normal[i] = sum.normal.normalize_or_zero();
         self.variance[i] = variance_of_mean(sum.color, sum.color2, samples);
+        self.samples[i] = samples;
     }
 }
 
@@ -124,36 +129,44 @@ impl Film {
     /// Splits the film into bands of `rows` rows each (the last may be shorter).
     pub fn bands(&mut self, rows: u32) -> Vec<Band<'_>> {
         let stride = rows as usize * self.width as usize;
-        self.color
-            .chunks_mut(stride)
-            .zip(self.depth.chunks_mut(stride))
-            .zip(self.doppler.chunks_mut(stride))
-            .zip(self.direction.chunks_mut(stride))
-            .zip(self.object.chunks_mut(stride))
-            .zip(self.albedo.chunks_mut(stride))
-            .zip(self.normal.chunks_mut(stride))
-            .zip(self.variance.chunks_mut(stride))
-            .enumerate()
-            .map(
-                |(
-                    k,
-                    (
-                        ((((((color, depth), doppler), direction), object), albedo), normal),
-                        variance,
-                    ),
-                )| Band {
-                    first_row: k as u32 * rows,
-                    color,
-                    depth,
-                    doppler,
-                    direction,
-                    object,
-                    albedo,
-                    normal,
-                    variance,
-                },
-            )
-            .collect()
+        let mut color = self.color.chunks_mut(stride);
+        let mut depth = self.depth.chunks_mut(stride);
+        let mut doppler = self.doppler.chunks_mut(stride);
+        let mut direction = self.direction.chunks_mut(stride);
+        let mut object = self.object.chunks_mut(stride);
+        let mut albedo = self.albedo.chunks_mut(stride);
+        let mut normal = self.normal.chunks_mut(stride);
+        let mut variance = self.variance.chunks_mut(stride);
+        let mut samples = self.samples.chunks_mut(stride);
+        let mut bands = Vec::new();
+        // Every layer has one entry per pixel, so the chunks run out together.
+        for (k, c) in color.by_ref().enumerate() {
+            let (Some(d), Some(dp), Some(dir), Some(o), Some(a), Some(n), Some(v), Some(sm)) = (
+                depth.next(),
+                doppler.next(),
+                direction.next(),
+                object.next(),
+                albedo.next(),
+                normal.next(),
+                variance.next(),
+                samples.next(),
+            ) else {
+                break;
+            };
+            bands.push(Band {
+                first_row: k as u32 * rows,
+                color: c,
+                depth: d,
+                doppler: dp,
+                direction: dir,
+                object: o,
+                albedo: a,
+                normal: n,
+                variance: v,
+                samples: sm,
+            });
+        }
+        bands
     }
 }
 

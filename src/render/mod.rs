@@ -4,6 +4,7 @@
 mod bsdf;
 pub mod film;
 pub mod integrator;
+pub mod progressive;
 mod radiometry;
 pub mod sampler;
 mod stars;
@@ -19,7 +20,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Rows per parallel work item: small enough to balance 16 threads on modest images, large
 /// enough that a band's rays stay coherent in the BVH.
-const BAND_ROWS: u32 = 4;
+pub(crate) const BAND_ROWS: u32 = 4;
 /// Pixels per block within a band, traced together for coherence.
 const BLOCK: u32 = 16;
 
@@ -63,9 +64,7 @@ pub fn render_with(
     let cam = &scene.camera;
     let rays = cam.rays();
     let spp = scene.settings.spp;
-    let seed = scene.settings.seed;
     let inv_spp = 1.0 / spp as f64;
-    let filter = scene.settings.filter;
     let width = cam.width;
     let mut bands = film.bands(BAND_ROWS);
     let total = bands.len();
@@ -76,15 +75,8 @@ pub fn render_with(
             for dy in 0..rows {
                 let y = band.first_row + dy;
                 for x in x0..(x0 + BLOCK).min(width) {
-                    let pixel = y as u64 * width as u64 + x as u64;
-                    let sampler = PixelSampler::new(seed, pixel);
                     let mut sum = PixelSum::default();
-                    for s in 0..spp {
-                        let (jx, jy) = sampler.pixel(s);
-                        let (jx, jy) = (filter.position(jx), filter.position(jy));
-                        let dir = rays.direction(x as f64 + jx, y as f64 + jy);
-                        integrator.sample(dir, &sampler, s, &mut sum);
-                    }
+                    sample_pixel(integrator, &rays, (x, y), 0..spp, &mut sum);
                     band.store((dy * width + x) as usize, &sum, spp, inv_spp);
                 }
             }
@@ -92,13 +84,44 @@ pub fn render_with(
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
     });
     drop(bands);
+    finish(integrator, film);
+}
+
+/// What is added to a film after its pixels are sampled: the stars, point sources splatted
+/// with their exact flux.
+pub fn finish(integrator: &Integrator, film: &mut Film) {
+    let scene = integrator.scene();
     if !scene.stars.is_empty() && scene.settings.shading != crate::scene::Shading::None {
         stars::splat(scene, integrator, film);
     }
 }
 
+/// Adds samples `samples` (in order) of pixel `(x, y)` to `sum`: each a sub-pixel position
+/// drawn through the scene's pixel filter, a camera ray and its integrator sample. A sample's
+/// value depends only on the seed, the pixel and its index, so any split of the samples into
+/// passes sums to the same bits.
+#[inline]
+pub(crate) fn sample_pixel(
+    integrator: &Integrator,
+    rays: &crate::camera::PinholeRays,
+    (x, y): (u32, u32),
+    samples: std::ops::Range<u32>,
+    sum: &mut PixelSum,
+) {
+    let settings = &integrator.scene().settings;
+    let width = integrator.scene().camera.width;
+    let sampler = PixelSampler::new(settings.seed, y as u64 * width as u64 + x as u64);
+    let filter = settings.filter;
+    for s in samples {
+        let (jx, jy) = sampler.pixel(s);
+        let (jx, jy) = (filter.position(jx), filter.position(jy));
+        let dir = rays.direction(x as f64 + jx, y as f64 + jy);
+        integrator.sample(dir, &sampler, s, sum);
+    }
+}
+
 /// Refuses images whose film would not fit in memory, before allocating anything.
-fn check_memory(width: u32, height: u32) -> Result<()> {
+pub(crate) fn check_memory(width: u32, height: u32) -> Result<()> {
     let need = width as u64 * height as u64 * BYTES_PER_PIXEL;
     let available = crate::memory::available();
     if need > crate::memory::budget() {

@@ -1,0 +1,180 @@
+//! Checkpoints of a progressive render: the exact per-pixel sums and sample counts of an
+//! [`Accumulation`] in an OpenEXR file (f32 sums as F32 channels, f64 sums split into two U32
+//! channels of their bits, counts as U32), with the scene's fingerprint and the samples done in
+//! its header. Written atomically, so that a render killed at any moment leaves the previous
+//! checkpoint intact.
+
+use super::write_atomically;
+use crate::error::{Error, Result};
+use crate::render::film::PixelSum;
+use crate::render::progressive::Accumulation;
+use exr::prelude::*;
+use glam::Vec3;
+use std::path::Path;
+
+/// The header key holding the fingerprint of the scene that made the sums.
+const FINGERPRINT: &str = "terrell.checkpoint.scene";
+
+/// Writes `acc` to `path` (atomically) with `fingerprint`, the parameters that must match to
+/// resume (the scene's metadata without its sample count).
+pub fn write(acc: &Accumulation, fingerprint: &str, path: &Path) -> Result<()> {
+    let size = (acc.width as usize, acc.height as usize);
+    let f32s = |name: &str, f: &dyn Fn(&PixelSum) -> f32| {
+        AnyChannel::new(name, FlatSamples::F32(acc.sums.iter().map(f).collect()))
+    };
+    let u32s = |name: &str, v: Vec<u32>| AnyChannel::new(name, FlatSamples::U32(v));
+    let bits = |name: &str, f: &dyn Fn(&PixelSum) -> f64, high: bool| {
+        let v = acc
+            .sums
+            .iter()
+            .map(|s| {
+                let b = f(s).to_bits();
+                if high { (b >> 32) as u32 } else { b as u32 }
+            })
+            .collect();
+        u32s(name, v)
+    };
+    let mut channels = Vec::new();
+    for (name, get) in vec3_fields() {
+        for (k, axis) in ["X", "Y", "Z"].iter().enumerate() {
+            channels.push(f32s(&format!("{name}.{axis}"), &|s: &PixelSum| get(s)[k]));
+        }
+    }
+    channels.push(bits("depth.hi", &|s| s.depth, true));
+    channels.push(bits("depth.lo", &|s| s.depth, false));
+    channels.push(bits("doppler.hi", &|s| s.doppler, true));
+    channels.push(bits("doppler.lo", &|s| s.doppler, false));
+    channels.push(u32s("hits", acc.sums.iter().map(|s| s.hits).collect()));
+    channels.push(u32s(
+        "object",
+        acc.sums
+            .iter()
+            .map(|s| s.object.unwrap_or(u32::MAX))
+            .collect(),
+    ));
+    channels.push(u32s("samples", acc.samples.clone()));
+    let mut attributes = LayerAttributes::named("terrell.checkpoint");
+    let text =
+        |s: &str| Text::new_or_none(s).ok_or_else(|| Error::file(path, "non-Latin-1 header"));
+    attributes
+        .other
+        .insert(text(FINGERPRINT)?, AttributeValue::Text(text(fingerprint)?));
+    attributes.other.insert(
+        text("terrell.checkpoint.samples")?,
+        AttributeValue::Text(text(&acc.total_samples().to_string())?),
+    );
+    let layer = Layer::new(
+        size,
+        attributes,
+        Encoding::SMALL_LOSSLESS,
+        AnyChannels::sort(channels.into()),
+    );
+    let image = Image::from_layer(layer);
+    write_atomically(path, |tmp| {
+        image.write().to_file(tmp).map_err(|e| e.to_string())
+    })
+}
+
+/// Reads the checkpoint at `path`, refusing one made by another scene (other size, seed,
+/// speed, effects, ...) with a message saying what to do.
+pub fn read(path: &Path, fingerprint: &str) -> Result<Accumulation> {
+    let image =
+        read_all_flat_layers_from_file(path).map_err(|e| Error::file(path, e.to_string()))?;
+    let layer = image
+        .layer_data
+        .first()
+        .ok_or_else(|| Error::file(path, "not a checkpoint: no layer"))?;
+    let saved = layer.attributes.other.iter().find_map(|(k, v)| match v {
+        AttributeValue::Text(t) if k == FINGERPRINT => Some(t.to_string()),
+        _ => None,
+    });
+    match saved {
+        None => return Err(Error::file(path, "not a terrell checkpoint")),
+        Some(s) if s != fingerprint => {
+            return Err(Error::file(
+                path,
+                "this checkpoint was made by a different scene or settings; delete it or choose \
+                 another --checkpoint path to start afresh",
+            ));
+        }
+        Some(_) => {}
+    }
+    let size = layer.size;
+    let n = size.width() * size.height();
+    let channel = |name: &str| {
+        layer
+            .channel_data
+            .list
+            .iter()
+            .find(|c| c.name.to_string() == name)
+            .map(|c| &c.sample_data)
+            .ok_or_else(|| Error::file(path, format!("checkpoint lacks channel {name}")))
+    };
+    let f32s = |name: &str| match channel(name)? {
+        FlatSamples::F32(v) if v.len() == n => Ok(v.clone()),
+        _ => Err(Error::file(
+            path,
+            format!("checkpoint channel {name} is not f32"),
+        )),
+    };
+    let u32s = |name: &str| match channel(name)? {
+        FlatSamples::U32(v) if v.len() == n => Ok(v.clone()),
+        _ => Err(Error::file(
+            path,
+            format!("checkpoint channel {name} is not u32"),
+        )),
+    };
+    let f64s = |name: &str| -> Result<Vec<f64>> {
+        let (hi, lo) = (u32s(&format!("{name}.hi"))?, u32s(&format!("{name}.lo"))?);
+        Ok(hi
+            .iter()
+            .zip(&lo)
+            .map(|(&h, &l)| f64::from_bits((h as u64) << 32 | l as u64))
+            .collect())
+    };
+    let mut sums = vec![PixelSum::default(); n];
+    for (name, _) in vec3_fields() {
+        let [x, y, z] = ["X", "Y", "Z"].map(|a| f32s(&format!("{name}.{a}")));
+        let (x, y, z) = (x?, y?, z?);
+        for (i, s) in sums.iter_mut().enumerate() {
+            *vec3_field_mut(s, name) = Vec3::new(x[i], y[i], z[i]);
+        }
+    }
+    let (depth, doppler) = (f64s("depth")?, f64s("doppler")?);
+    let (hits, object, samples) = (u32s("hits")?, u32s("object")?, u32s("samples")?);
+    for (i, s) in sums.iter_mut().enumerate() {
+        s.depth = depth[i];
+        s.doppler = doppler[i];
+        s.hits = hits[i];
+        s.object = (samples[i] > 0).then_some(object[i]);
+    }
+    Ok(Accumulation {
+        width: size.width() as u32,
+        height: size.height() as u32,
+        sums,
+        samples,
+    })
+}
+
+type Field = fn(&PixelSum) -> Vec3;
+
+/// The vector fields of a pixel sum, by channel name.
+fn vec3_fields() -> [(&'static str, Field); 5] {
+    [
+        ("color", |s| s.color),
+        ("color2", |s| s.color2),
+        ("direction", |s| s.direction),
+        ("albedo", |s| s.albedo),
+        ("normal", |s| s.normal),
+    ]
+}
+
+fn vec3_field_mut<'s>(s: &'s mut PixelSum, name: &str) -> &'s mut Vec3 {
+    match name {
+        "color" => &mut s.color,
+        "color2" => &mut s.color2,
+        "direction" => &mut s.direction,
+        "albedo" => &mut s.albedo,
+        _ => &mut s.normal,
+    }
+}

@@ -1,0 +1,162 @@
+//! Progressive rendering: samples added pass by pass to an [`Accumulation`] of per-pixel sums,
+//! which a checkpoint stores exactly (`output::checkpoint`), so that a long still survives
+//! being killed and resumes where it stopped. Every sample's value depends only on the seed,
+//! the pixel and the sample's index, and each pixel adds its samples in index order, so a
+//! resumed render is bit-identical to an uninterrupted one — and, without adaptive sampling, to
+//! [`super::render`] with the same sample count.
+//!
+//! Adaptive sampling stops a pixel once it has `min_spp` samples and its estimated relative
+//! error (the standard error of its mean over the mean, worst channel) is below the target;
+//! the decision uses only the pixel's own sums, so it too is deterministic.
+
+use super::film::{PixelSum, variance_of_mean};
+use super::{BAND_ROWS, Film, Integrator, sample_pixel};
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// The per-pixel state of a progressive render.
+#[derive(Clone, Debug)]
+pub struct Accumulation {
+    pub width: u32,
+    pub height: u32,
+    pub sums: Vec<PixelSum>,
+    /// Samples taken so far in each pixel.
+    pub samples: Vec<u32>,
+}
+
+/// When to stop, and how to spend samples.
+#[derive(Clone, Copy, Debug)]
+pub struct Schedule {
+    /// Samples per pixel to reach.
+    pub spp: u32,
+    /// Samples added to each pixel per pass.
+    pub pass: u32,
+    /// Stop after the pass that ends past this much time (the image so far is the result).
+    pub time_limit: Option<Duration>,
+    /// Adaptive sampling: stop a pixel at this relative standard error.
+    pub target_error: Option<f32>,
+    /// Samples every pixel takes before adaptive sampling may stop it.
+    pub min_spp: u32,
+}
+
+/// Why a progressive render ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ended {
+    /// Every pixel reached its samples (or its error target).
+    Complete,
+    /// The time limit came first.
+    TimeLimit,
+}
+
+impl Accumulation {
+    /// No samples yet.
+    pub fn new(width: u32, height: u32) -> Self {
+        let n = width as usize * height as usize;
+        Accumulation {
+            width,
+            height,
+            sums: vec![PixelSum::default(); n],
+            samples: vec![0; n],
+        }
+    }
+
+    /// The image so far: per-pixel means and layers, as [`super::render`] makes them.
+    pub fn film(&self) -> Film {
+        let mut film = Film::new(self.width, self.height);
+        let width = self.width as usize;
+        for (k, band) in film.bands(BAND_ROWS).iter_mut().enumerate() {
+            let first = k * BAND_ROWS as usize * width;
+            for i in 0..band.color.len() {
+                let n = self.samples[first + i];
+                if n > 0 {
+                    band.store(i, &self.sums[first + i], n, 1.0 / n as f64);
+                }
+            }
+        }
+        film
+    }
+
+    /// The fewest samples any pixel has.
+    pub fn min_samples(&self) -> u32 {
+        self.samples.iter().copied().min().unwrap_or(0)
+    }
+
+    /// All samples taken.
+    pub fn total_samples(&self) -> u64 {
+        self.samples.iter().map(|&n| n as u64).sum()
+    }
+}
+
+impl Schedule {
+    /// Whether a pixel with `n` samples summing to `sum` still needs samples.
+    fn needs_more(&self, sum: &PixelSum, n: u32) -> bool {
+        if n >= self.spp {
+            return false;
+        }
+        match self.target_error {
+            Some(target) if n >= self.min_spp.max(2) => {
+                let mean = sum.color / n as f32;
+                let sd = variance_of_mean(sum.color, sum.color2, n).powf(0.5);
+                let rel = (sd / mean.max(glam::Vec3::splat(1e-3))).max_element();
+                rel > target
+            }
+            _ => true,
+        }
+    }
+}
+
+/// Renders pass after pass into `acc` (which may hold a resumed checkpoint) until `schedule`
+/// is met. `checkpoint` is called after every pass with the state so far (it decides whether
+/// to write); `progress(samples, total)` reports samples taken out of the most possible.
+pub fn render(
+    integrator: &Integrator,
+    acc: &mut Accumulation,
+    schedule: &Schedule,
+    checkpoint: &mut dyn FnMut(&Accumulation) -> crate::Result<()>,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> crate::Result<Ended> {
+    let cam = &integrator.scene().camera;
+    assert!(acc.width == cam.width && acc.height == cam.height);
+    let rays = cam.rays();
+    let width = cam.width;
+    let start = Instant::now();
+    let most = width as u64 * cam.height as u64 * schedule.spp as u64;
+    let stride = BAND_ROWS as usize * width as usize;
+    loop {
+        let active = acc
+            .sums
+            .iter()
+            .zip(&acc.samples)
+            .any(|(s, &n)| schedule.needs_more(s, n));
+        if !active {
+            return Ok(Ended::Complete);
+        }
+        acc.sums
+            .par_chunks_mut(stride)
+            .zip(acc.samples.par_chunks_mut(stride))
+            .enumerate()
+            .for_each(|(k, (sums, samples))| {
+                for (i, (sum, n)) in sums.iter_mut().zip(samples.iter_mut()).enumerate() {
+                    if !schedule.needs_more(sum, *n) {
+                        continue;
+                    }
+                    let pixel = k * stride + i;
+                    let (x, y) = (
+                        (pixel % width as usize) as u32,
+                        (pixel / width as usize) as u32,
+                    );
+                    let end = (*n + schedule.pass).min(schedule.spp);
+                    sample_pixel(integrator, &rays, (x, y), *n..end, sum);
+                    *n = end;
+                }
+            });
+        progress(acc.total_samples(), most);
+        checkpoint(acc)?;
+        if schedule
+            .time_limit
+            .is_some_and(|limit| start.elapsed() >= limit)
+        {
+            return Ok(Ended::TimeLimit);
+        }
+    }
+}
