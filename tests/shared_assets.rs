@@ -613,3 +613,27 @@ fn both_workflows_render_the_bottle_alike() {
         assert!(c.y > 1.3 * c.z, "{c}");
     }
 }
+
+/// Box and Duck: the box's base colour factor (red) and the duck's base colour texture
+/// (yellow body, orange beak) show; ignored, both would be the default grey.
+#[test]
+#[ignore = "needs TERRELL_SHARED"]
+fn box_and_duck_show_their_base_colours() {
+    let lights = "[sky.uniform]\nradiance = [0.5, 0.5, 0.5]\n[[sun]]\ndirection = [0.3, 0.8, 0.6]\nirradiance = [2.0, 2.0, 2.0]\n";
+    let mean_hit = |film: &terrell::Film| {
+        let (mut sum, mut n) = (glam::DVec3::ZERO, 0);
+        for i in 0..film.color.len() {
+            if film.depth[i] < 100.0 {
+                sum += film.color[i].as_dvec3();
+                n += 1;
+            }
+        }
+        assert!(n > 1000, "{n} pixels");
+        sum / n as f64
+    };
+    let red = mean_hit(&render(&view(&model("Box/Box.glb"), [1.5, 1.2, 2.5], [0.0, 0.0, 0.0], lights)));
+    assert!(red.x > 4.0 * red.y && red.x > 4.0 * red.z, "box {red}");
+    let duck = mean_hit(&render(&view(&model("Duck/Duck.glb"), [0.0, 1.0, 3.5], [0.0, 0.7, 0.0], lights)));
+    // Yellow: red and green well above blue.
+    assert!(duck.x > 2.0 * duck.z && duck.y > 2.0 * duck.z, "duck {duck}");
+}

@@ -285,6 +285,34 @@ mod tests {
         assert!(mismatched < n / 1000, "{mismatched} densities disagree");
     }
 
+    /// A Radiance HDR file (written here with the `image` crate's encoder) loads with its
+    /// values, orientation (top row = zenith) and a brightness far above 1.
+    #[test]
+    fn radiance_hdr_loads() {
+        use image::ImageEncoder;
+        let (w, h) = (8u32, 4u32);
+        let texels: Vec<f32> = (0..w * h)
+            .flat_map(|i| {
+                let top = i / w == 0;
+                if top { [50.0f32, 40.0, 30.0] } else { [0.5, 0.25, 0.125] }
+            })
+            .collect();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("sky.hdr");
+        // The encoder takes the f32 texels as native-endian bytes.
+        let raw: Vec<u8> = texels.iter().flat_map(|x| x.to_ne_bytes()).collect();
+        let mut bytes = Vec::new();
+        image::codecs::hdr::HdrEncoder::new(&mut bytes)
+            .write_image(&raw, w, h, image::ExtendedColorType::Rgb32F)
+            .unwrap();
+        std::fs::write(&path, bytes).unwrap();
+        let map = EnvMap::load(&path).unwrap();
+        let zenith = map.lookup(Vec3::Y, 0.0);
+        assert!((zenith - Vec3::new(50.0, 40.0, 30.0)).abs().max_element() < 1.0, "{zenith}");
+        let nadir = map.lookup(-Vec3::Y, 0.0);
+        assert!((nadir - Vec3::new(0.5, 0.25, 0.125)).abs().max_element() < 0.01, "{nadir}");
+    }
+
     #[test]
     fn gradient_is_continuous_at_the_horizon() {
         let s = Sky::Gradient {
