@@ -119,16 +119,7 @@ impl Accel {
     #[inline]
     pub fn closest_hit_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> Option<Hit> {
         let mut hit = RayHit::none();
-        let triangles = &self.triangles[..];
-        let test = |r: &Ray, slot: usize| {
-            let t = triangles[slot].intersect(r);
-            if t < f32::INFINITY && !keep(slot as u32, t) {
-                f32::INFINITY
-            } else {
-                t
-            }
-        };
-        if !self.bvh.ray_traverse(ray, &mut hit, test) {
+        if !self.bvh.ray_traverse(ray, &mut hit, self.filtered(keep)) {
             return None;
         }
         Some(Hit {
@@ -140,16 +131,21 @@ impl Accel {
     /// Whether an intersection that `keep` accepts blocks `ray`.
     #[inline]
     pub fn occluded_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> bool {
+        !self.bvh.ray_traverse_miss(ray, self.filtered(keep))
+    }
+
+    /// The traversal's triangle test with the intersections `keep` rejects turned into misses.
+    #[inline]
+    fn filtered(&self, keep: impl Fn(u32, f32) -> bool) -> impl Fn(&Ray, usize) -> f32 {
         let triangles = &self.triangles[..];
-        let test = |r: &Ray, slot: usize| {
+        move |r: &Ray, slot: usize| {
             let t = triangles[slot].intersect(r);
             if t < f32::INFINITY && !keep(slot as u32, t) {
                 f32::INFINITY
             } else {
                 t
             }
-        };
-        !self.bvh.ray_traverse_miss(ray, test)
+        }
     }
 
     /// The barycentric coordinates (u, v) of `ray`'s hit on the triangle in `slot`, such that

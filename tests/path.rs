@@ -95,35 +95,9 @@ fn albedo_below_one_never_exceeds_the_environment() {
     );
 }
 
-/// A small lit scene (sun, gradient sky, a glossy sphere on a checker ground).
-fn lit(spp: u32, extra: &str) -> terrell::Scene {
-    scene(&format!(
-        r#"
-        [camera]
-        position = [0.0, 1.5, 5.0]
-        look_at = [0.0, 0.8, 0.0]
-        width = 48
-        height = 36
-        {extra}
-        [render]
-        spp = {spp}
-        shading = "path"
-        [sky.gradient]
-        zenith = [0.2, 0.3, 0.8]
-        horizon = [0.8, 0.8, 0.9]
-        ground = [0.2, 0.2, 0.2]
-        [[sun]]
-        direction = [0.4, 0.8, 0.3]
-        irradiance = [3.0, 3.0, 3.0]
-        [[ground]]
-        size = 40.0
-        material = {{ albedo = [0.7, 0.7, 0.7], pattern = {{ checker = {{ size = 1.0, albedo = [0.2, 0.3, 0.6] }} }} }}
-        [[sphere]]
-        radius = 0.8
-        transform = {{ position = [0.0, 0.8, 0.0] }}
-        material = {{ albedo = [0.9, 0.4, 0.2], roughness = 0.3 }}
-        "#
-    ))
+/// The shared lit scene, 48 × 36, with `tables` (an observer, effects) added.
+fn lit(spp: u32, tables: &str) -> terrell::Scene {
+    common::lit_scene(48, 36, spp, "", tables)
 }
 
 /// The error against a 1024-sample reference falls at least as fast as 1/√spp (the sampler is
@@ -164,34 +138,15 @@ fn at_rest_the_path_tracer_is_classical() {
 fn headlight_energy_in_the_white_furnace() {
     let beta = 0.7;
     let n = 96u32;
-    let mut total = 0.0;
-    for (yaw, pitch) in [
-        (0.0, 0.0),
-        (90.0, 0.0),
-        (180.0, 0.0),
-        (270.0, 0.0),
-        (0.0, 90.0),
-        (0.0, -90.0),
-    ] {
-        let s = scene(&format!(
+    let total = common::sphere_integral(n, |yaw, pitch| {
+        scene(&format!(
             "[camera]\nposition = [0.0, 0.0, 0.0]\neuler_deg = [{yaw}, {pitch}, 0.0]\nfov_deg = 90.0\nwidth = {n}\nheight = {n}\n\
              [observer]\nbeta = {beta}\ndirection = [0.3, 0.5, -0.8]\n[effects]\nheadlight = true\n\
              [render]\nspp = 4\nshading = \"path\"\n[sky.uniform]\nradiance = [0.5, 0.5, 0.5]\n\
              [[sphere]]\nradius = 1.0\ntransform = {{ position = [0.0, 0.0, -3.0] }}\n\
              material = {{ albedo = [1.0, 1.0, 1.0], specular = 0.0 }}\n"
-        ));
-        let film = render(&s);
-        for y in 0..n {
-            for x in 0..n {
-                let (u, v) = (
-                    (x as f64 + 0.5) / n as f64 * 2.0 - 1.0,
-                    (y as f64 + 0.5) / n as f64 * 2.0 - 1.0,
-                );
-                let d_omega = (2.0 / n as f64).powi(2) / (1.0 + u * u + v * v).powf(1.5);
-                total += film.color[film.index(x, y)].y as f64 * d_omega;
-            }
-        }
-    }
+        ))
+    });
     let g2 = 1.0 / (1.0 - beta * beta);
     let expected = 4.0 * std::f64::consts::PI * 0.5 * g2 * (1.0 + beta * beta / 3.0);
     assert!(

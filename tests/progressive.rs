@@ -11,33 +11,7 @@ use terrell::render::Integrator;
 use terrell::render::progressive::{self, Accumulation, Ended, Schedule};
 
 fn lit(spp: u32, extra: &str) -> terrell::Scene {
-    scene(&format!(
-        r#"
-        [camera]
-        position = [0.0, 1.5, 5.0]
-        look_at = [0.0, 0.8, 0.0]
-        width = 40
-        height = 30
-        [render]
-        spp = {spp}
-        shading = "path"
-        {extra}
-        [sky.gradient]
-        zenith = [0.2, 0.3, 0.8]
-        horizon = [0.8, 0.8, 0.9]
-        ground = [0.2, 0.2, 0.2]
-        [[sun]]
-        direction = [0.4, 0.8, 0.3]
-        irradiance = [3.0, 3.0, 3.0]
-        [[ground]]
-        size = 40.0
-        material = {{ albedo = [0.7, 0.7, 0.7], pattern = {{ checker = {{ size = 1.0, albedo = [0.2, 0.3, 0.6] }} }} }}
-        [[sphere]]
-        radius = 0.8
-        transform = {{ position = [0.0, 0.8, 0.0] }}
-        material = {{ albedo = [0.9, 0.4, 0.2], roughness = 0.3 }}
-        "#
-    ))
+    common::lit_scene(40, 30, spp, extra, "")
 }
 
 fn schedule(spp: u32) -> Schedule {

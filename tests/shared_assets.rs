@@ -631,9 +631,22 @@ fn box_and_duck_show_their_base_colours() {
         assert!(n > 1000, "{n} pixels");
         sum / n as f64
     };
-    let red = mean_hit(&render(&view(&model("Box/Box.glb"), [1.5, 1.2, 2.5], [0.0, 0.0, 0.0], lights)));
+    let red = mean_hit(&render(&view(
+        &model("Box/Box.glb"),
+        [1.5, 1.2, 2.5],
+        [0.0, 0.0, 0.0],
+        lights,
+    )));
     assert!(red.x > 4.0 * red.y && red.x > 4.0 * red.z, "box {red}");
-    let duck = mean_hit(&render(&view(&model("Duck/Duck.glb"), [0.0, 1.0, 3.5], [0.0, 0.7, 0.0], lights)));
+    let duck = mean_hit(&render(&view(
+        &model("Duck/Duck.glb"),
+        [0.0, 1.0, 3.5],
+        [0.0, 0.7, 0.0],
+        lights,
+    )));
     // Yellow: red and green well above blue.
-    assert!(duck.x > 2.0 * duck.z && duck.y > 2.0 * duck.z, "duck {duck}");
+    assert!(
+        duck.x > 2.0 * duck.z && duck.y > 2.0 * duck.z,
+        "duck {duck}"
+    );
 }

@@ -127,32 +127,13 @@ fn headlight_energy_over_the_sky_is_gamma_squared_one_plus_beta_squared_over_thr
     // Six 90° cube faces cover the observer's sky; each pixel weighs its solid angle.
     let beta = 0.7;
     let n = 96u32;
-    let mut total = 0.0;
-    for (yaw, pitch) in [
-        (0.0, 0.0),
-        (90.0, 0.0),
-        (180.0, 0.0),
-        (270.0, 0.0),
-        (0.0, 90.0),
-        (0.0, -90.0),
-    ] {
-        let s = common::scene(&format!(
+    let total = common::sphere_integral(n, |yaw, pitch| {
+        common::scene(&format!(
             "[camera]\nposition = [0.0, 0.0, 0.0]\neuler_deg = [{yaw}, {pitch}, 0.0]\nfov_deg = 90.0\nwidth = {n}\nheight = {n}\n\
              [observer]\nbeta = {beta}\ndirection = [0.3, 0.5, -0.8]\n[effects]\nheadlight = true\n\
              [render]\nspp = 4\n[sky.uniform]\nradiance = [0.5, 0.5, 0.5]\n"
-        ));
-        let film = common::render(&s);
-        for y in 0..n {
-            for x in 0..n {
-                let (u, v) = (
-                    (x as f64 + 0.5) / n as f64 * 2.0 - 1.0,
-                    (y as f64 + 0.5) / n as f64 * 2.0 - 1.0,
-                );
-                let d_omega = (2.0 / n as f64).powi(2) / (1.0 + u * u + v * v).powf(1.5);
-                total += film.color[film.index(x, y)].y as f64 * d_omega;
-            }
-        }
-    }
+        ))
+    });
     let g2 = 1.0 / (1.0 - beta * beta);
     let expected = 4.0 * std::f64::consts::PI * 0.5 * g2 * (1.0 + beta * beta / 3.0);
     assert!(

@@ -203,15 +203,12 @@ impl<'a> Integrator<'a> {
     pub fn trace(&self, dir_world: DVec3) -> Option<SpacetimeHit> {
         if self.scene.movers.is_empty() {
             let ray = Ray::new(self.origin, dir_world.as_vec3a(), 0.0, f32::INFINITY);
-            return self.scene.world.closest_hit(ray).map(|hit| SpacetimeHit {
-                frame: Frame::Static,
-                hit,
-                ray,
-                mu: hit.t as f64,
-                doppler: 1.0,
-                time: self.spacetime().emission_time(self.event, hit.t as f64),
-                emission: None,
-            });
+            let time = |t: f32| self.spacetime().emission_time(self.event, t as f64);
+            return self
+                .scene
+                .world
+                .closest_hit(ray)
+                .map(|hit| SpacetimeHit::on_static(hit, ray, time(hit.t)));
         }
         self.spacetime()
             .closest(self.tlas.as_ref(), self.event, dir_world)

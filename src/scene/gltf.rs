@@ -395,28 +395,19 @@ impl Loader<'_> {
             specular.weight_texture = self.optional(ks.specular_texture(), Encoding::Linear)?;
             specular.color_texture = self.optional(ks.specular_color_texture(), Encoding::Srgb)?;
         }
+        let linear = Encoding::Linear;
         let normal_map = match m.normal_texture() {
-            Some(t) => Some((
-                self.reference(
-                    &t.texture(),
-                    t.tex_coord(),
-                    t.extensions(),
-                    Encoding::Linear,
-                )?,
-                t.scale(),
-            )),
+            Some(t) => {
+                let r = self.reference(&t.texture(), t.tex_coord(), t.extensions(), linear)?;
+                Some((r, t.scale()))
+            }
             None => None,
         };
         let occlusion = match m.occlusion_texture() {
-            Some(t) => Some((
-                self.reference(
-                    &t.texture(),
-                    t.tex_coord(),
-                    t.extensions(),
-                    Encoding::Linear,
-                )?,
-                t.strength(),
-            )),
+            Some(t) => {
+                let r = self.reference(&t.texture(), t.tex_coord(), t.extensions(), linear)?;
+                Some((r, t.strength()))
+            }
             None => None,
         };
         let alpha_mode = match m.alpha_mode() {

@@ -294,7 +294,11 @@ mod tests {
         let texels: Vec<f32> = (0..w * h)
             .flat_map(|i| {
                 let top = i / w == 0;
-                if top { [50.0f32, 40.0, 30.0] } else { [0.5, 0.25, 0.125] }
+                if top {
+                    [50.0f32, 40.0, 30.0]
+                } else {
+                    [0.5, 0.25, 0.125]
+                }
             })
             .collect();
         let dir = tempfile::tempdir().unwrap();
@@ -308,9 +312,15 @@ mod tests {
         std::fs::write(&path, bytes).unwrap();
         let map = EnvMap::load(&path).unwrap();
         let zenith = map.lookup(Vec3::Y, 0.0);
-        assert!((zenith - Vec3::new(50.0, 40.0, 30.0)).abs().max_element() < 1.0, "{zenith}");
+        assert!(
+            (zenith - Vec3::new(50.0, 40.0, 30.0)).abs().max_element() < 1.0,
+            "{zenith}"
+        );
         let nadir = map.lookup(-Vec3::Y, 0.0);
-        assert!((nadir - Vec3::new(0.5, 0.25, 0.125)).abs().max_element() < 0.01, "{nadir}");
+        assert!(
+            (nadir - Vec3::new(0.5, 0.25, 0.125)).abs().max_element() < 0.01,
+            "{nadir}"
+        );
     }
 
     #[test]

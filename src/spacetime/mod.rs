@@ -183,21 +183,31 @@ impl Mover {
     }
 }
 
+impl SpacetimeHit {
+    /// A hit on the static world along `ray` (world frame), whose light left at world `time`.
+    pub fn on_static(hit: Hit, ray: Ray, time: f64) -> SpacetimeHit {
+        SpacetimeHit {
+            frame: Frame::Static,
+            hit,
+            ray,
+            mu: hit.t as f64,
+            doppler: 1.0,
+            time,
+            emission: None,
+        }
+    }
+}
+
 impl Spacetime<'_> {
     /// The hit with the latest emission time along the past-directed null ray from `from`
     /// with world viewing direction `dir` (unit, f64). `tlas`, built for the event `from`,
     /// hands the ray only the moving objects it can reach; without it every object is tested.
     pub fn closest(&self, tlas: Option<&Tlas>, from: Event, dir: DVec3) -> Option<SpacetimeHit> {
         let ray = Ray::new(from.x.as_vec3a(), dir.as_vec3a(), 0.0, f32::INFINITY);
-        let mut best = self.world.closest_hit(ray).map(|hit| SpacetimeHit {
-            frame: Frame::Static,
-            hit,
-            ray,
-            mu: hit.t as f64,
-            doppler: 1.0,
-            time: self.emission_time(from, hit.t as f64),
-            emission: None,
-        });
+        let mut best = self
+            .world
+            .closest_hit(ray)
+            .map(|hit| SpacetimeHit::on_static(hit, ray, self.emission_time(from, hit.t as f64)));
         match tlas {
             None => {
                 for (i, m) in self.movers.iter().enumerate() {

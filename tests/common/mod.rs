@@ -42,3 +42,65 @@ pub fn shared() -> PathBuf {
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
+
+/// A small lit scene for path-tracing tests: a glossy orange sphere on a checker ground, a sun
+/// and a gradient sky, `width × height`, `spp` samples, path traced; `extra` goes into
+/// `[render]`, `tables` (e.g. `[observer]`, `[effects]`) at the end.
+pub fn lit_scene(width: u32, height: u32, spp: u32, extra: &str, tables: &str) -> Scene {
+    scene(&format!(
+        r#"
+        [camera]
+        position = [0.0, 1.5, 5.0]
+        look_at = [0.0, 0.8, 0.0]
+        width = {width}
+        height = {height}
+        [render]
+        spp = {spp}
+        shading = "path"
+        {extra}
+        [sky.gradient]
+        zenith = [0.2, 0.3, 0.8]
+        horizon = [0.8, 0.8, 0.9]
+        ground = [0.2, 0.2, 0.2]
+        [[sun]]
+        direction = [0.4, 0.8, 0.3]
+        irradiance = [3.0, 3.0, 3.0]
+        [[ground]]
+        size = 40.0
+        material = {{ albedo = [0.7, 0.7, 0.7], pattern = {{ checker = {{ size = 1.0, albedo = [0.2, 0.3, 0.6] }} }} }}
+        [[sphere]]
+        radius = 0.8
+        transform = {{ position = [0.0, 0.8, 0.0] }}
+        material = {{ albedo = [0.9, 0.4, 0.2], roughness = 0.3 }}
+        {tables}
+        "#
+    ))
+}
+
+/// ∫ L dΩ′ over the observer's whole sphere of directions: six 90° square cube faces, the
+/// scene for each made by `face(yaw_deg, pitch_deg)` (its camera `n × n`, 90°), each pixel's
+/// luminance weighed by its solid angle.
+pub fn sphere_integral(n: u32, face: impl Fn(f64, f64) -> Scene) -> f64 {
+    let mut total = 0.0;
+    for (yaw, pitch) in [
+        (0.0, 0.0),
+        (90.0, 0.0),
+        (180.0, 0.0),
+        (270.0, 0.0),
+        (0.0, 90.0),
+        (0.0, -90.0),
+    ] {
+        let film = render(&face(yaw, pitch));
+        for y in 0..n {
+            for x in 0..n {
+                let (u, v) = (
+                    (x as f64 + 0.5) / n as f64 * 2.0 - 1.0,
+                    (y as f64 + 0.5) / n as f64 * 2.0 - 1.0,
+                );
+                let d_omega = (2.0 / n as f64).powi(2) / (1.0 + u * u + v * v).powf(1.5);
+                total += film.color[film.index(x, y)].y as f64 * d_omega;
+            }
+        }
+    }
+    total
+}

@@ -113,15 +113,12 @@ impl<'a> Integrator<'a> {
     fn trace_from(&self, v: &super::Vertex, wi: Vec3A, wi_world: Vec3A) -> Option<SpacetimeHit> {
         if self.scene.movers.is_empty() {
             let ray = Ray::new(v.p_off, wi, 0.0, f32::INFINITY);
-            return self.scene.world.closest_hit(ray).map(|hit| SpacetimeHit {
-                frame: Frame::Static,
-                hit,
-                ray,
-                mu: hit.t as f64,
-                doppler: 1.0,
-                time: self.spacetime().emission_time(v.event, hit.t as f64),
-                emission: None,
-            });
+            let time = |t: f32| self.spacetime().emission_time(v.event, t as f64);
+            return self
+                .scene
+                .world
+                .closest_hit(ray)
+                .map(|hit| SpacetimeHit::on_static(hit, ray, time(hit.t)));
         }
         // From a moving surface the world position is nudged along the ray (its own geometry
         // is then found only past the surface it leaves).
