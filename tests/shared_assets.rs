@@ -134,17 +134,15 @@ fn every_khronos_model_loads_with_the_maps_it_declares() {
 fn base_colour_textures_are_used() {
     // BoxTextured's faces carry a texture with saturated colours; an untextured grey box would
     // have none.
-    let path = shared()
-        .join("assets/gltf/BoxTextured/BoxTextured.glb")
-        .display()
-        .to_string();
-    let film = render(&scene(&model_scene(&path, "")));
+    let lights = "[sky.uniform]\nradiance = [0.8, 0.8, 0.8]\n[[sun]]\ndirection = [0.3, 0.8, 0.5]\nirradiance = [2.0, 2.0, 2.0]\n";
+    let path = model("BoxTextured/BoxTextured.glb");
+    let film = render(&view(&path, [1.2, 1.0, 2.0], [0.0, 0.0, 0.0], lights));
     let saturated = film
         .color
         .iter()
         .filter(|c| c.max_element() > 0.05 && c.max_element() > 3.0 * c.min_element())
         .count();
-    assert!(saturated > 50, "only {saturated} saturated pixels");
+    assert!(saturated > 2000, "only {saturated} saturated pixels");
 }
 
 #[test]
