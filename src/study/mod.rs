@@ -230,7 +230,8 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
             &reference,
         );
     }
-    rebuild_bvh(scene, obvhs::BvhBuildParams::medium_build());
+    // Back to the renderer's own build for the sweeps that follow.
+    rebuild_bvh(scene, obvhs::BvhBuildParams::slow_build());
 
     // Wavelengths per sample, on the spectral path (headlight and Doppler on), against a
     // 64-wavelength reference; only for a moving observer.
@@ -403,11 +404,14 @@ fn bvh_presets(plan: Plan) -> Vec<(&'static str, obvhs::BvhBuildParams)> {
 fn rebuild_bvh(scene: &mut Scene, params: obvhs::BvhBuildParams) {
     let world = &mut scene.world;
     let accel = crate::accel::Accel::build_with(&world.accel.triangles(), params);
-    world.attributes = accel
-        .slot_to_input()
+    let order = accel.slot_to_input();
+    world.attributes = order
         .iter()
         .map(|&i| world.attributes[i as usize])
         .collect();
+    if !world.extras.is_empty() {
+        world.extras = order.iter().map(|&i| world.extras[i as usize]).collect();
+    }
     world.accel = accel;
 }
 
