@@ -113,7 +113,6 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         output::write_png(&film, &scene.settings.display, &png)?;
         let mut metadata = scene.metadata();
         metadata.push(("samples_taken".into(), samples.to_string()));
-        metadata.push(("render_seconds".into(), format!("{:.3}", rendered.as_secs_f64())));
         output::write_exr(&film, &metadata, &exr)?;
         let rays = samples as f64;
         eprintln!(
