@@ -253,3 +253,21 @@ fn terrell_obvhs(bencher: Bencher, kind: &str) {
         black_box(n)
     });
 }
+
+/// obvhs' own portable (SSE2) traversal on the same rays, for the wide traversal's gain.
+#[divan::bench(args = ["primary", "shadow"])]
+fn obvhs_portable(bencher: Bencher, kind: &str) {
+    let (s, _) = &*SCENE;
+    let rs = rays(kind);
+    bencher.counter(ItemsCount::new(rs.len())).bench_local(|| {
+        let mut n = 0u32;
+        for r in &rs {
+            n += if kind == "primary" {
+                s.world.accel.closest_hit_portable(*r).is_some() as u32
+            } else {
+                s.world.accel.occluded_portable(*r) as u32
+            };
+        }
+        black_box(n)
+    });
+}

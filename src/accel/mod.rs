@@ -6,6 +6,9 @@
 //! directly and a hit's slot also indexes the per-triangle shading attributes (see
 //! [`crate::geometry::World`]).
 
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+
 use glam::{Vec2, Vec3A};
 use obvhs::{
     BvhBuildParams,
@@ -15,6 +18,18 @@ use obvhs::{
     triangle::Triangle,
 };
 use std::time::Duration;
+
+/// Whether the wide (AVX2) traversal can run here.
+fn wide_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        avx2::available()
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
 
 /// A closest hit: the BVH slot of the triangle and the ray distance. Barycentric coordinates
 /// are computed on demand ([`Accel::barycentric`]) so that rays that need none (depth-only
@@ -29,6 +44,8 @@ pub struct Hit {
 pub struct Accel {
     bvh: CwBvh,
     triangles: Vec<RtTriangle>,
+    /// Trace with the AVX2 node test (`accel::avx2`): the processor has it.
+    wide: bool,
 }
 
 impl Accel {
@@ -71,7 +88,11 @@ impl Accel {
             .iter()
             .map(|&i| RtTriangle::from(&triangles[i as usize]))
             .collect();
-        Accel { bvh, triangles }
+        Accel {
+            bvh,
+            triangles,
+            wide: wide_available(),
+        }
     }
 
     /// The obvhs BVH and the triangles in slot order, for benchmarks that measure obvhs' own
@@ -101,6 +122,17 @@ impl Accel {
     /// The closest hit along `ray` within [tmin, tmax], if any.
     #[inline]
     pub fn closest_hit(&self, ray: Ray) -> Option<Hit> {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only where the processor has AVX2 and FMA.
+            return unsafe { avx2::closest_hit(&self.bvh, &self.triangles, ray) };
+        }
+        self.closest_hit_portable(ray)
+    }
+
+    /// [`Self::closest_hit`] by obvhs' own (SSE2) traversal, on any processor.
+    #[inline]
+    pub fn closest_hit_portable(&self, ray: Ray) -> Option<Hit> {
         let mut hit = RayHit::none();
         // A local slice, so the closure does not reload the Vec's pointer and length per test.
         let triangles = &self.triangles[..];
@@ -160,6 +192,17 @@ impl Accel {
     /// Whether anything blocks `ray` within [tmin, tmax] (any hit; used for shadow rays).
     #[inline]
     pub fn occluded(&self, ray: Ray) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only where the processor has AVX2 and FMA.
+            return unsafe { avx2::occluded(&self.bvh, &self.triangles, ray) };
+        }
+        self.occluded_portable(ray)
+    }
+
+    /// [`Self::occluded`] by obvhs' own (SSE2) traversal, on any processor.
+    #[inline]
+    pub fn occluded_portable(&self, ray: Ray) -> bool {
         // obvhs returns true for a *miss*.
         let triangles = &self.triangles[..];
         !self
