@@ -224,33 +224,33 @@ fn embree(bencher: Bencher, kind: &str) {
         (a - b).abs() <= 1 + rs.len() as i64 / 1000,
         "Embree {a} hits, obvhs {b}"
     );
-    bencher.counter(ItemsCount::new(rs.len())).bench_local(|| {
-        let mut n = 0u32;
-        for r in &rs {
-            n += if kind == "primary" {
-                e.closest(r).is_finite() as u32
-            } else {
-                e.occluded(r) as u32
-            };
+    count_hits(bencher, &rs, |r| {
+        if kind == "primary" {
+            e.closest(r).is_finite()
+        } else {
+            e.occluded(r)
         }
-        black_box(n)
     });
 }
 
+/// Times `hit` over the rays `rs`, counting rays.
+fn count_hits(bencher: Bencher, rs: &[Ray], hit: impl Fn(&Ray) -> bool) {
+    bencher
+        .counter(ItemsCount::new(rs.len()))
+        .bench_local(|| black_box(rs.iter().filter(|r| hit(r)).count()));
+}
+
+/// terrell's traversal (the wide AVX2 one where the processor has it).
 #[divan::bench(args = ["primary", "shadow"])]
 fn terrell_obvhs(bencher: Bencher, kind: &str) {
     let (s, _) = &*SCENE;
-    let rs = rays(kind);
-    bencher.counter(ItemsCount::new(rs.len())).bench_local(|| {
-        let mut n = 0u32;
-        for r in &rs {
-            n += if kind == "primary" {
-                s.world.accel.closest_hit(*r).is_some() as u32
-            } else {
-                s.world.accel.occluded(*r) as u32
-            };
+    let accel = &s.world.accel;
+    count_hits(bencher, &rays(kind), |r| {
+        if kind == "primary" {
+            accel.closest_hit(*r).is_some()
+        } else {
+            accel.occluded(*r)
         }
-        black_box(n)
     });
 }
 
@@ -258,16 +258,12 @@ fn terrell_obvhs(bencher: Bencher, kind: &str) {
 #[divan::bench(args = ["primary", "shadow"])]
 fn obvhs_portable(bencher: Bencher, kind: &str) {
     let (s, _) = &*SCENE;
-    let rs = rays(kind);
-    bencher.counter(ItemsCount::new(rs.len())).bench_local(|| {
-        let mut n = 0u32;
-        for r in &rs {
-            n += if kind == "primary" {
-                s.world.accel.closest_hit_portable(*r).is_some() as u32
-            } else {
-                s.world.accel.occluded_portable(*r) as u32
-            };
+    let accel = &s.world.accel;
+    count_hits(bencher, &rays(kind), |r| {
+        if kind == "primary" {
+            accel.closest_hit_portable(*r).is_some()
+        } else {
+            accel.occluded_portable(*r)
         }
-        black_box(n)
     });
 }

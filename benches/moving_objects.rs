@@ -7,7 +7,10 @@
 //!
 //! Run with `cargo bench --bench moving_objects`; compare the numbers within one run.
 
-use divan::{Bencher, counter::ItemsCount};
+#[path = "scenes.rs"]
+mod scenes;
+
+use divan::Bencher;
 use terrell::Scene;
 
 const WIDTH: u32 = 320;
@@ -52,14 +55,7 @@ fn field(n: usize, moving: bool, shading: &str) -> Scene {
 }
 
 fn bench(bencher: Bencher, scene: &Scene) {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let mut film = terrell::Film::new(WIDTH, HEIGHT);
-    bencher
-        .counter(ItemsCount::new((WIDTH * HEIGHT) as usize))
-        .bench_local(|| pool.install(|| terrell::render_into(scene, &mut film, &|_, _| {})));
+    scenes::bench_render(bencher, scene);
 }
 
 const COUNTS: [usize; 4] = [1, 10, 100, 400];

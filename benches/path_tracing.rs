@@ -6,7 +6,10 @@
 //!
 //! Run with `cargo bench --bench path_tracing`; compare the numbers within one run.
 
-use divan::{Bencher, counter::ItemsCount};
+#[path = "scenes.rs"]
+mod scenes;
+
+use divan::Bencher;
 use terrell::{Overrides, Scene, Speed};
 
 const WIDTH: u32 = 240;
@@ -41,18 +44,10 @@ fn scene(name: &str, shading: terrell::scene::Shading, beta: Option<f64>) -> Opt
 }
 
 fn bench(bencher: Bencher, scene: Option<Scene>) {
-    let Some(scene) = scene else {
-        eprintln!("skipped: set TERRELL_SHARED for the asset scene");
-        return;
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let mut film = terrell::Film::new(WIDTH, HEIGHT);
-    bencher
-        .counter(ItemsCount::new((WIDTH * HEIGHT) as usize))
-        .bench_local(|| pool.install(|| terrell::render_into(&scene, &mut film, &|_, _| {})));
+    match scene {
+        Some(scene) => scenes::bench_render(bencher, &scene),
+        None => eprintln!("skipped: set TERRELL_SHARED for the asset scene"),
+    }
 }
 
 use terrell::scene::Shading::{Direct, Path};

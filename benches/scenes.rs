@@ -1,6 +1,23 @@
-//! Scenes shared by the benchmarks (included with `#[path = "scenes.rs"] mod scenes;`).
+//! Scenes and helpers shared by the benchmarks (included with `#[path = "scenes.rs"] mod
+//! scenes;`).
+
+/// Times whole renders of `scene` into a reused `width × height` film on one thread, counting
+/// camera samples (one per pixel).
+#[allow(dead_code)] // not every benchmark renders whole images
+pub fn bench_render(bencher: divan::Bencher, scene: &terrell::Scene) {
+    let (width, height) = (scene.camera.width, scene.camera.height);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut film = terrell::Film::new(width, height);
+    bencher
+        .counter(divan::counter::ItemsCount::new((width * height) as usize))
+        .bench_local(|| pool.install(|| terrell::render_into(scene, &mut film, &|_, _| {})));
+}
 
 /// 1,051,330 triangles: a 512-band sphere, the towers and the ground.
+#[allow(dead_code)] // not every benchmark uses it
 pub const MILLION: &str = r#"
     name = "million"
     [camera]

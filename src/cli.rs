@@ -317,6 +317,18 @@ pub struct SpeedArgs {
     pub one_minus_beta: Option<f64>,
 }
 
+impl SpeedArgs {
+    /// The speed given, in whichever form (clap makes them mutually exclusive).
+    pub fn speed(&self) -> Option<terrell::Speed> {
+        use terrell::Speed;
+        self.beta
+            .map(Speed::Beta)
+            .or(self.gamma.map(Speed::Gamma))
+            .or(self.rapidity.map(Speed::Rapidity))
+            .or(self.one_minus_beta.map(Speed::OneMinusBeta))
+    }
+}
+
 fn parse_exposure(s: &str) -> Result<terrell::output::tonemap::Exposure, String> {
     use terrell::output::tonemap::Exposure;
     if s == "auto" {

@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
-use terrell::{Error, Overrides, Scene, Speed, output};
+use terrell::{Error, Overrides, Scene, output};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -42,13 +42,7 @@ fn main() -> ExitCode {
 }
 
 fn overrides(args: &RenderArgs) -> Overrides {
-    let s = &args.speed;
-    let speed = s
-        .beta
-        .map(Speed::Beta)
-        .or(s.gamma.map(Speed::Gamma))
-        .or(s.rapidity.map(Speed::Rapidity))
-        .or(s.one_minus_beta.map(Speed::OneMinusBeta));
+    let speed = args.speed.speed();
     Overrides {
         width: args.size.width,
         height: args.size.height,
@@ -339,17 +333,11 @@ fn encode_video(dir: &std::path::Path, name: &str, frames: u32, suffix: &str) {
 
 fn study(args: &cli::StudyArgs) -> Result<(), Error> {
     let mut scene = Scene::open(&args.scene)?;
-    let s = &args.speed;
     let (w, h) = if args.quick { (160, 90) } else { (480, 270) };
     Overrides {
         width: Some(args.width.unwrap_or(w)),
         height: Some(args.height.unwrap_or(h)),
-        speed: s
-            .beta
-            .map(Speed::Beta)
-            .or(s.gamma.map(Speed::Gamma))
-            .or(s.rapidity.map(Speed::Rapidity))
-            .or(s.one_minus_beta.map(Speed::OneMinusBeta)),
+        speed: args.speed.speed(),
         ..Overrides::default()
     }
     .apply(&mut scene)?;
@@ -378,17 +366,11 @@ fn study(args: &cli::StudyArgs) -> Result<(), Error> {
 
 fn compare(args: &cli::CompareArgs) -> Result<(), Error> {
     let mut scene = Scene::open(&args.scene)?;
-    let s = &args.speed;
     Overrides {
         width: args.size.width,
         height: args.size.height,
         spp: args.size.spp,
-        speed: s
-            .beta
-            .map(Speed::Beta)
-            .or(s.gamma.map(Speed::Gamma))
-            .or(s.rapidity.map(Speed::Rapidity))
-            .or(s.one_minus_beta.map(Speed::OneMinusBeta)),
+        speed: args.speed.speed(),
         direction: args.direction.map(glam::DVec3::from),
         ..args.look.overrides()
     }

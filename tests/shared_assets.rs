@@ -197,29 +197,14 @@ fn cie_table_matches_the_shared_csv() {
     }
 }
 
-/// NormalTangentMirrorTest seen face-on (480 × 480), lit by a sun from `sun` and a dim sky.
+/// NormalTangentMirrorTest seen face-on, lit by a sun from `sun` and a dim sky.
 fn mirror_test(sun: [f32; 3]) -> terrell::Scene {
-    scene(&format!(
-        r#"
-        [camera]
-        position = [0.0, 0.0, 3.5]
-        look_at = [0.0, 0.0, 0.0]
-        fov_deg = 50.0
-        width = 480
-        height = 480
-        [render]
-        spp = 4
-        sky_samples = 0
-        [sky.uniform]
-        radiance = [0.3, 0.3, 0.3]
-        [[sun]]
-        direction = {sun:?}
-        irradiance = [2.0, 2.0, 2.0]
-        [[gltf]]
-        path = {:?}
-        "#,
-        model("NormalTangentMirrorTest/NormalTangentMirrorTest.glb")
-    ))
+    face_on(
+        &model("NormalTangentMirrorTest/NormalTangentMirrorTest.glb"),
+        sun,
+        0.3,
+        2.0,
+    )
 }
 
 /// For each of the 5 × 8 cells of the mirror test's two panels (hemispheres on the left, flat
@@ -333,8 +318,9 @@ fn generated_tangents_match_the_exported_ones() {
     assert!(fraction > 0.95, "{agree} of {total} corners agree");
 }
 
-/// A face-on view (480 × 480) of a model in the unit box, lit from the front, no sky light.
-fn face_on(path: &str, extra: &str) -> terrell::Scene {
+/// A face-on view (480 × 480) of a model in the unit box, lit by a sun from `sun` with
+/// `irradiance` under a uniform sky of `sky` that lights nothing (no sky samples).
+fn face_on(path: &str, sun: [f32; 3], sky: f32, irradiance: f32) -> terrell::Scene {
     scene(&format!(
         r#"
         [camera]
@@ -347,13 +333,12 @@ fn face_on(path: &str, extra: &str) -> terrell::Scene {
         spp = 4
         sky_samples = 0
         [sky.uniform]
-        radiance = [0.0, 0.0, 0.0]
+        radiance = [{sky:?}, {sky:?}, {sky:?}]
         [[sun]]
-        direction = [0.0, 0.0, 1.0]
-        irradiance = [3.0, 3.0, 3.0]
+        direction = {sun:?}
+        irradiance = [{irradiance:?}, {irradiance:?}, {irradiance:?}]
         [[gltf]]
         path = {path:?}
-        {extra}
         "#
     ))
 }
@@ -373,7 +358,9 @@ fn luma(film: &terrell::Film, x: u32, y: u32) -> f64 {
 fn texture_coordinates_put_the_markers_in_the_outer_corners() {
     let film = render(&face_on(
         &model("TextureCoordinateTest/TextureCoordinateTest.glb"),
-        "",
+        [0.0, 0.0, 1.0],
+        0.0,
+        3.0,
     ));
     // Square origins (top-left pixel) and which corner is outer: (x, y) with 0 = left/top.
     let squares = [

@@ -6,7 +6,7 @@
 //! decoded at lookup: a table for sRGB, a scale for linear. Mip levels are box-filtered in
 //! *linear* values and re-encoded, as GPUs do for sRGB formats.
 
-use crate::color::{linear_to_srgb, srgb_to_linear};
+use crate::color::linear_to_srgb;
 use glam::{Vec2, Vec4};
 use std::sync::LazyLock;
 
@@ -261,15 +261,6 @@ pub struct TextureRef {
 }
 
 impl TextureRef {
-    /// A plain reference: coordinate set 0, no transform.
-    pub fn new(texture: u32) -> TextureRef {
-        TextureRef {
-            texture,
-            texcoord: 0,
-            transform: None,
-        }
-    }
-
     /// The filtered linear RGBA this reference reads at the shading point's coordinate sets
     /// `uv`, for a footprint of 2^`lod_uv` (in coordinate units, before the transform).
     #[inline]
@@ -284,14 +275,10 @@ impl TextureRef {
     }
 }
 
-/// sRGB-decodes one 8-bit code (for tests and callers outside the sampler).
-pub fn srgb8_to_linear(c: u8) -> f32 {
-    srgb_to_linear(c as f32 / 255.0)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::color::srgb_to_linear;
 
     fn grey(codes: &[u8], width: u32, encoding: Encoding, filter: Filter) -> Texture {
         let texels = codes.iter().map(|&c| [c, c, c, 255]).collect();
@@ -319,7 +306,7 @@ mod tests {
         assert!((v.x - 0.215_861).abs() < 1e-5, "{v}");
         assert_eq!(v.w, 1.0);
         // Code 10 is on the linear toe: 10/255/12.92.
-        assert!((srgb8_to_linear(10) - 0.003_035_27).abs() < 1e-7);
+        assert!((srgb_to_linear(10.0 / 255.0) - 0.003_035_27).abs() < 1e-7);
         // The same code read as data is 128/255.
         let l = grey(&[128], 1, Encoding::Linear, BILINEAR);
         assert!((l.sample(Vec2::splat(0.5), 0.0).x - 128.0 / 255.0).abs() < 1e-6);
