@@ -6,10 +6,10 @@
 //! processor has AVX2 and FMA.
 
 use super::Hit;
+use super::leaves::{Block, E1, E2, Leaves, V0};
 use glam::Vec3A;
 use obvhs::cwbvh::{CwBvh, node::CwBvhNode};
 use obvhs::ray::Ray;
-use obvhs::rt_triangle::RtTriangle;
 use std::arch::x86_64::*;
 
 /// Whether this processor can run the AVX2 traversal (detected once; std caches it).
@@ -22,7 +22,7 @@ pub fn available() -> bool {
 /// `CwBvhNode::intersect_ray`, computed eight lanes at a time).
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-fn intersect_node(node: &CwBvhNode, ray: &Ray, oct_inv4: u32) -> u32 {
+fn intersect_node(node: &CwBvhNode, ray: &Ray) -> (u32, u32, __m256) {
     let dir_inv = node.compute_extent() * ray.inv_direction;
     let origin = (Vec3A::from(node.p) - ray.origin) * ray.inv_direction;
     // Eight bytes → eight f32 lanes.
@@ -69,45 +69,279 @@ fn intersect_node(node: &CwBvhNode, ray: &Ray, oct_inv4: u32) -> u32 {
         _mm256_min_ps(tx1, ty1),
         _mm256_min_ps(tz1, _mm256_set1_ps(ray.tmax)),
     );
-    let mut lanes = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tmin, tmax)) as u32;
-    let (child_bits8, bit_index8) = node.get_child_and_index_bits(oct_inv4);
-    let mut hit_mask = 0u32;
-    while lanes != 0 {
-        let i = lanes.trailing_zeros();
-        lanes &= lanes - 1;
-        let child_bits = ((child_bits8 >> (i * 8)) & 0xff) as u32;
-        let bit_index = ((bit_index8 >> (i * 8)) & 0xff) as u32;
-        hit_mask |= child_bits << bit_index;
-    }
-    hit_mask
+    let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tmin, tmax);
+    let hit_lanes = _mm256_movemask_ps(hit) as u32;
+    // A leaf child's meta byte holds its first triangle's offset (low five bits) and its
+    // triangle count in unary (high three): each hit leaf contributes count bits at offset.
+    let meta = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(u64::from_le_bytes(node.child_meta) as i64));
+    let leaf = _mm256_andnot_si256(
+        // Lanes of inner children: imask bit i → all ones in lane i.
+        _mm256_cmpeq_epi32(
+            _mm256_and_si256(
+                _mm256_set1_epi32(node.imask as i32),
+                _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128),
+            ),
+            _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128),
+        ),
+        _mm256_castps_si256(hit),
+    );
+    let bits = _mm256_and_si256(
+        _mm256_sllv_epi32(
+            _mm256_srli_epi32::<5>(meta),
+            _mm256_and_si256(meta, _mm256_set1_epi32(31)),
+        ),
+        leaf,
+    );
+    let four = _mm_or_si128(
+        _mm256_castsi256_si128(bits),
+        _mm256_extracti128_si256::<1>(bits),
+    );
+    let two = _mm_or_si128(four, _mm_unpackhi_epi64(four, four));
+    let one = _mm_or_si128(two, _mm_shuffle_epi32::<0b01>(two));
+    (_mm_cvtsi128_si32(one) as u32, hit_lanes, tmin)
 }
 
-/// The closest hit along `ray`, as obvhs' `ray_traverse` finds it.
+/// The ray broadcast to eight lanes, for the triangle test.
+struct Lanes {
+    origin: [__m256; 3],
+    direction: [__m256; 3],
+    tmin: __m256,
+}
+
+impl Lanes {
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn new(ray: &Ray) -> Self {
+        let o = ray.origin;
+        let d = ray.direction;
+        Lanes {
+            origin: [o.x, o.y, o.z].map(|c| _mm256_set1_ps(c)),
+            direction: [d.x, d.y, d.z].map(|c| _mm256_set1_ps(c)),
+            tmin: _mm256_set1_ps(ray.tmin),
+        }
+    }
+}
+
+/// obvhs' Möller–Trumbore test (`RtTriangle::intersect`) on the eight triangles of `block`,
+/// operation for operation (products and sums in the same order, no fused multiply-add), so each
+/// lane's distance is bit-identical to the scalar test's. Returns the distances and the mask of
+/// lanes that hit within [tmin, tmax).
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+fn intersect_block(block: &Block, ray: &Lanes, tmax: f32) -> (__m256, u32) {
+    // SAFETY: a row is eight f32 at a multiple of 32 bytes in a 64-byte aligned block.
+    let row = |r: usize| unsafe { _mm256_load_ps(block.rows[r].as_ptr()) };
+    let (mul, add, sub) = (_mm256_mul_ps, _mm256_add_ps, _mm256_sub_ps);
+    // (a·b) = (a.x b.x + a.y b.y) + a.z b.z, as glam's dot3.
+    let dot = |a: [__m256; 3], b: [__m256; 3]| {
+        add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2]))
+    };
+    let vec = |r: usize| [row(r), row(r + 1), row(r + 2)];
+    let (o, d) = (ray.origin, ray.direction);
+    let v0 = vec(V0);
+    let c = [sub(v0[0], o[0]), sub(v0[1], o[1]), sub(v0[2], o[2])];
+    // r = d × c
+    let r = [
+        sub(mul(d[1], c[2]), mul(d[2], c[1])),
+        sub(mul(d[2], c[0]), mul(d[0], c[2])),
+        sub(mul(d[0], c[1]), mul(d[1], c[0])),
+    ];
+    // ng = e1 × e2, as RtTriangle::new computes it (glam's cross, unfused).
+    let (e1, e2) = (vec(E1), vec(E2));
+    let ng = [
+        sub(mul(e1[1], e2[2]), mul(e1[2], e2[1])),
+        sub(mul(e1[2], e2[0]), mul(e1[0], e2[2])),
+        sub(mul(e1[0], e2[1]), mul(e1[1], e2[0])),
+    ];
+    let inv_det = _mm256_div_ps(_mm256_set1_ps(1.0), dot(ng, d));
+    let u = mul(dot(r, e2), inv_det);
+    let v = mul(dot(r, e1), inv_det);
+    let w = sub(sub(_mm256_set1_ps(1.0), u), v);
+    // Inside: no sign bit among u, v, w (so −0 counts as outside, as in obvhs).
+    let outside = _mm256_movemask_ps(_mm256_or_ps(_mm256_or_ps(u, v), w)) as u32;
+    let t = mul(dot(ng, c), inv_det);
+    let ok = _mm256_and_ps(
+        _mm256_cmp_ps::<_CMP_NEQ_UQ>(inv_det, _mm256_setzero_ps()),
+        _mm256_and_ps(
+            _mm256_cmp_ps::<_CMP_GE_OQ>(t, ray.tmin),
+            _mm256_cmp_ps::<_CMP_LT_OQ>(t, _mm256_set1_ps(tmax)),
+        ),
+    );
+    (t, _mm256_movemask_ps(ok) as u32 & !outside)
+}
+
+/// Tests the triangles whose bits (local indices) are set in `primitives` against the ray; the
+/// closest one nearer than `*tmax` becomes the hit (`*tmax`, `*slot`). Ties go to the higher
+/// local index, as in obvhs' sequential loop (which visits the highest bit first).
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+fn closest_in_node(
+    leaves: &Leaves,
+    node: usize,
+    base: u32,
+    primitives: u32,
+    ray: &Lanes,
+    tmax: &mut f32,
+    slot: &mut u32,
+) {
+    let limit = *tmax;
+    for b in (0..3u32).rev() {
+        let lanes = (primitives >> (8 * b)) & 0xff;
+        if lanes == 0 {
+            continue;
+        }
+        let (t, mut hits) = intersect_block(leaves.block(node, b), ray, limit);
+        hits &= lanes;
+        if hits == 0 {
+            continue;
+        }
+        let mut ts = [0f32; 8];
+        // SAFETY: `ts` holds eight f32.
+        unsafe { _mm256_storeu_ps(ts.as_mut_ptr(), t) };
+        while hits != 0 {
+            let lane = 31 - hits.leading_zeros();
+            hits &= !(1 << lane);
+            if ts[lane as usize] < *tmax {
+                *tmax = ts[lane as usize];
+                *slot = base + 8 * b + lane;
+            }
+        }
+    }
+}
+
+/// Whether any triangle whose bit is set in `primitives` blocks the ray before `tmax`.
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+fn any_in_node(leaves: &Leaves, node: usize, primitives: u32, ray: &Lanes, tmax: f32) -> bool {
+    (0..3u32).any(|b| {
+        let lanes = (primitives >> (8 * b)) & 0xff;
+        lanes != 0 && intersect_block(leaves.block(node, b), ray, tmax).1 & lanes != 0
+    })
+}
+
+/// Stack depth of the ordered traversal: each level pushes at most seven entries and a CWBVH
+/// over any scene that fits in memory is far shallower than 256 / 7 levels.
+const STACK: usize = 256;
+
+/// A node waiting on the stack with the distance at which the ray enters its box.
+#[derive(Clone, Copy, Default)]
+struct Pending {
+    node: u32,
+    t: f32,
+}
+
+/// Visits the BVH front to back for `ray`: at each node the children whose boxes the ray
+/// enters before its current `tmax` are sorted by entry distance, the nearest is visited next
+/// and the others wait on a stack (and are skipped once a hit nearer than their entry is
+/// found). A node's leaf triangles are handed to `leaves_hit(node index, node, primitive bits,
+/// tmax)` as soon as the node is, which may shorten `tmax`; it returns true to stop.
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+fn traverse_ordered(
+    bvh: &CwBvh,
+    ray: &Ray,
+    tmax: &mut f32,
+    mut leaves_hit: impl FnMut(usize, &CwBvhNode, u32, &mut f32) -> bool,
+) {
+    if bvh.nodes.is_empty() {
+        return;
+    }
+    let mut stack = [Pending::default(); STACK];
+    let mut depth = 0usize;
+    let mut current = 0u32;
+    let mut traverse_ray = *ray;
+    loop {
+        let node = &bvh.nodes[current as usize];
+        traverse_ray.tmax = *tmax;
+        let (mask, hit_lanes, t_enter) = intersect_node(node, &traverse_ray);
+        let primitives = mask & 0x00ff_ffff;
+        if primitives != 0 && leaves_hit(current as usize, node, primitives, tmax) {
+            return;
+        }
+        // Inner children entered before the (possibly shortened) tmax.
+        let nearer =
+            _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(t_enter, _mm256_set1_ps(*tmax)));
+        let mut inner = hit_lanes & node.imask as u32 & nearer as u32;
+        let child =
+            |i: u32| node.child_base_idx + (node.imask as u32 & ((1 << i) - 1)).count_ones();
+        if inner != 0 && inner & (inner - 1) == 0 {
+            // One child: descend without touching the stack (the common case near the leaves).
+            current = child(inner.trailing_zeros());
+            continue;
+        }
+        if inner != 0 {
+            let mut ts = [0f32; 8];
+            // SAFETY: `ts` holds eight f32.
+            unsafe { _mm256_storeu_ps(ts.as_mut_ptr(), t_enter) };
+            // Push all but the nearest, farther ones first (insertion into the stack's top).
+            let bottom = depth;
+            let first = inner.trailing_zeros();
+            inner &= inner - 1;
+            let mut nearest = Pending {
+                node: child(first),
+                t: ts[first as usize],
+            };
+            while inner != 0 {
+                let i = inner.trailing_zeros();
+                inner &= inner - 1;
+                let mut entry = Pending {
+                    node: child(i),
+                    t: ts[i as usize],
+                };
+                if entry.t < nearest.t {
+                    std::mem::swap(&mut entry, &mut nearest);
+                }
+                if depth == STACK {
+                    continue;
+                }
+                let mut k = depth;
+                while k > bottom && stack[k - 1].t < entry.t {
+                    stack[k] = stack[k - 1];
+                    k -= 1;
+                }
+                stack[k] = entry;
+                depth += 1;
+            }
+            current = nearest.node;
+            continue;
+        }
+        // Nothing to descend into: the nearest waiting node the ray still reaches in time.
+        loop {
+            if depth == 0 {
+                return;
+            }
+            depth -= 1;
+            if stack[depth].t <= *tmax {
+                current = stack[depth].node;
+                break;
+            }
+        }
+    }
+}
+
+/// The closest hit along `ray` (the triangle and distance obvhs' `ray_traverse` finds, up to
+/// the order in which two hits at exactly the same distance are met).
 ///
 /// # Safety
 /// The processor must have AVX2 and FMA ([`available`]).
 #[target_feature(enable = "avx2,fma")]
-pub unsafe fn closest_hit(bvh: &CwBvh, triangles: &[RtTriangle], ray: Ray) -> Option<Hit> {
-    use glam::UVec2;
-    let mut traverse_ray = ray;
-    let mut state = bvh.new_traversal(ray.direction);
-    let mut node;
-    let (mut slot, mut best) = (0u32, f32::INFINITY);
-    obvhs::traverse!(
-        bvh,
-        node,
-        state,
-        intersect_node(node, &traverse_ray, state.oct_inv4),
-        {
-            let t = triangles[state.primitive_id as usize].intersect(&traverse_ray);
-            if t < traverse_ray.tmax {
-                slot = state.primitive_id;
-                best = t;
-                traverse_ray.tmax = t;
-            }
-        }
-    );
-    (best < ray.tmax).then_some(Hit { slot, t: best })
+pub unsafe fn closest_hit(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> Option<Hit> {
+    let lanes = Lanes::new(&ray);
+    let mut slot = 0u32;
+    let mut tmax = ray.tmax;
+    traverse_ordered(bvh, &ray, &mut tmax, |index, node, primitives, tmax| {
+        closest_in_node(
+            leaves,
+            index,
+            node.primitive_base_idx,
+            primitives,
+            &lanes,
+            tmax,
+            &mut slot,
+        );
+        false
+    });
+    (tmax < ray.tmax).then_some(Hit { slot, t: tmax })
 }
 
 /// Whether anything blocks `ray` (any hit), as obvhs' `ray_traverse_miss` decides it.
@@ -115,24 +349,13 @@ pub unsafe fn closest_hit(bvh: &CwBvh, triangles: &[RtTriangle], ray: Ray) -> Op
 /// # Safety
 /// The processor must have AVX2 and FMA ([`available`]).
 #[target_feature(enable = "avx2,fma")]
-pub unsafe fn occluded(bvh: &CwBvh, triangles: &[RtTriangle], ray: Ray) -> bool {
-    use glam::UVec2;
-    let mut state = bvh.new_traversal(ray.direction);
-    let mut node;
+pub unsafe fn occluded(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> bool {
+    let lanes = Lanes::new(&ray);
     let mut blocked = false;
-    'outer: {
-        obvhs::traverse!(
-            bvh,
-            node,
-            state,
-            intersect_node(node, &ray, state.oct_inv4),
-            {
-                if triangles[state.primitive_id as usize].intersect(&ray) < ray.tmax {
-                    blocked = true;
-                    break 'outer;
-                }
-            }
-        );
-    }
+    let mut tmax = ray.tmax;
+    traverse_ordered(bvh, &ray, &mut tmax, |index, _, primitives, tmax| {
+        blocked = any_in_node(leaves, index, primitives, &lanes, *tmax);
+        blocked
+    });
     blocked
 }

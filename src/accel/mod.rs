@@ -8,6 +8,7 @@
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
+mod leaves;
 
 use glam::{Vec2, Vec3A};
 use obvhs::{
@@ -44,6 +45,8 @@ pub struct Hit {
 pub struct Accel {
     bvh: CwBvh,
     triangles: Vec<RtTriangle>,
+    /// The same triangles regrouped by node for the wide traversal (empty without it).
+    leaves: leaves::Leaves,
     /// Trace with the AVX2 node test (`accel::avx2`): the processor has it.
     wide: bool,
 }
@@ -83,15 +86,22 @@ impl Accel {
         });
         // Spawning can only fail if the system cannot create a thread; build in place then.
         let bvh = bvh.unwrap_or_else(build);
-        let triangles = bvh
+        let triangles: Vec<RtTriangle> = bvh
             .primitive_indices
             .iter()
             .map(|&i| RtTriangle::from(&triangles[i as usize]))
             .collect();
+        let wide = wide_available();
+        let leaves = if wide {
+            leaves::Leaves::new(&bvh, &triangles)
+        } else {
+            leaves::Leaves::empty()
+        };
         Accel {
             bvh,
             triangles,
-            wide: wide_available(),
+            leaves,
+            wide,
         }
     }
 
@@ -125,7 +135,7 @@ impl Accel {
         #[cfg(target_arch = "x86_64")]
         if self.wide {
             // SAFETY: `wide` is set only where the processor has AVX2 and FMA.
-            return unsafe { avx2::closest_hit(&self.bvh, &self.triangles, ray) };
+            return unsafe { avx2::closest_hit(&self.bvh, &self.leaves, ray) };
         }
         self.closest_hit_portable(ray)
     }
@@ -195,7 +205,7 @@ impl Accel {
         #[cfg(target_arch = "x86_64")]
         if self.wide {
             // SAFETY: `wide` is set only where the processor has AVX2 and FMA.
-            return unsafe { avx2::occluded(&self.bvh, &self.triangles, ray) };
+            return unsafe { avx2::occluded(&self.bvh, &self.leaves, ray) };
         }
         self.occluded_portable(ray)
     }
