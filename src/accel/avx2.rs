@@ -6,22 +6,30 @@
 //! processor has AVX2 and FMA.
 
 use super::Hit;
-use super::leaves::{Block, E1, E2, Leaves, V0};
+use super::leaves::{E1, E2, Leaves, NodeRows, V0};
 use glam::Vec3A;
 use obvhs::cwbvh::{CwBvh, node::CwBvhNode};
 use obvhs::ray::Ray;
 use std::arch::x86_64::*;
+use std::mem::MaybeUninit;
 
 /// Whether this processor can run the AVX2 traversal (detected once; std caches it).
 #[inline]
 pub fn available() -> bool {
-    is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
+    is_x86_feature_detected!("avx2")
+        && is_x86_feature_detected!("fma")
+        && is_x86_feature_detected!("popcnt")
+        && is_x86_feature_detected!("bmi1")
+        && is_x86_feature_detected!("bmi2")
+        && is_x86_feature_detected!("lzcnt")
 }
 
-/// The slab test of `ray` against a node's eight children: the traversal's hit mask (obvhs'
-/// `CwBvhNode::intersect_ray`, computed eight lanes at a time).
+/// The slab test of `ray` against a node's eight children, eight lanes at a time (obvhs'
+/// `CwBvhNode::intersect_ray` in arithmetic). Returns the local indices (bits) of the triangles
+/// in the leaf children the ray enters, the lanes of all children it enters, and each lane's
+/// entry distance.
 #[inline]
-#[target_feature(enable = "avx2,fma")]
+#[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
 fn intersect_node(node: &CwBvhNode, ray: &Ray) -> (u32, u32, __m256) {
     let dir_inv = node.compute_extent() * ray.inv_direction;
     let origin = (Vec3A::from(node.p) - ray.origin) * ray.inv_direction;
@@ -110,7 +118,7 @@ struct Lanes {
 
 impl Lanes {
     #[inline]
-    #[target_feature(enable = "avx2,fma")]
+    #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
     fn new(ray: &Ray) -> Self {
         let o = ray.origin;
         let d = ray.direction;
@@ -122,15 +130,25 @@ impl Lanes {
     }
 }
 
-/// obvhs' Möller–Trumbore test (`RtTriangle::intersect`) on the eight triangles of `block`,
+/// obvhs' Möller–Trumbore test (`RtTriangle::intersect`) on eight triangles of a node (local
+/// indices `8b .. 8b + 8`; lanes past the node's last triangle hold other data and must be
+/// masked by the caller),
 /// operation for operation (products and sums in the same order, no fused multiply-add), so each
 /// lane's distance is bit-identical to the scalar test's. Returns the distances and the mask of
 /// lanes that hit within [tmin, tmax).
 #[inline]
-#[target_feature(enable = "avx2,fma")]
-fn intersect_block(block: &Block, ray: &Lanes, tmax: f32) -> (__m256, u32) {
-    // SAFETY: a row is eight f32 at a multiple of 32 bytes in a 64-byte aligned block.
-    let row = |r: usize| unsafe { _mm256_load_ps(block.rows[r].as_ptr()) };
+#[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
+fn intersect_block(rows: &NodeRows, b: u32, ray: &Lanes, tmax: f32) -> (__m256, u32) {
+    let start = 8 * b as usize;
+    // Callers test only blocks holding a triangle, so 8b < count, and `rows.data` runs eight
+    // floats past its last row: every eight-float read below stays inside it.
+    assert!(start < rows.count);
+    let row = |r: usize| {
+        let at = r * rows.count + start;
+        debug_assert!(at + 8 <= rows.data.len());
+        // SAFETY: as argued above; an unaligned load.
+        unsafe { _mm256_loadu_ps(rows.data.as_ptr().add(at)) }
+    };
     let (mul, add, sub) = (_mm256_mul_ps, _mm256_add_ps, _mm256_sub_ps);
     // (a·b) = (a.x b.x + a.y b.y) + a.z b.z, as glam's dot3.
     let dot = |a: [__m256; 3], b: [__m256; 3]| {
@@ -174,7 +192,7 @@ fn intersect_block(block: &Block, ray: &Lanes, tmax: f32) -> (__m256, u32) {
 /// closest one nearer than `*tmax` becomes the hit (`*tmax`, `*slot`). Ties go to the higher
 /// local index, as in obvhs' sequential loop (which visits the highest bit first).
 #[inline]
-#[target_feature(enable = "avx2,fma")]
+#[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
 fn closest_in_node(
     leaves: &Leaves,
     node: usize,
@@ -185,12 +203,13 @@ fn closest_in_node(
     slot: &mut u32,
 ) {
     let limit = *tmax;
+    let rows = leaves.node(node);
     for b in (0..3u32).rev() {
         let lanes = (primitives >> (8 * b)) & 0xff;
         if lanes == 0 {
             continue;
         }
-        let (t, mut hits) = intersect_block(leaves.block(node, b), ray, limit);
+        let (t, mut hits) = intersect_block(&rows, b, ray, limit);
         hits &= lanes;
         if hits == 0 {
             continue;
@@ -211,57 +230,80 @@ fn closest_in_node(
 
 /// Whether any triangle whose bit is set in `primitives` blocks the ray before `tmax`.
 #[inline]
-#[target_feature(enable = "avx2,fma")]
+#[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
 fn any_in_node(leaves: &Leaves, node: usize, primitives: u32, ray: &Lanes, tmax: f32) -> bool {
+    let rows = leaves.node(node);
     (0..3u32).any(|b| {
         let lanes = (primitives >> (8 * b)) & 0xff;
-        lanes != 0 && intersect_block(leaves.block(node, b), ray, tmax).1 & lanes != 0
+        lanes != 0 && intersect_block(&rows, b, ray, tmax).1 & lanes != 0
     })
 }
 
-/// Stack depth of the ordered traversal: each level pushes at most seven entries and a CWBVH
-/// over any scene that fits in memory is far shallower than 256 / 7 levels.
+/// Stack depth of the ordered traversal. Each level pushes at most seven entries, so a tree
+/// deeper than 36 levels may overflow it; the traversal then reports [`Overflow`] and the caller
+/// traces that ray with obvhs' own traversal instead (degenerate input only).
 const STACK: usize = 256;
 
+/// The traversal stack ran out: trace the ray another way.
+pub struct Overflow;
+
+/// Asks for the cache lines of `items[index]` ahead of use (a hint; nothing if out of range).
+#[inline(always)]
+fn prefetch<T>(items: &[T], index: usize) {
+    if let Some(item) = items.get(index) {
+        let p = item as *const T as *const i8;
+        // SAFETY: prefetching has no effect on memory; `p` points into `items`.
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(p);
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(std::mem::size_of::<T>() - 1));
+        }
+    }
+}
+
 /// A node waiting on the stack with the distance at which the ray enters its box.
-#[derive(Clone, Copy, Default)]
+#[derive(Clone, Copy)]
 struct Pending {
     node: u32,
     t: f32,
 }
 
-/// Visits the BVH front to back for `ray`: at each node the children whose boxes the ray
-/// enters before its current `tmax` are sorted by entry distance, the nearest is visited next
-/// and the others wait on a stack (and are skipped once a hit nearer than their entry is
-/// found). A node's leaf triangles are handed to `leaves_hit(node index, node, primitive bits,
-/// tmax)` as soon as the node is, which may shorten `tmax`; it returns true to stop.
+/// Visits the BVH for `ray`. At each node the children whose boxes the ray enters before its
+/// current `tmax` are taken nearest first (`NEAREST_FIRST`; in slot order otherwise, for
+/// shadow rays, where any hit will do): the first is visited next, the others wait on a stack
+/// sorted by entry distance and are skipped once a hit nearer than their entry is found. A
+/// node's leaf triangles are handed to `leaves_hit(node index, node, primitive bits, tmax)` as
+/// soon as the node is (before its children), which may shorten `tmax`; it returns true to stop.
 #[inline]
-#[target_feature(enable = "avx2,fma")]
-fn traverse_ordered(
+#[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
+fn traverse<const NEAREST_FIRST: bool>(
     bvh: &CwBvh,
     ray: &Ray,
     tmax: &mut f32,
     mut leaves_hit: impl FnMut(usize, &CwBvhNode, u32, &mut f32) -> bool,
-) {
+) -> Result<(), Overflow> {
     if bvh.nodes.is_empty() {
-        return;
+        return Ok(());
     }
-    let mut stack = [Pending::default(); STACK];
+    // Uninitialised: only entries below `depth` are ever read (zeroing 2 KiB per ray showed).
+    let mut stack = [const { MaybeUninit::<Pending>::uninit() }; STACK];
+    let read = |stack: &[MaybeUninit<Pending>; STACK], k: usize| {
+        // SAFETY: callers read only below `depth`, and every entry below it was written.
+        unsafe { stack[k].assume_init() }
+    };
     let mut depth = 0usize;
     let mut current = 0u32;
-    let mut traverse_ray = *ray;
+    let mut node_ray = *ray;
     loop {
         let node = &bvh.nodes[current as usize];
-        traverse_ray.tmax = *tmax;
-        let (mask, hit_lanes, t_enter) = intersect_node(node, &traverse_ray);
-        let primitives = mask & 0x00ff_ffff;
+        node_ray.tmax = *tmax;
+        let (primitives, hit_lanes, t_enter) = intersect_node(node, &node_ray);
         if primitives != 0 && leaves_hit(current as usize, node, primitives, tmax) {
-            return;
+            return Ok(());
         }
         // Inner children entered before the (possibly shortened) tmax.
-        let nearer =
-            _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(t_enter, _mm256_set1_ps(*tmax)));
-        let mut inner = hit_lanes & node.imask as u32 & nearer as u32;
+        let nearer = _mm256_cmp_ps::<_CMP_LE_OQ>(t_enter, _mm256_set1_ps(*tmax));
+        let mut inner = hit_lanes & node.imask as u32 & _mm256_movemask_ps(nearer) as u32;
+        // Inner children are stored consecutively in lane order.
         let child =
             |i: u32| node.child_base_idx + (node.imask as u32 & ((1 << i) - 1)).count_ones();
         if inner != 0 && inner & (inner - 1) == 0 {
@@ -273,11 +315,13 @@ fn traverse_ordered(
             let mut ts = [0f32; 8];
             // SAFETY: `ts` holds eight f32.
             unsafe { _mm256_storeu_ps(ts.as_mut_ptr(), t_enter) };
-            // Push all but the nearest, farther ones first (insertion into the stack's top).
+            if depth + 7 > STACK {
+                return Err(Overflow);
+            }
             let bottom = depth;
             let first = inner.trailing_zeros();
             inner &= inner - 1;
-            let mut nearest = Pending {
+            let mut next = Pending {
                 node: child(first),
                 t: ts[first as usize],
             };
@@ -288,31 +332,32 @@ fn traverse_ordered(
                     node: child(i),
                     t: ts[i as usize],
                 };
-                if entry.t < nearest.t {
-                    std::mem::swap(&mut entry, &mut nearest);
+                if NEAREST_FIRST && entry.t < next.t {
+                    std::mem::swap(&mut entry, &mut next);
                 }
-                if depth == STACK {
-                    continue;
-                }
+                // Insert below the nearer entries this node pushed (the nearest ends on top).
                 let mut k = depth;
-                while k > bottom && stack[k - 1].t < entry.t {
+                while NEAREST_FIRST && k > bottom && read(&stack, k - 1).t < entry.t {
                     stack[k] = stack[k - 1];
                     k -= 1;
                 }
-                stack[k] = entry;
+                stack[k] = MaybeUninit::new(entry);
                 depth += 1;
+                // It will be needed after the nearer subtree: ask for it now.
+                prefetch(&bvh.nodes, entry.node as usize);
             }
-            current = nearest.node;
+            current = next.node;
             continue;
         }
         // Nothing to descend into: the nearest waiting node the ray still reaches in time.
         loop {
             if depth == 0 {
-                return;
+                return Ok(());
             }
             depth -= 1;
-            if stack[depth].t <= *tmax {
-                current = stack[depth].node;
+            let pending = read(&stack, depth);
+            if pending.t <= *tmax {
+                current = pending.node;
                 break;
             }
         }
@@ -323,39 +368,32 @@ fn traverse_ordered(
 /// the order in which two hits at exactly the same distance are met).
 ///
 /// # Safety
-/// The processor must have AVX2 and FMA ([`available`]).
-#[target_feature(enable = "avx2,fma")]
-pub unsafe fn closest_hit(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> Option<Hit> {
+/// The processor must have what [`available`] checks (AVX2, FMA and the bit-manipulation sets).
+#[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
+pub unsafe fn closest_hit(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> Result<Option<Hit>, Overflow> {
     let lanes = Lanes::new(&ray);
     let mut slot = 0u32;
     let mut tmax = ray.tmax;
-    traverse_ordered(bvh, &ray, &mut tmax, |index, node, primitives, tmax| {
-        closest_in_node(
-            leaves,
-            index,
-            node.primitive_base_idx,
-            primitives,
-            &lanes,
-            tmax,
-            &mut slot,
-        );
+    traverse::<true>(bvh, &ray, &mut tmax, |index, node, primitives, tmax| {
+        let base = node.primitive_base_idx;
+        closest_in_node(leaves, index, base, primitives, &lanes, tmax, &mut slot);
         false
-    });
-    (tmax < ray.tmax).then_some(Hit { slot, t: tmax })
+    })?;
+    Ok((tmax < ray.tmax).then_some(Hit { slot, t: tmax }))
 }
 
 /// Whether anything blocks `ray` (any hit), as obvhs' `ray_traverse_miss` decides it.
 ///
 /// # Safety
-/// The processor must have AVX2 and FMA ([`available`]).
-#[target_feature(enable = "avx2,fma")]
-pub unsafe fn occluded(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> bool {
+/// The processor must have what [`available`] checks (AVX2, FMA and the bit-manipulation sets).
+#[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
+pub unsafe fn occluded(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> Result<bool, Overflow> {
     let lanes = Lanes::new(&ray);
     let mut blocked = false;
     let mut tmax = ray.tmax;
-    traverse_ordered(bvh, &ray, &mut tmax, |index, _, primitives, tmax| {
+    traverse::<false>(bvh, &ray, &mut tmax, |index, _, primitives, tmax| {
         blocked = any_in_node(leaves, index, primitives, &lanes, *tmax);
         blocked
-    });
-    blocked
+    })?;
+    Ok(blocked)
 }

@@ -1,42 +1,46 @@
-//! The CWBVH's leaf triangles regrouped for eight-lane tests: each node's leaf triangles (at
-//! most 24, in the contiguous slots from its `primitive_base_idx`) are copied into blocks of
-//! eight, coordinate by coordinate (a structure of arrays per block, one block = six cache
-//! lines), so that the wide traversal tests all of a node's hit leaves with a few vector
-//! instructions instead of one triangle at a time. The data are obvhs' `RtTriangle` fields
-//! (v0, e1 = v0 − v1, e2 = v2 − v0; ng = e1 × e2 is recomputed), so the test can be bit-identical to
-//! `RtTriangle::intersect`.
+//! The CWBVH's leaf triangles regrouped for eight-lane tests. A node's leaf triangles (at most
+//! 24, in the contiguous slots from its `primitive_base_idx`) are stored together, coordinate by
+//! coordinate: nine rows (v0.x … e2.z) of one float per triangle, so that the wide traversal
+//! loads eight triangles' worth of a coordinate with one instruction, and a node with few
+//! triangles occupies few cache lines (36 bytes per triangle, no padding between nodes). The
+//! data are obvhs' `RtTriangle` fields (v0, e1 = v0 − v1, e2 = v2 − v0; ng = e1 × e2 is
+//! recomputed), so the test can be bit-identical to `RtTriangle::intersect`.
 
 use obvhs::cwbvh::CwBvh;
 use obvhs::rt_triangle::RtTriangle;
 
-/// Eight triangles, each of the twelve coordinates in its own row of eight lanes.
-#[repr(C, align(64))]
-#[derive(Clone, Copy, Default)]
-pub struct Block {
-    /// v0.x, v0.y, v0.z, e1.x, …, e2.z, each for lanes 0..8 (ng = e1 × e2 is recomputed:
-    /// a quarter less memory to wait for).
-    pub rows: [[f32; 8]; 9],
-}
-
-/// Row indices into [`Block::rows`].
+/// Rows of a node's leaf data: v0.x, v0.y, v0.z, e1.x, …, e2.z.
+pub const ROWS: usize = 9;
+/// First row of each vector.
 pub const V0: usize = 0;
 pub const E1: usize = 3;
 pub const E2: usize = 6;
 
-/// Every node's leaf triangles in blocks of eight: node `n`'s local triangle `k` (its
-/// `primitive_base_idx + k`) is lane `k % 8` of block `first[n] + k / 8`.
+/// Lanes per load: reads may run up to this many floats past a node's last row.
+const LANES: usize = 8;
+
+/// Every node's leaf triangles: node `n`'s local triangle `k` (its `primitive_base_idx + k`)
+/// has coordinate row `r` at `data[first[n] + r · count(n) + k]`.
 pub struct Leaves {
+    /// Where each node's rows start, and (last) the end of the data.
     first: Vec<u32>,
-    blocks: Vec<Block>,
+    data: Vec<f32>,
+}
+
+/// One node's rows: `count` floats per row, eight-float loads allowed from any lane start.
+pub struct NodeRows<'a> {
+    /// From the node's first float to at least `LANES` floats past its last row.
+    pub data: &'a [f32],
+    pub count: usize,
 }
 
 impl Leaves {
     /// Regroups `triangles` (in slot order) by the nodes of `bvh`.
     pub fn new(bvh: &CwBvh, triangles: &[RtTriangle]) -> Self {
-        let mut first = Vec::with_capacity(bvh.nodes.len());
-        let mut blocks = Vec::new();
+        let mut first = Vec::with_capacity(bvh.nodes.len() + 1);
+        let mut data = Vec::new();
         for node in &bvh.nodes {
-            first.push(blocks.len() as u32);
+            first.push(data.len() as u32);
             // A leaf child's meta byte: offset in the low five bits, count in unary above.
             let count = (0..8)
                 .filter(|&i| node.imask & (1 << i) == 0 && node.child_meta[i] != 0)
@@ -46,34 +50,35 @@ impl Leaves {
                 })
                 .max()
                 .unwrap_or(0);
-            for k in 0..count {
-                if k % 8 == 0 {
-                    blocks.push(Block::default());
-                }
-                let t = &triangles[node.primitive_base_idx as usize + k];
-                let block = blocks.last_mut().expect("pushed above");
-                let lane = k % 8;
-                for (row, v) in [(V0, t.v0), (E1, t.e1), (E2, t.e2)] {
-                    block.rows[row][lane] = v.x;
-                    block.rows[row + 1][lane] = v.y;
-                    block.rows[row + 2][lane] = v.z;
-                }
+            let base = node.primitive_base_idx as usize;
+            let local = &triangles[base..base + count];
+            for row in 0..ROWS {
+                data.extend(local.iter().map(|t| {
+                    let v = [t.v0, t.e1, t.e2][row / 3];
+                    v[row % 3]
+                }));
             }
         }
-        Leaves { first, blocks }
+        first.push(data.len() as u32);
+        data.extend([0.0; LANES]);
+        Leaves { first, data }
     }
 
     /// No triangles (where the wide traversal cannot run).
     pub fn empty() -> Self {
         Leaves {
-            first: Vec::new(),
-            blocks: Vec::new(),
+            first: vec![0],
+            data: vec![0.0; LANES],
         }
     }
 
-    /// Block `b` (0, 1 or 2) of node `node`'s leaf triangles.
+    /// The rows of node `node`'s leaf triangles.
     #[inline(always)]
-    pub fn block(&self, node: usize, b: u32) -> &Block {
-        &self.blocks[(self.first[node] + b) as usize]
+    pub fn node(&self, node: usize) -> NodeRows<'_> {
+        let (start, end) = (self.first[node] as usize, self.first[node + 1] as usize);
+        NodeRows {
+            data: &self.data[start..end + LANES],
+            count: (end - start) / ROWS,
+        }
     }
 }

@@ -134,8 +134,10 @@ impl Accel {
     pub fn closest_hit(&self, ray: Ray) -> Option<Hit> {
         #[cfg(target_arch = "x86_64")]
         if self.wide {
-            // SAFETY: `wide` is set only where the processor has AVX2 and FMA.
-            return unsafe { avx2::closest_hit(&self.bvh, &self.leaves, ray) };
+            // SAFETY: `wide` is set only where `avx2::available()` (AVX2, FMA, POPCNT, BMI, LZCNT).
+            if let Ok(hit) = unsafe { avx2::closest_hit(&self.bvh, &self.leaves, ray) } {
+                return hit;
+            }
         }
         self.closest_hit_portable(ray)
     }
@@ -204,8 +206,10 @@ impl Accel {
     pub fn occluded(&self, ray: Ray) -> bool {
         #[cfg(target_arch = "x86_64")]
         if self.wide {
-            // SAFETY: `wide` is set only where the processor has AVX2 and FMA.
-            return unsafe { avx2::occluded(&self.bvh, &self.leaves, ray) };
+            // SAFETY: `wide` is set only where `avx2::available()` (AVX2, FMA, POPCNT, BMI, LZCNT).
+            if let Ok(blocked) = unsafe { avx2::occluded(&self.bvh, &self.leaves, ray) } {
+                return blocked;
+            }
         }
         self.occluded_portable(ray)
     }
