@@ -7,7 +7,6 @@
 
 use super::Hit;
 use super::leaves::{E1, E2, Leaves, NodeRows, V0};
-use glam::Vec3A;
 use obvhs::cwbvh::{CwBvh, node::CwBvhNode};
 use obvhs::ray::Ray;
 use std::arch::x86_64::*;
@@ -24,59 +23,34 @@ pub fn available() -> bool {
         && is_x86_feature_detected!("lzcnt")
 }
 
-/// The slab test of `ray` against a node's eight children, eight lanes at a time (obvhs'
-/// `CwBvhNode::intersect_ray` in arithmetic). Returns the local indices (bits) of the triangles
-/// in the leaf children the ray enters, the lanes of all children it enters, and each lane's
-/// entry distance.
+/// The slab test of the ray against a node's eight children, eight lanes at a time (obvhs'
+/// `CwBvhNode::intersect_ray` in arithmetic, with the ray's far limit `tmax`). Returns the local
+/// indices (bits) of the triangles in the leaf children the ray enters, the lanes of all
+/// children it enters, and each lane's entry distance.
 #[inline]
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-fn intersect_node(node: &CwBvhNode, ray: &Ray) -> (u32, u32, __m256) {
-    let dir_inv = node.compute_extent() * ray.inv_direction;
-    let origin = (Vec3A::from(node.p) - ray.origin) * ray.inv_direction;
-    // Eight bytes → eight f32 lanes.
-    let load = |v: &[u8; 8]| {
-        // SAFETY: reads exactly the eight bytes of `v` (an unaligned 64-bit load).
-        let bytes = unsafe { _mm_loadl_epi64(v.as_ptr() as *const __m128i) };
-        _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(bytes))
+fn intersect_node(node: &CwBvhNode, ray: &Lanes, tmax: f32) -> (u32, u32, __m256) {
+    let bytes = node as *const CwBvhNode as *const u8;
+    // The eight quantised planes at byte `offset` of the node, as eight f32 lanes.
+    let planes = |offset: usize| {
+        // SAFETY: `offset` is that of one of the node's `[u8; 8]` plane arrays (`Lanes::new`);
+        // an unaligned 64-bit load of exactly those bytes.
+        let q = unsafe { _mm_loadl_epi64(bytes.add(offset) as *const __m128i) };
+        _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(q))
     };
-    let axis = |lo: &[u8; 8], hi: &[u8; 8], d: f32, o: f32, negative: bool| {
-        let (near, far) = if negative { (hi, lo) } else { (lo, hi) };
-        let (d, o) = (_mm256_set1_ps(d), _mm256_set1_ps(o));
-        (
-            _mm256_fmadd_ps(load(near), d, o),
-            _mm256_fmadd_ps(load(far), d, o),
-        )
-    };
-    let (tx0, tx1) = axis(
-        &node.child_min_x,
-        &node.child_max_x,
-        dir_inv.x,
-        origin.x,
-        ray.direction.x < 0.0,
-    );
-    let (ty0, ty1) = axis(
-        &node.child_min_y,
-        &node.child_max_y,
-        dir_inv.y,
-        origin.y,
-        ray.direction.y < 0.0,
-    );
-    let (tz0, tz1) = axis(
-        &node.child_min_z,
-        &node.child_max_z,
-        dir_inv.z,
-        origin.z,
-        ray.direction.z < 0.0,
-    );
-    // obvhs' EPSILON as the near bound, the ray's tmax as the far one.
-    let tmin = _mm256_max_ps(
-        _mm256_max_ps(tx0, ty0),
-        _mm256_max_ps(tz0, _mm256_set1_ps(1e-4)),
-    );
-    let tmax = _mm256_min_ps(
-        _mm256_min_ps(tx1, ty1),
-        _mm256_min_ps(tz1, _mm256_set1_ps(ray.tmax)),
-    );
+    let mut near = _mm256_set1_ps(1e-4); // obvhs' EPSILON as the near bound
+    let mut far = _mm256_set1_ps(tmax);
+    for a in 0..3 {
+        // Child planes at t = q · (extent · inv) + (p − origin) · inv, extent = 2^(e − 127).
+        let extent = f32::from_bits((node.e[a] as u32) << 23);
+        let inv = ray.inv_direction[a];
+        let scale = _mm256_mul_ps(_mm256_set1_ps(extent), inv);
+        let shift = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(node.p[a]), ray.origin[a]), inv);
+        near = _mm256_max_ps(near, _mm256_fmadd_ps(planes(ray.near[a]), scale, shift));
+        far = _mm256_min_ps(far, _mm256_fmadd_ps(planes(ray.far[a]), scale, shift));
+    }
+    let tmin = near;
+    let tmax = far;
     let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tmin, tmax);
     let hit_lanes = _mm256_movemask_ps(hit) as u32;
     // A leaf child's meta byte holds its first triangle's offset (low five bits) and its
@@ -109,23 +83,50 @@ fn intersect_node(node: &CwBvhNode, ray: &Ray) -> (u32, u32, __m256) {
     (_mm_cvtsi128_si32(one) as u32, hit_lanes, tmin)
 }
 
-/// The ray broadcast to eight lanes, for the triangle test.
+/// The ray broadcast to eight lanes, for the node and triangle tests.
 struct Lanes {
     origin: [__m256; 3],
     direction: [__m256; 3],
+    inv_direction: [__m256; 3],
     tmin: __m256,
+    /// Per axis, the byte offsets in a node of the child planes the ray meets first and last
+    /// (min then max, or max then min for a negative direction component).
+    near: [usize; 3],
+    far: [usize; 3],
 }
 
 impl Lanes {
     #[inline]
     #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
     fn new(ray: &Ray) -> Self {
-        let o = ray.origin;
-        let d = ray.direction;
+        use std::mem::offset_of;
+        let (o, d, inv) = (ray.origin, ray.direction, ray.inv_direction);
+        let planes = [
+            (
+                offset_of!(CwBvhNode, child_min_x),
+                offset_of!(CwBvhNode, child_max_x),
+            ),
+            (
+                offset_of!(CwBvhNode, child_min_y),
+                offset_of!(CwBvhNode, child_max_y),
+            ),
+            (
+                offset_of!(CwBvhNode, child_min_z),
+                offset_of!(CwBvhNode, child_max_z),
+            ),
+        ];
+        let order = |a: usize| {
+            let (lo, hi) = planes[a];
+            if d[a] < 0.0 { (hi, lo) } else { (lo, hi) }
+        };
+        let (x, y, z) = (order(0), order(1), order(2));
         Lanes {
             origin: [o.x, o.y, o.z].map(|c| _mm256_set1_ps(c)),
             direction: [d.x, d.y, d.z].map(|c| _mm256_set1_ps(c)),
+            inv_direction: [inv.x, inv.y, inv.z].map(|c| _mm256_set1_ps(c)),
             tmin: _mm256_set1_ps(ray.tmin),
+            near: [x.0, y.0, z.0],
+            far: [x.1, y.1, z.1],
         }
     }
 }
@@ -277,7 +278,7 @@ struct Pending {
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
 fn traverse<const NEAREST_FIRST: bool>(
     bvh: &CwBvh,
-    ray: &Ray,
+    ray: &Lanes,
     tmax: &mut f32,
     mut leaves_hit: impl FnMut(usize, &CwBvhNode, u32, &mut f32) -> bool,
 ) -> Result<(), Overflow> {
@@ -292,11 +293,9 @@ fn traverse<const NEAREST_FIRST: bool>(
     };
     let mut depth = 0usize;
     let mut current = 0u32;
-    let mut node_ray = *ray;
     loop {
         let node = &bvh.nodes[current as usize];
-        node_ray.tmax = *tmax;
-        let (primitives, hit_lanes, t_enter) = intersect_node(node, &node_ray);
+        let (primitives, hit_lanes, t_enter) = intersect_node(node, ray, *tmax);
         if primitives != 0 && leaves_hit(current as usize, node, primitives, tmax) {
             return Ok(());
         }
@@ -374,7 +373,7 @@ pub unsafe fn closest_hit(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> Result<Opti
     let lanes = Lanes::new(&ray);
     let mut slot = 0u32;
     let mut tmax = ray.tmax;
-    traverse::<true>(bvh, &ray, &mut tmax, |index, node, primitives, tmax| {
+    traverse::<true>(bvh, &lanes, &mut tmax, |index, node, primitives, tmax| {
         let base = node.primitive_base_idx;
         closest_in_node(leaves, index, base, primitives, &lanes, tmax, &mut slot);
         false
@@ -391,7 +390,7 @@ pub unsafe fn occluded(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> Result<bool, O
     let lanes = Lanes::new(&ray);
     let mut blocked = false;
     let mut tmax = ray.tmax;
-    traverse::<false>(bvh, &ray, &mut tmax, |index, _, primitives, tmax| {
+    traverse::<false>(bvh, &lanes, &mut tmax, |index, _, primitives, tmax| {
         blocked = any_in_node(leaves, index, primitives, &lanes, *tmax);
         blocked
     })?;
