@@ -278,6 +278,7 @@ struct Pending {
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
 fn traverse<const NEAREST_FIRST: bool>(
     bvh: &CwBvh,
+    leaves: &Leaves,
     ray: &Lanes,
     tmax: &mut f32,
     mut leaves_hit: impl FnMut(usize, &CwBvhNode, u32, &mut f32) -> bool,
@@ -308,6 +309,7 @@ fn traverse<const NEAREST_FIRST: bool>(
         if inner != 0 && inner & (inner - 1) == 0 {
             // One child: descend without touching the stack (the common case near the leaves).
             current = child(inner.trailing_zeros());
+            leaves.prefetch(current as usize);
             continue;
         }
         if inner != 0 {
@@ -346,6 +348,7 @@ fn traverse<const NEAREST_FIRST: bool>(
                 prefetch(&bvh.nodes, entry.node as usize);
             }
             current = next.node;
+            leaves.prefetch(current as usize);
             continue;
         }
         // Nothing to descend into: the nearest waiting node the ray still reaches in time.
@@ -373,11 +376,17 @@ pub unsafe fn closest_hit(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> Result<Opti
     let lanes = Lanes::new(&ray);
     let mut slot = 0u32;
     let mut tmax = ray.tmax;
-    traverse::<true>(bvh, &lanes, &mut tmax, |index, node, primitives, tmax| {
-        let base = node.primitive_base_idx;
-        closest_in_node(leaves, index, base, primitives, &lanes, tmax, &mut slot);
-        false
-    })?;
+    traverse::<true>(
+        bvh,
+        leaves,
+        &lanes,
+        &mut tmax,
+        |index, node, primitives, tmax| {
+            let base = node.primitive_base_idx;
+            closest_in_node(leaves, index, base, primitives, &lanes, tmax, &mut slot);
+            false
+        },
+    )?;
     Ok((tmax < ray.tmax).then_some(Hit { slot, t: tmax }))
 }
 
@@ -390,9 +399,15 @@ pub unsafe fn occluded(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> Result<bool, O
     let lanes = Lanes::new(&ray);
     let mut blocked = false;
     let mut tmax = ray.tmax;
-    traverse::<false>(bvh, &lanes, &mut tmax, |index, _, primitives, tmax| {
-        blocked = any_in_node(leaves, index, primitives, &lanes, *tmax);
-        blocked
-    })?;
+    traverse::<false>(
+        bvh,
+        leaves,
+        &lanes,
+        &mut tmax,
+        |index, _, primitives, tmax| {
+            blocked = any_in_node(leaves, index, primitives, &lanes, *tmax);
+            blocked
+        },
+    )?;
     Ok(blocked)
 }

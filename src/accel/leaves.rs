@@ -72,6 +72,21 @@ impl Leaves {
         }
     }
 
+    /// Asks for the first cache lines of node `node`'s rows ahead of use (a hint).
+    #[inline(always)]
+    pub fn prefetch(&self, node: usize) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(&start) = self.first.get(node) {
+            use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+            let p = self.data.as_ptr().wrapping_add(start as usize) as *const i8;
+            // SAFETY: prefetching reads nothing architecturally and cannot fault.
+            unsafe {
+                _mm_prefetch::<_MM_HINT_T0>(p);
+                _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(64));
+            }
+        }
+    }
+
     /// The rows of node `node`'s leaf triangles.
     #[inline(always)]
     pub fn node(&self, node: usize) -> NodeRows<'_> {
