@@ -53,6 +53,9 @@ fn intersect_node(node: &CwBvhNode, ray: &Lanes, tmax: f32) -> (u32, u32, __m256
     let tmax = far;
     let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tmin, tmax);
     let hit_lanes = _mm256_movemask_ps(hit) as u32;
+    if hit_lanes & !(node.imask as u32) == 0 {
+        return (0, hit_lanes, tmin);
+    }
     // A leaf child's meta byte holds its first triangle's offset (low five bits) and its
     // triangle count in unary (high three): each hit leaf contributes count bits at offset.
     let meta = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(u64::from_le_bytes(node.child_meta) as i64));
