@@ -271,15 +271,16 @@ struct Pending {
     t: f32,
 }
 
-/// Visits the BVH for `ray`. At each node the children whose boxes the ray enters before its
-/// current `tmax` are taken nearest first (`NEAREST_FIRST`; in slot order otherwise, for
-/// shadow rays, where any hit will do): the first is visited next, the others wait on a stack
-/// sorted by entry distance and are skipped once a hit nearer than their entry is found. A
-/// node's leaf triangles are handed to `leaves_hit(node index, node, primitive bits, tmax)` as
-/// soon as the node is (before its children), which may shorten `tmax`; it returns true to stop.
+/// Visits the BVH for `ray`. A node's leaf triangles are handed to `leaves_hit(node index,
+/// node, primitive bits, tmax)` as soon as the node is (before its children); it may shorten
+/// `tmax`, and returns true to stop. For a closest hit (`CLOSEST`) the children the ray enters
+/// before its current `tmax` are taken nearest first: the nearest is visited next, the others
+/// wait on a stack sorted by entry distance and are skipped once a hit nearer than their entry
+/// is found. For any hit (shadow rays) order cannot help and `tmax` never shortens, so the
+/// children are taken in lane order with neither sorting nor distance checks.
 #[inline]
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-fn traverse<const NEAREST_FIRST: bool>(
+fn traverse<const CLOSEST: bool>(
     bvh: &CwBvh,
     leaves: &Leaves,
     ray: &Lanes,
@@ -303,9 +304,12 @@ fn traverse<const NEAREST_FIRST: bool>(
         if primitives != 0 && leaves_hit(current as usize, node, primitives, tmax) {
             return Ok(());
         }
-        // Inner children entered before the (possibly shortened) tmax.
-        let nearer = _mm256_cmp_ps::<_CMP_LE_OQ>(t_enter, _mm256_set1_ps(*tmax));
-        let mut inner = hit_lanes & node.imask as u32 & _mm256_movemask_ps(nearer) as u32;
+        let mut inner = hit_lanes & node.imask as u32;
+        if CLOSEST {
+            // Only inner children entered before the (possibly shortened) tmax.
+            let nearer = _mm256_cmp_ps::<_CMP_LE_OQ>(t_enter, _mm256_set1_ps(*tmax));
+            inner &= _mm256_movemask_ps(nearer) as u32;
+        }
         // Inner children are stored consecutively in lane order.
         let child =
             |i: u32| node.child_base_idx + (node.imask as u32 & ((1 << i) - 1)).count_ones();
@@ -336,12 +340,12 @@ fn traverse<const NEAREST_FIRST: bool>(
                     node: child(i),
                     t: ts[i as usize],
                 };
-                if NEAREST_FIRST && entry.t < next.t {
+                if CLOSEST && entry.t < next.t {
                     std::mem::swap(&mut entry, &mut next);
                 }
                 // Insert below the nearer entries this node pushed (the nearest ends on top).
                 let mut k = depth;
-                while NEAREST_FIRST && k > bottom && read(&stack, k - 1).t < entry.t {
+                while CLOSEST && k > bottom && read(&stack, k - 1).t < entry.t {
                     stack[k] = stack[k - 1];
                     k -= 1;
                 }
@@ -361,7 +365,7 @@ fn traverse<const NEAREST_FIRST: bool>(
             }
             depth -= 1;
             let pending = read(&stack, depth);
-            if pending.t <= *tmax {
+            if !CLOSEST || pending.t <= *tmax {
                 current = pending.node;
                 break;
             }
