@@ -353,6 +353,7 @@ fn traverse<const CLOSEST: bool>(
                 depth += 1;
                 // It will be needed after the nearer subtree: ask for it now.
                 prefetch(&bvh.nodes, entry.node as usize);
+                leaves.prefetch(entry.node as usize);
             }
             current = next.node;
             leaves.prefetch(current as usize);
