@@ -61,3 +61,70 @@ fn the_wide_traversal_equals_obvhs_own() {
         n - same
     );
 }
+
+#[test]
+fn a_degenerate_tree_too_deep_for_the_wide_stack_still_finds_every_hit() {
+    use obvhs::triangle::Triangle;
+    // Thousands of copies of one triangle (identical boxes) make obvhs' tree as deep as it
+    // has leaves, deeper than the wide traversal's in-frame stack holds (35 levels): it takes
+    // a heap stack instead, and every answer must still be right (and obvhs' own).
+    let copy = Triangle {
+        v0: Vec3A::new(0.0, 0.0, 0.0),
+        v1: Vec3A::new(1.0, 0.0, 0.0),
+        v2: Vec3A::new(0.0, 1.0, 0.0),
+    };
+    let mut triangles = vec![copy; 4000];
+    // A second layer of copies behind, offset, so closest hits have something to beat.
+    triangles.extend((0..100).map(|k| Triangle {
+        v0: copy.v0 - Vec3A::Z * (1.0 + k as f32),
+        v1: copy.v1 - Vec3A::Z * (1.0 + k as f32),
+        v2: copy.v2 - Vec3A::Z * (1.0 + k as f32),
+    }));
+    let accel = terrell::accel::Accel::build(&triangles);
+    let levels = accel.levels();
+    assert!(
+        levels > 40,
+        "only {levels} levels: the test no longer exercises the deep case"
+    );
+    for k in 0..1000 {
+        let f = |a: f64| (k as f64 * a).fract() as f32;
+        let origin = Vec3A::new(0.05 + 0.8 * f(0.618_034), 0.05 + 0.8 * f(0.414_214), 5.0);
+        let ray = Ray::new(origin, -Vec3A::Z, 0.0, f32::INFINITY);
+        let a = accel.closest_hit(ray);
+        let inside = origin.x + origin.y < 1.0 - 1e-3;
+        if (origin.x + origin.y - 1.0).abs() < 1e-3 {
+            continue; // too close to the hypotenuse to call
+        }
+        assert_eq!(
+            a.is_some(),
+            inside,
+            "ray {k} at {origin} (tree of {levels} levels)"
+        );
+        if let Some(hit) = a {
+            assert_eq!(hit.t, 5.0, "ray {k}: the front copies are nearest");
+        }
+        assert_eq!(accel.occluded(ray), inside, "ray {k}");
+        assert_eq!(accel.closest_hit_portable(ray), a, "ray {k}, portable");
+        assert_eq!(accel.occluded_portable(ray), inside, "ray {k}, portable");
+    }
+}
+
+#[test]
+fn rays_with_negative_zero_components_find_what_positive_zero_ones_find() {
+    use obvhs::triangle::Triangle;
+    // obvhs inverts −0 to −1/ε but orders box planes by `direction < 0`: left alone, an
+    // axis-aligned ray whose other components are −0 would miss every box.
+    let triangles = [Triangle {
+        v0: Vec3A::new(-1.0, -1.0, 0.0),
+        v1: Vec3A::new(1.0, -1.0, 0.0),
+        v2: Vec3A::new(0.0, 1.0, 0.0),
+    }];
+    let accel = terrell::accel::Accel::build(&triangles);
+    for (x, y) in [(-0.0, -0.0), (0.0, -0.0), (-0.0, 0.0), (0.0, 0.0)] {
+        let ray = Ray::new(Vec3A::new(0.0, 0.0, 3.0), Vec3A::new(x, y, -1.0), 0.0, 10.0);
+        let hit = accel.closest_hit(ray).map(|h| h.t);
+        assert_eq!(hit, Some(3.0), "direction ({x:?}, {y:?}, −1)");
+        assert_eq!(accel.closest_hit_portable(ray).map(|h| h.t), Some(3.0));
+        assert!(accel.occluded(ray) && accel.occluded_portable(ray));
+    }
+}

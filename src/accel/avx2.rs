@@ -120,7 +120,9 @@ impl Lanes {
         ];
         let order = |a: usize| {
             let (lo, hi) = planes[a];
-            if d[a] < 0.0 { (hi, lo) } else { (lo, hi) }
+            // By the reciprocal's sign: the planes are met in the order the multiplication by
+            // it puts them in (for −0, obvhs' reciprocal is −1/ε).
+            if inv[a] < 0.0 { (hi, lo) } else { (lo, hi) }
         };
         let (x, y, z) = (order(0), order(1), order(2));
         Lanes {
@@ -243,13 +245,29 @@ fn any_in_node(leaves: &Leaves, node: usize, primitives: u32, ray: &Lanes, tmax:
     })
 }
 
-/// Stack depth of the ordered traversal. Each level pushes at most seven entries, so a tree
-/// deeper than 36 levels may overflow it; the traversal then reports [`Overflow`] and the caller
-/// traces that ray with obvhs' own traversal instead (degenerate input only).
+/// Entries of the traversal stack kept in the function's frame. Each level of the tree pushes
+/// at most seven, so trees of up to 35 levels (any sensible scene) never need more; deeper ones
+/// (degenerate input: thousands of identical boxes) get a heap stack of [`stack_len`] entries.
 const STACK: usize = 256;
 
-/// The traversal stack ran out: trace the ray another way.
-pub struct Overflow;
+/// The stack a tree of `levels` levels can need: seven entries per level.
+pub fn stack_len(levels: usize) -> usize {
+    7 * (levels + 1)
+}
+
+/// Calls `f` with an uninitialised stack of at least `len` entries: in the frame if
+/// [`STACK`] suffices (no allocation per ray), else on the heap.
+#[inline(always)]
+fn with_stack<R>(len: usize, f: impl FnOnce(&mut [MaybeUninit<Pending>]) -> R) -> R {
+    if len <= STACK {
+        // Uninitialised: only entries below the stack's depth are ever read (zeroing 2 KiB
+        // per ray showed in the profile).
+        f(&mut [const { MaybeUninit::<Pending>::uninit() }; STACK])
+    } else {
+        let mut heap = Vec::with_capacity(len);
+        f(&mut heap.spare_capacity_mut()[..len])
+    }
+}
 
 /// Asks for the cache lines of `items[index]` ahead of use (a hint; nothing if out of range).
 #[inline(always)]
@@ -285,14 +303,13 @@ fn traverse<const CLOSEST: bool>(
     leaves: &Leaves,
     ray: &Lanes,
     tmax: &mut f32,
+    stack: &mut [MaybeUninit<Pending>],
     mut leaves_hit: impl FnMut(usize, &CwBvhNode, u32, &mut f32) -> bool,
-) -> Result<(), Overflow> {
+) {
     if bvh.nodes.is_empty() {
-        return Ok(());
+        return;
     }
-    // Uninitialised: only entries below `depth` are ever read (zeroing 2 KiB per ray showed).
-    let mut stack = [const { MaybeUninit::<Pending>::uninit() }; STACK];
-    let read = |stack: &[MaybeUninit<Pending>; STACK], k: usize| {
+    let read = |stack: &[MaybeUninit<Pending>], k: usize| {
         // SAFETY: callers read only below `depth`, and every entry below it was written.
         unsafe { stack[k].assume_init() }
     };
@@ -302,7 +319,7 @@ fn traverse<const CLOSEST: bool>(
         let node = &bvh.nodes[current as usize];
         let (primitives, hit_lanes, t_enter) = intersect_node(node, ray, *tmax);
         if primitives != 0 && leaves_hit(current as usize, node, primitives, tmax) {
-            return Ok(());
+            return;
         }
         let mut inner = hit_lanes & node.imask as u32;
         if CLOSEST {
@@ -323,9 +340,6 @@ fn traverse<const CLOSEST: bool>(
             let mut ts = [0f32; 8];
             // SAFETY: `ts` holds eight f32.
             unsafe { _mm256_storeu_ps(ts.as_mut_ptr(), t_enter) };
-            if depth + 7 > STACK {
-                return Err(Overflow);
-            }
             let bottom = depth;
             let first = inner.trailing_zeros();
             inner &= inner - 1;
@@ -345,7 +359,7 @@ fn traverse<const CLOSEST: bool>(
                 }
                 // Insert below the nearer entries this node pushed (the nearest ends on top).
                 let mut k = depth;
-                while CLOSEST && k > bottom && read(&stack, k - 1).t < entry.t {
+                while CLOSEST && k > bottom && read(stack, k - 1).t < entry.t {
                     stack[k] = stack[k - 1];
                     k -= 1;
                 }
@@ -362,10 +376,10 @@ fn traverse<const CLOSEST: bool>(
         // Nothing to descend into: the nearest waiting node the ray still reaches in time.
         loop {
             if depth == 0 {
-                return Ok(());
+                return;
             }
             depth -= 1;
-            let pending = read(&stack, depth);
+            let pending = read(stack, depth);
             if !CLOSEST || pending.t <= *tmax {
                 current = pending.node;
                 break;
@@ -375,47 +389,54 @@ fn traverse<const CLOSEST: bool>(
 }
 
 /// The closest hit along `ray` (the triangle and distance obvhs' `ray_traverse` finds, up to
-/// the order in which two hits at exactly the same distance are met).
+/// the order in which two hits at exactly the same distance are met), in a tree whose traversal
+/// needs `stack_len` entries ([`stack_len`]).
 ///
 /// # Safety
 /// The processor must have what [`available`] checks (AVX2, FMA and the bit-manipulation sets).
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-pub unsafe fn closest_hit(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> Result<Option<Hit>, Overflow> {
+pub unsafe fn closest_hit(bvh: &CwBvh, leaves: &Leaves, ray: Ray, stack_len: usize) -> Option<Hit> {
     let lanes = Lanes::new(&ray);
     let mut slot = 0u32;
     let mut tmax = ray.tmax;
-    traverse::<true>(
-        bvh,
-        leaves,
-        &lanes,
-        &mut tmax,
-        |index, node, primitives, tmax| {
-            let base = node.primitive_base_idx;
-            closest_in_node(leaves, index, base, primitives, &lanes, tmax, &mut slot);
-            false
-        },
-    )?;
-    Ok((tmax < ray.tmax).then_some(Hit { slot, t: tmax }))
+    with_stack(stack_len, |stack| {
+        traverse::<true>(
+            bvh,
+            leaves,
+            &lanes,
+            &mut tmax,
+            stack,
+            |index, node, primitives, tmax| {
+                let base = node.primitive_base_idx;
+                closest_in_node(leaves, index, base, primitives, &lanes, tmax, &mut slot);
+                false
+            },
+        )
+    });
+    (tmax < ray.tmax).then_some(Hit { slot, t: tmax })
 }
 
 /// Whether anything blocks `ray` (any hit), as obvhs' `ray_traverse_miss` decides it.
 ///
 /// # Safety
-/// The processor must have what [`available`] checks (AVX2, FMA and the bit-manipulation sets).
+/// As for [`closest_hit`].
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-pub unsafe fn occluded(bvh: &CwBvh, leaves: &Leaves, ray: Ray) -> Result<bool, Overflow> {
+pub unsafe fn occluded(bvh: &CwBvh, leaves: &Leaves, ray: Ray, stack_len: usize) -> bool {
     let lanes = Lanes::new(&ray);
     let mut blocked = false;
     let mut tmax = ray.tmax;
-    traverse::<false>(
-        bvh,
-        leaves,
-        &lanes,
-        &mut tmax,
-        |index, _, primitives, tmax| {
-            blocked = any_in_node(leaves, index, primitives, &lanes, *tmax);
-            blocked
-        },
-    )?;
-    Ok(blocked)
+    with_stack(stack_len, |stack| {
+        traverse::<false>(
+            bvh,
+            leaves,
+            &lanes,
+            &mut tmax,
+            stack,
+            |index, _, primitives, tmax| {
+                blocked = any_in_node(leaves, index, primitives, &lanes, *tmax);
+                blocked
+            },
+        )
+    });
+    blocked
 }

@@ -32,6 +32,41 @@ fn wide_available() -> bool {
     }
 }
 
+/// `ray` with any −0 direction component made +0. obvhs gives −0 the reciprocal −1/ε but
+/// orders a node's planes by `direction < 0` (false for −0), so such a ray (an axis-aligned
+/// camera ray, say) would miss every box it should enter; +0 is the same direction.
+#[inline(always)]
+fn without_negative_zero(ray: Ray) -> Ray {
+    let d = ray.direction;
+    if d.x.to_bits() == (-0.0f32).to_bits()
+        || d.y.to_bits() == (-0.0f32).to_bits()
+        || d.z.to_bits() == (-0.0f32).to_bits()
+    {
+        // Adding +0 turns −0 into +0 and leaves every other value as it is.
+        Ray::new(ray.origin, d + Vec3A::ZERO, ray.tmin, ray.tmax)
+    } else {
+        ray
+    }
+}
+
+/// The levels of `bvh`: the longest path from the root to a leaf, in nodes (0 if empty).
+fn levels(bvh: &CwBvh) -> usize {
+    let mut deepest = 0;
+    let mut pending = if bvh.nodes.is_empty() {
+        vec![]
+    } else {
+        vec![(0usize, 1usize)]
+    };
+    while let Some((index, level)) = pending.pop() {
+        deepest = deepest.max(level);
+        let node = &bvh.nodes[index];
+        // Inner children are stored consecutively from `child_base_idx`.
+        let first = node.child_base_idx as usize;
+        pending.extend((first..first + node.imask.count_ones() as usize).map(|c| (c, level + 1)));
+    }
+    deepest
+}
+
 /// A closest hit: the BVH slot of the triangle and the ray distance. Barycentric coordinates
 /// are computed on demand ([`Accel::barycentric`]) so that rays that need none (depth-only
 /// renders, shadow rays) do not pay for them.
@@ -47,6 +82,10 @@ pub struct Accel {
     triangles: Vec<RtTriangle>,
     /// The same triangles regrouped by node for the wide traversal (empty without it).
     leaves: leaves::Leaves,
+    /// Levels of the tree (the root alone is one).
+    levels: usize,
+    /// Stack entries the wide traversal may need in this tree.
+    stack_len: usize,
     /// Trace with the AVX2 node test (`accel::avx2`): the processor has it.
     wide: bool,
 }
@@ -97,10 +136,17 @@ impl Accel {
         } else {
             leaves::Leaves::empty()
         };
+        let levels = levels(&bvh);
+        #[cfg(target_arch = "x86_64")]
+        let stack_len = avx2::stack_len(levels);
+        #[cfg(not(target_arch = "x86_64"))]
+        let stack_len = 0;
         Accel {
             bvh,
             triangles,
             leaves,
+            levels,
+            stack_len,
             wide,
         }
     }
@@ -124,6 +170,11 @@ impl Accel {
             .collect()
     }
 
+    /// Levels of the tree: the longest path from the root to a leaf, in nodes.
+    pub fn levels(&self) -> usize {
+        self.levels
+    }
+
     /// For each BVH slot, the index of the input triangle it holds.
     pub fn slot_to_input(&self) -> &[u32] {
         &self.bvh.primitive_indices
@@ -132,12 +183,11 @@ impl Accel {
     /// The closest hit along `ray` within [tmin, tmax], if any.
     #[inline]
     pub fn closest_hit(&self, ray: Ray) -> Option<Hit> {
+        let ray = without_negative_zero(ray);
         #[cfg(target_arch = "x86_64")]
         if self.wide {
             // SAFETY: `wide` is set only where `avx2::available()` (AVX2, FMA, POPCNT, BMI, LZCNT).
-            if let Ok(hit) = unsafe { avx2::closest_hit(&self.bvh, &self.leaves, ray) } {
-                return hit;
-            }
+            return unsafe { avx2::closest_hit(&self.bvh, &self.leaves, ray, self.stack_len) };
         }
         self.closest_hit_portable(ray)
     }
@@ -145,6 +195,7 @@ impl Accel {
     /// [`Self::closest_hit`] by obvhs' own (SSE2) traversal, on any processor.
     #[inline]
     pub fn closest_hit_portable(&self, ray: Ray) -> Option<Hit> {
+        let ray = without_negative_zero(ray);
         let mut hit = RayHit::none();
         // A local slice, so the closure does not reload the Vec's pointer and length per test.
         let triangles = &self.triangles[..];
@@ -164,6 +215,7 @@ impl Accel {
     /// are passed through, as if the triangle were absent at that point).
     #[inline]
     pub fn closest_hit_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> Option<Hit> {
+        let ray = without_negative_zero(ray);
         let mut hit = RayHit::none();
         if !self.bvh.ray_traverse(ray, &mut hit, self.filtered(keep)) {
             return None;
@@ -177,6 +229,7 @@ impl Accel {
     /// Whether an intersection that `keep` accepts blocks `ray`.
     #[inline]
     pub fn occluded_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> bool {
+        let ray = without_negative_zero(ray);
         !self.bvh.ray_traverse_miss(ray, self.filtered(keep))
     }
 
@@ -204,12 +257,11 @@ impl Accel {
     /// Whether anything blocks `ray` within [tmin, tmax] (any hit; used for shadow rays).
     #[inline]
     pub fn occluded(&self, ray: Ray) -> bool {
+        let ray = without_negative_zero(ray);
         #[cfg(target_arch = "x86_64")]
         if self.wide {
             // SAFETY: `wide` is set only where `avx2::available()` (AVX2, FMA, POPCNT, BMI, LZCNT).
-            if let Ok(blocked) = unsafe { avx2::occluded(&self.bvh, &self.leaves, ray) } {
-                return blocked;
-            }
+            return unsafe { avx2::occluded(&self.bvh, &self.leaves, ray, self.stack_len) };
         }
         self.occluded_portable(ray)
     }
@@ -217,6 +269,7 @@ impl Accel {
     /// [`Self::occluded`] by obvhs' own (SSE2) traversal, on any processor.
     #[inline]
     pub fn occluded_portable(&self, ray: Ray) -> bool {
+        let ray = without_negative_zero(ray);
         // obvhs returns true for a *miss*.
         let triangles = &self.triangles[..];
         !self
