@@ -113,27 +113,48 @@ fn rays(s: &Scene, coherent: bool) -> Vec<Ray> {
     }
 }
 
-#[divan::bench(args = ["coherent", "incoherent"])]
+/// The four ray sets: coherent or not, terrell's traversal or obvhs' own on the same BVH.
+const RAY_SETS: [&str; 4] = [
+    "coherent",
+    "incoherent",
+    "coherent, obvhs",
+    "incoherent, obvhs",
+];
+
+#[divan::bench(args = RAY_SETS)]
 fn closest_hit_million(bencher: Bencher, kind: &str) {
     let s = &*MILLION_SCENE;
-    let rs = rays(s, kind == "coherent");
+    let accel = &s.world.accel;
+    let rs = rays(s, kind.starts_with("coherent"));
+    let obvhs = kind.ends_with("obvhs");
     bencher.counter(ItemsCount::new(rs.len())).bench_local(|| {
         let mut hits = 0u32;
         for r in &rs {
-            hits += s.world.accel.closest_hit(*r).is_some() as u32;
+            let hit = if obvhs {
+                accel.closest_hit_portable(*r)
+            } else {
+                accel.closest_hit(*r)
+            };
+            hits += hit.is_some() as u32;
         }
         black_box(hits)
     });
 }
 
-#[divan::bench(args = ["coherent", "incoherent"])]
+#[divan::bench(args = RAY_SETS)]
 fn any_hit_million(bencher: Bencher, kind: &str) {
     let s = &*MILLION_SCENE;
-    let rs = rays(s, kind == "coherent");
+    let accel = &s.world.accel;
+    let rs = rays(s, kind.starts_with("coherent"));
+    let obvhs = kind.ends_with("obvhs");
     bencher.counter(ItemsCount::new(rs.len())).bench_local(|| {
         let mut hits = 0u32;
         for r in &rs {
-            hits += s.world.accel.occluded(*r) as u32;
+            hits += if obvhs {
+                accel.occluded_portable(*r)
+            } else {
+                accel.occluded(*r)
+            } as u32;
         }
         black_box(hits)
     });

@@ -33,7 +33,7 @@ fn the_wide_traversal_equals_obvhs_own() {
     );
     let accel = &s.world.accel;
     // A deterministic spread of origins and directions (golden-ratio sequences).
-    let (mut hits, mut same) = (0, 0);
+    let (mut hits, mut same, mut same_filtered) = (0, 0, 0);
     let n = 100_000;
     for k in 0..n {
         let f = |a: f64| ((k as f64 * a).fract() * 2.0 - 1.0) as f32;
@@ -53,12 +53,30 @@ fn the_wide_traversal_equals_obvhs_own() {
             accel.occluded_portable(short),
             "ray {k}"
         );
+        // With a filter (as alpha masks and single-sided culling use): every third triangle
+        // absent, and intersections farther than 50 passed through.
+        let keep = |slot: u32, t: f32| slot % 3 != 0 && t < 50.0;
+        let (c, d) = (
+            accel.closest_hit_where(ray, keep),
+            accel.closest_hit_where_portable(ray, keep),
+        );
+        same_filtered += (c == d) as u32;
+        assert_eq!(
+            accel.occluded_where(short, keep),
+            accel.occluded_where_portable(short, keep),
+            "ray {k}, filtered"
+        );
     }
     assert!(hits > n / 4, "{hits} hits");
     assert!(
         n - same <= n / 10_000,
         "{} of {n} closest hits differ",
         n - same
+    );
+    assert!(
+        n - same_filtered <= n / 10_000,
+        "{} of {n} filtered closest hits differ",
+        n - same_filtered
     );
 }
 

@@ -207,6 +207,7 @@ fn closest_in_node(
     ray: &Lanes,
     tmax: &mut f32,
     slot: &mut u32,
+    keep: &impl Fn(u32, f32) -> bool,
 ) {
     let limit = *tmax;
     let rows = leaves.node(node);
@@ -226,22 +227,47 @@ fn closest_in_node(
         while hits != 0 {
             let lane = 31 - hits.leading_zeros();
             hits &= !(1 << lane);
-            if ts[lane as usize] < *tmax {
-                *tmax = ts[lane as usize];
-                *slot = base + 8 * b + lane;
+            let (t, hit_slot) = (ts[lane as usize], base + 8 * b + lane);
+            if t < *tmax && keep(hit_slot, t) {
+                *tmax = t;
+                *slot = hit_slot;
             }
         }
     }
 }
 
-/// Whether any triangle whose bit is set in `primitives` blocks the ray before `tmax`.
+/// Whether any triangle whose bit is set in `primitives` blocks the ray before `tmax` with an
+/// intersection `keep(slot, t)` accepts.
 #[inline]
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-fn any_in_node(leaves: &Leaves, node: usize, primitives: u32, ray: &Lanes, tmax: f32) -> bool {
+fn any_in_node(
+    leaves: &Leaves,
+    node: usize,
+    base: u32,
+    primitives: u32,
+    ray: &Lanes,
+    tmax: f32,
+    keep: &impl Fn(u32, f32) -> bool,
+) -> bool {
     let rows = leaves.node(node);
     (0..3u32).any(|b| {
         let lanes = (primitives >> (8 * b)) & 0xff;
-        lanes != 0 && intersect_block(&rows, b, ray, tmax).1 & lanes != 0
+        if lanes == 0 {
+            return false;
+        }
+        let (t, mut hits) = intersect_block(&rows, b, ray, tmax);
+        hits &= lanes;
+        let mut ts = [0f32; 8];
+        // SAFETY: `ts` holds eight f32.
+        unsafe { _mm256_storeu_ps(ts.as_mut_ptr(), t) };
+        while hits != 0 {
+            let lane = hits.trailing_zeros();
+            hits &= hits - 1;
+            if keep(base + 8 * b + lane, ts[lane as usize]) {
+                return true;
+            }
+        }
+        false
     })
 }
 
@@ -388,14 +414,21 @@ fn traverse<const CLOSEST: bool>(
     }
 }
 
-/// The closest hit along `ray` (the triangle and distance obvhs' `ray_traverse` finds, up to
-/// the order in which two hits at exactly the same distance are met), in a tree whose traversal
-/// needs `stack_len` entries ([`stack_len`]).
+/// The closest hit along `ray` among the intersections `keep(slot, t)` accepts (the triangle
+/// and distance obvhs' `ray_traverse` finds with the same filter, up to the order in which two
+/// hits at exactly the same distance are met), in a tree whose traversal needs `stack_len`
+/// entries ([`stack_len`]).
 ///
 /// # Safety
 /// The processor must have what [`available`] checks (AVX2, FMA and the bit-manipulation sets).
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-pub unsafe fn closest_hit(bvh: &CwBvh, leaves: &Leaves, ray: Ray, stack_len: usize) -> Option<Hit> {
+pub unsafe fn closest_hit(
+    bvh: &CwBvh,
+    leaves: &Leaves,
+    ray: Ray,
+    stack_len: usize,
+    keep: impl Fn(u32, f32) -> bool,
+) -> Option<Hit> {
     let lanes = Lanes::new(&ray);
     let mut slot = 0u32;
     let mut tmax = ray.tmax;
@@ -408,7 +441,9 @@ pub unsafe fn closest_hit(bvh: &CwBvh, leaves: &Leaves, ray: Ray, stack_len: usi
             stack,
             |index, node, primitives, tmax| {
                 let base = node.primitive_base_idx;
-                closest_in_node(leaves, index, base, primitives, &lanes, tmax, &mut slot);
+                closest_in_node(
+                    leaves, index, base, primitives, &lanes, tmax, &mut slot, &keep,
+                );
                 false
             },
         )
@@ -416,12 +451,19 @@ pub unsafe fn closest_hit(bvh: &CwBvh, leaves: &Leaves, ray: Ray, stack_len: usi
     (tmax < ray.tmax).then_some(Hit { slot, t: tmax })
 }
 
-/// Whether anything blocks `ray` (any hit), as obvhs' `ray_traverse_miss` decides it.
+/// Whether an intersection that `keep(slot, t)` accepts blocks `ray` (any hit), as obvhs'
+/// `ray_traverse_miss` decides it with the same filter.
 ///
 /// # Safety
 /// As for [`closest_hit`].
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-pub unsafe fn occluded(bvh: &CwBvh, leaves: &Leaves, ray: Ray, stack_len: usize) -> bool {
+pub unsafe fn occluded(
+    bvh: &CwBvh,
+    leaves: &Leaves,
+    ray: Ray,
+    stack_len: usize,
+    keep: impl Fn(u32, f32) -> bool,
+) -> bool {
     let lanes = Lanes::new(&ray);
     let mut blocked = false;
     let mut tmax = ray.tmax;
@@ -432,8 +474,9 @@ pub unsafe fn occluded(bvh: &CwBvh, leaves: &Leaves, ray: Ray, stack_len: usize)
             &lanes,
             &mut tmax,
             stack,
-            |index, _, primitives, tmax| {
-                blocked = any_in_node(leaves, index, primitives, &lanes, *tmax);
+            |index, node, primitives, tmax| {
+                let base = node.primitive_base_idx;
+                blocked = any_in_node(leaves, index, base, primitives, &lanes, *tmax, &keep);
                 blocked
             },
         )

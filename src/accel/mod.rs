@@ -187,7 +187,9 @@ impl Accel {
         #[cfg(target_arch = "x86_64")]
         if self.wide {
             // SAFETY: `wide` is set only where `avx2::available()` (AVX2, FMA, POPCNT, BMI, LZCNT).
-            return unsafe { avx2::closest_hit(&self.bvh, &self.leaves, ray, self.stack_len) };
+            return unsafe {
+                avx2::closest_hit(&self.bvh, &self.leaves, ray, self.stack_len, |_, _| true)
+            };
         }
         self.closest_hit_portable(ray)
     }
@@ -216,6 +218,24 @@ impl Accel {
     #[inline]
     pub fn closest_hit_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> Option<Hit> {
         let ray = without_negative_zero(ray);
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only where `avx2::available()`.
+            return unsafe {
+                avx2::closest_hit(&self.bvh, &self.leaves, ray, self.stack_len, keep)
+            };
+        }
+        self.closest_hit_where_portable(ray, keep)
+    }
+
+    /// [`Self::closest_hit_where`] by obvhs' own (SSE2) traversal, on any processor.
+    #[inline]
+    pub fn closest_hit_where_portable(
+        &self,
+        ray: Ray,
+        keep: impl Fn(u32, f32) -> bool,
+    ) -> Option<Hit> {
+        let ray = without_negative_zero(ray);
         let mut hit = RayHit::none();
         if !self.bvh.ray_traverse(ray, &mut hit, self.filtered(keep)) {
             return None;
@@ -229,6 +249,18 @@ impl Accel {
     /// Whether an intersection that `keep` accepts blocks `ray`.
     #[inline]
     pub fn occluded_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> bool {
+        let ray = without_negative_zero(ray);
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only where `avx2::available()`.
+            return unsafe { avx2::occluded(&self.bvh, &self.leaves, ray, self.stack_len, keep) };
+        }
+        self.occluded_where_portable(ray, keep)
+    }
+
+    /// [`Self::occluded_where`] by obvhs' own (SSE2) traversal, on any processor.
+    #[inline]
+    pub fn occluded_where_portable(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> bool {
         let ray = without_negative_zero(ray);
         !self.bvh.ray_traverse_miss(ray, self.filtered(keep))
     }
@@ -261,7 +293,9 @@ impl Accel {
         #[cfg(target_arch = "x86_64")]
         if self.wide {
             // SAFETY: `wide` is set only where `avx2::available()` (AVX2, FMA, POPCNT, BMI, LZCNT).
-            return unsafe { avx2::occluded(&self.bvh, &self.leaves, ray, self.stack_len) };
+            return unsafe {
+                avx2::occluded(&self.bvh, &self.leaves, ray, self.stack_len, |_, _| true)
+            };
         }
         self.occluded_portable(ray)
     }
