@@ -194,9 +194,15 @@ fn intersect_block(rows: &NodeRows, b: u32, ray: &Lanes, tmax: f32) -> (__m256, 
     (t, _mm256_movemask_ps(ok) as u32 & !outside)
 }
 
+/// The nearest accepted hit so far: its distance (the ray's current far limit) and slot.
+struct Nearest {
+    t: f32,
+    slot: u32,
+}
+
 /// Tests the triangles whose bits (local indices) are set in `primitives` against the ray; the
-/// closest one nearer than `*tmax` becomes the hit (`*tmax`, `*slot`). Ties go to the higher
-/// local index, as in obvhs' sequential loop (which visits the highest bit first).
+/// closest one nearer than `nearest` that `keep(slot, t)` accepts becomes `nearest`. Ties go to
+/// the higher local index, as in obvhs' sequential loop (which visits the highest bit first).
 #[inline]
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
 fn closest_in_node(
@@ -205,11 +211,10 @@ fn closest_in_node(
     base: u32,
     primitives: u32,
     ray: &Lanes,
-    tmax: &mut f32,
-    slot: &mut u32,
+    nearest: &mut Nearest,
     keep: &impl Fn(u32, f32) -> bool,
 ) {
-    let limit = *tmax;
+    let limit = nearest.t;
     let rows = leaves.node(node);
     for b in (0..3u32).rev() {
         let lanes = (primitives >> (8 * b)) & 0xff;
@@ -228,9 +233,8 @@ fn closest_in_node(
             let lane = 31 - hits.leading_zeros();
             hits &= !(1 << lane);
             let (t, hit_slot) = (ts[lane as usize], base + 8 * b + lane);
-            if t < *tmax && keep(hit_slot, t) {
-                *tmax = t;
-                *slot = hit_slot;
+            if t < nearest.t && keep(hit_slot, t) {
+                *nearest = Nearest { t, slot: hit_slot };
             }
         }
     }
@@ -440,10 +444,10 @@ pub unsafe fn closest_hit(
             &mut tmax,
             stack,
             |index, node, primitives, tmax| {
+                let mut nearest = Nearest { t: *tmax, slot };
                 let base = node.primitive_base_idx;
-                closest_in_node(
-                    leaves, index, base, primitives, &lanes, tmax, &mut slot, &keep,
-                );
+                closest_in_node(leaves, index, base, primitives, &lanes, &mut nearest, &keep);
+                (*tmax, slot) = (nearest.t, nearest.slot);
                 false
             },
         )
