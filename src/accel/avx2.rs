@@ -1,9 +1,20 @@
-//! obvhs' CWBVH traversal with its node test widened to AVX2: the eight children's quantised
-//! bounds are widened from bytes and tested in one 8-lane pass with fused multiply-adds, where
-//! obvhs' portable SSE2 test converts them one by one and tests four at a time. The traversal
-//! itself is obvhs' own (`obvhs::traverse!`), so the order of children, the stack and the
-//! triangle tests — and therefore the hits — are the same. Chosen at run time, only where the
-//! processor has AVX2 and FMA.
+//! terrell's own traversal of obvhs' CWBVH for processors with AVX2 (chosen at run time).
+//!
+//! The tree, its node format and its build are obvhs'; what changes is how a ray walks it:
+//! - a node's eight children are tested in one 8-lane pass (their quantised bounds widened
+//!   from bytes, planes met by fused multiply-adds, in obvhs' arithmetic);
+//! - closest-hit rays take the children nearest first: the nearest is visited next, the others
+//!   wait on a stack sorted by entry distance and are dropped once a nearer hit is found, where
+//!   obvhs' loop takes them in a fixed order per ray octant (`traverse`);
+//! - a node's leaf triangles are tested eight per pass from rows packed per node
+//!   (`super::leaves`), operation for operation obvhs' Möller–Trumbore test, so the distances
+//!   are bit-identical and the hits are the same (`tests/traversal.rs`);
+//! - shadow rays stop at the first accepted hit and skip all distance bookkeeping;
+//! - the stack lives in the function's frame, uninitialised (the heap only for degenerate
+//!   trees deeper than 35 levels), and the next nodes' cache lines are prefetched.
+//!
+//! On the 1.05M-triangle benchmark scene this traces camera rays about 2.5× and shadow rays
+//! about 1.8× as fast as obvhs' own traversal (README, *The Embree anchor*).
 
 use super::Hit;
 use super::leaves::{E1, E2, Leaves, NodeRows, V0};
@@ -319,13 +330,24 @@ struct Pending {
     t: f32,
 }
 
+/// Whether a child the ray enters at distance `a` is visited before one it enters at `b`.
+/// Closest hits go nearest first: a near hit lets the traversal drop everything behind it. Any
+/// hit goes farthest first: a shadow ray leaves a surface, so the boxes it enters first are
+/// those around its own origin, whose triangles rarely block it, while a blocker is usually
+/// farther along (on the million-triangle benchmark +18 % shadow rays against lane order;
+/// nearest first was 10 % slower than lane order).
+#[inline(always)]
+fn visited_before<const CLOSEST: bool>(a: f32, b: f32) -> bool {
+    if CLOSEST { a < b } else { a > b }
+}
+
 /// Visits the BVH for `ray`. A node's leaf triangles are handed to `leaves_hit(node index,
 /// node, primitive bits, tmax)` as soon as the node is (before its children); it may shorten
-/// `tmax`, and returns true to stop. For a closest hit (`CLOSEST`) the children the ray enters
-/// before its current `tmax` are taken nearest first: the nearest is visited next, the others
-/// wait on a stack sorted by entry distance and are skipped once a hit nearer than their entry
-/// is found. For any hit (shadow rays) order cannot help and `tmax` never shortens, so the
-/// children are taken in lane order with neither sorting nor distance checks.
+/// `tmax`, and returns true to stop. The children the ray enters are taken in the order of
+/// [`visited_before`]: the first is visited next, the others wait on a stack sorted the same
+/// way. For a closest hit (`CLOSEST`) children entered beyond the current `tmax` are skipped,
+/// on the stack too, once a nearer hit is found; an any-hit ray stops at its first hit, so its
+/// `tmax` never shortens and needs no such checks.
 #[inline]
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
 fn traverse<const CLOSEST: bool>(
@@ -384,12 +406,12 @@ fn traverse<const CLOSEST: bool>(
                     node: child(i),
                     t: ts[i as usize],
                 };
-                if CLOSEST && entry.t < next.t {
+                if visited_before::<CLOSEST>(entry.t, next.t) {
                     std::mem::swap(&mut entry, &mut next);
                 }
-                // Insert below the nearer entries this node pushed (the nearest ends on top).
+                // Insert below the entries this node pushed that go first (the first on top).
                 let mut k = depth;
-                while CLOSEST && k > bottom && read(stack, k - 1).t < entry.t {
+                while k > bottom && visited_before::<CLOSEST>(read(stack, k - 1).t, entry.t) {
                     stack[k] = stack[k - 1];
                     k -= 1;
                 }

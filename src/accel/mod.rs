@@ -5,6 +5,11 @@
 //! stored in BVH *slot* order (`bvh.primitive_indices`), so the traversal closure indexes them
 //! directly and a hit's slot also indexes the per-triangle shading attributes (see
 //! [`crate::geometry::World`]).
+//!
+//! Two traversals give the same hits: `avx2` (terrell's own walk of the tree, nearest child
+//! first, eight triangles per test from `leaves`, chosen at run time where the processor has
+//! AVX2) and obvhs' portable one (`*_portable`, everywhere else, and the benchmarks' baseline).
+//! The wide one keeps a second copy of the triangles, packed per node (36 bytes a triangle).
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
