@@ -97,6 +97,15 @@ fn intersect_node(node: &CwBvhNode, ray: &Lanes, tmax: f32) -> (u32, u32, __m256
     (_mm_cvtsi128_si32(one) as u32, hit_lanes, tmin)
 }
 
+/// What the wide traversal reads: obvhs' nodes, the leaves packed per node, and how deep a
+/// stack the tree can need.
+#[derive(Clone, Copy)]
+pub struct Tree<'a> {
+    pub bvh: &'a CwBvh,
+    pub leaves: &'a Leaves,
+    pub stack_len: usize,
+}
+
 /// The ray broadcast to eight lanes, for the node and triangle tests.
 struct Lanes {
     origin: [__m256; 3],
@@ -351,6 +360,20 @@ fn visited_before<const CLOSEST: bool>(a: f32, b: f32) -> bool {
 #[inline]
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
 fn traverse<const CLOSEST: bool>(
+    tree: Tree,
+    ray: &Lanes,
+    tmax: &mut f32,
+    leaves_hit: impl FnMut(usize, &CwBvhNode, u32, &mut f32) -> bool,
+) {
+    with_stack(tree.stack_len, |stack| {
+        walk::<CLOSEST>(tree.bvh, tree.leaves, ray, tmax, stack, leaves_hit)
+    })
+}
+
+/// [`traverse`] with its stack.
+#[inline]
+#[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
+fn walk<const CLOSEST: bool>(
     bvh: &CwBvh,
     leaves: &Leaves,
     ray: &Lanes,
@@ -442,37 +465,29 @@ fn traverse<const CLOSEST: bool>(
 
 /// The closest hit along `ray` among the intersections `keep(slot, t)` accepts (the triangle
 /// and distance obvhs' `ray_traverse` finds with the same filter, up to the order in which two
-/// hits at exactly the same distance are met), in a tree whose traversal needs `stack_len`
-/// entries ([`stack_len`]).
+/// hits at exactly the same distance are met).
 ///
 /// # Safety
 /// The processor must have what [`available`] checks (AVX2, FMA and the bit-manipulation sets).
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-pub unsafe fn closest_hit(
-    bvh: &CwBvh,
-    leaves: &Leaves,
-    ray: Ray,
-    stack_len: usize,
-    keep: impl Fn(u32, f32) -> bool,
-) -> Option<Hit> {
+pub unsafe fn closest_hit(tree: Tree, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> Option<Hit> {
     let lanes = Lanes::new(&ray);
     let mut slot = 0u32;
     let mut tmax = ray.tmax;
-    with_stack(stack_len, |stack| {
-        traverse::<true>(
-            bvh,
-            leaves,
+    traverse::<true>(tree, &lanes, &mut tmax, |index, node, primitives, tmax| {
+        let mut nearest = Nearest { t: *tmax, slot };
+        let base = node.primitive_base_idx;
+        closest_in_node(
+            tree.leaves,
+            index,
+            base,
+            primitives,
             &lanes,
-            &mut tmax,
-            stack,
-            |index, node, primitives, tmax| {
-                let mut nearest = Nearest { t: *tmax, slot };
-                let base = node.primitive_base_idx;
-                closest_in_node(leaves, index, base, primitives, &lanes, &mut nearest, &keep);
-                (*tmax, slot) = (nearest.t, nearest.slot);
-                false
-            },
-        )
+            &mut nearest,
+            &keep,
+        );
+        (*tmax, slot) = (nearest.t, nearest.slot);
+        false
     });
     (tmax < ray.tmax).then_some(Hit { slot, t: tmax })
 }
@@ -483,29 +498,14 @@ pub unsafe fn closest_hit(
 /// # Safety
 /// As for [`closest_hit`].
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-pub unsafe fn occluded(
-    bvh: &CwBvh,
-    leaves: &Leaves,
-    ray: Ray,
-    stack_len: usize,
-    keep: impl Fn(u32, f32) -> bool,
-) -> bool {
+pub unsafe fn occluded(tree: Tree, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> bool {
     let lanes = Lanes::new(&ray);
     let mut blocked = false;
     let mut tmax = ray.tmax;
-    with_stack(stack_len, |stack| {
-        traverse::<false>(
-            bvh,
-            leaves,
-            &lanes,
-            &mut tmax,
-            stack,
-            |index, node, primitives, tmax| {
-                let base = node.primitive_base_idx;
-                blocked = any_in_node(leaves, index, base, primitives, &lanes, *tmax, &keep);
-                blocked
-            },
-        )
+    traverse::<false>(tree, &lanes, &mut tmax, |index, node, primitives, tmax| {
+        let base = node.primitive_base_idx;
+        blocked = any_in_node(tree.leaves, index, base, primitives, &lanes, *tmax, &keep);
+        blocked
     });
     blocked
 }

@@ -188,47 +188,23 @@ impl Accel {
     /// The closest hit along `ray` within [tmin, tmax], if any.
     #[inline]
     pub fn closest_hit(&self, ray: Ray) -> Option<Hit> {
-        let ray = without_negative_zero(ray);
-        #[cfg(target_arch = "x86_64")]
-        if self.wide {
-            // SAFETY: `wide` is set only where `avx2::available()` (AVX2, FMA, POPCNT, BMI, LZCNT).
-            return unsafe {
-                avx2::closest_hit(&self.bvh, &self.leaves, ray, self.stack_len, |_, _| true)
-            };
-        }
-        self.closest_hit_portable(ray)
+        self.closest_hit_where(ray, |_, _| true)
     }
 
     /// [`Self::closest_hit`] by obvhs' own (SSE2) traversal, on any processor.
     #[inline]
     pub fn closest_hit_portable(&self, ray: Ray) -> Option<Hit> {
-        let ray = without_negative_zero(ray);
-        let mut hit = RayHit::none();
-        // A local slice, so the closure does not reload the Vec's pointer and length per test.
-        let triangles = &self.triangles[..];
-        if !self
-            .bvh
-            .ray_traverse(ray, &mut hit, |r, slot| triangles[slot].intersect(r))
-        {
-            return None;
-        }
-        Some(Hit {
-            slot: hit.primitive_id,
-            t: hit.t,
-        })
+        self.closest_hit_where_portable(ray, |_, _| true)
     }
 
     /// The closest hit along `ray` among the intersections `keep(slot, t)` accepts (the others
     /// are passed through, as if the triangle were absent at that point).
     #[inline]
     pub fn closest_hit_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> Option<Hit> {
-        let ray = without_negative_zero(ray);
         #[cfg(target_arch = "x86_64")]
-        if self.wide {
-            // SAFETY: `wide` is set only where `avx2::available()`.
-            return unsafe {
-                avx2::closest_hit(&self.bvh, &self.leaves, ray, self.stack_len, keep)
-            };
+        if let Some(tree) = self.wide() {
+            // SAFETY: `wide()` is `Some` only where `avx2::available()`.
+            return unsafe { avx2::closest_hit(tree, without_negative_zero(ray), keep) };
         }
         self.closest_hit_where_portable(ray, keep)
     }
@@ -251,14 +227,25 @@ impl Accel {
         })
     }
 
+    /// Whether anything blocks `ray` within [tmin, tmax] (any hit; used for shadow rays).
+    #[inline]
+    pub fn occluded(&self, ray: Ray) -> bool {
+        self.occluded_where(ray, |_, _| true)
+    }
+
+    /// [`Self::occluded`] by obvhs' own (SSE2) traversal, on any processor.
+    #[inline]
+    pub fn occluded_portable(&self, ray: Ray) -> bool {
+        self.occluded_where_portable(ray, |_, _| true)
+    }
+
     /// Whether an intersection that `keep` accepts blocks `ray`.
     #[inline]
     pub fn occluded_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> bool {
-        let ray = without_negative_zero(ray);
         #[cfg(target_arch = "x86_64")]
-        if self.wide {
-            // SAFETY: `wide` is set only where `avx2::available()`.
-            return unsafe { avx2::occluded(&self.bvh, &self.leaves, ray, self.stack_len, keep) };
+        if let Some(tree) = self.wide() {
+            // SAFETY: `wide()` is `Some` only where `avx2::available()`.
+            return unsafe { avx2::occluded(tree, without_negative_zero(ray), keep) };
         }
         self.occluded_where_portable(ray, keep)
     }
@@ -266,8 +253,21 @@ impl Accel {
     /// [`Self::occluded_where`] by obvhs' own (SSE2) traversal, on any processor.
     #[inline]
     pub fn occluded_where_portable(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> bool {
-        let ray = without_negative_zero(ray);
-        !self.bvh.ray_traverse_miss(ray, self.filtered(keep))
+        // obvhs returns true for a *miss*.
+        !self
+            .bvh
+            .ray_traverse_miss(without_negative_zero(ray), self.filtered(keep))
+    }
+
+    /// The tree as the wide traversal reads it, where the processor can run that.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn wide(&self) -> Option<avx2::Tree<'_>> {
+        self.wide.then_some(avx2::Tree {
+            bvh: &self.bvh,
+            leaves: &self.leaves,
+            stack_len: self.stack_len,
+        })
     }
 
     /// The traversal's triangle test with the intersections `keep` rejects turned into misses.
@@ -289,31 +289,6 @@ impl Accel {
     #[inline]
     pub fn barycentric(&self, slot: u32, ray: &Ray) -> Vec2 {
         self.triangles[slot as usize].compute_barycentric(ray)
-    }
-
-    /// Whether anything blocks `ray` within [tmin, tmax] (any hit; used for shadow rays).
-    #[inline]
-    pub fn occluded(&self, ray: Ray) -> bool {
-        let ray = without_negative_zero(ray);
-        #[cfg(target_arch = "x86_64")]
-        if self.wide {
-            // SAFETY: `wide` is set only where `avx2::available()` (AVX2, FMA, POPCNT, BMI, LZCNT).
-            return unsafe {
-                avx2::occluded(&self.bvh, &self.leaves, ray, self.stack_len, |_, _| true)
-            };
-        }
-        self.occluded_portable(ray)
-    }
-
-    /// [`Self::occluded`] by obvhs' own (SSE2) traversal, on any processor.
-    #[inline]
-    pub fn occluded_portable(&self, ray: Ray) -> bool {
-        let ray = without_negative_zero(ray);
-        // obvhs returns true for a *miss*.
-        let triangles = &self.triangles[..];
-        !self
-            .bvh
-            .ray_traverse_miss(ray, |r, slot| triangles[slot].intersect(r))
     }
 
     /// The geometric (unnormalised) normal e1 × e2 of the triangle in `slot`, oriented like
