@@ -9,12 +9,14 @@
 //! - a node's leaf triangles are tested eight per pass from rows packed per node
 //!   (`super::leaves`), operation for operation obvhs' Möller–Trumbore test, so the distances
 //!   are bit-identical and the hits are the same (`tests/traversal.rs`);
-//! - shadow rays stop at the first accepted hit and skip all distance bookkeeping;
+//! - shadow rays take the farthest child first (`visited_before`), stop at the first accepted
+//!   hit and skip the distance checks closest hits need;
 //! - the stack lives in the function's frame, uninitialised (the heap only for degenerate
 //!   trees deeper than 35 levels), and the next nodes' cache lines are prefetched.
 //!
-//! On the 1.05M-triangle benchmark scene this traces camera rays about 2.5× and shadow rays
-//! about 1.8× as fast as obvhs' own traversal (README, *The Embree anchor*).
+//! On the 1.05M-triangle benchmark scene this traces camera rays about 2.6× and shadow rays
+//! about 2.4× as fast as obvhs' own traversal, and at about 0.9× Embree's rate (README, *The
+//! Embree anchor*).
 
 use super::Hit;
 use super::leaves::{E1, E2, Leaves, NodeRows, V0};
