@@ -37,12 +37,18 @@ const WHITE_SPHERE: &str = r#"
 /// throughput f cos / pdf is exactly one, so each pixel is the environment's radiance.
 #[test]
 fn white_furnace_convex() {
-    let film = render(&scene(&furnace(WHITE_SPHERE, 0.8, 4)));
+    assert_invisible_in_furnace(WHITE_SPHERE, 100, 1e-4);
+}
+
+/// Renders `objects` in the white furnace (environment 0.8, 4 spp) and checks that more than
+/// `min_hits` pixels see them and every pixel is the environment's radiance within `tolerance`.
+fn assert_invisible_in_furnace(objects: &str, min_hits: usize, tolerance: f32) {
+    let film = render(&scene(&furnace(objects, 0.8, 4)));
     let hits = film.depth.iter().filter(|&&d| d < 100.0).count();
-    assert!(hits > 100, "{hits} pixels see the sphere");
+    assert!(hits > min_hits, "{hits} pixels see the objects");
     for c in &film.color {
         assert!(
-            (*c - glam::Vec3::splat(0.8)).abs().max_element() < 1e-4,
+            (*c - glam::Vec3::splat(0.8)).abs().max_element() < tolerance,
             "{c}"
         );
     }
@@ -136,22 +142,10 @@ fn at_rest_the_path_tracer_is_classical() {
 /// sphere of directions (six 90° faces, each pixel weighed by its solid angle).
 #[test]
 fn headlight_energy_in_the_white_furnace() {
-    let beta = 0.7;
-    let n = 96u32;
-    let total = common::sphere_integral(n, |yaw, pitch| {
-        scene(&format!(
-            "[camera]\nposition = [0.0, 0.0, 0.0]\neuler_deg = [{yaw}, {pitch}, 0.0]\nfov_deg = 90.0\nwidth = {n}\nheight = {n}\n\
-             [observer]\nbeta = {beta}\ndirection = [0.3, 0.5, -0.8]\n[effects]\nheadlight = true\n\
-             [render]\nspp = 4\nshading = \"path\"\n[sky.uniform]\nradiance = [0.5, 0.5, 0.5]\n\
-             [[sphere]]\nradius = 1.0\ntransform = {{ position = [0.0, 0.0, -3.0] }}\n\
-             material = {{ albedo = [1.0, 1.0, 1.0], specular = 0.0 }}\n"
-        ))
-    });
-    let g2 = 1.0 / (1.0 - beta * beta);
-    let expected = 4.0 * std::f64::consts::PI * 0.5 * g2 * (1.0 + beta * beta / 3.0);
-    assert!(
-        (total / expected - 1.0).abs() < 2e-3,
-        "{total} vs {expected}"
+    common::assert_headlight_energy(
+        "shading = \"path\"",
+        "[[sphere]]\nradius = 1.0\ntransform = { position = [0.0, 0.0, -3.0] }\n\
+         material = { albedo = [1.0, 1.0, 1.0], specular = 0.0 }\n",
     );
 }
 
@@ -203,13 +197,5 @@ fn moving_objects_in_the_furnace() {
         transform = { position = [2.0, 0.5, 0.0] }
         material = { albedo = [1.0, 1.0, 1.0], specular = 0.0 }
     "#;
-    let film = render(&scene(&furnace(objects, 0.8, 4)));
-    let hits = film.depth.iter().filter(|&&d| d < 100.0).count();
-    assert!(hits > 60, "{hits}");
-    for c in &film.color {
-        assert!(
-            (*c - glam::Vec3::splat(0.8)).abs().max_element() < 1e-3,
-            "{c}"
-        );
-    }
+    assert_invisible_in_furnace(objects, 60, 1e-3);
 }

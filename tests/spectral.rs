@@ -125,21 +125,7 @@ fn thirty_two_wavelengths_match_a_fine_reference() {
 fn headlight_energy_over_the_sky_is_gamma_squared_one_plus_beta_squared_over_three() {
     // T4/T13: a uniform grey sky of radiance L seen at β: ∫ D⁴ L dΩ′ = 4πL γ²(1 + β²/3).
     // Six 90° cube faces cover the observer's sky; each pixel weighs its solid angle.
-    let beta = 0.7;
-    let n = 96u32;
-    let total = common::sphere_integral(n, |yaw, pitch| {
-        common::scene(&format!(
-            "[camera]\nposition = [0.0, 0.0, 0.0]\neuler_deg = [{yaw}, {pitch}, 0.0]\nfov_deg = 90.0\nwidth = {n}\nheight = {n}\n\
-             [observer]\nbeta = {beta}\ndirection = [0.3, 0.5, -0.8]\n[effects]\nheadlight = true\n\
-             [render]\nspp = 4\n[sky.uniform]\nradiance = [0.5, 0.5, 0.5]\n"
-        ))
-    });
-    let g2 = 1.0 / (1.0 - beta * beta);
-    let expected = 4.0 * std::f64::consts::PI * 0.5 * g2 * (1.0 + beta * beta / 3.0);
-    assert!(
-        (total / expected - 1.0).abs() < 2e-3,
-        "{total} vs {expected}"
-    );
+    common::assert_headlight_energy("", "");
 }
 
 #[test]

@@ -216,6 +216,25 @@ fn intersect_block(rows: &NodeRows, b: u32, ray: &Lanes, tmax: f32) -> (__m256, 
     (t, _mm256_movemask_ps(ok) as u32 & !outside)
 }
 
+/// The distances and the mask of hits in block `b` (local indices `8b .. 8b + 8`) of a node's
+/// triangles, among the lanes whose bits are set in `primitives`.
+#[inline]
+#[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
+fn block_hits(rows: &NodeRows, primitives: u32, b: u32, ray: &Lanes, tmax: f32) -> ([f32; 8], u32) {
+    let lanes = (primitives >> (8 * b)) & 0xff;
+    let mut ts = [0f32; 8];
+    if lanes == 0 {
+        return (ts, 0);
+    }
+    let (t, hits) = intersect_block(rows, b, ray, tmax);
+    let hits = hits & lanes;
+    if hits != 0 {
+        // SAFETY: `ts` holds eight f32.
+        unsafe { _mm256_storeu_ps(ts.as_mut_ptr(), t) };
+    }
+    (ts, hits)
+}
+
 /// The nearest accepted hit so far: its distance (the ray's current far limit) and slot.
 struct Nearest {
     t: f32,
@@ -239,18 +258,7 @@ fn closest_in_node(
     let limit = nearest.t;
     let rows = leaves.node(node);
     for b in (0..3u32).rev() {
-        let lanes = (primitives >> (8 * b)) & 0xff;
-        if lanes == 0 {
-            continue;
-        }
-        let (t, mut hits) = intersect_block(&rows, b, ray, limit);
-        hits &= lanes;
-        if hits == 0 {
-            continue;
-        }
-        let mut ts = [0f32; 8];
-        // SAFETY: `ts` holds eight f32.
-        unsafe { _mm256_storeu_ps(ts.as_mut_ptr(), t) };
+        let (ts, mut hits) = block_hits(&rows, primitives, b, ray, limit);
         while hits != 0 {
             let lane = 31 - hits.leading_zeros();
             hits &= !(1 << lane);
@@ -277,15 +285,7 @@ fn any_in_node(
 ) -> bool {
     let rows = leaves.node(node);
     (0..3u32).any(|b| {
-        let lanes = (primitives >> (8 * b)) & 0xff;
-        if lanes == 0 {
-            return false;
-        }
-        let (t, mut hits) = intersect_block(&rows, b, ray, tmax);
-        hits &= lanes;
-        let mut ts = [0f32; 8];
-        // SAFETY: `ts` holds eight f32.
-        unsafe { _mm256_storeu_ps(ts.as_mut_ptr(), t) };
+        let (ts, mut hits) = block_hits(&rows, primitives, b, ray, tmax);
         while hits != 0 {
             let lane = hits.trailing_zeros();
             hits &= hits - 1;
@@ -346,7 +346,7 @@ struct Pending {
 /// hit goes farthest first: a shadow ray leaves a surface, so the boxes it enters first are
 /// those around its own origin, whose triangles rarely block it, while a blocker is usually
 /// farther along (on the million-triangle benchmark +18 % shadow rays against lane order;
-/// nearest first was 10 % slower than lane order).
+/// nearest first was 5–10 % slower than lane order).
 #[inline(always)]
 fn visited_before<const CLOSEST: bool>(a: f32, b: f32) -> bool {
     if CLOSEST { a < b } else { a > b }

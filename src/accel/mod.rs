@@ -37,9 +37,10 @@ fn wide_available() -> bool {
     }
 }
 
-/// `ray` with any −0 direction component made +0. obvhs gives −0 the reciprocal −1/ε but
-/// orders a node's planes by `direction < 0` (false for −0), so such a ray (an axis-aligned
-/// camera ray, say) would miss every box it should enter; +0 is the same direction.
+/// `ray` with any −0 direction component made +0, for obvhs' traversal. obvhs gives −0 the
+/// reciprocal −1/ε but orders a node's planes by `direction < 0` (false for −0), so such a ray
+/// (an axis-aligned camera ray, say) would miss every box it should enter; +0 is the same
+/// direction. (The wide traversal orders planes by the reciprocal's sign instead.)
 #[inline(always)]
 fn without_negative_zero(ray: Ray) -> Ray {
     let d = ray.direction;
@@ -89,9 +90,7 @@ pub struct Accel {
     leaves: leaves::Leaves,
     /// Levels of the tree (the root alone is one).
     levels: usize,
-    /// Stack entries the wide traversal may need in this tree.
-    stack_len: usize,
-    /// Trace with the AVX2 node test (`accel::avx2`): the processor has it.
+    /// Trace with terrell's own traversal (`accel::avx2`): the processor can run it.
     wide: bool,
 }
 
@@ -141,17 +140,11 @@ impl Accel {
         } else {
             leaves::Leaves::empty()
         };
-        let levels = levels(&bvh);
-        #[cfg(target_arch = "x86_64")]
-        let stack_len = avx2::stack_len(levels);
-        #[cfg(not(target_arch = "x86_64"))]
-        let stack_len = 0;
         Accel {
+            levels: levels(&bvh),
             bvh,
             triangles,
             leaves,
-            levels,
-            stack_len,
             wide,
         }
     }
@@ -204,7 +197,7 @@ impl Accel {
         #[cfg(target_arch = "x86_64")]
         if let Some(tree) = self.wide() {
             // SAFETY: `wide()` is `Some` only where `avx2::available()`.
-            return unsafe { avx2::closest_hit(tree, without_negative_zero(ray), keep) };
+            return unsafe { avx2::closest_hit(tree, ray, keep) };
         }
         self.closest_hit_where_portable(ray, keep)
     }
@@ -245,7 +238,7 @@ impl Accel {
         #[cfg(target_arch = "x86_64")]
         if let Some(tree) = self.wide() {
             // SAFETY: `wide()` is `Some` only where `avx2::available()`.
-            return unsafe { avx2::occluded(tree, without_negative_zero(ray), keep) };
+            return unsafe { avx2::occluded(tree, ray, keep) };
         }
         self.occluded_where_portable(ray, keep)
     }
@@ -266,7 +259,7 @@ impl Accel {
         self.wide.then_some(avx2::Tree {
             bvh: &self.bvh,
             leaves: &self.leaves,
-            stack_len: self.stack_len,
+            stack_len: avx2::stack_len(self.levels),
         })
     }
 

@@ -77,6 +77,29 @@ pub fn lit_scene(width: u32, height: u32, spp: u32, extra: &str, tables: &str) -
     ))
 }
 
+/// T4/T13: an observer at β = 0.7 with the headlight, under a uniform sky of radiance 0.5,
+/// collects ∫ D⁴ L dΩ′ = 4πL γ²(1 + β²/3) over its sphere of directions; `render` is added to
+/// the `[render]` table and `objects` after the sky (the integral holds wherever nothing
+/// absorbs light).
+#[allow(dead_code)] // not every test file uses it
+pub fn assert_headlight_energy(render: &str, objects: &str) {
+    let beta = 0.7;
+    let n = 96u32;
+    let total = sphere_integral(n, |yaw, pitch| {
+        scene(&format!(
+            "[camera]\nposition = [0.0, 0.0, 0.0]\neuler_deg = [{yaw}, {pitch}, 0.0]\nfov_deg = 90.0\nwidth = {n}\nheight = {n}\n\
+             [observer]\nbeta = {beta}\ndirection = [0.3, 0.5, -0.8]\n[effects]\nheadlight = true\n\
+             [render]\nspp = 4\n{render}\n[sky.uniform]\nradiance = [0.5, 0.5, 0.5]\n{objects}"
+        ))
+    });
+    let g2 = 1.0 / (1.0 - beta * beta);
+    let expected = 4.0 * std::f64::consts::PI * 0.5 * g2 * (1.0 + beta * beta / 3.0);
+    assert!(
+        (total / expected - 1.0).abs() < 2e-3,
+        "{total} vs {expected}"
+    );
+}
+
 /// ∫ L dΩ′ over the observer's whole sphere of directions: six 90° square cube faces, the
 /// scene for each made by `face(yaw_deg, pitch_deg)` (its camera `n × n`, 90°), each pixel's
 /// luminance weighed by its solid angle.
