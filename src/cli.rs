@@ -193,7 +193,7 @@ pub struct RenderArgs {
     /// How surfaces are lit: direct (sun, lights, sky; default), path (global illumination)
     /// or none (primary visibility only).
     #[arg(long, value_enum)]
-    pub shading: Option<terrell::scene::Shading>,
+    pub shading: Option<terrell::format::Shading>,
     /// Longest path with --shading path.
     #[arg(long, value_name = "N")]
     pub max_bounces: Option<u32>,
@@ -269,7 +269,7 @@ pub struct LookArgs {
     /// How --doppler computes the shift: spectral (exact) or three-line-rgb (the shortcut of
     /// real-time renderers, for comparison).
     #[arg(long, value_name = "MODEL")]
-    pub doppler_model: Option<terrell::scene::DopplerModel>,
+    pub doppler_model: Option<terrell::format::DopplerModel>,
     /// PNG exposure: stops (physical, for comparisons), or "auto" from the log-average
     /// luminance (the EXR stays linear).
     #[arg(long, value_name = "EV|auto", allow_hyphen_values = true, value_parser = parse_exposure)]
@@ -277,7 +277,7 @@ pub struct LookArgs {
     /// PNG tone curve: clip, reinhard (hue-preserving, for many decades) or false-colour
     /// (log luminance).
     #[arg(long, value_name = "CURVE")]
-    pub tone_map: Option<terrell::output::tonemap::ToneMap>,
+    pub tone_map: Option<terrell::format::ToneMap>,
 }
 
 impl LookArgs {

@@ -8,7 +8,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
-use terrell::{Error, Overrides, Scene, output};
+use terrell::drivers::{animate as journey, still};
+use terrell::{Error, Loaded, Overrides};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -26,7 +27,7 @@ fn main() -> ExitCode {
         Command::Study(args) => study(&args),
         Command::Animate(args) => animate(&args),
         Command::Scenes => {
-            for (name, _) in terrell::scene::builtin::SCENES {
+            for (name, _) in terrell::loader::builtin::SCENES {
                 println!("{name}");
             }
             Ok(())
@@ -60,25 +61,16 @@ fn overrides(args: &RenderArgs) -> Overrides {
 }
 
 fn render(args: &RenderArgs) -> Result<(), Error> {
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
-        if t == 0 {
-            return Err(Error::Option {
-                option: "--threads",
-                message: "must be at least 1".into(),
-            });
-        }
-        pool = pool.num_threads(t);
-    }
-    let pool = pool.build().map_err(|e| Error::Option {
-        option: "--threads",
-        message: e.to_string(),
-    })?;
+    let pool = thread_pool(args.threads)?;
     pool.install(|| {
         let start = Instant::now();
-        let mut scene = Scene::open(&args.scene)?;
-        overrides(args).apply(&mut scene)?;
-        for w in &scene.warnings {
+        let Loaded {
+            world,
+            shot,
+            warnings,
+            ..
+        } = Loaded::open_with(&args.scene, &overrides(args))?;
+        for w in &warnings {
             eprintln!("warning: {w}");
         }
         let loaded = start.elapsed();
@@ -93,166 +85,89 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         let stem = args
             .output
             .clone()
-            .unwrap_or_else(|| PathBuf::from("renders").join(&scene.name));
-        let (film, samples, note) = if args.progressive.wanted() {
-            progressive(&scene, &args.progressive, &stem, &|d, t| show(d as usize, t as usize))?
+            .unwrap_or_else(|| PathBuf::from("renders").join(&world.name));
+        let p = &args.progressive;
+        let image = if p.wanted() {
+            let how = still::Progressive {
+                pass_spp: p.pass_spp,
+                time_limit: p.time_limit,
+                checkpoint: p.checkpoint.as_ref().map(|c| {
+                    c.clone().unwrap_or_else(|| still::checkpoint_path(&stem))
+                }),
+                checkpoint_every: p.checkpoint_every,
+                adaptive: p.adaptive,
+            };
+            still::render_progressive(&world, &shot, &how, &|n| eprintln!("{n}"), &|d, t| {
+                show(d as usize, t as usize)
+            })?
         } else {
-            let film = terrell::render(&scene, &show)?;
-            let n = film.width as u64 * film.height as u64 * scene.settings.spp as u64;
-            (film, n, String::new())
+            still::render(&world, &shot, &show)?
         };
         bar.finish_and_clear();
         let rendered = start.elapsed() - loaded;
-        let (png, exr) = output_paths(&stem);
-        output::write_png(&film, &scene.settings.display, &png)?;
-        let mut metadata = scene.metadata();
-        metadata.push(("samples_taken".into(), samples.to_string()));
-        output::write_exr(&film, &metadata, &exr)?;
-        let rays = samples as f64;
+        let (png, exr) = still::output_paths(&stem);
+        still::write(&world, &shot, &image, &png, &exr)?;
+        let film = &image.film;
         eprintln!(
-            "{} and {}: {}×{}, {} spp{note}, β = {:.6}, {} triangles{}; scene {:.2} s, render {:.2} s ({:.2} M camera rays/s)",
+            "{} and {}: {}×{}, {} spp{}, β = {:.6}, {} triangles{}; scene {:.2} s, render {:.2} s ({:.2} M camera rays/s)",
             png.display(),
             exr.display(),
             film.width,
             film.height,
-            scene.settings.spp,
-            scene.observer.beta(),
-            scene.triangle_count(),
-            match scene.movers.len() {
+            shot.settings().spp,
+            image.note,
+            shot.observer().beta(),
+            world.triangle_count(),
+            match world.movers.len() {
                 0 => String::new(),
                 n => format!(" ({n} moving world lines)"),
             },
             loaded.as_secs_f64(),
             rendered.as_secs_f64(),
-            rays / rendered.as_secs_f64() / 1e6
+            image.samples as f64 / rendered.as_secs_f64() / 1e6
         );
         Ok(())
     })
 }
 
-/// A progressive render of `scene`: resumed from its checkpoint if there is one, checkpointed
-/// as it goes, stopped by the time limit or the error target. Returns the film, the samples
-/// taken by this run, and a note for the summary line.
-fn progressive(
-    scene: &Scene,
-    args: &cli::ProgressiveArgs,
-    stem: &std::path::Path,
-    progress: &(dyn Fn(u64, u64) + Sync),
-) -> Result<(terrell::Film, u64, String), Error> {
-    use terrell::output::checkpoint;
-    use terrell::render::progressive::{self, Accumulation, Ended, Schedule};
-    let bad = |option, message: String| Error::Option { option, message };
-    if args.pass_spp == 0 {
-        return Err(bad("--pass-spp", "must be at least 1".into()));
-    }
-    if let Some(e) = args.adaptive
-        && !(e > 0.0 && e.is_finite())
-    {
-        return Err(bad(
-            "--adaptive",
-            format!("must be a positive fraction, found {e}"),
-        ));
-    }
-    let time_limit = match args.time_limit {
-        Some(t) if !(t >= 0.0 && t.is_finite()) => {
-            return Err(bad(
-                "--time-limit",
-                format!("must be a number of seconds, found {t}"),
-            ));
+/// A rayon pool of `threads` workers (all cores by default).
+fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Error> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = threads {
+        if t == 0 {
+            return Err(Error::Option {
+                option: "--threads",
+                message: "must be at least 1".into(),
+            });
         }
-        t => t.map(Duration::from_secs_f64),
-    };
-    if !(args.checkpoint_every >= 0.0 && args.checkpoint_every.is_finite()) {
-        return Err(bad(
-            "--checkpoint-every",
-            "must be a number of seconds".into(),
-        ));
+        pool = pool.num_threads(t);
     }
-    let path = args.checkpoint.as_ref().map(|p| match p {
-        Some(p) => p.clone(),
-        None => {
-            let mut s = stem.as_os_str().to_owned();
-            s.push(".checkpoint.exr");
-            PathBuf::from(s)
-        }
-    });
-    // Everything that fixes the samples' values, but not how many are wanted.
-    let fingerprint: String = scene
-        .metadata()
-        .iter()
-        .filter(|(k, _)| k != "spp")
-        .map(|(k, v)| format!("{k}={v};"))
-        .collect();
-    let (w, h) = (scene.camera.width, scene.camera.height);
-    let mut acc = match &path {
-        Some(p) if p.exists() => {
-            let acc = checkpoint::read(p, &fingerprint)?;
-            eprintln!(
-                "resuming from {} ({} of {} samples per pixel)",
-                p.display(),
-                acc.min_samples(),
-                scene.settings.spp
-            );
-            acc
-        }
-        _ => Accumulation::new(w, h),
-    };
-    let before = acc.total_samples();
-    let schedule = Schedule {
-        spp: scene.settings.spp,
-        pass: args.pass_spp,
-        time_limit,
-        target_error: args.adaptive,
-        min_spp: 16.min(scene.settings.spp),
-    };
-    let every = Duration::from_secs_f64(args.checkpoint_every);
-    let mut last = Instant::now();
-    let mut save = |acc: &Accumulation| -> terrell::Result<()> {
-        if let Some(p) = &path
-            && last.elapsed() >= every
-        {
-            checkpoint::write(acc, &fingerprint, p)?;
-            last = Instant::now();
-        }
-        Ok(())
-    };
-    let integrator = terrell::render::Integrator::new(scene);
-    let ended = progressive::render(&integrator, &mut acc, &schedule, &mut save, progress)?;
-    if let Some(p) = &path {
-        checkpoint::write(&acc, &fingerprint, p)?;
-    }
-    let mut film = acc.film();
-    terrell::render::finish(&integrator, &mut film);
-    let note = match ended {
-        Ended::TimeLimit => format!(
-            " (time limit: {} reached by every pixel)",
-            acc.min_samples()
-        ),
-        Ended::Complete if args.adaptive.is_some() => format!(
-            " (adaptive: {:.1} on average)",
-            acc.total_samples() as f64 / (w as f64 * h as f64)
-        ),
-        Ended::Complete => String::new(),
-    };
-    Ok((film, acc.total_samples() - before, note))
+    pool.build().map_err(|e| Error::Option {
+        option: "--threads",
+        message: e.to_string(),
+    })
 }
 
 fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
-    use terrell::journey::{self, FrameOutcome};
-    let mut scene = Scene::open(&args.scene)?;
-    Overrides {
+    use journey::FrameOutcome;
+    let overrides = Overrides {
         width: args.size.width,
         height: args.size.height,
         spp: args.size.spp,
         ..args.look.overrides()
-    }
-    .apply(&mut scene)?;
-    let frames = scene.journey.as_ref().map_or(0, |j| j.frames);
+    };
+    let Loaded {
+        world,
+        shot,
+        journey: path,
+        ..
+    } = Loaded::open_with(&args.scene, &overrides)?;
+    let frames = path.as_ref().map_or(0, |j| j.frames);
     let range = args.frames.clone().unwrap_or(0..frames);
     let dir = args
         .output
         .clone()
-        .unwrap_or_else(|| PathBuf::from("renders/journeys").join(&scene.name));
+        .unwrap_or_else(|| PathBuf::from("renders/journeys").join(&world.name));
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
@@ -263,9 +178,16 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
             .expect("a valid template"),
         )
     };
-    let outcomes = journey::animate(&mut scene, range, &dir, args.exr, args.force, &|_, _| {
-        bar.inc(1)
-    })?;
+    let outcomes = journey::animate(
+        &world,
+        &shot,
+        path.as_ref(),
+        range,
+        &dir,
+        args.exr,
+        args.force,
+        &|_, _| bar.inc(1),
+    )?;
     bar.finish_and_clear();
     let rendered = outcomes
         .iter()
@@ -277,81 +199,40 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
         rendered,
         outcomes.len() - rendered
     );
-    let suffix = scene
-        .journey
-        .as_ref()
-        .map_or(String::new(), journey::frame_suffix);
+    let suffix = path.as_ref().map_or(String::new(), journey::frame_suffix);
     if let Some(n) = args.sheet {
         eprintln!(
             "{}",
             journey::contact_sheet_of(&dir, frames, n, &suffix)?.display()
         );
     }
-    encode_video(&dir, &scene.name, frames, &suffix);
+    eprintln!(
+        "{}",
+        journey::encode_video(&dir, &world.name, frames, &suffix)
+    );
     Ok(())
 }
 
-/// Encodes `dir/frame_%04d.png` into `dir/NAME.mp4` with ffmpeg when it is installed and every
-/// frame exists; says so when it is not.
-fn encode_video(dir: &std::path::Path, name: &str, frames: u32, suffix: &str) {
-    let all = (0..frames).all(|k| dir.join(format!("frame_{k:04}{suffix}.png")).exists());
-    if !all {
-        eprintln!("not all {frames} frames exist yet: no video (render the rest, then run again)");
-        return;
-    }
-    let ffmpeg = std::process::Command::new("ffmpeg")
-        .arg("-version")
-        .output();
-    if !ffmpeg.is_ok_and(|o| o.status.success()) {
-        eprintln!(
-            "ffmpeg is not installed: the frames are in {} (install ffmpeg for {name}.mp4)",
-            dir.display()
-        );
-        return;
-    }
-    let video = dir.join(format!("{name}.mp4"));
-    let status = std::process::Command::new("ffmpeg")
-        .args(["-y", "-loglevel", "error", "-framerate", "24", "-i"])
-        .arg(dir.join(format!("frame_%04d{suffix}.png")))
-        .args([
-            "-vf",
-            "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-            "-c:v",
-            "libx264",
-            "-pix_fmt",
-            "yuv420p",
-            "-crf",
-            "18",
-        ])
-        .arg(&video)
-        .status();
-    match status {
-        Ok(s) if s.success() => eprintln!("{}", video.display()),
-        _ => eprintln!("ffmpeg failed to encode {}", video.display()),
-    }
-}
-
 fn study(args: &cli::StudyArgs) -> Result<(), Error> {
-    let mut scene = Scene::open(&args.scene)?;
     let (w, h) = if args.quick { (160, 90) } else { (480, 270) };
-    Overrides {
+    let overrides = Overrides {
         width: Some(args.width.unwrap_or(w)),
         height: Some(args.height.unwrap_or(h)),
         speed: args.speed.speed(),
         ..Overrides::default()
-    }
-    .apply(&mut scene)?;
+    };
+    let Loaded { world, shot, .. } = Loaded::open_with(&args.scene, &overrides)?;
     let dir = args
         .output
         .clone()
-        .unwrap_or_else(|| PathBuf::from("renders/study").join(&scene.name));
+        .unwrap_or_else(|| PathBuf::from("renders/study").join(&world.name));
     let bar = ProgressBar::new_spinner().with_style(
         ProgressStyle::with_template("{spinner} study [{elapsed_precise}] {msg}")
             .expect("a valid template"),
     );
     bar.enable_steady_tick(Duration::from_millis(200));
-    let plan = terrell::study::Plan::new(args.quick);
-    let report = terrell::study::study(&mut scene, &dir, plan, &|what| {
+    let plan = terrell::drivers::study::Plan::new(args.quick);
+    let report = terrell::drivers::study::study(world, &shot, &dir, plan, &|what| {
         bar.set_message(what.to_owned())
     })?;
     bar.finish_and_clear();
@@ -365,23 +246,23 @@ fn study(args: &cli::StudyArgs) -> Result<(), Error> {
 }
 
 fn compare(args: &cli::CompareArgs) -> Result<(), Error> {
-    let mut scene = Scene::open(&args.scene)?;
-    Overrides {
+    let overrides = Overrides {
         width: args.size.width,
         height: args.size.height,
         spp: args.size.spp,
         speed: args.speed.speed(),
         direction: args.direction.map(glam::DVec3::from),
         ..args.look.overrides()
-    }
-    .apply(&mut scene)?;
+    };
+    let Loaded { world, shot, .. } = Loaded::open_with(&args.scene, &overrides)?;
     let dir = args
         .output
         .clone()
-        .unwrap_or_else(|| PathBuf::from("renders/compare").join(&scene.name));
-    let report = terrell::compare::compare(&mut scene, &args.techniques, &dir, &|label| {
-        eprintln!("rendering {label}")
-    })?;
+        .unwrap_or_else(|| PathBuf::from("renders/compare").join(&world.name));
+    let report =
+        terrell::drivers::compare::compare(&world, &shot, &args.techniques, &dir, &|label| {
+            eprintln!("rendering {label}")
+        })?;
     println!(
         "{:<28} {:>8} {:>7} {:>8} {:>6} {:>8} {:>8} {:>9} {:>8}",
         "technique",
@@ -421,7 +302,7 @@ fn compare(args: &cli::CompareArgs) -> Result<(), Error> {
 }
 
 fn gallery(args: &cli::GalleryArgs) -> Result<(), Error> {
-    let g = terrell::gallery::Gallery {
+    let g = terrell::drivers::gallery::Gallery {
         scenes: args.scenes.clone(),
         betas: args.betas.clone(),
         base: Overrides {
@@ -435,25 +316,6 @@ fn gallery(args: &cli::GalleryArgs) -> Result<(), Error> {
     };
     g.render(&|p| eprintln!("{}", p.display()))?;
     Ok(())
-}
-
-/// OUT.png and OUT.exr for `-o OUT`; an OUT that already ends in .png or .exr names both by
-/// its stem, and any other dot in OUT (`-o beta_0.9`) is kept.
-fn output_paths(out: &std::path::Path) -> (PathBuf, PathBuf) {
-    let known = out
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("exr"));
-    let stem = if known {
-        out.with_extension("")
-    } else {
-        out.to_path_buf()
-    };
-    let with = |ext: &str| {
-        let mut name = stem.clone().into_os_string();
-        name.push(ext);
-        PathBuf::from(name)
-    };
-    (with(".png"), with(".exr"))
 }
 
 /// A bar that stays hidden until the render has run for a second (see the render callback).

@@ -286,7 +286,7 @@ fn generated_tangents_match_the_exported_ones() {
     for mesh in doc.meshes() {
         for prim in mesh.primitives() {
             let r = prim.reader(|b| Some(&buffers[b.index()].0[..]));
-            let data = terrell::geometry::MeshData {
+            let data = terrell::world::geometry::MeshData {
                 positions: r.read_positions().unwrap().map(Vec3::from).collect(),
                 normals: r.read_normals().unwrap().map(Vec3::from).collect(),
                 uvs: r

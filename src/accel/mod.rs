@@ -4,7 +4,7 @@
 //! obvhs is f32 only; rays arrive here already aberrated (in f64) and narrowed. The triangles are
 //! stored in BVH *slot* order (`bvh.primitive_indices`), so the traversal closure indexes them
 //! directly and a hit's slot also indexes the per-triangle shading attributes (see
-//! [`crate::geometry::World`]).
+//! [`crate::world::geometry::World`]).
 //!
 //! Two traversals give the same hits: `avx2` (terrell's own walk of the tree, nearest child
 //! first, eight triangles per test from `leaves`, chosen at run time where the processor has

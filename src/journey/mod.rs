@@ -12,18 +12,14 @@ pub mod views;
 
 use crate::camera::Camera;
 use crate::error::{Error, Result};
-use crate::output;
 use crate::relativity::Boost;
-use crate::scene::Scene;
+use crate::shot::Shot;
 use glam::DVec3;
 use kinematics::{Instant, Kinematics};
 use path::Path;
-use std::ops::Range;
-use std::path::PathBuf;
 
 /// How frames are spaced in time.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Spacing {
     /// Evenly in world (scene-frame) time.
     WorldTime,
@@ -86,13 +82,13 @@ impl Journey {
         }
     }
 
-    /// Puts the scene's observer at frame `k`: position, orientation, velocity, and the seed
-    /// `base_seed + k`, so a frame renders the same alone as in a full run.
-    pub fn apply(&self, scene: &mut Scene, k: u32, base_seed: u64) {
+    /// The shot of frame `k` from `base` (which gives the image size, effects and settings):
+    /// the traveller's position, orientation and velocity at that instant, the camera event's
+    /// time, and the seed `base seed + k`, so a frame renders the same alone as in a full run.
+    pub fn shot(&self, base: &Shot, k: u32) -> Result<Shot> {
         let s = self.state(k);
-        scene.camera.position = s.position;
-        // The camera event's time, for moving objects (world time in light-travel units).
-        scene.camera_time = self.start_time + s.instant.world_time * self.profile.speed_of_light();
+        let mut camera = base.camera().clone();
+        camera.position = s.position;
         // The view direction is built from directions, not from `position + direction`: far
         // along a journey (1e17 m at γ = 100 under 1 g) adding a unit vector is lost to rounding.
         let target = match self.look_keys.as_slice() {
@@ -109,16 +105,33 @@ impl Journey {
             DVec3::Y
         };
         if let Some(m) = Camera::look_at(DVec3::ZERO, view, up) {
-            scene.camera.observer_from_camera = m;
+            camera.observer_from_camera = m;
         }
-        // Slowed light: the frame's speed of light (β = v/c already holds it).
-        scene.speed_of_light = self.profile.speed_of_light_at(s.instant.world_time);
-        scene.observer = if s.instant.rapidity > 0.0 {
+        let observer = if s.instant.rapidity > 0.0 {
             Boost::from_rapidity(s.direction, s.instant.rapidity).unwrap_or(Boost::IDENTITY)
         } else {
             Boost::IDENTITY
         };
-        scene.settings.seed = base_seed.wrapping_add(k as u64);
+        let bad = |message: String| Error::Option {
+            option: "journey",
+            message: format!("frame {k}: {message}"),
+        };
+        let mut shot = base.clone();
+        shot.set_camera(camera)
+            .map_err(bad)?
+            // The camera event's time, for moving objects (world time in light-travel units).
+            .set_camera_time(self.start_time + s.instant.world_time * self.profile.speed_of_light())
+            .map_err(bad)?
+            .set_observer(observer)
+            .set_seed(base.settings().seed.wrapping_add(k as u64));
+        Ok(shot)
+    }
+
+    /// The speed of light at frame `k`, scene units per second: the thesis's slowed light
+    /// changes it along the journey (β = v/c already holds it).
+    pub fn speed_of_light_at(&self, k: u32) -> f64 {
+        self.profile
+            .speed_of_light_at(self.state(k).instant.world_time)
     }
 }
 
@@ -131,211 +144,4 @@ fn interpolate(keys: &[(f64, DVec3)], t: f64) -> DVec3 {
         (None, Some(&(_, b))) => b,
         (None, None) => DVec3::ZERO,
     }
-}
-
-/// What one call of [`animate`] did with a frame.
-#[derive(Clone, Debug, PartialEq)]
-pub enum FrameOutcome {
-    Rendered(PathBuf),
-    /// Already on disk (resumed runs skip finished frames).
-    Skipped(PathBuf),
-}
-
-/// Renders frames `range` of the scene's journey into `dir` as `frame_NNNN.png` (and `.exr`
-/// with `exr`), skipping frames whose files exist unless `force`. Frames are rendered one
-/// after the other, each in parallel; `done(k, outcome)` is called after each.
-pub fn animate(
-    scene: &mut Scene,
-    range: Range<u32>,
-    dir: &std::path::Path,
-    exr: bool,
-    force: bool,
-    done: &dyn Fn(u32, &FrameOutcome),
-) -> Result<Vec<FrameOutcome>> {
-    let journey = scene.journey.clone().ok_or_else(|| Error::Option {
-        option: "animate",
-        message: format!("the scene {:?} has no [journey] to animate", scene.name),
-    })?;
-    if range.end > journey.frames || range.start >= range.end {
-        return Err(Error::Option {
-            option: "--frames",
-            message: format!(
-                "must be a non-empty range within 0..{}, found {range:?}",
-                journey.frames
-            ),
-        });
-    }
-    let base_seed = scene.settings.seed;
-    let mut outcomes = Vec::new();
-    let single = journey.views.len() <= 1
-        && journey
-            .views
-            .first()
-            .is_none_or(|v| *v == views::View::Traveller);
-    for k in range {
-        let outcome = if single {
-            single_view_frame(scene, &journey, k, dir, exr, force, base_seed)?
-        } else {
-            views_frame(scene, &journey, k, dir, exr, force, base_seed)?
-        };
-        done(k, &outcome);
-        outcomes.push(outcome);
-    }
-    scene.settings.seed = base_seed;
-    Ok(outcomes)
-}
-
-/// Frame `k` of the traveller's view alone: `frame_NNNN.png` (and `.exr`).
-fn single_view_frame(
-    scene: &mut Scene,
-    journey: &Journey,
-    k: u32,
-    dir: &std::path::Path,
-    exr: bool,
-    force: bool,
-    base_seed: u64,
-) -> Result<FrameOutcome> {
-    let png = dir.join(format!("frame_{k:04}.png"));
-    let exr_path = png.with_extension("exr");
-    if !force && png.exists() && (!exr || exr_path.exists()) {
-        return Ok(FrameOutcome::Skipped(png));
-    }
-    journey.apply(scene, k, base_seed);
-    let film = crate::render(scene, &|_, _| {})?;
-    write_frame(scene, journey, k, &film, &png, exr.then_some(&exr_path))?;
-    Ok(FrameOutcome::Rendered(png))
-}
-
-/// Frame `k` with several views: one image per view (`frame_NNNN_<view>.png`, numbered when
-/// a kind repeats) or all side by side (`frame_NNNN.png`).
-fn views_frame(
-    scene: &mut Scene,
-    journey: &Journey,
-    k: u32,
-    dir: &std::path::Path,
-    exr: bool,
-    force: bool,
-    base_seed: u64,
-) -> Result<FrameOutcome> {
-    let names = view_names(&journey.views);
-    let pngs: Vec<PathBuf> = match journey.layout {
-        views::Layout::SideBySide => vec![dir.join(format!("frame_{k:04}.png"))],
-        views::Layout::Separate => names
-            .iter()
-            .map(|n| dir.join(format!("frame_{k:04}_{n}.png")))
-            .collect(),
-    };
-    let done = pngs
-        .iter()
-        .all(|p| p.exists() && (!exr || p.with_extension("exr").exists()));
-    if !force && done {
-        return Ok(FrameOutcome::Skipped(pngs[0].clone()));
-    }
-    let films: Vec<crate::render::Film> = journey
-        .views
-        .iter()
-        .map(|v| views::render_view(scene, journey, k, v, base_seed))
-        .collect();
-    let films = match journey.layout {
-        views::Layout::SideBySide => vec![views::side_by_side(&films)],
-        views::Layout::Separate => films,
-    };
-    journey.apply(scene, k, base_seed);
-    for (film, png) in films.iter().zip(&pngs) {
-        let exr_path = png.with_extension("exr");
-        write_frame(scene, journey, k, film, png, exr.then_some(&exr_path))?;
-    }
-    Ok(FrameOutcome::Rendered(pngs[0].clone()))
-}
-
-/// File names of views: their kind, numbered from the second of a kind on (`observer2`).
-pub fn view_names(views: &[views::View]) -> Vec<String> {
-    let mut seen = std::collections::HashMap::new();
-    views
-        .iter()
-        .map(|v| {
-            let n = seen.entry(v.name()).or_insert(0);
-            *n += 1;
-            if *n == 1 {
-                v.name().to_owned()
-            } else {
-                format!("{}{n}", v.name())
-            }
-        })
-        .collect()
-}
-
-/// Writes one frame's PNG and, if asked, its EXR with the frame's times in the header.
-fn write_frame(
-    scene: &Scene,
-    journey: &Journey,
-    k: u32,
-    film: &crate::render::Film,
-    png: &std::path::Path,
-    exr: Option<&PathBuf>,
-) -> Result<()> {
-    output::write_png(film, &scene.settings.display, png)?;
-    if let Some(exr_path) = exr {
-        let mut meta = scene.metadata();
-        let s = journey.state(k);
-        meta.push(("frame".into(), k.to_string()));
-        meta.push((
-            "journey.world_time".into(),
-            format!("{:.17e}", s.instant.world_time),
-        ));
-        meta.push((
-            "journey.proper_time".into(),
-            format!("{:.17e}", s.instant.proper_time),
-        ));
-        output::write_exr(film, &meta, exr_path)?;
-    }
-    Ok(())
-}
-
-/// Tiles `count` evenly spaced frames of `dir` (0 … frames − 1) into `dir/sheet.png`, two to a
-/// row, for looking at a journey at a glance.
-pub fn contact_sheet(dir: &std::path::Path, frames: u32, count: u32) -> Result<PathBuf> {
-    contact_sheet_of(dir, frames, count, "")
-}
-
-/// The file suffix of the frames that sheets and videos are made of: none for one image per
-/// frame, `_<first view>` when views are written separately.
-pub fn frame_suffix(journey: &Journey) -> String {
-    let several = journey.views.len() > 1;
-    match (several, journey.layout) {
-        (true, views::Layout::Separate) => format!("_{}", view_names(&journey.views)[0]),
-        _ => String::new(),
-    }
-}
-
-/// [`contact_sheet`] of the frames `frame_NNNN<suffix>.png`.
-pub fn contact_sheet_of(
-    dir: &std::path::Path,
-    frames: u32,
-    count: u32,
-    suffix: &str,
-) -> Result<PathBuf> {
-    let count = count.clamp(1, frames.max(1));
-    let pick = |i: u32| {
-        if count > 1 {
-            i * (frames - 1) / (count - 1)
-        } else {
-            0
-        }
-    };
-    let mut tiles = Vec::new();
-    for i in 0..count {
-        let path = dir.join(format!("frame_{:04}{suffix}.png", pick(i)));
-        let img = image::open(&path)
-            .map_err(|e| Error::file(&path, format!("cannot read the frame: {e}")))?;
-        tiles.push(img.to_rgb8());
-    }
-    let sheet = crate::gallery::sheet(&tiles);
-    let path = dir.join("sheet.png");
-    output::write_atomically(&path, |tmp| {
-        sheet
-            .save_with_format(tmp, image::ImageFormat::Png)
-            .map_err(|e| e.to_string())
-    })?;
-    Ok(path)
 }

@@ -5,10 +5,10 @@
 
 use super::Journey;
 use crate::camera::Camera;
+use crate::error::{Error, Result};
 use crate::relativity::Boost;
-use crate::render::Film;
-use crate::scene::Scene;
-use crate::spacetime::{Keyframe, WorldLine};
+use crate::relativity::worldline::{Keyframe, WorldLine};
+use crate::shot::{Shot, Visible};
 use glam::{DMat3, DVec3};
 
 /// One view of a journey frame.
@@ -40,8 +40,7 @@ impl View {
 }
 
 /// How a frame's views are written.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Layout {
     /// One image per view: `frame_NNNN_<view>.png`.
     #[default]
@@ -102,64 +101,49 @@ fn retarded_position(j: &Journey, position: DVec3, t: f64) -> DVec3 {
     x_at(t_e)
 }
 
-/// Renders view `view` of frame `k` into a new film: the scene is set to the view (camera,
-/// observer, and, for the traveller's own views, without its model) and restored after.
-pub fn render_view(scene: &mut Scene, j: &Journey, k: u32, view: &View, seed: u64) -> Film {
-    let saved = (scene.camera.clone(), scene.observer, scene.camera_time);
-    j.apply(scene, k, seed);
-    // The traveller does not see its own model; observers do.
-    scene.show_traveller_model = matches!(view, View::Observer { .. });
-    match view {
-        View::Traveller => {}
-        View::Rear => {
-            // Turned around about its up axis (the boost, a velocity, is unchanged).
-            let m = scene.camera.observer_from_camera;
-            scene.camera.observer_from_camera = DMat3::from_cols(-m.x_axis, m.y_axis, -m.z_axis);
-        }
-        View::Observer {
-            position,
-            look_at,
-            fov_deg,
-        } => {
-            let target =
-                look_at.unwrap_or_else(|| retarded_position(j, *position, scene.camera_time));
-            scene.camera.position = *position;
-            if let Some(m) = Camera::look_at(*position, target, DVec3::Y) {
-                scene.camera.observer_from_camera = m;
+impl Journey {
+    /// The shot of view `view` of frame `k`: the frame's shot ([`Journey::shot`]) seen from the
+    /// view's camera; observers see the traveller's model, the traveller's own views do not.
+    pub fn view_shot(&self, base: &Shot, k: u32, view: &View) -> Result<Shot> {
+        let mut shot = self.shot(base, k)?;
+        let mut camera = shot.camera().clone();
+        let mut observer = shot.observer();
+        match view {
+            View::Traveller => {}
+            View::Rear => {
+                // Turned around about its up axis (the boost, a velocity, is unchanged).
+                let m = camera.observer_from_camera;
+                camera.observer_from_camera = DMat3::from_cols(-m.x_axis, m.y_axis, -m.z_axis);
             }
-            if let Some(f) = fov_deg {
-                scene.camera.tan_half_fov = (f.to_radians() * 0.5).tan();
+            View::Observer {
+                position,
+                look_at,
+                fov_deg,
+            } => {
+                let target = look_at
+                    .unwrap_or_else(|| retarded_position(self, *position, shot.camera_time()));
+                camera.position = *position;
+                if let Some(m) = Camera::look_at(*position, target, DVec3::Y) {
+                    camera.observer_from_camera = m;
+                }
+                if let Some(f) = fov_deg {
+                    camera.tan_half_fov = (f.to_radians() * 0.5).tan();
+                }
+                observer = Boost::IDENTITY;
             }
-            scene.observer = Boost::IDENTITY;
         }
+        let bad = |message: String| Error::Option {
+            option: "journey.view",
+            message: format!("frame {k}, {} view: {message}", view.name()),
+        };
+        let visible = Visible {
+            traveller_model: matches!(view, View::Observer { .. }),
+            ..shot.visible()
+        };
+        shot.set_camera(camera)
+            .map_err(bad)?
+            .set_observer(observer)
+            .set_visible(visible);
+        Ok(shot)
     }
-    let mut film = Film::new(scene.camera.width, scene.camera.height);
-    crate::render::render_into(scene, &mut film, &|_, _| {});
-    scene.show_traveller_model = false;
-    (scene.camera, scene.observer, scene.camera_time) = saved;
-    film
-}
-
-/// Films of equal height side by side, left to right.
-pub fn side_by_side(films: &[Film]) -> Film {
-    let h = films.first().map_or(1, |f| f.height);
-    let w: u32 = films.iter().map(|f| f.width).sum();
-    let mut out = Film::new(w, h);
-    let mut x0 = 0;
-    for f in films {
-        for y in 0..h.min(f.height) {
-            for x in 0..f.width {
-                let (i, o) = (f.index(x, y), out.index(x0 + x, y));
-                out.color[o] = f.color[i];
-                out.depth[o] = f.depth[i];
-                out.doppler[o] = f.doppler[i];
-                out.direction[o] = f.direction[i];
-                out.object[o] = f.object[i];
-                out.albedo[o] = f.albedo[i];
-                out.normal[o] = f.normal[i];
-            }
-        }
-        x0 += f.width;
-    }
-    out
 }

@@ -6,7 +6,7 @@
 
 use super::write_atomically;
 use crate::error::{Error, Result};
-use crate::render::film::PixelSum;
+use crate::film::PixelSum;
 use crate::render::progressive::Accumulation;
 use exr::prelude::*;
 use glam::Vec3;

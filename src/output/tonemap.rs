@@ -17,8 +17,7 @@ pub enum Exposure {
 }
 
 /// The tone curve.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ToneMap {
     /// Linear, clipped at 1.
     #[default]

@@ -6,7 +6,8 @@
 //!   Doppler factor (physics.md §1.2–§1.4, §4.3);
 //! - [`lorentz`]: events and full 4×4 Lorentz transformations, which compose boosts with their
 //!   Thomas–Wigner rotation (physics.md §5.1–§5.2);
-//! - [`radiance`]: how radiance transforms between frames (physics.md §2).
+//! - [`radiance`]: how radiance transforms between frames (physics.md §2);
+//! - [`worldline`]: world lines of moving objects, inertial pieces joined at keyframes (§5.3).
 //!
 //! Directions carry their frame in their type ([`WorldDir`], [`ObserverDir`]) so that a camera
 //! ray can not be traced in the world before it has been aberrated.
@@ -15,6 +16,7 @@ mod boost;
 mod direction;
 pub mod lorentz;
 pub mod radiance;
+pub mod worldline;
 
 pub use boost::{Boost, MAX_RAPIDITY, SpeedError};
 pub use direction::{ObserverDir, WorldDir};

@@ -8,19 +8,18 @@
 //! λ = D·λ′ ([`Radiometry`]); the frame change of radiance is applied once, at the camera.
 
 use super::bsdf::{Bsdf, Lobes};
-use super::film::{NO_OBJECT, PixelSum};
 use super::radiometry::{Colour, Incoming, Radiometry, Rgb, Spectral};
 use super::sampler::{Dimension, PixelSampler};
-use crate::geometry::TriangleAttributes;
+use crate::film::{NO_OBJECT, PixelSum};
 use crate::relativity::{Boost, Event, ObserverDir, WorldDir, radiance};
 use crate::sampling::balance;
-use crate::scene::limits::MAX_SKY_SAMPLES;
-use crate::scene::material::SurfacePoint;
-use crate::scene::sky::Sky;
-use crate::scene::{DopplerModel, HeadlightModel, Scene, Shading};
-use crate::spacetime::{Frame, Own, Spacetime, SpacetimeHit, Tlas, offset_origin};
+use crate::shot::{DopplerModel, HeadlightModel, Shading, Shot};
+use crate::spacetime::{Frame, Mover, Own, Spacetime, SpacetimeHit, Tlas, offset_origin};
 use crate::spectrum::{self, Wavelengths};
-use crate::techniques::vertex_morph::MorphedWorld;
+use crate::world::World;
+use crate::world::geometry::TriangleAttributes;
+use crate::world::material::SurfacePoint;
+use crate::world::sky::Sky;
 use glam::{DVec3, Vec2, Vec3, Vec3A};
 use obvhs::ray::Ray;
 
@@ -74,9 +73,19 @@ pub fn three_line_rgb(rgb: Vec3, d: f64) -> Vec3 {
     spectrum::xyz_to_linear_srgb(xyz).as_vec3()
 }
 
-/// Everything the per-sample code needs, derived once from the scene.
+/// Geometry that an emulated technique traces instead of the world's (the vertex morph's
+/// morphed triangles), seen with an unaberrated pinhole camera: the hit along observer-frame
+/// direction `dir_obs`, on the world's original surfaces.
+pub trait TechniqueGeometry: Sync {
+    fn trace(&self, dir_obs: DVec3, movers: &[Mover]) -> Option<SpacetimeHit>;
+}
+
+/// Everything the per-sample code needs, derived once from the world and the shot.
 pub struct Integrator<'a> {
-    scene: &'a Scene,
+    world: &'a World,
+    shot: &'a Shot,
+    /// The moving objects the shot shows (none for the cube map's static faces).
+    movers: &'a [Mover],
     map: CameraMap,
     /// The observer's boost when it moves (for D and the headlight), else `None`.
     moving: Option<Boost>,
@@ -91,7 +100,7 @@ pub struct Integrator<'a> {
     /// The film id of each mover's first object.
     object_base: Vec<u32>,
     /// The emulated vertex-morph technique's geometry, seen instead of the exact trace.
-    morph: Option<&'a MorphedWorld>,
+    morph: Option<&'a dyn TechniqueGeometry>,
     /// The angle one pixel spans at the image centre (radians), for texture filtering.
     pixel_angle: f64,
 }
@@ -99,33 +108,42 @@ pub struct Integrator<'a> {
 mod path;
 
 impl<'a> Integrator<'a> {
-    pub fn new(scene: &'a Scene) -> Self {
-        let moving = (!scene.observer.is_identity()).then_some(scene.observer);
+    pub fn new(world: &'a World, shot: &'a Shot) -> Self {
+        let movers: &'a [Mover] = if shot.visible().movers {
+            &world.movers
+        } else {
+            &[]
+        };
+        let observer = shot.observer();
+        let moving = (!observer.is_identity()).then_some(observer);
         // Light can change frequency on its way to the camera if the camera or any object moves.
-        let shifted = moving.is_some() || !scene.movers.is_empty();
+        let shifted = moving.is_some() || !movers.is_empty();
         let map = match moving {
-            Some(b) if scene.effects.aberration && scene.settings.camera_f32 => {
+            Some(b) if shot.effects().aberration && shot.settings().camera_f32 => {
                 CameraMap::AberratedF32(b)
             }
-            Some(b) if scene.effects.aberration => CameraMap::Aberrated(b),
+            Some(b) if shot.effects().aberration => CameraMap::Aberrated(b),
             _ => CameraMap::Classical,
         };
-        let e = &scene.effects;
+        let e = &shot.effects();
         let transfer = match (shifted, e.doppler, e.headlight, e.headlight_model) {
             (false, ..) => Transfer::Unchanged,
             (true, true, headlight, _) if e.doppler_model == DopplerModel::ThreeLineRgb => {
                 Transfer::ThreeLine { headlight }
             }
             (true, true, headlight, _) => Transfer::Spectral {
-                wavelengths: scene.settings.wavelengths,
+                wavelengths: shot.settings().wavelengths,
                 headlight,
             },
             (true, false, true, HeadlightModel::Radiance) => Transfer::Bolometric,
             (true, false, true, HeadlightModel::ThesisEq26) => Transfer::ThesisEq26,
             (true, false, false, _) => Transfer::Unchanged,
         };
+        let camera = shot.camera();
         Integrator {
-            scene,
+            world,
+            shot,
+            movers,
             map,
             moving,
             transfer,
@@ -135,41 +153,50 @@ impl<'a> Integrator<'a> {
                     Transfer::Bolometric | Transfer::ThreeLine { headlight: true }
                 ),
             },
-            origin: scene.camera.position.as_vec3a(),
-            event: Event::new(scene.camera_time, scene.camera.position),
+            origin: camera.position.as_vec3a(),
+            event: Event::new(shot.camera_time(), camera.position),
             tlas: Tlas::build(
-                &scene.movers,
-                Event::new(scene.camera_time, scene.camera.position),
-                scene.effects.light_travel_time,
-                !scene.show_traveller_model,
+                movers,
+                Event::new(shot.camera_time(), camera.position),
+                shot.effects().light_travel_time,
+                !shot.visible().traveller_model,
             ),
-            object_base: scene
-                .movers
+            object_base: movers
                 .iter()
-                .scan(scene.world.objects.len() as u32, |next, m| {
+                .scan(world.geometry.objects.len() as u32, |next, m| {
                     let base = *next;
-                    *next += m.world.objects.len() as u32;
+                    *next += m.geometry.objects.len() as u32;
                     Some(base)
                 })
                 .collect(),
             morph: None,
-            pixel_angle: 2.0 * scene.camera.tan_half_fov / scene.camera.height.max(1) as f64,
+            pixel_angle: 2.0 * camera.tan_half_fov / camera.height.max(1) as f64,
         }
     }
 
     /// An integrator that sees `morph`'s morphed geometry with an unaberrated pinhole camera
     /// (the vertex-morph technique), shading the original surfaces; the sky is still looked up
     /// along the exact aberrated direction.
-    pub fn with_morph(scene: &'a Scene, morph: &'a MorphedWorld) -> Self {
+    pub fn with_morph(world: &'a World, shot: &'a Shot, morph: &'a dyn TechniqueGeometry) -> Self {
         Integrator {
             morph: Some(morph),
-            ..Integrator::new(scene)
+            ..Integrator::new(world, shot)
         }
     }
 
-    /// The scene this integrator renders.
-    pub fn scene(&self) -> &'a Scene {
-        self.scene
+    /// The world this integrator renders.
+    pub fn world(&self) -> &'a World {
+        self.world
+    }
+
+    /// The shot this integrator renders.
+    pub fn shot(&self) -> &'a Shot {
+        self.shot
+    }
+
+    /// The moving objects this integrator sees.
+    pub fn movers(&self) -> &'a [Mover] {
+        self.movers
     }
 
     /// The radiance transfer this render uses.
@@ -190,10 +217,10 @@ impl<'a> Integrator<'a> {
     /// The spacetime view of the scene's geometry (static world and moving objects).
     fn spacetime(&self) -> Spacetime<'a> {
         Spacetime {
-            world: &self.scene.world,
-            movers: &self.scene.movers,
-            light_travel_time: self.scene.effects.light_travel_time,
-            hide_models: !self.scene.show_traveller_model,
+            world: &self.world.geometry,
+            movers: self.movers,
+            light_travel_time: self.shot.effects().light_travel_time,
+            hide_models: !self.shot.visible().traveller_model,
         }
     }
 
@@ -201,12 +228,12 @@ impl<'a> Integrator<'a> {
     /// emission time, in its own frame. Without moving objects this is the static BVH alone.
     #[inline]
     pub fn trace(&self, dir_world: DVec3) -> Option<SpacetimeHit> {
-        if self.scene.movers.is_empty() {
+        if self.movers.is_empty() {
             let ray = Ray::new(self.origin, dir_world.as_vec3a(), 0.0, f32::INFINITY);
             let time = |t: f32| self.spacetime().emission_time(self.event, t as f64);
             return self
-                .scene
                 .world
+                .geometry
                 .closest_hit(ray)
                 .map(|hit| SpacetimeHit::on_static(hit, ray, time(hit.t)));
         }
@@ -242,7 +269,7 @@ impl<'a> Integrator<'a> {
         let (dir_world, doppler_camera) = self.to_world(dir_obs);
         let hit = match self.morph {
             None => self.trace(dir_world),
-            Some(m) => m.trace(dir_obs.get(), &self.scene.movers),
+            Some(m) => m.trace(dir_obs.get(), self.movers),
         };
         self.record(dir_world, doppler_camera, hit, sampler, s, sum);
     }
@@ -271,14 +298,14 @@ impl<'a> Integrator<'a> {
             s,
             aov: std::cell::Cell::new((Vec3::ZERO, Vec3::ZERO)),
         };
-        if self.scene.settings.shading != Shading::None {
+        if self.shot.settings().shading != Shading::None {
             let c = match self.transfer {
                 Transfer::Unchanged => self.radiance(&self.rgb, &seen),
                 Transfer::Bolometric => {
                     self.radiance(&self.rgb, &seen) * radiance::bolometric_factor(doppler) as f32
                 }
                 Transfer::ThesisEq26 => {
-                    let factor = doppler * doppler / self.scene.observer.gamma();
+                    let factor = doppler * doppler / self.shot.observer().gamma();
                     self.radiance(&self.rgb, &seen) * factor as f32
                 }
                 Transfer::Spectral {
@@ -296,7 +323,7 @@ impl<'a> Integrator<'a> {
                 }
             };
             // The optional firefly clamp scales the whole sample down, keeping its hue.
-            let c = match self.scene.settings.clamp {
+            let c = match self.shot.settings().clamp {
                 Some(max) if c.max_element() > max => c * (max / c.max_element()),
                 _ => c,
             };
@@ -320,10 +347,10 @@ impl<'a> Integrator<'a> {
     /// The film's object id of a hit: static objects first, then each mover's objects.
     fn object_id(&self, h: &SpacetimeHit) -> u32 {
         match h.frame {
-            Frame::Static => self.scene.world.attributes[h.hit.slot as usize].object,
+            Frame::Static => self.world.geometry.attributes[h.hit.slot as usize].object,
             Frame::Moving { mover, .. } => {
-                let m = &self.scene.movers[mover as usize];
-                self.object_base[mover as usize] + m.world.attributes[h.hit.slot as usize].object
+                let m = &self.movers[mover as usize];
+                self.object_base[mover as usize] + m.geometry.attributes[h.hit.slot as usize].object
             }
         }
     }
@@ -353,8 +380,8 @@ impl<'a> Integrator<'a> {
     #[inline]
     fn radiance<R: Radiometry>(&self, r: &R, seen: &Seen) -> R::C {
         match &seen.hit {
-            None => r.emitter(&self.scene.sky.emitter(seen.dir_world.as_vec3())),
-            Some(h) if self.scene.settings.shading == Shading::Path => self.path(r, seen, h),
+            None => r.emitter(&self.world.sky.emitter(seen.dir_world.as_vec3())),
+            Some(h) if self.shot.settings().shading == Shading::Path => self.path(r, seen, h),
             Some(h) => self.shade(r, seen, h),
         }
     }
@@ -370,14 +397,15 @@ impl<'a> Integrator<'a> {
         seen.aov.set((v.point.base, v.n.into()));
         let refl = Reflectances::new(r, &v.point);
         let mut radiance = r.emission(v.point.emission) + self.lights(r, &v, &refl);
-        let k = self.scene.settings.sky_samples;
+        let k = self.shot.settings().sky_samples;
         if k == 0 {
             return radiance;
         }
         let mut sky = R::C::ZERO;
         for j in 0..k {
             let u = seen.sampler.get_2d(seen.s, Dimension::SkyLight as u32 + j);
-            let pair = Dimension::SkyLight as u32 + MAX_SKY_SAMPLES as u32 + j;
+            let pair =
+                Dimension::SkyLight as u32 + *crate::shot::limits::SKY_SAMPLES.end() as u32 + j;
             let e = seen.sampler.get_2d(seen.s, pair);
             sky += self.sky_light(r, &v, &refl, u, e);
         }
@@ -392,7 +420,7 @@ impl<'a> Integrator<'a> {
     fn vertex(&self, h: &SpacetimeHit, from: Event, dir_world: DVec3, width: f32) -> Vertex<'a> {
         let spacetime = self.spacetime();
         let moving = spacetime.piece(h.frame);
-        let world = moving.map_or(&self.scene.world, |(m, _)| &m.world);
+        let world = moving.map_or(&self.world.geometry, |(m, _)| &m.geometry);
         let (ray, hit) = (&h.ray, &h.hit);
         let attr = &world.attributes[hit.slot as usize];
         let material = &world.materials[attr.material as usize];
@@ -477,7 +505,7 @@ impl<'a> Integrator<'a> {
     /// shifted (physics.md §5.3).
     fn lights<R: Radiometry>(&self, r: &R, v: &Vertex, refl: &Reflectances<R::C>) -> R::C {
         let mut radiance = R::C::ZERO;
-        for light in &self.scene.lights {
+        for light in &self.world.lights {
             let Some(inc) = light.incidence(v.p_world.into()) else {
                 continue;
             };
@@ -539,8 +567,8 @@ impl<'a> Integrator<'a> {
 
     /// The environment map a vertex light-samples: the sky's map, for static surfaces (a
     /// moving surface sees the map aberrated; BSDF sampling alone stays unbiased there).
-    fn env_map(&self, v: &Vertex) -> Option<(&'a crate::scene::sky::EnvMap, f32)> {
-        match (&self.scene.sky, v.moving) {
+    fn env_map(&self, v: &Vertex) -> Option<(&'a crate::world::sky::EnvMap, f32)> {
+        match (&self.world.sky, v.moving) {
             (Sky::Map { map, rotation, .. }, None) => Some((map, *rotation)),
             _ => None,
         }
@@ -575,10 +603,10 @@ impl<'a> Integrator<'a> {
             return R::C::ZERO;
         }
         match v.moving {
-            None => r.emitter(&self.scene.sky.emitter(wi.into())),
+            None => r.emitter(&self.world.sky.emitter(wi.into())),
             Some(_) => {
                 let (rl, factor) = r.incoming(ratio, Incoming::Radiance);
-                rl.emitter(&self.scene.sky.emitter(wi_world.into())) * factor
+                rl.emitter(&self.world.sky.emitter(wi_world.into())) * factor
             }
         }
     }

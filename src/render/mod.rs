@@ -2,7 +2,6 @@
 //! per pixel, and the [`Integrator`] per sample.
 
 mod bsdf;
-pub mod film;
 pub mod integrator;
 pub mod progressive;
 mod radiometry;
@@ -10,10 +9,11 @@ pub mod sampler;
 mod stars;
 
 use crate::error::{Error, Result};
-use crate::scene::Scene;
-use film::{BYTES_PER_PIXEL, PixelSum};
-pub use film::{Film, NO_OBJECT, NO_SURFACE};
-pub use integrator::{CameraMap, Integrator};
+use crate::film::{BYTES_PER_PIXEL, PixelSum};
+pub use crate::film::{Film, NO_OBJECT, NO_SURFACE};
+use crate::shot::{Shading, Shot};
+use crate::world::World;
+pub use integrator::{CameraMap, Integrator, TechniqueGeometry};
 use rayon::prelude::*;
 use sampler::PixelSampler;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -24,46 +24,55 @@ pub(crate) const BAND_ROWS: u32 = 4;
 /// Pixels per block within a band, traced together for coherence.
 const BLOCK: u32 = 16;
 
-/// Renders `scene` on rayon's current thread pool. `progress(done, total)` is called from
-/// worker threads as bands finish. The result depends only on the scene (and its seed), not on
-/// the number of threads.
-pub fn render(scene: &Scene, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Film> {
-    let cam = &scene.camera;
+/// Renders `shot` of `world` on rayon's current thread pool. `progress(done, total)` is called
+/// from worker threads as bands finish. The result depends only on the world and the shot (and
+/// its seed), not on the number of threads.
+pub fn render(
+    world: &World,
+    shot: &Shot,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Film> {
+    let cam = shot.camera();
     check_memory(cam.width, cam.height)?;
     let mut film = Film::new(cam.width, cam.height);
-    render_into(scene, &mut film, progress);
+    render_with(&Integrator::new(world, shot), &mut film, progress);
     Ok(film)
 }
 
-/// Renders `scene` into an existing film of the camera's size (every pixel is overwritten), so
-/// that a sequence of frames can reuse one allocation.
-///
-/// # Panics
-/// If the film's size differs from the camera's.
-pub fn render_into(scene: &Scene, film: &mut Film, progress: &(dyn Fn(usize, usize) + Sync)) {
-    let cam = &scene.camera;
-    assert!(
-        film.width == cam.width && film.height == cam.height,
-        "render_into: film {}×{} for a {}×{} camera",
-        film.width,
-        film.height,
-        cam.width,
-        cam.height
-    );
-    render_with(&Integrator::new(scene), film, progress);
+/// Renders `shot` of `world` into `film`, which must have the camera's size (every pixel is
+/// overwritten), so that a sequence of frames can reuse one allocation; a film of another size
+/// is refused.
+pub fn render_into(
+    world: &World,
+    shot: &Shot,
+    film: &mut Film,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<()> {
+    let cam = shot.camera();
+    if film.width != cam.width || film.height != cam.height {
+        return Err(Error::Option {
+            option: "image size",
+            message: format!(
+                "a {}×{} film for a {}×{} camera",
+                film.width, film.height, cam.width, cam.height
+            ),
+        });
+    }
+    render_with(&Integrator::new(world, shot), film, progress);
+    Ok(())
 }
 
 /// Renders with a prepared integrator (e.g. one that sees an emulated technique's geometry)
-/// into a film of its scene's camera size.
+/// into a film of its shot's camera size.
 pub fn render_with(
     integrator: &Integrator,
     film: &mut Film,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) {
-    let scene = integrator.scene();
-    let cam = &scene.camera;
+    let shot = integrator.shot();
+    let cam = shot.camera();
     let rays = cam.rays();
-    let spp = scene.settings.spp;
+    let spp = shot.settings().spp;
     let inv_spp = 1.0 / spp as f64;
     let width = cam.width;
     let mut bands = film.bands(BAND_ROWS);
@@ -90,9 +99,9 @@ pub fn render_with(
 /// What is added to a film after its pixels are sampled: the stars, point sources splatted
 /// with their exact flux.
 pub fn finish(integrator: &Integrator, film: &mut Film) {
-    let scene = integrator.scene();
-    if !scene.stars.is_empty() && scene.settings.shading != crate::scene::Shading::None {
-        stars::splat(scene, integrator, film);
+    let (world, shot) = (integrator.world(), integrator.shot());
+    if !world.stars.is_empty() && shot.visible().stars && shot.settings().shading != Shading::None {
+        stars::splat(world, shot, integrator, film);
     }
 }
 
@@ -108,8 +117,8 @@ pub(crate) fn sample_pixel(
     samples: std::ops::Range<u32>,
     sum: &mut PixelSum,
 ) {
-    let settings = &integrator.scene().settings;
-    let width = integrator.scene().camera.width;
+    let settings = integrator.shot().settings();
+    let width = integrator.shot().camera().width;
     let sampler = PixelSampler::new(settings.seed, y as u64 * width as u64 + x as u64);
     let filter = settings.filter;
     for s in samples {

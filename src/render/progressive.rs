@@ -9,20 +9,11 @@
 //! error (the standard error of its mean over the mean, worst channel) is below the target;
 //! the decision uses only the pixel's own sums, so it too is deterministic.
 
-use super::film::{PixelSum, variance_of_mean};
-use super::{BAND_ROWS, Film, Integrator, sample_pixel};
+use super::{BAND_ROWS, Integrator, sample_pixel};
+pub use crate::film::Accumulation;
+use crate::film::{PixelSum, variance_of_mean};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
-
-/// The per-pixel state of a progressive render.
-#[derive(Clone, Debug)]
-pub struct Accumulation {
-    pub width: u32,
-    pub height: u32,
-    pub sums: Vec<PixelSum>,
-    /// Samples taken so far in each pixel.
-    pub samples: Vec<u32>,
-}
 
 /// When to stop, and how to spend samples.
 #[derive(Clone, Copy, Debug)]
@@ -46,45 +37,6 @@ pub enum Ended {
     Complete,
     /// The time limit came first.
     TimeLimit,
-}
-
-impl Accumulation {
-    /// No samples yet.
-    pub fn new(width: u32, height: u32) -> Self {
-        let n = width as usize * height as usize;
-        Accumulation {
-            width,
-            height,
-            sums: vec![PixelSum::default(); n],
-            samples: vec![0; n],
-        }
-    }
-
-    /// The image so far: per-pixel means and layers, as [`super::render`] makes them.
-    pub fn film(&self) -> Film {
-        let mut film = Film::new(self.width, self.height);
-        let width = self.width as usize;
-        for (k, band) in film.bands(BAND_ROWS).iter_mut().enumerate() {
-            let first = k * BAND_ROWS as usize * width;
-            for i in 0..band.color.len() {
-                let n = self.samples[first + i];
-                if n > 0 {
-                    band.store(i, &self.sums[first + i], n, 1.0 / n as f64);
-                }
-            }
-        }
-        film
-    }
-
-    /// The fewest samples any pixel has.
-    pub fn min_samples(&self) -> u32 {
-        self.samples.iter().copied().min().unwrap_or(0)
-    }
-
-    /// All samples taken.
-    pub fn total_samples(&self) -> u64 {
-        self.samples.iter().map(|&n| n as u64).sum()
-    }
 }
 
 impl Schedule {
@@ -115,7 +67,7 @@ pub fn render(
     checkpoint: &mut dyn FnMut(&Accumulation) -> crate::Result<()>,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> crate::Result<Ended> {
-    let cam = &integrator.scene().camera;
+    let cam = integrator.shot().camera();
     assert!(acc.width == cam.width && acc.height == cam.height);
     let rays = cam.rays();
     let width = cam.width;

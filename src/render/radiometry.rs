@@ -3,10 +3,10 @@
 //! λ = D·λ′ (the Doppler path, physics.md §3.1). Shading is written once, generic over
 //! [`Radiometry`]; the RGB instance is the identity and costs nothing.
 
-use crate::scene::light::Emitter;
 use crate::spectrum::blackbody::Blackbody;
 use crate::spectrum::upsample::{Illuminant, Reflectance, white_in, white_table};
 use crate::spectrum::{Sampled, Wavelengths};
+use crate::world::light::Emitter;
 use glam::Vec3;
 use std::ops::{Add, AddAssign, Mul};
 

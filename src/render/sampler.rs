@@ -12,6 +12,8 @@
 //!   (Burley 2020, "Practical Hash-based Owen Scrambling", JCGT 9(4), via `sobol_burley`):
 //!   any power-of-two prefix is stratified in 2-D and in both 1-D projections.
 
+pub use crate::sampling::PixelFilter;
+
 /// Most samples per pixel a Sobol-Burley sequence provides.
 pub const MAX_SAMPLES: u32 = 1 << 16;
 
@@ -88,77 +90,6 @@ impl PixelSampler {
             sobol_burley::sample(s, d, seed),
             sobol_burley::sample(s, d + 1, seed),
         )
-    }
-}
-
-/// The pixel reconstruction filter, applied by filter importance sampling (pbrt-v4 §8.8):
-/// sample positions are drawn with the filter's density about the pixel centre and weigh one
-/// each, so every sample still belongs to one pixel (bands stay independent and the result
-/// does not depend on the thread count) and the pixel value is the filter-weighted mean.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PixelFilter {
-    /// Uniform over the pixel's square (the classical render).
-    #[default]
-    Box,
-    /// exp(−x²/2σ²) with σ = 0.5 pixel, truncated at 1.5 pixels.
-    Gaussian,
-    /// The 4-term Blackman–Harris window over 3 pixels (Harris 1978): sharper than the
-    /// Gaussian with lower side lobes than any shorter window.
-    BlackmanHarris,
-}
-
-/// Cells of the tabulated inverse CDF of the filters.
-const FILTER_CELLS: usize = 512;
-/// Half-width of the non-box filters, in pixels.
-const FILTER_RADIUS: f64 = 1.5;
-
-impl PixelFilter {
-    /// The filter's (unnormalised) weight at offset `x` pixels from the centre.
-    pub fn weight(self, x: f64) -> f64 {
-        match self {
-            PixelFilter::Box => (x.abs() <= 0.5) as u8 as f64,
-            PixelFilter::Gaussian => (-x * x / (2.0 * 0.25)).exp(),
-            PixelFilter::BlackmanHarris => {
-                // w(t) for t ∈ [0, 1] across the window.
-                let t = (x / (2.0 * FILTER_RADIUS) + 0.5).clamp(0.0, 1.0);
-                let a = std::f64::consts::TAU * t;
-                0.35875 - 0.48829 * a.cos() + 0.14128 * (2.0 * a).cos() - 0.01168 * (3.0 * a).cos()
-            }
-        }
-    }
-
-    /// The position within (or around) the pixel, in pixel units from its left or top edge,
-    /// of a sample whose uniform coordinate is `u`.
-    #[inline]
-    pub fn position(self, u: f64) -> f64 {
-        match self {
-            PixelFilter::Box => u,
-            other => 0.5 + other.inverse_cdf(u),
-        }
-    }
-
-    /// The offset from the pixel centre below which a fraction `u` of the filter's weight lies
-    /// (tabulated, linear within a cell).
-    fn inverse_cdf(self, u: f64) -> f64 {
-        use std::sync::LazyLock;
-        static TABLES: LazyLock<[Vec<f64>; 2]> = LazyLock::new(|| {
-            [PixelFilter::Gaussian, PixelFilter::BlackmanHarris].map(|f| {
-                let dx = 2.0 * FILTER_RADIUS / FILTER_CELLS as f64;
-                let mut cdf = vec![0.0];
-                for i in 0..FILTER_CELLS {
-                    let x = -FILTER_RADIUS + (i as f64 + 0.5) * dx;
-                    cdf.push(cdf[i] + f.weight(x) * dx);
-                }
-                let total = cdf[FILTER_CELLS];
-                cdf.iter().map(|c| c / total).collect()
-            })
-        });
-        let cdf = &TABLES[(self == PixelFilter::BlackmanHarris) as usize];
-        let i = cdf.partition_point(|&c| c <= u).clamp(1, FILTER_CELLS) - 1;
-        let within = (u - cdf[i]) / (cdf[i + 1] - cdf[i]).max(1e-300);
-        let dx = 2.0 * FILTER_RADIUS / FILTER_CELLS as f64;
-        -FILTER_RADIUS + (i as f64 + within.clamp(0.0, 1.0)) * dx
     }
 }
 

@@ -4,23 +4,24 @@
 //! pixels does not twinkle; physics.md T3/T7: flux per star D², star density per observer
 //! steradian D², so no "starbow" ring can appear).
 
-use super::film::Film;
 use super::integrator::{CameraMap, Integrator, Transfer};
+use crate::film::Film;
 use crate::relativity::{ObserverDir, WorldDir};
-use crate::scene::Scene;
-use crate::scene::light::Emitter;
-use crate::scene::stars::Star;
+use crate::shot::Shot;
 use crate::spectrum::blackbody::xyz_of;
 use crate::spectrum::xyz_to_linear_srgb;
+use crate::world::World;
+use crate::world::light::Emitter;
+use crate::world::stars::Star;
 use glam::Vec3;
 
 /// Adds every visible star of the scene to `film.color`.
-pub fn splat(scene: &Scene, integrator: &Integrator, film: &mut Film) {
-    let cam = &scene.camera;
+pub fn splat(world: &World, shot: &Shot, integrator: &Integrator, film: &mut Film) {
+    let cam = shot.camera();
     // Side of a pixel on the image plane at unit distance.
     let pixel = 2.0 * cam.tan_half_fov / cam.height as f64;
     let (w, h) = (cam.width as f64, cam.height as f64);
-    for star in &scene.stars {
+    for star in &world.stars {
         let world = WorldDir::new_unchecked(star.direction);
         // World → observer: where the star is seen, and the Doppler factor of its light.
         let (seen, doppler) = match integrator.map() {
@@ -41,7 +42,12 @@ pub fn splat(scene: &Scene, integrator: &Integrator, film: &mut Film) {
         if integrator.trace(star.direction).is_some() {
             continue;
         }
-        let irradiance = irradiance(star, integrator.transfer(), doppler, scene.observer.gamma());
+        let irradiance = irradiance(
+            star,
+            integrator.transfer(),
+            doppler,
+            shot.observer().gamma(),
+        );
         // Solid angle of a pixel seen at angle α from the optical axis: pixel²·cos³α.
         let cos = -(cam.observer_from_camera.transpose() * seen.get()).z;
         let omega = pixel * pixel * cos * cos * cos;

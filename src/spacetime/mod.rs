@@ -13,31 +13,16 @@
 //! A scene without moving objects never calls into this module.
 
 mod tlas;
-pub mod worldline;
 
 use crate::accel::Hit;
-use crate::geometry::World;
+pub use crate::relativity::worldline::{Keyframe, Piece, WorldLine};
 use crate::relativity::{Event, WorldDir};
+use crate::world::Geometry;
+pub use crate::world::Mover;
 use glam::{DVec3, Vec3A};
 use obvhs::ray::Ray;
 use obvhs::ray::RayHit;
 pub use tlas::{Tlas, light_cone_delay};
-pub use worldline::{Keyframe, Piece, WorldLine};
-
-/// A moving object (or several that share one world line): rest-frame geometry and motion.
-pub struct Mover {
-    pub name: String,
-    /// Triangles, attributes and BVH in the rest frame (file coordinates).
-    pub world: World,
-    pub line: WorldLine,
-    /// The anchor in rest-frame coordinates (the file position the world line moves).
-    pub anchor: DVec3,
-    /// Radius of a sphere about the anchor that holds all the geometry (rest frame).
-    pub radius: f64,
-    /// The journey traveller's model (`motion = { journey = true }`): the traveller's own
-    /// camera does not see it (see [`Spacetime::hide_models`]).
-    pub traveller_model: bool,
-}
 
 /// Which geometry a hit lies on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -94,7 +79,7 @@ pub struct Own {
 
 /// The static world and the moving objects, for tracing null rays.
 pub struct Spacetime<'a> {
-    pub world: &'a World,
+    pub world: &'a Geometry,
     pub movers: &'a [Mover],
     /// `false` emulates renderers without light-travel time: rays are lines of constant
     /// world time, so moving objects are seen Lorentz-contracted where they are "now".
@@ -259,7 +244,7 @@ impl Spacetime<'_> {
         let Some(local) = m.local_ray(p, from, dir, mu_max, ltt) else {
             return false;
         };
-        let Some(hit) = m.world.closest_hit(local.ray) else {
+        let Some(hit) = m.geometry.closest_hit(local.ray) else {
             return false;
         };
         let s = local.s_start + hit.t as f64;
@@ -299,10 +284,10 @@ impl Spacetime<'_> {
         }
         self.movers.iter().enumerate().any(|(i, m)| match own {
             _ if self.hide_models && m.traveller_model => false,
-            Some(o) if o.mover == i as u32 => m.world.occluded(o.ray),
+            Some(o) if o.mover == i as u32 => m.geometry.occluded(o.ray),
             _ => m.line.pieces.iter().any(|p| {
                 m.local_ray(p, from, dir, mu_max, self.light_travel_time)
-                    .is_some_and(|l| m.world.occluded(l.ray))
+                    .is_some_and(|l| m.geometry.occluded(l.ray))
             }),
         })
     }

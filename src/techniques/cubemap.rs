@@ -11,13 +11,15 @@
 //! resampling: texels are magnified where D > 1 (ahead) and aliased where D < 1.
 
 use crate::camera::Camera;
-use crate::relativity::{Boost, ObserverDir, radiance};
-use crate::render::film::{NO_SURFACE, PixelSum};
+use crate::error::{Error, Result};
+use crate::film::{NO_SURFACE, PixelSum};
+use crate::relativity::{ObserverDir, radiance};
 use crate::render::integrator::three_line_rgb;
 use crate::render::sampler::PixelSampler;
 use crate::render::{Film, Integrator};
-use crate::scene::{HeadlightModel, Scene};
+use crate::shot::{HeadlightModel, Shot, Visible};
 use crate::techniques::MorphedWorld;
+use crate::world::World;
 use glam::{DMat3, DVec3, Vec3};
 use rayon::prelude::*;
 
@@ -84,54 +86,48 @@ struct Texel {
 }
 
 impl Cubemap {
-    /// Renders the six N × N faces of `scene` from its camera position with `spp` samples per
-    /// texel, classically (observer at rest, no relativistic effects); without its moving
-    /// objects if `static_only`. The scene is restored afterwards.
-    pub fn render(scene: &mut Scene, size: u32, spp: u32, static_only: bool) -> Self {
-        let movers = if static_only {
-            std::mem::take(&mut scene.movers)
-        } else {
-            Vec::new()
-        };
-        let saved = (
-            scene.camera.clone(),
-            scene.observer,
-            scene.effects,
-            scene.settings.spp,
-        );
-        scene.observer = Boost::IDENTITY;
-        scene.effects.aberration = false;
-        scene.effects.headlight = false;
-        scene.effects.doppler = false;
-        scene.settings.spp = spp;
+    /// Renders the six N × N faces of `world` from `shot`'s camera position with `spp`
+    /// samples per texel, classically (observer at rest, no relativistic effects); without its
+    /// moving objects if `static_only`.
+    pub fn render(
+        world: &World,
+        shot: &Shot,
+        size: u32,
+        spp: u32,
+        static_only: bool,
+    ) -> Result<Self> {
+        let mut face_shot = shot.classical();
+        face_shot.set_spp(spp).map_err(|message| Error::Option {
+            option: "--technique",
+            message: format!("the cube map's samples per texel: {message}"),
+        })?;
+        face_shot.set_visible(Visible {
+            movers: !static_only,
+            ..shot.visible()
+        });
         let mut faces = Vec::with_capacity(6);
         for (axis, up) in FACES {
             let camera = Camera {
-                position: saved.0.position,
+                position: shot.camera().position,
                 observer_from_camera: DMat3::from_cols(axis.cross(up), up, -axis),
                 tan_half_fov: 1.0,
                 width: size,
                 height: size,
             };
-            scene.camera = camera.clone();
-            let mut film = Film::new(size, size);
-            crate::render::render_into(scene, &mut film, &|_, _| {});
+            face_shot
+                .set_camera(camera.clone())
+                .map_err(|message| Error::Option {
+                    option: "--technique",
+                    message: format!("the cube map's faces: {message}"),
+                })?;
+            let film = crate::render::render(world, &face_shot, &|_, _| {})?;
             faces.push((camera, film));
-        }
-        (
-            scene.camera,
-            scene.observer,
-            scene.effects,
-            scene.settings.spp,
-        ) = saved;
-        if static_only {
-            scene.movers = movers;
         }
         let mips = faces
             .iter()
             .map(|(_, f)| mip_chain(&f.color, size))
             .collect();
-        Cubemap { size, faces, mips }
+        Ok(Cubemap { size, faces, mips })
     }
 
     /// The face a world direction falls on: the one whose axis has the largest component.
@@ -276,20 +272,26 @@ impl Cubemap {
     /// Doppler) applied per pixel as a post-process. With `movers`, moving objects drawn by
     /// the vertex morph are composited over the cube where they are nearer (the thesis's
     /// combination), shaded by the integrator.
-    pub fn image(&self, scene: &Scene, filter: Filter, movers: Option<&MorphedWorld>) -> Film {
-        let integrator = movers.map(|m| Integrator::with_morph(scene, m));
-        let cam = &scene.camera;
+    pub fn image(
+        &self,
+        world: &World,
+        shot: &Shot,
+        filter: Filter,
+        movers: Option<&MorphedWorld>,
+    ) -> Film {
+        let integrator = movers.map(|m| Integrator::with_morph(world, shot, m));
+        let cam = shot.camera();
         let rays = cam.rays();
-        let boost = scene.observer;
-        let aberrate = scene.effects.aberration && !boost.is_identity();
+        let boost = shot.observer();
+        let aberrate = shot.effects().aberration && !boost.is_identity();
         let (w, h) = (cam.width, cam.height);
-        let spp = scene.settings.spp;
+        let spp = shot.settings().spp;
         let mut film = Film::new(w, h);
         let pixels: Vec<(Vec3, f32, Vec3, Texel)> = (0..w as u64 * h as u64)
             .into_par_iter()
             .map(|pixel| {
                 let (x, y) = ((pixel % w as u64) as f64, (pixel / w as u64) as f64);
-                let sampler = PixelSampler::new(scene.settings.seed, pixel);
+                let sampler = PixelSampler::new(shot.settings().seed, pixel);
                 let (mut color, mut doppler, mut direction) = (Vec3::ZERO, 0.0, Vec3::ZERO);
                 let mut first = None;
                 for s in 0..spp {
@@ -308,7 +310,7 @@ impl Cubemap {
                     let t = self.lookup(d, filter, pixel_angle * dop);
                     let moving = match (movers, &integrator) {
                         (Some(m), Some(integ)) => m
-                            .trace(d_obs.get(), &scene.movers)
+                            .trace(d_obs.get(), &world.movers)
                             .filter(|h| (h.mu as f32) < t.depth)
                             .map(|h| {
                                 let mut sum = PixelSum::default();
@@ -330,7 +332,7 @@ impl Cubemap {
                         }
                         None => {
                             first.get_or_insert(t);
-                            color += post_process(scene, t.color, dop);
+                            color += post_process(shot, t.color, dop);
                         }
                     }
                     doppler += dop;
@@ -366,9 +368,9 @@ impl Cubemap {
 
 /// The thesis's post-process: the headlight factor (and the three-line Doppler shortcut) on a
 /// looked-up world-frame colour, with the pixel's D.
-fn post_process(scene: &Scene, rgb: Vec3, d: f64) -> Vec3 {
-    let e = &scene.effects;
-    if scene.observer.is_identity() {
+fn post_process(shot: &Shot, rgb: Vec3, d: f64) -> Vec3 {
+    let e = &shot.effects();
+    if shot.observer().is_identity() {
         return rgb;
     }
     let rgb = if e.doppler {
@@ -379,7 +381,7 @@ fn post_process(scene: &Scene, rgb: Vec3, d: f64) -> Vec3 {
     let factor = match (e.headlight, e.headlight_model) {
         (false, _) => 1.0,
         (true, HeadlightModel::Radiance) => radiance::bolometric_factor(d),
-        (true, HeadlightModel::ThesisEq26) => d * d / scene.observer.gamma(),
+        (true, HeadlightModel::ThesisEq26) => d * d / shot.observer().gamma(),
     };
     (rgb * factor as f32).clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
 }

@@ -12,7 +12,8 @@ pub mod vertex_morph;
 
 use crate::error::{Error, Result};
 use crate::render::{Film, Integrator};
-use crate::scene::Scene;
+use crate::shot::Shot;
+use crate::world::World;
 pub use cubemap::{Cubemap, Filter};
 pub use vertex_morph::{EdgeLimit, MorphedWorld, MoverMorph};
 
@@ -122,31 +123,35 @@ impl Technique {
         }
     }
 
-    /// Renders `scene` this way. The scene is borrowed mutably only to render the cube's faces
-    /// and is restored.
-    pub fn render(&self, scene: &mut Scene) -> Result<Film> {
+    /// Renders `shot` of `world` this way; what the technique derives (morphed geometry, a
+    /// cube map) it builds and owns for this render.
+    pub fn render(&self, world: &World, shot: &Shot) -> Result<Film> {
+        let technique_error = |message| Error::Option {
+            option: "--technique",
+            message,
+        };
+        let event = crate::relativity::Event::new(shot.camera_time(), shot.camera().position);
         match *self {
-            Technique::GroundTruth => crate::render(scene, &|_, _| {}),
+            Technique::GroundTruth => crate::render::render(world, shot, &|_, _| {}),
             Technique::VertexMorph { max_edge, movers } => {
+                let boost = if shot.effects().aberration {
+                    shot.observer()
+                } else {
+                    crate::relativity::Boost::IDENTITY
+                };
                 let morph = MorphedWorld::new(
-                    &scene.world,
-                    &scene.movers,
-                    crate::relativity::Event::new(scene.camera_time, scene.camera.position),
-                    if scene.effects.aberration {
-                        scene.observer
-                    } else {
-                        crate::relativity::Boost::IDENTITY
-                    },
+                    &world.geometry,
+                    &world.movers,
+                    event,
+                    boost,
                     max_edge,
                     movers,
                 )
-                .map_err(|message| Error::Option {
-                    option: "--technique",
-                    message,
-                })?;
-                let mut film = Film::new(scene.camera.width, scene.camera.height);
+                .map_err(technique_error)?;
+                let cam = shot.camera();
+                let mut film = Film::new(cam.width, cam.height);
                 crate::render::render_with(
-                    &Integrator::with_morph(scene, &morph),
+                    &Integrator::with_morph(world, shot, &morph),
                     &mut film,
                     &|_, _| {},
                 );
@@ -155,27 +160,25 @@ impl Technique {
             Technique::Cubemap { size, filter, spp } => {
                 // The thesis's combination: the static scene from the cube, moving objects by
                 // its vertex morph (relative velocity) composited over it.
-                let combine = !scene.movers.is_empty();
-                let cube = Cubemap::render(scene, size, spp.unwrap_or(scene.settings.spp), combine);
+                let combine = !world.movers.is_empty();
+                let spp = spp.unwrap_or(shot.settings().spp);
+                let cube = Cubemap::render(world, shot, size, spp, combine)?;
                 let movers = if combine {
                     Some(
                         MorphedWorld::new(
-                            &crate::geometry::WorldBuilder::default().build(),
-                            &scene.movers,
-                            crate::relativity::Event::new(scene.camera_time, scene.camera.position),
-                            scene.observer,
+                            &crate::world::GeometryBuilder::default().build(),
+                            &world.movers,
+                            event,
+                            shot.observer(),
                             Some(vertex_morph::EdgeLimit::Degrees(1.0)),
                             MoverMorph::Thesis,
                         )
-                        .map_err(|message| Error::Option {
-                            option: "--technique",
-                            message,
-                        })?,
+                        .map_err(technique_error)?,
                     )
                 } else {
                     None
                 };
-                Ok(cube.image(scene, filter, movers.as_ref()))
+                Ok(cube.image(world, shot, filter, movers.as_ref()))
             }
         }
     }

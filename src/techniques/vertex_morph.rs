@@ -14,9 +14,9 @@
 //! cracks open.
 
 use crate::accel::{Accel, Hit};
-use crate::geometry::World;
 use crate::relativity::{Boost, Event, Lorentz, WorldDir};
 use crate::spacetime::{Frame, Mover, SpacetimeHit, light_cone_delay};
+use crate::world::Geometry;
 use glam::{DVec3, Vec3A};
 use obvhs::ray::Ray;
 use obvhs::triangle::Triangle;
@@ -171,21 +171,21 @@ impl MorphedWorld {
     /// in its stable vector form; moving objects as `movers` says), after tessellating to
     /// `max_edge` if given. Errors if the tessellation would exceed [`MAX_TRIANGLES`].
     pub fn new(
-        world: &World,
+        world: &Geometry,
         moving: &[Mover],
         camera: Event,
         boost: Boost,
         max_edge: Option<EdgeLimit>,
         movers: MoverMorph,
     ) -> Result<Self, String> {
-        let triangles = |w: &World| -> Vec<[Vec3A; 3]> {
+        let triangles = |w: &Geometry| -> Vec<[Vec3A; 3]> {
             let (_, tris) = w.accel.raw_parts();
             tris.iter()
                 .map(|t| [t.v0, t.v0 - t.e1, t.v0 + t.e2])
                 .collect()
         };
         let mut original = vec![triangles(world)];
-        original.extend(moving.iter().map(|m| triangles(&m.world)));
+        original.extend(moving.iter().map(|m| triangles(&m.geometry)));
         let aberrate = |b: &Boost, u: DVec3| -> Option<DVec3> {
             WorldDir::new(u).map(|d| b.world_to_observer(d).0.get())
         };
@@ -404,5 +404,11 @@ mod tests {
         // Only the 4-long edge (and the 4.12 one) exceed 3: split into pieces.
         assert!(count(3.0) > 1);
         assert!(count(0.5) > count(1.0));
+    }
+}
+
+impl crate::render::TechniqueGeometry for MorphedWorld {
+    fn trace(&self, dir_obs: DVec3, movers: &[Mover]) -> Option<SpacetimeHit> {
+        MorphedWorld::trace(self, dir_obs, movers)
     }
 }

@@ -37,7 +37,7 @@ impl<'a> Integrator<'a> {
     /// Radiance leaving the camera's hit `first` toward the camera, in the hit's rest frame,
     /// with global illumination (up to `max_bounces` surface interactions).
     pub(super) fn path<R: Radiometry>(&self, r: &R, seen: &Seen, first: &SpacetimeHit) -> R::C {
-        let max_bounces = self.scene.settings.max_bounces;
+        let max_bounces = self.shot.settings().max_bounces;
         let mut r = r.clone();
         let mut radiance = R::C::ZERO;
         let mut throughput = r.grey(1.0);
@@ -81,7 +81,7 @@ impl<'a> Integrator<'a> {
             }
             let Some(next) = self.trace_from(&v, wi, wi_world) else {
                 let mis = env_pdf.map_or(1.0, |e| balance(pdf, e));
-                let sky = r.emitter(&self.scene.sky.emitter(wi_world.into()));
+                let sky = r.emitter(&self.world.sky.emitter(wi_world.into()));
                 radiance += throughput * sky * mis;
                 break;
             };
@@ -111,12 +111,12 @@ impl<'a> Integrator<'a> {
     /// first: the static world from just off the surface, and with moving objects the whole
     /// spacetime from the vertex's event.
     fn trace_from(&self, v: &super::Vertex, wi: Vec3A, wi_world: Vec3A) -> Option<SpacetimeHit> {
-        if self.scene.movers.is_empty() {
+        if self.movers.is_empty() {
             let ray = Ray::new(v.p_off, wi, 0.0, f32::INFINITY);
             let time = |t: f32| self.spacetime().emission_time(v.event, t as f64);
             return self
-                .scene
                 .world
+                .geometry
                 .closest_hit(ray)
                 .map(|hit| SpacetimeHit::on_static(hit, ray, time(hit.t)));
         }

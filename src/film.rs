@@ -183,3 +183,53 @@ pub fn variance_of_mean(sum: Vec3, sum2: Vec3, n: u32) -> Vec3 {
         .as_vec3()
         .min(Vec3::splat(f32::MAX))
 }
+
+/// The per-pixel state of a progressive render.
+#[derive(Clone, Debug)]
+pub struct Accumulation {
+    pub width: u32,
+    pub height: u32,
+    pub sums: Vec<PixelSum>,
+    /// Samples taken so far in each pixel.
+    pub samples: Vec<u32>,
+}
+
+impl Accumulation {
+    /// No samples yet.
+    pub fn new(width: u32, height: u32) -> Self {
+        let n = width as usize * height as usize;
+        Accumulation {
+            width,
+            height,
+            sums: vec![PixelSum::default(); n],
+            samples: vec![0; n],
+        }
+    }
+
+    /// The image so far: per-pixel means and layers, as `render::render` makes them.
+    pub fn film(&self) -> Film {
+        let mut film = Film::new(self.width, self.height);
+        let width = self.width as usize;
+        // One band of every row: the values do not depend on how the film is split.
+        for (k, band) in film.bands(self.height.max(1)).iter_mut().enumerate() {
+            let first = k * self.height as usize * width;
+            for i in 0..band.color.len() {
+                let n = self.samples[first + i];
+                if n > 0 {
+                    band.store(i, &self.sums[first + i], n, 1.0 / n as f64);
+                }
+            }
+        }
+        film
+    }
+
+    /// The fewest samples any pixel has.
+    pub fn min_samples(&self) -> u32 {
+        self.samples.iter().copied().min().unwrap_or(0)
+    }
+
+    /// All samples taken.
+    pub fn total_samples(&self) -> u64 {
+        self.samples.iter().map(|&n| n as u64).sum()
+    }
+}

@@ -1,12 +1,12 @@
 //! Triangle meshes and the world they are assembled into.
 //!
 //! Every object (procedural or glTF) becomes a [`MeshData`] in its own coordinates; the
-//! [`WorldBuilder`] places it with an affine transform, flattens it into world-frame triangles and
+//! [`GeometryBuilder`] places it with an affine transform, flattens it into world-frame triangles and
 //! builds the BVH. Shading attributes are stored per triangle in BVH slot order, next to nothing
 //! else, so a hit touches one contiguous record.
 
 use crate::accel::{Accel, Hit};
-use crate::scene::material::{AlphaMode, Material, Texture};
+use crate::world::material::{AlphaMode, Material, Texture};
 use glam::{Affine3A, Vec2, Vec3, Vec3A, Vec4};
 use obvhs::ray::Ray;
 use obvhs::triangle::Triangle;
@@ -82,7 +82,7 @@ pub struct TriangleExtras {
 }
 
 /// The static scene: world-frame triangles in a BVH, their attributes, materials and textures.
-pub struct World {
+pub struct Geometry {
     pub accel: Accel,
     /// Indexed by BVH slot.
     pub attributes: Vec<TriangleAttributes>,
@@ -97,7 +97,27 @@ pub struct World {
     pub objects: Vec<String>,
 }
 
-impl World {
+impl Geometry {
+    /// The same geometry in a BVH built with other obvhs parameters, each triangle's
+    /// attributes kept with it (the new slots permute the old ones): the image is the same,
+    /// only the speed changes (`terrell study`'s BVH sweep).
+    pub fn rebuilt(self, params: obvhs::BvhBuildParams) -> Geometry {
+        let accel = Accel::build_with(&self.accel.triangles(), params);
+        let order = accel.slot_to_input();
+        let attributes = order.iter().map(|&i| self.attributes[i as usize]).collect();
+        let extras = if self.extras.is_empty() {
+            Vec::new()
+        } else {
+            order.iter().map(|&i| self.extras[i as usize]).collect()
+        };
+        Geometry {
+            accel,
+            attributes,
+            extras,
+            ..self
+        }
+    }
+
     /// The closest surface `ray` meets. Surfaces that let rays through (alpha cut-outs and
     /// blending, culled back faces) are tested only when the world has some.
     #[inline]
@@ -182,7 +202,7 @@ pub const BYTES_PER_TRIANGLE: u64 = 400;
 
 /// Collects placed meshes, then builds the [`World`].
 #[derive(Default)]
-pub struct WorldBuilder {
+pub struct GeometryBuilder {
     triangles: Vec<Triangle>,
     attributes: Vec<TriangleAttributes>,
     /// Parallel to `triangles` once any mesh has extras (filled with defaults before).
@@ -193,7 +213,7 @@ pub struct WorldBuilder {
     objects: Vec<String>,
 }
 
-impl WorldBuilder {
+impl GeometryBuilder {
     /// Registers a named object and returns its id.
     pub fn add_object(&mut self, name: impl Into<String>) -> u32 {
         self.objects.push(name.into());
@@ -322,7 +342,7 @@ impl WorldBuilder {
     }
 
     /// Builds the BVH and lays the attributes out in slot order.
-    pub fn build(self) -> World {
+    pub fn build(self) -> Geometry {
         let accel = Accel::build(&self.triangles);
         let attributes = accel
             .slot_to_input()
@@ -337,7 +357,7 @@ impl WorldBuilder {
                 .map(|&i| self.extras[i as usize])
                 .collect(),
         };
-        World {
+        Geometry {
             accel,
             attributes,
             extras,

@@ -3,7 +3,7 @@
 //! primitives (sphere, cuboid). Each generator returns a [`MeshData`] in object coordinates,
 //! standing on y = 0 where that makes sense; no external files are needed.
 
-use crate::geometry::MeshData;
+use crate::world::geometry::MeshData;
 use glam::{Quat, Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
 

@@ -6,7 +6,7 @@
 //! its +v, so it is given v′ = 1 − v (the image's upward axis), which is what the exporters
 //! that write glTF tangents (Blender's among them) compute.
 
-use crate::geometry::MeshData;
+use crate::world::geometry::MeshData;
 use bevy_mikktspace::{Geometry, generate_tangents};
 use glam::{Vec2, Vec3, Vec4};
 

@@ -1,23 +1,29 @@
-//! [`SceneFile`] → [`Scene`]: every check that needs more than the TOML grammar, each reported
-//! at the position of the offending value, then the world is assembled and the BVH built.
+//! [`SceneFile`] → [`Loaded`]: every check that needs more than the TOML grammar, each reported
+//! at the position of the offending value (or by the command-line option that gave it), then
+//! the world is assembled and the BVH built.
 
-use super::file::{self, MaterialFile, Num, PatternFile, SceneFile, SkyFile, TransformFile};
-use super::light::{Emitter, Light};
-use super::material::{Albedo, Material, Specular};
-use super::sky::{EnvMap, Sky};
-use super::{Effects, RenderSettings, SPEED_OF_LIGHT_SI, Scene, procedural};
+use super::{Loaded, overrides, procedural};
 use crate::camera::Camera;
 use crate::error::{Error, Result};
-use crate::geometry::MeshData;
-use crate::output::tonemap::{Display, Exposure};
+use crate::format::{
+    self as file, MaterialFile, Num, PatternFile, SceneFile, SkyFile, TransformFile,
+};
+use crate::output::tonemap::{Display, Exposure, ToneMap};
 use crate::relativity::Boost;
+use crate::sampling::PixelFilter;
+use crate::shot::{DopplerModel, Effects, HeadlightModel, RenderSettings, Shading, Shot};
+use crate::world::geometry::MeshData;
+use crate::world::light::{Emitter, Light};
+use crate::world::material::{Albedo, Material, Specular};
+use crate::world::sky::{EnvMap, Sky};
+use crate::world::{SPEED_OF_LIGHT_SI, World};
 use glam::{Affine3A, DVec3, EulerRot, Quat, Vec3};
 use motion::Builders;
-use std::ops::Range;
+use std::ops::{Range, RangeInclusive};
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
-use super::limits::*;
+use crate::shot::limits::{self, *};
 
 mod motion;
 
@@ -35,8 +41,16 @@ fn dv3(a: &[Num; 3]) -> DVec3 {
 }
 
 impl Validator<'_> {
+    /// An error at `span`: a file position, or the command-line option whose override put the
+    /// value there.
     fn err(&self, span: Range<usize>, message: impl Into<String>) -> Error {
-        Error::at(self.file, self.source, span, message)
+        match overrides::option_of(&span) {
+            Some(option) => Error::Option {
+                option,
+                message: message.into(),
+            },
+            None => Error::at(self.file, self.source, span, message),
+        }
     }
 
     /// A number that must lie in `range`, with `what` saying what it is.
@@ -68,21 +82,12 @@ impl Validator<'_> {
         &self,
         v: &Option<Spanned<u64>>,
         default: u64,
-        range: Range<u64>,
+        range: RangeInclusive<u64>,
         what: &str,
     ) -> Result<u64> {
         match v {
             None => Ok(default),
-            Some(v) if range.contains(v.get_ref()) => Ok(*v.get_ref()),
-            Some(v) => Err(self.err(
-                v.span(),
-                format!(
-                    "{what} must be between {} and {}, found {}",
-                    range.start,
-                    range.end - 1,
-                    v.get_ref()
-                ),
-            )),
+            Some(v) => limits::count(*v.get_ref(), &range, what).map_err(|m| self.err(v.span(), m)),
         }
     }
 
@@ -114,7 +119,7 @@ impl Validator<'_> {
         Ok(self.dir.join(raw))
     }
 
-    pub fn scene(&self, f: SceneFile, default_name: &str) -> Result<Scene> {
+    pub fn scene(&self, f: SceneFile, default_name: &str) -> Result<Loaded> {
         let camera = self.camera(&f.camera)?;
         let speed_of_light = match &f.speed_of_light {
             None => SPEED_OF_LIGHT_SI,
@@ -139,7 +144,7 @@ impl Validator<'_> {
                 ..self.journey(j, speed_of_light)?
             }),
         };
-        let (world, movers, warnings) = self.world(&f, speed_of_light, journey.as_ref())?;
+        let (geometry, movers, warnings) = self.world(&f, speed_of_light, journey.as_ref())?;
         if let (Some(k), false) = (
             f.journey
                 .as_ref()
@@ -152,20 +157,28 @@ impl Validator<'_> {
                  objects (their light-travel times assume one speed of light)",
             ));
         }
-        Ok(Scene {
-            name: f.name.unwrap_or_else(|| default_name.to_owned()),
-            camera,
-            observer,
-            speed_of_light,
-            effects,
-            settings,
-            world,
-            movers,
-            camera_time,
-            show_traveller_model: false,
-            lights,
-            sky,
-            stars,
+        // Every value was checked above, at its file position; the shot's own checks can only
+        // fail on something this validator let through, reported at the camera table.
+        let at_camera = |m: String| self.err(0..0, format!("[camera]: {m}"));
+        let mut shot = Shot::new(camera).map_err(at_camera)?;
+        shot.set_observer(observer)
+            .set_camera_time(camera_time)
+            .map_err(at_camera)?
+            .set_effects(effects)
+            .map_err(at_camera)?
+            .set_settings(settings)
+            .map_err(at_camera)?;
+        Ok(Loaded {
+            world: World {
+                name: f.name.unwrap_or_else(|| default_name.to_owned()),
+                geometry,
+                movers,
+                lights,
+                sky,
+                stars,
+                speed_of_light,
+            },
+            shot,
             journey,
             warnings,
         })
@@ -245,14 +258,20 @@ impl Validator<'_> {
         Ok(Journey {
             path,
             profile,
-            frames: self.count(&j.frames, 48, 1..MAX_FRAMES + 1, "journey.frames")? as u32,
-            spacing: j.spacing.unwrap_or(Spacing::WorldTime),
+            frames: self.count(&j.frames, 48, FRAMES, "journey.frames")? as u32,
+            spacing: match j.spacing {
+                None | Some(file::Spacing::WorldTime) => Spacing::WorldTime,
+                Some(file::Spacing::ProperTime) => Spacing::ProperTime,
+            },
             duration,
             look_at: j.look_at.as_ref().map(dv3),
             look_keys: self.look_keys(j)?,
             start_time: 0.0,
             views: self.views(&j.view)?,
-            layout: j.layout.unwrap_or_default(),
+            layout: match j.layout.unwrap_or_default() {
+                file::Layout::Separate => crate::journey::views::Layout::Separate,
+                file::Layout::SideBySide => crate::journey::views::Layout::SideBySide,
+            },
         })
     }
 
@@ -405,9 +424,8 @@ impl Validator<'_> {
                 "fov_deg must lie strictly between 0 and 180",
             )?,
         };
-        let side = 1..MAX_IMAGE_SIDE + 1;
-        let width = self.count(&c.width, 960, side.clone(), "width")? as u32;
-        let height = self.count(&c.height, 540, side, "height")? as u32;
+        let width = self.count(&c.width, 960, IMAGE_SIDE, "width")? as u32;
+        let height = self.count(&c.height, 540, IMAGE_SIDE, "height")? as u32;
         Ok(Camera {
             position,
             observer_from_camera,
@@ -482,29 +500,32 @@ impl Validator<'_> {
 
     fn effects(&self, e: &file::EffectsFile) -> Result<Effects> {
         let default = Effects::default();
-        let doppler = e.doppler.unwrap_or(default.doppler);
-        let headlight_model = match &e.headlight_model {
-            None => default.headlight_model,
-            Some(m) if doppler && *m.get_ref() == file::HeadlightModel::ThesisEq26 => {
-                return Err(self.err(
-                    m.span(),
-                    "the thesis's eq. 2.6 is an RGB brightness law and cannot be combined with \
-                     the spectral Doppler shift; set doppler = false to emulate the thesis",
-                ));
-            }
-            Some(m) => *m.get_ref(),
-        };
-        Ok(Effects {
+        let effects = Effects {
             aberration: e.aberration.unwrap_or(default.aberration),
             headlight: e.headlight.unwrap_or(default.headlight),
-            headlight_model,
-            doppler,
-            doppler_model: e.doppler_model.unwrap_or_default(),
+            headlight_model: e
+                .headlight_model
+                .as_ref()
+                .map_or(default.headlight_model, |m| headlight_model(*m.get_ref())),
+            doppler: e.doppler.as_ref().map_or(default.doppler, |d| *d.get_ref()),
+            doppler_model: e.doppler_model.map_or(default.doppler_model, doppler_model),
             light_travel_time: e.light_travel_time.unwrap_or(default.light_travel_time),
+        };
+        effects.check().map_err(|m| {
+            // At the value that came last: a command-line --doppler, else the file's model.
+            match e.doppler.as_ref().map(|d| d.span()) {
+                Some(d) if overrides::option_of(&d).is_some() => self.err(d, m),
+                _ => {
+                    let at = e.headlight_model.as_ref().map_or(0..0, |m| m.span());
+                    self.err(
+                        at,
+                        format!("{m}; set doppler = false to emulate the thesis"),
+                    )
+                }
+            }
         })
     }
 
-    /// A temperature in kelvin.
     fn temperature(&self, t: &Spanned<Num>) -> Result<f64> {
         self.num_in(
             t,
@@ -527,45 +548,56 @@ impl Validator<'_> {
     }
 
     fn settings(&self, r: &file::RenderFile) -> Result<RenderSettings> {
+        let default = RenderSettings::default();
+        let count = |v, default: u32, range, what| -> Result<u32> {
+            Ok(self.count(v, default as u64, range, what)? as u32)
+        };
         Ok(RenderSettings {
-            spp: self.count(&r.spp, 16, 1..MAX_SPP + 1, "render.spp")? as u32,
-            seed: r.seed.unwrap_or(0),
+            spp: count(&r.spp, default.spp, SPP, "render.spp")?,
+            seed: r.seed.unwrap_or(default.seed),
             display: Display {
                 exposure: match &r.exposure {
-                    None => Exposure::Stops(0.0),
+                    None => default.display.exposure,
                     Some(e) => {
                         match e.get_ref() {
                             file::ExposureFile::Stops(n) => Exposure::Stops(n.0 as f32),
                             file::ExposureFile::Word(w) if w == "auto" => Exposure::Auto(0.0),
                             file::ExposureFile::Word(w) => {
-                                return Err(self.err(e.span(), format!("exposure must be a number of stops or \"auto\", found {w:?}")));
+                                return Err(self.err(
+                                e.span(),
+                                format!("exposure must be a number of stops or \"auto\", found {w:?}"),
+                            ));
                             }
                         }
                     }
                 },
-                tone_map: r.tone_map.unwrap_or_default(),
+                tone_map: r.tone_map.map_or(default.display.tone_map, tone_map),
             },
-            shading: r.shading.unwrap_or_default(),
-            max_bounces: self.count(&r.max_bounces, 8, 1..MAX_BOUNCES + 1, "render.max_bounces")?
-                as u32,
+            shading: r.shading.map_or(default.shading, shading),
+            max_bounces: count(
+                &r.max_bounces,
+                default.max_bounces,
+                BOUNCES,
+                "render.max_bounces",
+            )?,
             clamp: match &r.clamp {
-                None => None,
+                None => default.clamp,
                 Some(c) => Some(self.positive_at(c, "render.clamp")?),
             },
-            filter: r.filter.unwrap_or_default(),
-            sky_samples: self.count(
+            filter: r.filter.map_or(default.filter, filter),
+            sky_samples: count(
                 &r.sky_samples,
-                1,
-                0..MAX_SKY_SAMPLES + 1,
+                default.sky_samples,
+                SKY_SAMPLES,
                 "render.sky_samples",
-            )? as u32,
-            wavelengths: self.count(
+            )?,
+            wavelengths: count(
                 &r.wavelengths,
-                32,
-                *WAVELENGTHS.start()..*WAVELENGTHS.end() + 1,
+                default.wavelengths,
+                WAVELENGTHS,
                 "render.wavelengths",
-            )? as u32,
-            camera_f32: false,
+            )?,
+            camera_f32: default.camera_f32,
         })
     }
 
@@ -640,8 +672,8 @@ impl Validator<'_> {
         })
     }
 
-    fn stars(&self, f: &SceneFile) -> Result<Vec<super::stars::Star>> {
-        use super::stars;
+    fn stars(&self, f: &SceneFile) -> Result<Vec<crate::world::stars::Star>> {
+        use crate::world::stars;
         let (limit, brightness) = match &f.stars {
             None => (6.5, 1.0),
             Some(s) => (
@@ -848,7 +880,7 @@ impl Validator<'_> {
         speed_of_light: f64,
         journey: Option<&crate::journey::Journey>,
     ) -> Result<(
-        crate::geometry::World,
+        crate::world::Geometry,
         Vec<crate::spacetime::Mover>,
         Vec<String>,
     )> {
@@ -878,7 +910,7 @@ impl Validator<'_> {
             let (o, span) = (t.get_ref(), t.span());
             let height = self.positive(&o.height, 300.0, "height")?;
             let base = self.positive(&o.base, 0.4 * height as f64, "base")?;
-            let levels = self.count(&o.levels, 24, 2..MAX_SEGMENTS, "levels")? as u32;
+            let levels = self.count(&o.levels, 24, 2..=MAX_SEGMENTS, "levels")? as u32;
             let mesh = procedural::lattice_tower(height, base, levels);
             let brown = Vec3::new(0.45, 0.33, 0.22);
             self.place(
@@ -896,7 +928,7 @@ impl Validator<'_> {
             let (o, span) = (t.get_ref(), t.span());
             let height = self.positive(&o.height, 190.0, "height")?;
             let width = self.positive(&o.width, 0.16 * height as f64, "width")?;
-            let segments = self.count(&o.segments, 9, 1..MAX_SEGMENTS, "segments")? as u32;
+            let segments = self.count(&o.segments, 9, 1..=MAX_SEGMENTS, "segments")? as u32;
             let twist = o.twist_deg.map_or(90.0, |x| x.0).to_radians() as f32;
             let mesh = procedural::twisted_tower(height, width, segments, twist);
             let white = Vec3::splat(0.8);
@@ -935,7 +967,7 @@ impl Validator<'_> {
         for (i, s) in f.sphere.iter().enumerate() {
             let (o, span) = (s.get_ref(), s.span());
             let radius = self.positive_at(&o.radius, "radius")?;
-            let bands = self.count(&o.segments, 48, 2..MAX_SEGMENTS, "segments")? as u32;
+            let bands = self.count(&o.segments, 48, 2..=MAX_SEGMENTS, "segments")? as u32;
             let mesh = procedural::sphere(radius, bands);
             self.place(
                 &mut w,
@@ -1011,5 +1043,44 @@ impl Validator<'_> {
         }
         let (world, movers) = w.build();
         Ok((world, movers, warnings))
+    }
+}
+
+/// The file's option words as the runtime's values.
+pub(super) fn shading(s: file::Shading) -> Shading {
+    match s {
+        file::Shading::Direct => Shading::Direct,
+        file::Shading::Path => Shading::Path,
+        file::Shading::None => Shading::None,
+    }
+}
+
+pub(super) fn doppler_model(m: file::DopplerModel) -> DopplerModel {
+    match m {
+        file::DopplerModel::Spectral => DopplerModel::Spectral,
+        file::DopplerModel::ThreeLineRgb => DopplerModel::ThreeLineRgb,
+    }
+}
+
+fn headlight_model(m: file::HeadlightModel) -> HeadlightModel {
+    match m {
+        file::HeadlightModel::Radiance => HeadlightModel::Radiance,
+        file::HeadlightModel::ThesisEq26 => HeadlightModel::ThesisEq26,
+    }
+}
+
+pub(super) fn tone_map(t: file::ToneMap) -> ToneMap {
+    match t {
+        file::ToneMap::Clip => ToneMap::Clip,
+        file::ToneMap::Reinhard => ToneMap::Reinhard,
+        file::ToneMap::FalseColour => ToneMap::FalseColour,
+    }
+}
+
+fn filter(f: file::PixelFilter) -> PixelFilter {
+    match f {
+        file::PixelFilter::Box => PixelFilter::Box,
+        file::PixelFilter::Gaussian => PixelFilter::Gaussian,
+        file::PixelFilter::BlackmanHarris => PixelFilter::BlackmanHarris,
     }
 }

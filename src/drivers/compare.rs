@@ -4,12 +4,13 @@
 //! Every image is displayed with the reference's exposure (an automatic exposure is fixed from
 //! the ground truth), so that differences are the techniques', not the tone mapping's.
 
+use super::metrics::{self, Metrics};
 use crate::error::{Error, Result};
-use crate::metrics::{self, Metrics};
 use crate::output;
 use crate::render::Film;
-use crate::scene::Scene;
+use crate::shot::Shot;
 use crate::techniques::Technique;
+use crate::world::World;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -33,12 +34,13 @@ pub struct Report {
     pub csv: PathBuf,
 }
 
-/// Renders `scene` with the ground truth and each of `techniques`, compares them, and writes
+/// Renders `shot` of `world` with the ground truth and each of `techniques`, compares them, and writes
 /// into `dir`: each image (`LABEL.png`), its FLIP and ΔE2000 heatmaps, a labelled plate
 /// (`plate.png`: images on top, FLIP maps below), `metrics.json` and `metrics.csv`.
 /// `progress` hears each label as its render starts.
 pub fn compare(
-    scene: &mut Scene,
+    world: &World,
+    shot: &Shot,
     techniques: &[Technique],
     dir: &Path,
     progress: &dyn Fn(&str),
@@ -51,10 +53,10 @@ pub fn compare(
     for t in all {
         progress(&t.label());
         let start = Instant::now();
-        let film = t.render(scene)?;
+        let film = t.render(world, shot)?;
         films.push((t, film, start.elapsed().as_secs_f64()));
     }
-    let display = scene.settings.display.fixed_for(&films[0].1.color);
+    let display = shot.settings().display.fixed_for(&films[0].1.color);
     let srgb: Vec<Vec<u8>> = films
         .iter()
         .map(|(_, f, _)| output::to_srgb8(f, &display))

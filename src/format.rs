@@ -1,9 +1,10 @@
-//! The scene file as written by people: serde structs that mirror the TOML one to one.
+//! The scene file format: serde structs that mirror the TOML one to one, and the file's own
+//! vocabulary of options (the lowest layer: it knows nothing of the loader or the runtime).
 //!
 //! Every table rejects unknown keys, and numbers that must be finite are [`Num`], so that `nan`
 //! and `inf` (legal TOML) are refused with the file position. Values that validation may still
-//! reject keep their position as [`Spanned`]. Nothing here is interpreted: [`super::validate`]
-//! turns a [`SceneFile`] into a [`super::Scene`]. `scenes/README.md` documents every key.
+//! reject keep their position as [`Spanned`]. Nothing here is interpreted: the loader
+//! (`crate::loader`) turns a [`SceneFile`] into a world and a shot. `scenes/README.md` documents every key.
 
 use serde::{Deserialize, Deserializer};
 use std::path::PathBuf;
@@ -144,7 +145,7 @@ pub struct EffectsFile {
     /// `"radiance"` (default: D⁴, or D⁵ with the Doppler shift) or `"thesis-eq-2.6"` (D²/γ,
     /// the thesis's formula, only to emulate it; not with the Doppler shift).
     pub headlight_model: Option<Spanned<HeadlightModel>>,
-    pub doppler: Option<bool>,
+    pub doppler: Option<Spanned<bool>>,
     /// `"spectral"` (default, exact) or `"three-line-rgb"` (the shortcut of other renderers,
     /// only to compare with it).
     pub doppler_model: Option<DopplerModel>,
@@ -182,7 +183,7 @@ pub struct RenderFile {
     /// Exposure for the PNG: stops, or `"auto"` (the EXR stays linear).
     pub exposure: Option<Spanned<ExposureFile>>,
     /// The PNG's tone curve: `"clip"` (default), `"reinhard"` or `"false-colour"`.
-    pub tone_map: Option<crate::output::tonemap::ToneMap>,
+    pub tone_map: Option<ToneMap>,
     /// `"direct"` (default), `"path"` (path-traced global illumination) or `"none"`
     /// (primary visibility only: depth, D, directions).
     pub shading: Option<Shading>,
@@ -192,7 +193,7 @@ pub struct RenderFile {
     /// (off by default: it biases the image).
     pub clamp: Option<Spanned<Num>>,
     /// Pixel reconstruction filter: `"box"` (default), `"gaussian"` or `"blackman-harris"`.
-    pub filter: Option<crate::render::sampler::PixelFilter>,
+    pub filter: Option<PixelFilter>,
     /// Sky-light samples per camera sample (default 1; 0 turns sky lighting off).
     pub sky_samples: Option<Spanned<u64>>,
     /// Camera-frame wavelengths per sample on the spectral (Doppler) path (default 32, 8..64).
@@ -207,9 +208,11 @@ pub enum ExposureFile {
     Word(String),
 }
 
+/// `render.shading`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum Shading {
+    /// Direct light with shadow rays (default).
     #[default]
     Direct,
     /// Path tracing: multiple bounces with next-event estimation and MIS.
@@ -279,14 +282,14 @@ pub struct JourneyFile {
     /// Time the frames span, s, in world or proper time as `spacing` says.
     pub duration: Spanned<Num>,
     /// `"world-time"` (default) or `"proper-time"`.
-    pub spacing: Option<crate::journey::Spacing>,
+    pub spacing: Option<Spacing>,
     /// Look at this point instead of along the velocity.
     pub look_at: Option<Vec3>,
     /// `[[t, x, y, z], ...]`: look-at points at world times t (s from the start, increasing),
     /// interpolated between; exclusive with `look_at`.
     pub look_at_keys: Option<Spanned<Vec<[Num; 4]>>>,
     /// `"separate"` (default: one image per view) or `"side-by-side"` (one wide image).
-    pub layout: Option<crate::journey::views::Layout>,
+    pub layout: Option<Layout>,
     /// Views of each frame (default: the traveller's alone).
     #[serde(default)]
     pub view: Vec<Spanned<ViewFile>>,
@@ -491,4 +494,48 @@ pub struct GltfFile {
     pub transform: TransformFile,
     /// How the model moves (default: at rest in the world frame).
     pub motion: Option<Spanned<MotionFile>>,
+}
+
+/// `render.tone_map`: the PNG's tone curve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum ToneMap {
+    /// Linear, clipped at 1.
+    #[default]
+    Clip,
+    /// Reinhard's global operator on luminance, hue-preserving.
+    Reinhard,
+    /// log₁₀ luminance in false colour (viridis).
+    FalseColour,
+}
+
+/// `render.filter`: the pixel reconstruction filter.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PixelFilter {
+    #[default]
+    Box,
+    Gaussian,
+    BlackmanHarris,
+}
+
+/// `journey.spacing`: how frames are spaced in time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Spacing {
+    /// Evenly in world (scene-frame) time.
+    WorldTime,
+    /// Evenly in the traveller's proper time.
+    ProperTime,
+}
+
+/// `journey.layout`: how a frame's views are written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Layout {
+    /// One image per view.
+    #[default]
+    Separate,
+    /// All views in a row in one image.
+    SideBySide,
 }

@@ -12,12 +12,14 @@
 pub mod pareto;
 pub mod plot;
 
+use crate::drivers::metrics::{self, Metrics};
 use crate::error::{Error, Result};
-use crate::metrics::{self, Metrics};
+use crate::film::Film;
+use crate::loader::Loaded;
 use crate::relativity::Boost;
-use crate::render::Film;
-use crate::scene::Scene;
+use crate::shot::{DopplerModel, Effects, HeadlightModel, RenderSettings, Shot, Visible};
 use crate::techniques::{EdgeLimit, Filter, MoverMorph, Technique};
+use crate::world::World;
 use pareto::{Candidate, cheapest_below, median, pareto_front};
 use plot::{Series, plot};
 use std::fmt::Write as _;
@@ -81,12 +83,12 @@ pub struct Report {
 }
 
 /// Renders with `technique` `repeats` times: the last film and the median time.
-fn timed(scene: &mut Scene, technique: Technique, repeats: u32) -> Result<(Film, f64)> {
+fn timed(world: &World, shot: &Shot, technique: Technique, repeats: u32) -> Result<(Film, f64)> {
     let mut times = Vec::new();
     let mut film = None;
     for _ in 0..repeats.max(1) {
         let start = Instant::now();
-        film = Some(technique.render(scene)?);
+        film = Some(technique.render(world, shot)?);
         times.push(start.elapsed().as_secs_f64());
     }
     Ok((film.expect("at least one render"), median(&times)))
@@ -100,13 +102,9 @@ struct Reference {
 }
 
 impl Reference {
-    fn new(scene: &mut Scene, spp: u32) -> Result<Self> {
-        let saved = scene.settings.spp;
-        scene.settings.spp = spp;
-        let film = Technique::GroundTruth.render(scene);
-        scene.settings.spp = saved;
-        let film = film?;
-        let display = scene.settings.display.fixed_for(&film.color);
+    fn new(world: &World, shot: &Shot, spp: u32) -> Result<Self> {
+        let film = Technique::GroundTruth.render(world, &with_spp(shot, spp)?)?;
+        let display = shot.settings().display.fixed_for(&film.color);
         let srgb = crate::output::to_srgb8(&film, &display);
         Ok(Reference {
             film,
@@ -121,14 +119,44 @@ impl Reference {
     }
 }
 
-/// Runs the study on `scene` and writes it into `dir`. `progress` hears each setting.
-pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str)) -> Result<Report> {
+/// `shot` with `spp` samples per pixel.
+fn with_spp(shot: &Shot, spp: u32) -> Result<Shot> {
+    let mut s = shot.clone();
+    s.set_spp(spp).map_err(study_error)?;
+    Ok(s)
+}
+
+/// `shot` with `settings`.
+fn with_settings(shot: &Shot, settings: RenderSettings) -> Result<Shot> {
+    let mut s = shot.clone();
+    s.set_settings(settings).map_err(study_error)?;
+    Ok(s)
+}
+
+fn study_error(message: String) -> Error {
+    Error::Option {
+        option: "study",
+        message,
+    }
+}
+
+/// Runs the study on `shot` of `world` and writes it into `dir`; the study owns the world so
+/// that its BVH sweep can rebuild the tree. `progress` hears each setting.
+pub fn study(
+    world: World,
+    shot: &Shot,
+    dir: &Path,
+    plan: Plan,
+    progress: &dyn Fn(&str),
+) -> Result<Report> {
     std::fs::create_dir_all(dir)
         .map_err(|e| Error::file(dir, format!("cannot create the folder: {e}")))?;
-    let pixels = scene.camera.width as f64 * scene.camera.height as f64;
+    let mut world = world;
+    let cam = shot.camera();
+    let pixels = cam.width as f64 * cam.height as f64;
     let base = plan.base_spp();
     progress("reference");
-    let reference = Reference::new(scene, plan.reference_spp())?;
+    let reference = Reference::new(&world, shot, plan.reference_spp())?;
     let mut points = Vec::new();
     let add = |points: &mut Vec<Point>,
                sweep: &str,
@@ -147,13 +175,15 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
             metrics: reference.compare(film),
         });
     };
-    let saved_spp = scene.settings.spp;
-
     // Samples per pixel.
     for spp in plan.pick(&[1, 2, 4], &[1, 2, 4, 8, 16, 32]) {
         progress(&format!("spp {spp}"));
-        scene.settings.spp = spp;
-        let (film, t) = timed(scene, Technique::GroundTruth, plan.repeats)?;
+        let (film, t) = timed(
+            &world,
+            &with_spp(shot, spp)?,
+            Technique::GroundTruth,
+            plan.repeats,
+        )?;
         add(
             &mut points,
             "spp",
@@ -165,7 +195,7 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
             &reference,
         );
     }
-    scene.settings.spp = base;
+    let shot = &with_spp(shot, base)?;
 
     // Cube-map face size and filter.
     for filter in [Filter::Nearest, Filter::Bilinear] {
@@ -178,7 +208,7 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
                 spp: Some(if plan.quick { 1 } else { 2 }),
             };
             progress(&t.label());
-            let (film, secs) = timed(scene, t, plan.repeats)?;
+            let (film, secs) = timed(&world, shot, t, plan.repeats)?;
             add(
                 &mut points,
                 &format!("cubemap-{}", format!("{filter:?}").to_lowercase()),
@@ -199,7 +229,7 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
             movers: MoverMorph::LightCone,
         };
         progress(&t.label());
-        let (film, secs) = timed(scene, t, plan.repeats)?;
+        let (film, secs) = timed(&world, shot, t, plan.repeats)?;
         add(
             &mut points,
             "vertex-morph",
@@ -216,9 +246,9 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
     for (name, params) in bvh_presets(plan) {
         progress(&format!("bvh {name}"));
         let start = Instant::now();
-        rebuild_bvh(scene, params);
+        world = rebuilt(world, params);
         let build = start.elapsed().as_secs_f64();
-        let (film, secs) = timed(scene, Technique::GroundTruth, plan.repeats)?;
+        let (film, secs) = timed(&world, shot, Technique::GroundTruth, plan.repeats)?;
         add(
             &mut points,
             "bvh",
@@ -231,24 +261,40 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
         );
     }
     // Back to the renderer's own build for the sweeps that follow.
-    rebuild_bvh(scene, obvhs::BvhBuildParams::slow_build());
+    let world = rebuilt(world, obvhs::BvhBuildParams::slow_build());
 
     // Wavelengths per sample, on the spectral path (headlight and Doppler on), against a
     // 64-wavelength reference; only for a moving observer.
-    if !scene.observer.is_identity() {
-        let saved = scene.effects;
-        scene.effects.doppler = true;
-        scene.effects.headlight = true;
-        scene.effects.headlight_model = crate::scene::HeadlightModel::Radiance;
-        scene.effects.doppler_model = crate::scene::DopplerModel::Spectral;
-        let saved_n = scene.settings.wavelengths;
-        scene.settings.wavelengths = 64;
+    if !shot.observer().is_identity() {
+        let mut spectral = shot.clone();
+        spectral
+            .set_effects(Effects {
+                doppler: true,
+                headlight: true,
+                headlight_model: HeadlightModel::Radiance,
+                doppler_model: DopplerModel::Spectral,
+                ..shot.effects()
+            })
+            .map_err(study_error)?;
+        let wavelengths = |n| {
+            with_settings(
+                &spectral,
+                RenderSettings {
+                    wavelengths: n,
+                    ..*spectral.settings()
+                },
+            )
+        };
         progress("spectral reference");
-        let spectral_ref = Reference::new(scene, plan.reference_spp())?;
+        let spectral_ref = Reference::new(&world, &wavelengths(64)?, plan.reference_spp())?;
         for n in plan.pick(&[8, 32], &[8, 16, 24, 32, 48, 64]) {
             progress(&format!("{n} wavelengths"));
-            scene.settings.wavelengths = n;
-            let (film, secs) = timed(scene, Technique::GroundTruth, plan.repeats)?;
+            let (film, secs) = timed(
+                &world,
+                &wavelengths(n)?,
+                Technique::GroundTruth,
+                plan.repeats,
+            )?;
             add(
                 &mut points,
                 "wavelengths",
@@ -260,26 +306,30 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
                 &spectral_ref,
             );
         }
-        scene.settings.wavelengths = saved_n;
-        scene.effects = saved;
     }
 
     // f32 against f64 ray generation, at 1−β = 10⁻ᵏ along the scene's direction of motion
     // (or the view): the f32 image against the f64 one.
-    let saved_observer = scene.observer;
-    let axis = if saved_observer.is_identity() {
-        -scene.camera.observer_from_camera.z_axis
+    let observer = shot.observer();
+    let axis = if observer.is_identity() {
+        -shot.camera().observer_from_camera.z_axis
     } else {
-        saved_observer.axis()
+        observer.axis()
     };
     for k in plan.pick(&[4.0, 8.0], &[2.0, 4.0, 6.0, 8.0, 10.0]) {
-        let boost = Boost::from_one_minus_beta(axis, 10f64.powf(-k)).unwrap_or(saved_observer);
-        scene.observer = boost;
+        let boost = Boost::from_one_minus_beta(axis, 10f64.powf(-k)).unwrap_or(observer);
+        let mut fast = shot.clone();
+        fast.set_observer(boost);
         progress(&format!("f32 camera at 1-beta = 1e-{k}"));
-        let exact = Reference::new(scene, base)?;
-        scene.settings.camera_f32 = true;
-        let (film, secs) = timed(scene, Technique::GroundTruth, plan.repeats)?;
-        scene.settings.camera_f32 = false;
+        let exact = Reference::new(&world, &fast, base)?;
+        let f32_rays = with_settings(
+            &fast,
+            RenderSettings {
+                camera_f32: true,
+                ..*fast.settings()
+            },
+        )?;
+        let (film, secs) = timed(&world, &f32_rays, Technique::GroundTruth, plan.repeats)?;
         add(
             &mut points,
             "camera-f32",
@@ -291,10 +341,8 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
             &exact,
         );
     }
-    scene.observer = saved_observer;
 
     // The thesis's cost curve: time against resolution for the three techniques.
-    let (w0, h0) = (scene.camera.width, scene.camera.height);
     let sizes = plan.pick(
         &[(160, 120), (320, 240)],
         &[(320, 240), (640, 480), (1024, 768)],
@@ -313,9 +361,9 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
     ] {
         for &(w, h) in &sizes {
             progress(&format!("{} at {w}×{h}", t.label()));
-            scene.camera.width = w;
-            scene.camera.height = h;
-            let (_, secs) = timed(scene, t, plan.repeats)?;
+            let mut sized = shot.clone();
+            sized.set_size(w, h).map_err(study_error)?;
+            let (_, secs) = timed(&world, &sized, t, plan.repeats)?;
             points.push(Point {
                 sweep: format!("resolution-{}", t.label()),
                 setting: format!("{w}×{h}"),
@@ -326,12 +374,11 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
             });
         }
     }
-    (scene.camera.width, scene.camera.height) = (w0, h0);
 
     // The thesis's other cost curve: time against the number of vertices, on a generated
     // scene (a tessellated sphere over a ground) at this study's size and speed.
     for segments in plan.pick(&[32u32, 128], &[32, 128, 256, 512]) {
-        let mut field = vertex_scene(scene, segments)?;
+        let field = vertex_scene(shot, segments)?;
         let vertices = (segments + 1) * (2 * segments + 1);
         for t in [
             Technique::GroundTruth,
@@ -346,7 +393,7 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
             },
         ] {
             progress(&format!("{} with {vertices} vertices", t.label()));
-            let (_, secs) = timed(&mut field, t, plan.repeats)?;
+            let (_, secs) = timed(&field.world, &field.shot, t, plan.repeats)?;
             points.push(Point {
                 sweep: format!("vertices-{}", t.label()),
                 setting: format!("{vertices} vertices"),
@@ -358,9 +405,8 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
         }
     }
 
-    let effects = effect_costs(scene, plan, progress)?;
-    scene.settings.spp = saved_spp;
-    let report = write_outputs(scene, dir, plan, &points, &effects)?;
+    let effects = effect_costs(&world, shot, plan, progress)?;
+    let report = write_outputs(&world, shot, dir, plan, &points, &effects)?;
     Ok(Report {
         points,
         effects,
@@ -369,9 +415,9 @@ pub fn study(scene: &mut Scene, dir: &Path, plan: Plan, progress: &dyn Fn(&str))
 }
 
 /// A sphere of `segments` latitude bands (2·segments longitude) over a ground, seen like
-/// `scene` (its size, samples and observer speed along the view).
-fn vertex_scene(scene: &Scene, segments: u32) -> Result<Scene> {
-    let beta = scene.observer.beta();
+/// `shot` (its size, samples and observer speed along the view).
+fn vertex_scene(shot: &Shot, segments: u32) -> Result<Loaded> {
+    let beta = shot.observer().beta();
     let text = format!(
         "[camera]\nposition = [0, 3, 12]\nlook_at = [0, 2, 0]\nwidth = {}\nheight = {}\n\
          [observer]\nbeta = {beta}\n[render]\nspp = {}\nsky_samples = 0\n\
@@ -379,9 +425,11 @@ fn vertex_scene(scene: &Scene, segments: u32) -> Result<Scene> {
          [[sun]]\ndirection = [0.3, 0.8, 0.5]\nirradiance = [2, 2, 2]\n\
          [[ground]]\nsize = 400\n\
          [[sphere]]\nradius = 2\nsegments = {segments}\ntransform = {{ position = [0, 2, 0] }}\n",
-        scene.camera.width, scene.camera.height, scene.settings.spp,
+        shot.camera().width,
+        shot.camera().height,
+        shot.settings().spp,
     );
-    Scene::from_toml(&text, "<study vertex scene>", "vertices", Path::new("."))
+    Loaded::from_toml(&text, "<study vertex scene>", "vertices", Path::new("."))
 }
 
 fn bvh_presets(plan: Plan) -> Vec<(&'static str, obvhs::BvhBuildParams)> {
@@ -399,67 +447,77 @@ fn bvh_presets(plan: Plan) -> Vec<(&'static str, obvhs::BvhBuildParams)> {
     }
 }
 
-/// Rebuilds the static world's BVH with other obvhs parameters, keeping each triangle's
-/// attributes with it (the new slots permute the old ones).
-fn rebuild_bvh(scene: &mut Scene, params: obvhs::BvhBuildParams) {
-    let world = &mut scene.world;
-    let accel = crate::accel::Accel::build_with(&world.accel.triangles(), params);
-    let order = accel.slot_to_input();
-    world.attributes = order
-        .iter()
-        .map(|&i| world.attributes[i as usize])
-        .collect();
-    if !world.extras.is_empty() {
-        world.extras = order.iter().map(|&i| world.extras[i as usize]).collect();
+/// `world` with its static BVH rebuilt with other obvhs parameters (the image is the same).
+fn rebuilt(world: World, params: obvhs::BvhBuildParams) -> World {
+    World {
+        geometry: world.geometry.rebuilt(params),
+        ..world
     }
-    world.accel = accel;
 }
 
-/// One change to a scene (switching an effect on).
-type Step = Box<dyn Fn(&mut Scene)>;
+/// One change to a shot (switching an effect on).
+type Step = Box<dyn Fn(&mut Shot) -> std::result::Result<(), String>>;
 
 /// The time each effect adds, switched on one after the other at the base sample count.
-fn effect_costs(scene: &mut Scene, plan: Plan, progress: &dyn Fn(&str)) -> Result<Vec<EffectCost>> {
-    let saved = (scene.observer, scene.effects, scene.settings.spp);
-    scene.settings.spp = plan.base_spp();
-    let moving = if saved.0.is_identity() {
-        Boost::from_beta(-scene.camera.observer_from_camera.z_axis, 0.9).unwrap_or(saved.0)
+fn effect_costs(
+    world: &World,
+    shot: &Shot,
+    plan: Plan,
+    progress: &dyn Fn(&str),
+) -> Result<Vec<EffectCost>> {
+    let mut shot = with_spp(shot, plan.base_spp())?;
+    let observer = shot.observer();
+    let moving = if observer.is_identity() {
+        Boost::from_beta(-shot.camera().observer_from_camera.z_axis, 0.9).unwrap_or(observer)
     } else {
-        saved.0
+        observer
+    };
+    let effects = |s: &mut Shot, change: fn(&mut Effects)| {
+        let mut e = s.effects();
+        change(&mut e);
+        s.set_effects(e).map(|_| ())
     };
     let mut steps: Vec<(&str, Step)> = vec![
         (
             "classical (observer at rest)",
-            Box::new(|s: &mut Scene| {
-                s.observer = Boost::IDENTITY;
-                s.effects.headlight = false;
-                s.effects.doppler = false;
+            Box::new(move |s: &mut Shot| {
+                s.set_observer(Boost::IDENTITY);
+                effects(s, |e| {
+                    e.headlight = false;
+                    e.doppler = false;
+                })
             }),
         ),
         (
             "+ aberration",
-            Box::new(move |s: &mut Scene| s.observer = moving),
+            Box::new(move |s: &mut Shot| {
+                s.set_observer(moving);
+                Ok(())
+            }),
         ),
         (
             "+ headlight (D⁴)",
-            Box::new(|s: &mut Scene| s.effects.headlight = true),
+            Box::new(move |s: &mut Shot| effects(s, |e| e.headlight = true)),
         ),
         (
             "+ Doppler (spectral, D⁵)",
-            Box::new(|s: &mut Scene| s.effects.doppler = true),
+            Box::new(move |s: &mut Shot| effects(s, |e| e.doppler = true)),
         ),
     ];
-    if !scene.stars.is_empty() {
+    if !world.stars.is_empty() {
         steps.insert(
             1,
-            ("stars (all of them, at rest)", Box::new(|_: &mut Scene| {})),
+            (
+                "stars (all of them, at rest)",
+                Box::new(|_: &mut Shot| Ok(())),
+            ),
         );
     }
     let mut out: Vec<EffectCost> = Vec::new();
     for (name, step) in steps {
         progress(name);
-        step(scene);
-        let (_, secs) = timed(scene, Technique::GroundTruth, plan.repeats)?;
+        step(&mut shot).map_err(study_error)?;
+        let (_, secs) = timed(world, &shot, Technique::GroundTruth, plan.repeats)?;
         let added = out.last().map_or(0.0, |l| secs - l.seconds);
         out.push(EffectCost {
             effect: name.into(),
@@ -467,32 +525,33 @@ fn effect_costs(scene: &mut Scene, plan: Plan, progress: &dyn Fn(&str)) -> Resul
             added_seconds: added,
         });
     }
-    if !scene.stars.is_empty() {
+    let without = |part: fn(&mut Visible)| -> Result<f64> {
+        let mut v = shot.visible();
+        part(&mut v);
+        let mut s = shot.clone();
+        s.set_visible(v);
+        Ok(timed(world, &s, Technique::GroundTruth, plan.repeats)?.1)
+    };
+    if !world.stars.is_empty() {
         progress("without the star sky");
-        let stars = std::mem::take(&mut scene.stars);
-        let (_, without) = timed(scene, Technique::GroundTruth, plan.repeats)?;
-        let count = stars.len();
-        scene.stars = stars;
+        let without = without(|v| v.stars = false)?;
         let with = out.last().map_or(0.0, |l| l.seconds);
         out.push(EffectCost {
-            effect: format!("star sky ({count} stars)"),
+            effect: format!("star sky ({} stars)", world.stars.len()),
             seconds: with,
             added_seconds: with - without,
         });
     }
-    if !scene.movers.is_empty() {
+    if !world.movers.is_empty() {
         progress("without moving objects");
-        let movers = std::mem::take(&mut scene.movers);
-        let (_, without) = timed(scene, Technique::GroundTruth, plan.repeats)?;
-        scene.movers = movers;
+        let without = without(|v| v.movers = false)?;
         let with = out.last().map_or(0.0, |l| l.seconds);
         out.push(EffectCost {
-            effect: format!("moving objects ({} world lines)", scene.movers.len()),
+            effect: format!("moving objects ({} world lines)", world.movers.len()),
             seconds: with,
             added_seconds: with - without,
         });
     }
-    (scene.observer, scene.effects, scene.settings.spp) = saved;
     Ok(out)
 }
 
@@ -502,7 +561,8 @@ fn timing_only(sweep: &str) -> bool {
 }
 
 fn write_outputs(
-    scene: &Scene,
+    world: &World,
+    shot: &Shot,
     dir: &Path,
     plan: Plan,
     points: &[Point],
@@ -573,7 +633,7 @@ fn write_outputs(
         .collect();
     plot(
         &dir.join("flip_vs_time"),
-        &format!("{}: FLIP against render time", scene.name),
+        &format!("{}: FLIP against render time", world.name),
         ("seconds (log)", "FLIP (mean)"),
         &comparable,
         &front,
@@ -591,7 +651,7 @@ fn write_outputs(
         let log = matches!(s.as_str(), "spp" | "wavelengths") || s.starts_with("cubemap");
         plot(
             &dir.join(format!("{s}_flip")),
-            &format!("{}: {s}", scene.name),
+            &format!("{}: {s}", world.name),
             (x_name, "FLIP (mean)"),
             &[series_of(s, &|p| p.value.max(1e-3), &|p| p.metrics.flip)],
             &[],
@@ -605,7 +665,7 @@ fn write_outputs(
         .collect();
     plot(
         &dir.join("time_vs_resolution"),
-        &format!("{}: time per frame against resolution", scene.name),
+        &format!("{}: time per frame against resolution", world.name),
         ("pixels", "seconds"),
         &resolution,
         &[],
@@ -635,9 +695,9 @@ fn write_outputs(
     let mut md = format!(
         "# Study: {}\n\n{} × {}, reference: the ground truth at {} samples per pixel; points at \
          {} unless swept; times are medians of {} run(s) on this machine ({} threads).{}\n\n",
-        scene.name,
-        scene.camera.width,
-        scene.camera.height,
+        world.name,
+        shot.camera().width,
+        shot.camera().height,
         plan.reference_spp(),
         plan.base_spp(),
         plan.repeats,

@@ -3,8 +3,8 @@
 //! speed can be seen at a glance. `terrell gallery` writes `renders/gallery/`.
 
 use crate::error::Result;
+use crate::loader::{Loaded, Overrides, Speed};
 use crate::output::{self, write_atomically};
-use crate::{Overrides, Scene, Speed};
 use image::{RgbImage, imageops};
 use std::path::{Path, PathBuf};
 
@@ -30,21 +30,20 @@ impl Gallery {
         for name in &self.scenes {
             let mut tiles = Vec::new();
             for &beta in &self.betas {
-                let mut scene = Scene::open(name)?;
-                self.base.apply(&mut scene)?;
-                Overrides {
+                let overrides = Overrides {
                     speed: Some(Speed::Beta(beta)),
-                    ..Overrides::default()
-                }
-                .apply(&mut scene)?;
-                let film = crate::render(&scene, &|_, _| {})?;
+                    ..self.base.clone()
+                };
+                let Loaded { world, shot, .. } = Loaded::open_with(name, &overrides)?;
+                let film = crate::render(&world, &shot, &|_, _| {})?;
                 let path = self
                     .out_dir
-                    .join(format!("{}{}_beta_{beta}.png", scene.name, self.tag));
-                output::write_png(&film, &scene.settings.display, &path)?;
+                    .join(format!("{}{}_beta_{beta}.png", world.name, self.tag));
+                let display = &shot.settings().display;
+                output::write_png(&film, display, &path)?;
                 wrote(&path);
                 written.push(path);
-                let bytes = output::to_srgb8(&film, &scene.settings.display);
+                let bytes = output::to_srgb8(&film, display);
                 tiles.push(RgbImage::from_raw(film.width, film.height, bytes).unwrap_or_default());
             }
             let path = self.out_dir.join(format!(

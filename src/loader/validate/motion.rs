@@ -3,26 +3,26 @@
 
 use super::Validator;
 use crate::error::Result;
-use crate::geometry::WorldBuilder;
-use crate::scene::file::{MotionFile, Num, TransformFile};
+use crate::format::{MotionFile, Num, TransformFile};
 use crate::spacetime::{Keyframe, Mover, WorldLine};
+use crate::world::geometry::GeometryBuilder;
 use glam::DVec3;
 use toml::Spanned;
 
 /// The static world's builder and one builder per distinct world line: objects that share a
 /// world line (and anchor) share one rest frame, one BVH and one intersection per ray.
 #[derive(Default)]
-pub(in crate::scene) struct Builders {
-    pub world: WorldBuilder,
-    movers: Vec<(String, WorldLine, DVec3, WorldBuilder, bool)>,
+pub(in crate::loader) struct Builders {
+    pub world: GeometryBuilder,
+    movers: Vec<(String, WorldLine, DVec3, GeometryBuilder, bool)>,
 }
 
 /// An object's motion: its world line and its anchor (rest-frame coordinates).
-pub(in crate::scene) type Motion = (WorldLine, DVec3, bool);
+pub(in crate::loader) type Motion = (WorldLine, DVec3, bool);
 
 /// What motions are read against: the speed of light (seconds → light-travel units) and the
 /// scene's journey (for the traveller's model).
-pub(in crate::scene) struct Context<'a> {
+pub(in crate::loader) struct Context<'a> {
     pub speed_of_light: f64,
     pub journey: Option<&'a crate::journey::Journey>,
 }
@@ -30,7 +30,7 @@ pub(in crate::scene) struct Context<'a> {
 impl Builders {
     /// The builder for objects with `motion` (`None`: the static world). `name` names a new
     /// moving object.
-    pub fn get(&mut self, motion: Option<Motion>, name: &str) -> &mut WorldBuilder {
+    pub fn get(&mut self, motion: Option<Motion>, name: &str) -> &mut GeometryBuilder {
         let Some((line, anchor, model)) = motion else {
             return &mut self.world;
         };
@@ -43,7 +43,7 @@ impl Builders {
                 name.to_owned(),
                 line,
                 anchor,
-                WorldBuilder::default(),
+                GeometryBuilder::default(),
                 model,
             ));
             self.movers.len() - 1
@@ -52,7 +52,7 @@ impl Builders {
     }
 
     /// Builds the static world and every mover's rest-frame BVH.
-    pub fn build(self) -> (crate::geometry::World, Vec<Mover>) {
+    pub fn build(self) -> (crate::world::Geometry, Vec<Mover>) {
         let movers = self
             .movers
             .into_iter()
@@ -61,7 +61,7 @@ impl Builders {
                 let radius = b.bounding_radius(anchor);
                 Mover {
                     name,
-                    world: b.build(),
+                    geometry: b.build(),
                     line,
                     anchor,
                     radius,
@@ -76,7 +76,7 @@ impl Builders {
 impl Validator<'_> {
     /// The world line of an object with `motion`, anchored at its transform's position; `c`
     /// converts seconds to light-travel units.
-    pub(in crate::scene) fn motion(
+    pub(in crate::loader) fn motion(
         &self,
         motion: &Option<Spanned<MotionFile>>,
         transform: &TransformFile,

@@ -8,11 +8,11 @@
 //! other extensions it merely uses are ignored with a warning. glTF is Y-up, right-handed, in
 //! metres, like terrell's world.
 
-use super::material::{
+use crate::world::geometry::{GeometryBuilder, MeshData};
+use crate::world::material::{
     Albedo, AlphaMode, Encoding, Filter, Material, Specular, Texture, TextureRef, UvTransform,
     Workflow, Wrap,
 };
-use crate::geometry::{MeshData, WorldBuilder};
 use glam::{Affine3A, Mat4, Vec2, Vec3, Vec4};
 use std::collections::HashMap;
 use std::path::Path;
@@ -32,7 +32,7 @@ pub const SUPPORTED_EXTENSIONS: [&str; 5] = [
 /// Loads every triangle primitive of the file's default scene into `world`, placed with
 /// `world_from_file`, as object `object`. Returns warnings about what was skipped.
 pub fn load_into(
-    world: &mut WorldBuilder,
+    world: &mut GeometryBuilder,
     path: &Path,
     world_from_file: Affine3A,
     object: u32,
@@ -47,7 +47,7 @@ pub fn load_into(
 }
 
 fn load_checked(
-    world: &mut WorldBuilder,
+    world: &mut GeometryBuilder,
     path: &Path,
     world_from_file: Affine3A,
     object: u32,
@@ -223,7 +223,7 @@ fn describe(e: gltf::Error) -> String {
 }
 
 struct Loader<'a> {
-    world: &'a mut WorldBuilder,
+    world: &'a mut GeometryBuilder,
     buffers: &'a [gltf::buffer::Data],
     images: &'a [gltf::image::Data],
     /// glTF material index (None = default material) → world material index.

@@ -1,0 +1,311 @@
+//! `terrell animate`: a journey's frames, one shot each ([`Journey::shot`]), written as PNG
+//! (and EXR), resumable (finished frames are skipped), with contact sheets of the result.
+
+use crate::error::{Error, Result};
+use crate::film::Film;
+use crate::journey::{Journey, views};
+use crate::output;
+use crate::render;
+use crate::shot::Shot;
+use crate::world::World;
+use std::ops::Range;
+use std::path::PathBuf;
+
+/// What one call of [`animate`] did with a frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FrameOutcome {
+    Rendered(PathBuf),
+    /// Already on disk (resumed runs skip finished frames).
+    Skipped(PathBuf),
+}
+
+/// Renders frames `range` of the scene's journey into `dir` as `frame_NNNN.png` (and `.exr`
+/// with `exr`), skipping frames whose files exist unless `force`. Frames are rendered one
+/// after the other, each in parallel; `done(k, outcome)` is called after each.
+pub fn animate(
+    world: &World,
+    base: &Shot,
+    journey: Option<&Journey>,
+    range: Range<u32>,
+    dir: &std::path::Path,
+    exr: bool,
+    force: bool,
+    done: &dyn Fn(u32, &FrameOutcome),
+) -> Result<Vec<FrameOutcome>> {
+    let journey = journey.ok_or_else(|| Error::Option {
+        option: "animate",
+        message: format!("the scene {:?} has no [journey] to animate", world.name),
+    })?;
+    if range.end > journey.frames || range.start >= range.end {
+        return Err(Error::Option {
+            option: "--frames",
+            message: format!(
+                "must be a non-empty range within 0..{}, found {range:?}",
+                journey.frames
+            ),
+        });
+    }
+    let mut outcomes = Vec::new();
+    let single = journey.views.len() <= 1
+        && journey
+            .views
+            .first()
+            .is_none_or(|v| *v == views::View::Traveller);
+    for k in range {
+        let outcome = if single {
+            single_view_frame(world, base, journey, k, dir, exr, force)?
+        } else {
+            views_frame(world, base, journey, k, dir, exr, force)?
+        };
+        done(k, &outcome);
+        outcomes.push(outcome);
+    }
+    Ok(outcomes)
+}
+
+/// Frame `k` of the traveller's view alone: `frame_NNNN.png` (and `.exr`).
+fn single_view_frame(
+    world: &World,
+    base: &Shot,
+    journey: &Journey,
+    k: u32,
+    dir: &std::path::Path,
+    exr: bool,
+    force: bool,
+) -> Result<FrameOutcome> {
+    let png = dir.join(format!("frame_{k:04}.png"));
+    let exr_path = png.with_extension("exr");
+    if !force && png.exists() && (!exr || exr_path.exists()) {
+        return Ok(FrameOutcome::Skipped(png));
+    }
+    let shot = journey.shot(base, k)?;
+    let film = render::render(world, &shot, &|_, _| {})?;
+    write_frame(
+        world,
+        &shot,
+        journey,
+        k,
+        &film,
+        &png,
+        exr.then_some(&exr_path),
+    )?;
+    Ok(FrameOutcome::Rendered(png))
+}
+
+/// Frame `k` with several views: one image per view (`frame_NNNN_<view>.png`, numbered when
+/// a kind repeats) or all side by side (`frame_NNNN.png`).
+fn views_frame(
+    world: &World,
+    base: &Shot,
+    journey: &Journey,
+    k: u32,
+    dir: &std::path::Path,
+    exr: bool,
+    force: bool,
+) -> Result<FrameOutcome> {
+    let names = view_names(&journey.views);
+    let pngs: Vec<PathBuf> = match journey.layout {
+        views::Layout::SideBySide => vec![dir.join(format!("frame_{k:04}.png"))],
+        views::Layout::Separate => names
+            .iter()
+            .map(|n| dir.join(format!("frame_{k:04}_{n}.png")))
+            .collect(),
+    };
+    let done = pngs
+        .iter()
+        .all(|p| p.exists() && (!exr || p.with_extension("exr").exists()));
+    if !force && done {
+        return Ok(FrameOutcome::Skipped(pngs[0].clone()));
+    }
+    let films = journey
+        .views
+        .iter()
+        .map(|v| render::render(world, &journey.view_shot(base, k, v)?, &|_, _| {}))
+        .collect::<Result<Vec<Film>>>()?;
+    let films = match journey.layout {
+        views::Layout::SideBySide => vec![side_by_side(&films)],
+        views::Layout::Separate => films,
+    };
+    // The header describes the traveller's frame.
+    let shot = journey.shot(base, k)?;
+    for (film, png) in films.iter().zip(&pngs) {
+        let exr_path = png.with_extension("exr");
+        write_frame(
+            world,
+            &shot,
+            journey,
+            k,
+            film,
+            png,
+            exr.then_some(&exr_path),
+        )?;
+    }
+    Ok(FrameOutcome::Rendered(pngs[0].clone()))
+}
+
+/// File names of views: their kind, numbered from the second of a kind on (`observer2`).
+pub fn view_names(views: &[views::View]) -> Vec<String> {
+    let mut seen = std::collections::HashMap::new();
+    views
+        .iter()
+        .map(|v| {
+            let n = seen.entry(v.name()).or_insert(0);
+            *n += 1;
+            if *n == 1 {
+                v.name().to_owned()
+            } else {
+                format!("{}{n}", v.name())
+            }
+        })
+        .collect()
+}
+
+/// Writes one frame's PNG and, if asked, its EXR with the frame's times in the header.
+fn write_frame(
+    world: &World,
+    shot: &Shot,
+    journey: &Journey,
+    k: u32,
+    film: &Film,
+    png: &std::path::Path,
+    exr: Option<&PathBuf>,
+) -> Result<()> {
+    output::write_png(film, &shot.settings().display, png)?;
+    if let Some(exr_path) = exr {
+        let mut meta = super::metadata(world, shot);
+        // The frame's own speed of light (the thesis's slowed light changes it).
+        let c = journey.speed_of_light_at(k);
+        for (key, value) in meta.iter_mut() {
+            match key.as_str() {
+                "speed_of_light" => *value = format!("{c}"),
+                "camera.time" => *value = format!("{:.17e}", shot.camera_time() / c),
+                _ => {}
+            }
+        }
+        let s = journey.state(k);
+        meta.push(("frame".into(), k.to_string()));
+        meta.push((
+            "journey.world_time".into(),
+            format!("{:.17e}", s.instant.world_time),
+        ));
+        meta.push((
+            "journey.proper_time".into(),
+            format!("{:.17e}", s.instant.proper_time),
+        ));
+        output::write_exr(film, &meta, exr_path)?;
+    }
+    Ok(())
+}
+
+/// Tiles `count` evenly spaced frames of `dir` (0 … frames − 1) into `dir/sheet.png`, two to a
+/// row, for looking at a journey at a glance.
+pub fn contact_sheet(dir: &std::path::Path, frames: u32, count: u32) -> Result<PathBuf> {
+    contact_sheet_of(dir, frames, count, "")
+}
+
+/// The file suffix of the frames that sheets and videos are made of: none for one image per
+/// frame, `_<first view>` when views are written separately.
+pub fn frame_suffix(journey: &Journey) -> String {
+    let several = journey.views.len() > 1;
+    match (several, journey.layout) {
+        (true, views::Layout::Separate) => format!("_{}", view_names(&journey.views)[0]),
+        _ => String::new(),
+    }
+}
+
+/// [`contact_sheet`] of the frames `frame_NNNN<suffix>.png`.
+pub fn contact_sheet_of(
+    dir: &std::path::Path,
+    frames: u32,
+    count: u32,
+    suffix: &str,
+) -> Result<PathBuf> {
+    let count = count.clamp(1, frames.max(1));
+    let pick = |i: u32| {
+        if count > 1 {
+            i * (frames - 1) / (count - 1)
+        } else {
+            0
+        }
+    };
+    let mut tiles = Vec::new();
+    for i in 0..count {
+        let path = dir.join(format!("frame_{:04}{suffix}.png", pick(i)));
+        let img = image::open(&path)
+            .map_err(|e| Error::file(&path, format!("cannot read the frame: {e}")))?;
+        tiles.push(img.to_rgb8());
+    }
+    let sheet = super::gallery::sheet(&tiles);
+    let path = dir.join("sheet.png");
+    output::write_atomically(&path, |tmp| {
+        sheet
+            .save_with_format(tmp, image::ImageFormat::Png)
+            .map_err(|e| e.to_string())
+    })?;
+    Ok(path)
+}
+
+/// Films of equal height side by side, left to right.
+pub fn side_by_side(films: &[Film]) -> Film {
+    let h = films.first().map_or(1, |f| f.height);
+    let w: u32 = films.iter().map(|f| f.width).sum();
+    let mut out = Film::new(w, h);
+    let mut x0 = 0;
+    for f in films {
+        for y in 0..h.min(f.height) {
+            for x in 0..f.width {
+                let (i, o) = (f.index(x, y), out.index(x0 + x, y));
+                out.color[o] = f.color[i];
+                out.depth[o] = f.depth[i];
+                out.doppler[o] = f.doppler[i];
+                out.direction[o] = f.direction[i];
+                out.object[o] = f.object[i];
+                out.albedo[o] = f.albedo[i];
+                out.normal[o] = f.normal[i];
+            }
+        }
+        x0 += f.width;
+    }
+    out
+}
+
+/// Encodes `dir/frame_%04d<suffix>.png` into `dir/NAME.mp4` with ffmpeg when it is installed
+/// and every frame exists. Returns what it did, as a line for the user: the video's path, or
+/// why there is none (a missing ffmpeg is not an error: the frames are the result).
+pub fn encode_video(dir: &std::path::Path, name: &str, frames: u32, suffix: &str) -> String {
+    let all = (0..frames).all(|k| dir.join(format!("frame_{k:04}{suffix}.png")).exists());
+    if !all {
+        return format!(
+            "not all {frames} frames exist yet: no video (render the rest, then run again)"
+        );
+    }
+    let ffmpeg = std::process::Command::new("ffmpeg")
+        .arg("-version")
+        .output();
+    if !ffmpeg.is_ok_and(|o| o.status.success()) {
+        return format!(
+            "ffmpeg is not installed: the frames are in {} (install ffmpeg for {name}.mp4)",
+            dir.display()
+        );
+    }
+    let video = dir.join(format!("{name}.mp4"));
+    let status = std::process::Command::new("ffmpeg")
+        .args(["-y", "-loglevel", "error", "-framerate", "24", "-i"])
+        .arg(dir.join(format!("frame_%04d{suffix}.png")))
+        .args([
+            "-vf",
+            "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+            "-c:v",
+            "libx264",
+            "-pix_fmt",
+            "yuv420p",
+            "-crf",
+            "18",
+        ])
+        .arg(&video)
+        .status();
+    match status {
+        Ok(s) if s.success() => video.display().to_string(),
+        _ => format!("ffmpeg failed to encode {}", video.display()),
+    }
+}

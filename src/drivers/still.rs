@@ -1,0 +1,218 @@
+//! `terrell render`: one shot to PNG and EXR, in one go or progressively — in passes that can
+//! stop on a time limit, be checkpointed to an exact OpenEXR file and resumed bit-identically
+//! after a kill, or spend their samples where the error is (adaptive sampling).
+
+use crate::error::{Error, Result};
+use crate::film::Film;
+use crate::output::{self, checkpoint};
+use crate::render::progressive::{self, Accumulation, Ended, Schedule};
+use crate::render::{self, Integrator};
+use crate::shot::Shot;
+use crate::world::World;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// How a progressive render proceeds; see [`Progressive::check`] for what is accepted.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Progressive {
+    /// Samples added to each pixel per pass.
+    pub pass_spp: u32,
+    /// Stop after the pass that ends past this many seconds.
+    pub time_limit: Option<f64>,
+    /// Keep the accumulated samples in this checkpoint and resume from it if it exists.
+    pub checkpoint: Option<PathBuf>,
+    /// Seconds between checkpoints (0: after every pass).
+    pub checkpoint_every: f64,
+    /// Stop a pixel once the standard error of its mean is below this fraction of its value.
+    pub adaptive: Option<f32>,
+}
+
+impl Default for Progressive {
+    fn default() -> Self {
+        Progressive {
+            pass_spp: 4,
+            time_limit: None,
+            checkpoint: None,
+            checkpoint_every: 30.0,
+            adaptive: None,
+        }
+    }
+}
+
+/// What a render produced.
+pub struct Still {
+    pub film: Film,
+    /// Samples this run took (a resumed run counts only its own).
+    pub samples: u64,
+    /// A note for the summary line (why a progressive render ended), or empty.
+    pub note: String,
+}
+
+fn bad(option: &'static str, message: impl Into<String>) -> Error {
+    Error::Option {
+        option,
+        message: message.into(),
+    }
+}
+
+impl Progressive {
+    /// Refuses meaningless values, by the option that gives them.
+    pub fn check(&self) -> Result<()> {
+        if self.pass_spp == 0 {
+            return Err(bad("--pass-spp", "must be at least 1"));
+        }
+        if let Some(e) = self.adaptive
+            && !(e > 0.0 && e.is_finite())
+        {
+            return Err(bad(
+                "--adaptive",
+                format!("must be a positive fraction, found {e}"),
+            ));
+        }
+        if let Some(t) = self.time_limit
+            && !(t >= 0.0 && t.is_finite())
+        {
+            return Err(bad(
+                "--time-limit",
+                format!("must be a number of seconds, found {t}"),
+            ));
+        }
+        if !(self.checkpoint_every >= 0.0 && self.checkpoint_every.is_finite()) {
+            return Err(bad("--checkpoint-every", "must be a number of seconds"));
+        }
+        Ok(())
+    }
+}
+
+/// The default checkpoint of the output stem `stem`: `STEM.checkpoint.exr`.
+pub fn checkpoint_path(stem: &Path) -> PathBuf {
+    let mut s = stem.as_os_str().to_owned();
+    s.push(".checkpoint.exr");
+    PathBuf::from(s)
+}
+
+/// Everything that fixes the samples' values of `shot` of `world`, but not how many are
+/// wanted: a checkpoint of another scene, size or seed is refused.
+pub fn fingerprint(world: &World, shot: &Shot) -> String {
+    super::metadata(world, shot)
+        .iter()
+        .filter(|(k, _)| k != "spp")
+        .map(|(k, v)| format!("{k}={v};"))
+        .collect()
+}
+
+/// Renders `shot` in one go; `progress(done, total)` as bands finish.
+pub fn render(
+    world: &World,
+    shot: &Shot,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Still> {
+    let film = render::render(world, shot, progress)?;
+    let samples = film.width as u64 * film.height as u64 * shot.settings().spp as u64;
+    Ok(Still {
+        film,
+        samples,
+        note: String::new(),
+    })
+}
+
+/// Renders `shot` progressively: resumed from its checkpoint if there is one, checkpointed as
+/// it goes, stopped by the time limit or the error target. `notice` hears what a user should
+/// know (a resumed checkpoint); `progress(samples, total)` as passes advance.
+pub fn render_progressive(
+    world: &World,
+    shot: &Shot,
+    how: &Progressive,
+    notice: &dyn Fn(&str),
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<Still> {
+    how.check()?;
+    let fingerprint = fingerprint(world, shot);
+    let (w, h) = (shot.camera().width, shot.camera().height);
+    let spp = shot.settings().spp;
+    let mut acc = match &how.checkpoint {
+        Some(p) if p.exists() => {
+            let acc = checkpoint::read(p, &fingerprint)?;
+            notice(&format!(
+                "resuming from {} ({} of {spp} samples per pixel)",
+                p.display(),
+                acc.min_samples(),
+            ));
+            acc
+        }
+        _ => {
+            render::check_memory(w, h)?;
+            Accumulation::new(w, h)
+        }
+    };
+    let before = acc.total_samples();
+    let schedule = Schedule {
+        spp,
+        pass: how.pass_spp,
+        time_limit: how.time_limit.map(Duration::from_secs_f64),
+        target_error: how.adaptive,
+        min_spp: 16.min(spp),
+    };
+    let every = Duration::from_secs_f64(how.checkpoint_every);
+    let mut last = Instant::now();
+    let mut save = |acc: &Accumulation| -> Result<()> {
+        if let Some(p) = &how.checkpoint
+            && last.elapsed() >= every
+        {
+            checkpoint::write(acc, &fingerprint, p)?;
+            last = Instant::now();
+        }
+        Ok(())
+    };
+    let integrator = Integrator::new(world, shot);
+    let ended = progressive::render(&integrator, &mut acc, &schedule, &mut save, progress)?;
+    if let Some(p) = &how.checkpoint {
+        checkpoint::write(&acc, &fingerprint, p)?;
+    }
+    let mut film = acc.film();
+    render::finish(&integrator, &mut film);
+    let note = match ended {
+        Ended::TimeLimit => format!(
+            " (time limit: {} reached by every pixel)",
+            acc.min_samples()
+        ),
+        Ended::Complete if how.adaptive.is_some() => format!(
+            " (adaptive: {:.1} on average)",
+            acc.total_samples() as f64 / (w as f64 * h as f64)
+        ),
+        Ended::Complete => String::new(),
+    };
+    Ok(Still {
+        film,
+        samples: acc.total_samples() - before,
+        note,
+    })
+}
+
+/// OUT.png and OUT.exr for `-o OUT`; an OUT that already ends in .png or .exr names both by
+/// its stem, and any other dot in OUT (`-o beta_0.9`) is kept.
+pub fn output_paths(out: &Path) -> (PathBuf, PathBuf) {
+    let known = out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("exr"));
+    let stem = if known {
+        out.with_extension("")
+    } else {
+        out.to_path_buf()
+    };
+    let with = |ext: &str| {
+        let mut name = stem.clone().into_os_string();
+        name.push(ext);
+        PathBuf::from(name)
+    };
+    (with(".png"), with(".exr"))
+}
+
+/// Writes `still` as `png` (through the shot's display) and `exr` (linear, with the layers and
+/// the shot's parameters in the header).
+pub fn write(world: &World, shot: &Shot, still: &Still, png: &Path, exr: &Path) -> Result<()> {
+    output::write_png(&still.film, &shot.settings().display, png)?;
+    let mut metadata = super::metadata(world, shot);
+    metadata.push(("samples_taken".into(), still.samples.to_string()));
+    output::write_exr(&still.film, &metadata, exr)
+}

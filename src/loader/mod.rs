@@ -1,0 +1,97 @@
+//! The loader: a scene file becomes a [`World`] and a [`Shot`].
+//!
+//! Two phases, as in ripgrep's low/high arguments: [`crate::format`] is the TOML as written
+//! (serde, unknown keys rejected, positions kept); [`validate`] checks it and builds the world
+//! (BVH built, textures decoded) and the first shot (the speed stored as a [`Boost`]).
+//! Command-line [`overrides`] are applied to the file before validation, so every value is
+//! checked once, by the same code. Rendering never sees raw parsed data, and nothing outside
+//! this module builds or changes a [`World`].
+
+pub mod builtin;
+mod gltf;
+pub mod overrides;
+pub mod procedural;
+pub mod tangents;
+mod validate;
+
+use crate::error::{Error, Result};
+use crate::format;
+use crate::journey::Journey;
+use crate::shot::Shot;
+use crate::world::World;
+pub use overrides::{Overrides, Speed};
+use std::path::Path;
+
+/// What a scene file describes: the world, the shot it asks for, and its journey, if any.
+pub struct Loaded {
+    pub world: World,
+    pub shot: Shot,
+    /// The journey `terrell animate` renders: a world line beside the world, giving a shot
+    /// per frame.
+    pub journey: Option<Journey>,
+    /// Things that were accepted but skipped (e.g. non-triangle glTF primitives).
+    pub warnings: Vec<String>,
+}
+
+impl Loaded {
+    /// Loads a scene file; relative paths inside it are relative to its folder.
+    pub fn load(path: &Path) -> Result<Loaded> {
+        Self::load_with(path, &Overrides::default())
+    }
+
+    /// [`Loaded::load`] with `overrides` applied to the file before validation.
+    pub fn load_with(path: &Path, overrides: &Overrides) -> Result<Loaded> {
+        let source = std::fs::read_to_string(path)
+            .map_err(|e| Error::file(path, format!("cannot read the scene file: {e}")))?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("scene");
+        Self::from_toml_with(&source, &path.display().to_string(), stem, dir, overrides)
+    }
+
+    /// Parses and validates scene text. `file` names it in errors, `default_name` names the
+    /// outputs unless the scene sets `name`, and relative paths resolve against `dir`.
+    pub fn from_toml(source: &str, file: &str, default_name: &str, dir: &Path) -> Result<Loaded> {
+        Self::from_toml_with(source, file, default_name, dir, &Overrides::default())
+    }
+
+    /// [`Loaded::from_toml`] with `overrides` applied to the parsed file before validation.
+    pub fn from_toml_with(
+        source: &str,
+        file: &str,
+        default_name: &str,
+        dir: &Path,
+        overrides: &Overrides,
+    ) -> Result<Loaded> {
+        let mut parsed: format::SceneFile = toml::from_str(source).map_err(|e| {
+            let span = e.span().unwrap_or(0..0);
+            Error::at(
+                file,
+                source,
+                span,
+                e.message().trim_end().replace('\n', "; "),
+            )
+        })?;
+        overrides.apply_to(&mut parsed);
+        validate::Validator { file, source, dir }.scene(parsed, default_name)
+    }
+
+    /// Loads `name_or_path`: an embedded scene by name (see [`builtin`]), else a file.
+    pub fn open(name_or_path: &str) -> Result<Loaded> {
+        Self::open_with(name_or_path, &Overrides::default())
+    }
+
+    /// [`Loaded::open`] with `overrides` applied to the file before validation.
+    pub fn open_with(name_or_path: &str, overrides: &Overrides) -> Result<Loaded> {
+        let path = Path::new(name_or_path);
+        match builtin::source(name_or_path) {
+            Some(source) if !path.exists() => Self::from_toml_with(
+                source,
+                &format!("<built-in scene {name_or_path}>"),
+                name_or_path,
+                Path::new("."),
+                overrides,
+            ),
+            _ => Self::load_with(path, overrides),
+        }
+    }
+}
