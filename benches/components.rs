@@ -12,7 +12,7 @@ use divan::{Bencher, black_box, counter::ItemsCount};
 use glam::{DVec3, Vec3, Vec3A};
 use obvhs::ray::Ray;
 use std::sync::LazyLock;
-use terrell::Scene;
+use terrell::Loaded;
 use terrell::relativity::{Boost, ObserverDir};
 use terrell::techniques::{Cubemap, Filter};
 
@@ -78,18 +78,18 @@ fn spectral_reflectance_per_wavelength(bencher: Bencher) {
 
 use scenes::MILLION;
 
-static MILLION_SCENE: LazyLock<Scene> = LazyLock::new(|| {
-    Scene::from_toml(MILLION, "million", "million", std::path::Path::new(".")).unwrap()
+static MILLION_SCENE: LazyLock<Loaded> = LazyLock::new(|| {
+    Loaded::from_toml(MILLION, "million", "million", std::path::Path::new(".")).unwrap()
 });
 
 /// Camera rays (coherent) and rays from random points inside the million-triangle sphere
 /// toward random directions (incoherent; every one hits the sphere).
-fn rays(s: &Scene, coherent: bool) -> Vec<Ray> {
-    let cam = &s.camera;
+fn rays(s: &Loaded, coherent: bool) -> Vec<Ray> {
+    let cam = &s.shot.camera();
     let origin = cam.position.as_vec3a();
     if coherent {
         let (w, h) = (256u32, 256u32);
-        let mut c = cam.clone();
+        let mut c = (*cam).clone();
         c.width = w;
         c.height = h;
         let r = c.rays();
@@ -124,7 +124,7 @@ const RAY_SETS: [&str; 4] = [
 #[divan::bench(args = RAY_SETS)]
 fn closest_hit_million(bencher: Bencher, kind: &str) {
     let s = &*MILLION_SCENE;
-    let accel = &s.world.accel;
+    let accel = &s.world.geometry.accel;
     let rs = rays(s, kind.starts_with("coherent"));
     let obvhs = kind.ends_with("obvhs");
     bencher.counter(ItemsCount::new(rs.len())).bench_local(|| {
@@ -144,7 +144,7 @@ fn closest_hit_million(bencher: Bencher, kind: &str) {
 #[divan::bench(args = RAY_SETS)]
 fn any_hit_million(bencher: Bencher, kind: &str) {
     let s = &*MILLION_SCENE;
-    let accel = &s.world.accel;
+    let accel = &s.world.geometry.accel;
     let rs = rays(s, kind.starts_with("coherent"));
     let obvhs = kind.ends_with("obvhs");
     bencher.counter(ItemsCount::new(rs.len())).bench_local(|| {
@@ -163,7 +163,7 @@ fn any_hit_million(bencher: Bencher, kind: &str) {
 #[divan::bench(sample_count = 5, sample_size = 1)]
 fn bvh_build_per_million_triangles(bencher: Bencher) {
     let s = &*MILLION_SCENE;
-    let input = s.world.accel.triangles();
+    let input = s.world.geometry.accel.triangles();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
@@ -175,11 +175,9 @@ fn bvh_build_per_million_triangles(bencher: Bencher) {
 
 #[divan::bench(args = ["nearest", "bilinear"], sample_count = 10, sample_size = 1)]
 fn cubemap_lookup_per_pixel(bencher: Bencher, filter: &str) {
-    let mut s = Scene::open("default").unwrap();
-    s.camera.width = 512;
-    s.camera.height = 288;
-    s.settings.spp = 1;
-    let cube = Cubemap::render(&mut s, 256, 1, false);
+    let mut s = Loaded::open("default").unwrap();
+    s.shot.set_size(512, 288).unwrap().set_spp(1).unwrap();
+    let cube = Cubemap::render(&s.world, &s.shot, 256, 1, false).unwrap();
     let f = if filter == "nearest" {
         Filter::Nearest
     } else {
@@ -191,5 +189,7 @@ fn cubemap_lookup_per_pixel(bencher: Bencher, filter: &str) {
         .unwrap();
     bencher
         .counter(ItemsCount::new(512usize * 288))
-        .bench_local(|| pool.install(|| black_box(cube.image(&s, f, None).color.len())));
+        .bench_local(|| {
+            pool.install(|| black_box(cube.image(&s.world, &s.shot, f, None).color.len()))
+        });
 }

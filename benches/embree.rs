@@ -16,7 +16,7 @@ use glam::{DVec3, Vec3A};
 use obvhs::ray::Ray;
 use std::ffi::c_void;
 use std::sync::LazyLock;
-use terrell::Scene;
+use terrell::Loaded;
 
 fn main() {
     divan::main();
@@ -114,8 +114,8 @@ unsafe impl Send for Embree {}
 unsafe impl Sync for Embree {}
 
 impl Embree {
-    fn new(s: &Scene) -> Self {
-        let tris = s.world.accel.triangles();
+    fn new(s: &Loaded) -> Self {
+        let tris = s.world.geometry.accel.triangles();
         unsafe {
             let device = rtcNewDevice(c"threads=1".as_ptr());
             let scene = rtcNewScene(device);
@@ -165,8 +165,8 @@ impl Embree {
 
 use scenes::MILLION;
 
-static SCENE: LazyLock<(Scene, Embree)> = LazyLock::new(|| {
-    let s = Scene::from_toml(MILLION, "million", "million", std::path::Path::new(".")).unwrap();
+static SCENE: LazyLock<(Loaded, Embree)> = LazyLock::new(|| {
+    let s = Loaded::from_toml(MILLION, "million", "million", std::path::Path::new(".")).unwrap();
     let e = Embree::new(&s);
     (s, e)
 });
@@ -174,7 +174,7 @@ static SCENE: LazyLock<(Scene, Embree)> = LazyLock::new(|| {
 /// Camera rays (primary) and, from each camera-ray hit, a ray toward the sun (shadow).
 fn rays(kind: &str) -> Vec<Ray> {
     let (s, _) = &*SCENE;
-    let mut c = s.camera.clone();
+    let mut c = s.shot.camera().clone();
     c.width = 256;
     c.height = 256;
     let r = c.rays();
@@ -194,7 +194,7 @@ fn rays(kind: &str) -> Vec<Ray> {
     primary
         .iter()
         .filter_map(|ray| {
-            s.world.accel.closest_hit(*ray).map(|h| {
+            s.world.geometry.accel.closest_hit(*ray).map(|h| {
                 let p = ray.origin + ray.direction * h.t;
                 Ray::new(p + Vec3A::splat(1e-3) * sun, sun, 0.0, f32::INFINITY)
             })
@@ -211,12 +211,12 @@ fn embree(bencher: Bencher, kind: &str) {
         if kind == "primary" {
             (
                 a + e.closest(r).is_finite() as i64,
-                b + s.world.accel.closest_hit(*r).is_some() as i64,
+                b + s.world.geometry.accel.closest_hit(*r).is_some() as i64,
             )
         } else {
             (
                 a + e.occluded(r) as i64,
-                b + s.world.accel.occluded(*r) as i64,
+                b + s.world.geometry.accel.occluded(*r) as i64,
             )
         }
     });
@@ -244,7 +244,7 @@ fn count_hits(bencher: Bencher, rs: &[Ray], hit: impl Fn(&Ray) -> bool) {
 #[divan::bench(args = ["primary", "shadow"])]
 fn terrell_obvhs(bencher: Bencher, kind: &str) {
     let (s, _) = &*SCENE;
-    let accel = &s.world.accel;
+    let accel = &s.world.geometry.accel;
     count_hits(bencher, &rays(kind), |r| {
         if kind == "primary" {
             accel.closest_hit(*r).is_some()
@@ -258,7 +258,7 @@ fn terrell_obvhs(bencher: Bencher, kind: &str) {
 #[divan::bench(args = ["primary", "shadow"])]
 fn obvhs_portable(bencher: Bencher, kind: &str) {
     let (s, _) = &*SCENE;
-    let accel = &s.world.accel;
+    let accel = &s.world.geometry.accel;
     count_hits(bencher, &rays(kind), |r| {
         if kind == "primary" {
             accel.closest_hit_portable(*r).is_some()

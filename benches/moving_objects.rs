@@ -11,7 +11,7 @@
 mod scenes;
 
 use divan::Bencher;
-use terrell::Scene;
+use terrell::Loaded;
 
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 180;
@@ -22,7 +22,7 @@ fn main() {
 
 /// N spheres on a grid in front of the camera, each moving (if `moving`) in its own direction
 /// at its own speed, timed to be seen near their grid positions.
-fn field(n: usize, moving: bool, shading: &str) -> Scene {
+fn field(n: usize, moving: bool, shading: &str) -> Loaded {
     let mut toml = format!(
         "speed_of_light = 1.0\n[camera]\nposition = [0, 5, 30]\nlook_at = [0, 5, 0]\n\
          width = {WIDTH}\nheight = {HEIGHT}\nfov_deg = 70\n\
@@ -51,10 +51,10 @@ fn field(n: usize, moving: bool, shading: &str) -> Scene {
             );
         }
     }
-    Scene::from_toml(&toml, "bench.toml", "field", std::path::Path::new(".")).unwrap()
+    Loaded::from_toml(&toml, "bench.toml", "field", std::path::Path::new(".")).unwrap()
 }
 
-fn bench(bencher: Bencher, scene: &Scene) {
+fn bench(bencher: Bencher, scene: &Loaded) {
     scenes::bench_render(bencher, scene);
 }
 

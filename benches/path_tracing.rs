@@ -10,7 +10,7 @@
 mod scenes;
 
 use divan::Bencher;
-use terrell::{Overrides, Scene, Speed};
+use terrell::{Loaded, Overrides, Speed};
 
 const WIDTH: u32 = 240;
 const HEIGHT: u32 = 135;
@@ -20,15 +20,14 @@ fn main() {
 }
 
 /// `name` (built in, or a file under `scenes/`) at the benchmark's size, 1 sample per pixel.
-fn scene(name: &str, shading: terrell::scene::Shading, beta: Option<f64>) -> Option<Scene> {
+fn scene(name: &str, shading: terrell::format::Shading, beta: Option<f64>) -> Option<Loaded> {
     let path = if name == "default" {
         name.to_owned()
     } else {
         std::env::var_os("TERRELL_SHARED")?;
         format!("{}/scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"))
     };
-    let mut s = Scene::open(&path).unwrap();
-    Overrides {
+    let overrides = Overrides {
         width: Some(WIDTH),
         height: Some(HEIGHT),
         spp: Some(1),
@@ -37,20 +36,18 @@ fn scene(name: &str, shading: terrell::scene::Shading, beta: Option<f64>) -> Opt
         headlight: beta.map(|_| true),
         doppler: beta.map(|_| true),
         ..Overrides::default()
-    }
-    .apply(&mut s)
-    .unwrap();
-    Some(s)
+    };
+    Some(Loaded::open_with(&path, &overrides).unwrap())
 }
 
-fn bench(bencher: Bencher, scene: Option<Scene>) {
+fn bench(bencher: Bencher, scene: Option<Loaded>) {
     match scene {
         Some(scene) => scenes::bench_render(bencher, &scene),
         None => eprintln!("skipped: set TERRELL_SHARED for the asset scene"),
     }
 }
 
-use terrell::scene::Shading::{Direct, Path};
+use terrell::format::Shading::{Direct, Path};
 
 const SCENES: [&str; 2] = ["default", "helmet"];
 

@@ -18,10 +18,10 @@ use obvhs::ray::{Ray, RayHit};
 use rayon::prelude::*;
 use std::path::Path;
 use std::sync::LazyLock;
-use terrell::Scene;
+use terrell::Loaded;
 use terrell::relativity::Boost;
 use terrell::render::sampler::PixelSampler;
-use terrell::scene::Shading;
+use terrell::shot::Shading;
 
 const WIDTH: u32 = 512;
 const HEIGHT: u32 = 288;
@@ -57,22 +57,28 @@ const BUNNY: &str = r#"
 
 /// The scene at rest and at β = 0.9 along the view, shading off, one sample per pixel.
 struct Pair {
-    rest: Scene,
-    moving: Scene,
+    rest: Loaded,
+    moving: Loaded,
 }
 
 fn prepare(toml: &str) -> Option<Pair> {
-    let load = |beta: Option<f64>| -> Option<Scene> {
-        let mut s = Scene::from_toml(toml, "bench", "bench", Path::new("."))
+    let load = |beta: Option<f64>| -> Option<Loaded> {
+        let mut s = Loaded::from_toml(toml, "bench", "bench", Path::new("."))
             .map_err(|e| eprintln!("skipping a benchmark scene: {e}"))
             .ok()?;
-        s.camera.width = WIDTH;
-        s.camera.height = HEIGHT;
-        s.settings.spp = 1;
-        s.settings.shading = Shading::None;
+        let settings = terrell::shot::RenderSettings {
+            spp: 1,
+            shading: Shading::None,
+            ..*s.shot.settings()
+        };
+        s.shot
+            .set_size(WIDTH, HEIGHT)
+            .ok()?
+            .set_settings(settings)
+            .ok()?;
         if let Some(beta) = beta {
-            let forward = -s.camera.observer_from_camera.z_axis;
-            s.observer = Boost::from_beta(forward, beta).ok()?;
+            let forward = -s.shot.camera().observer_from_camera.z_axis;
+            s.shot.set_observer(Boost::from_beta(forward, beta).ok()?);
         }
         Some(s)
     };
@@ -82,8 +88,8 @@ fn prepare(toml: &str) -> Option<Pair> {
     };
     eprintln!(
         "{}: {} triangles",
-        pair.rest.name,
-        pair.rest.world.accel.len()
+        pair.rest.world.name,
+        pair.rest.world.geometry.accel.len()
     );
     Some(pair)
 }
@@ -109,15 +115,15 @@ fn pool(threads: usize) -> rayon::ThreadPool {
 
 /// The classical camera's rays of the first sample of each pixel (the renderer's own rays),
 /// precomputed in the renderer's order: bands of 4 rows, blocks of 16 columns.
-fn camera_rays(s: &Scene) -> Vec<Ray> {
-    let cam = &s.camera;
+fn camera_rays(s: &Loaded) -> Vec<Ray> {
+    let cam = &s.shot.camera();
     let origin = cam.position.as_vec3a();
     let mut rays = Vec::with_capacity(RAYS);
     for y0 in (0..HEIGHT).step_by(4) {
         for x0 in (0..WIDTH).step_by(16) {
             for y in y0..(y0 + 4).min(HEIGHT) {
                 for x in x0..(x0 + 16).min(WIDTH) {
-                    let sampler = PixelSampler::new(s.settings.seed, (y * WIDTH + x) as u64);
+                    let sampler = PixelSampler::new(s.shot.settings().seed, (y * WIDTH + x) as u64);
                     let (jx, jy) = sampler.pixel(0);
                     let d = cam.direction(x as f64 + jx, y as f64 + jy).get().as_vec3a();
                     rays.push(Ray::new(origin, d, 0.0, f32::INFINITY));
@@ -136,7 +142,7 @@ const SCENE_NAMES: [&str; 3] = ["bunny", "million", "enclosed"];
 fn obvhs_raw<const THREADS: usize>(bencher: Bencher, name: &str) {
     let Some(pair) = scene(name) else { return };
     let rays_in = camera_rays(&pair.rest);
-    let (bvh, tris) = pair.rest.world.accel.raw_parts();
+    let (bvh, tris) = pair.rest.world.geometry.accel.raw_parts();
     let mut t = vec![0f32; RAYS];
     let pool = pool(THREADS);
     bencher.counter(ItemsCount::new(RAYS)).bench_local(|| {
@@ -155,12 +161,12 @@ fn obvhs_raw<const THREADS: usize>(bencher: Bencher, name: &str) {
 }
 
 /// Renders `scene` repeatedly into one reused film, as an animation would.
-fn bench_render(bencher: Bencher, threads: usize, scene: &Scene) {
+fn bench_render(bencher: Bencher, threads: usize, scene: &Loaded) {
     let pool = pool(threads);
     let mut film = terrell::Film::new(WIDTH, HEIGHT);
-    bencher
-        .counter(ItemsCount::new(RAYS))
-        .bench_local(|| pool.install(|| terrell::render_into(scene, &mut film, &|_, _| {})));
+    bencher.counter(ItemsCount::new(RAYS)).bench_local(|| {
+        pool.install(|| terrell::render_into(&scene.world, &scene.shot, &mut film, &|_, _| {}))
+    });
 }
 
 /// The renderer, observer at rest: ray generation, trace, film write (no shading).
@@ -191,14 +197,14 @@ fn camera_only(bencher: Bencher, which: &str) {
     } else {
         &pair.moving
     };
-    let integrator_boost = (!s.observer.is_identity()).then_some(s.observer);
+    let integrator_boost = (!s.shot.observer().is_identity()).then_some(s.shot.observer());
     bencher.counter(ItemsCount::new(RAYS)).bench_local(|| {
         let mut acc = 0.0f64;
         for y in 0..HEIGHT {
             for x in 0..WIDTH {
                 let sampler = PixelSampler::new(0, (y * WIDTH + x) as u64);
                 let (jx, jy) = sampler.pixel(0);
-                let d = s.camera.direction(x as f64 + jx, y as f64 + jy);
+                let d = s.shot.camera().direction(x as f64 + jx, y as f64 + jy);
                 acc += match integrator_boost {
                     None => d.get().x,
                     Some(b) => {
@@ -217,15 +223,24 @@ fn camera_only(bencher: Bencher, which: &str) {
 /// spectral Doppler path with 32 wavelengths (D⁵ and the shift).
 #[divan::bench(args = ["rgb", "headlight", "doppler-32"], sample_count = 25, sample_size = 1)]
 fn colour_paths(bencher: Bencher, which: &str) {
-    let mut s = Scene::open("default").unwrap();
-    s.camera.width = 256;
-    s.camera.height = 144;
-    s.settings.spp = 1;
-    s.effects.headlight = which != "rgb";
-    s.effects.doppler = which == "doppler-32";
+    let mut s = Loaded::open("default").unwrap();
+    let effects = terrell::shot::Effects {
+        headlight: which != "rgb",
+        doppler: which == "doppler-32",
+        ..s.shot.effects()
+    };
+    s.shot
+        .set_size(256, 144)
+        .unwrap()
+        .set_spp(1)
+        .unwrap()
+        .set_effects(effects)
+        .unwrap();
     let pool = pool(1);
     let mut film = terrell::Film::new(256, 144);
     bencher
         .counter(ItemsCount::new(256usize * 144))
-        .bench_local(|| pool.install(|| terrell::render_into(&s, &mut film, &|_, _| {})));
+        .bench_local(|| {
+            pool.install(|| terrell::render_into(&s.world, &s.shot, &mut film, &|_, _| {}))
+        });
 }

@@ -4,8 +4,8 @@
 /// Times whole renders of `scene` into a reused `width × height` film on one thread, counting
 /// camera samples (one per pixel).
 #[allow(dead_code)] // not every benchmark renders whole images
-pub fn bench_render(bencher: divan::Bencher, scene: &terrell::Scene) {
-    let (width, height) = (scene.camera.width, scene.camera.height);
+pub fn bench_render(bencher: divan::Bencher, scene: &terrell::Loaded) {
+    let (width, height) = (scene.shot.camera().width, scene.shot.camera().height);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
@@ -13,7 +13,9 @@ pub fn bench_render(bencher: divan::Bencher, scene: &terrell::Scene) {
     let mut film = terrell::Film::new(width, height);
     bencher
         .counter(divan::counter::ItemsCount::new((width * height) as usize))
-        .bench_local(|| pool.install(|| terrell::render_into(scene, &mut film, &|_, _| {})));
+        .bench_local(|| {
+            pool.install(|| terrell::render_into(&scene.world, &scene.shot, &mut film, &|_, _| {}))
+        });
 }
 
 /// 1,051,330 triangles: a 512-band sphere, the towers and the ground.

@@ -4,7 +4,7 @@
 //! rotate the spatial axes, so "look at the tower" means "point the camera, in its own frame,
 //! along the direction in which the tower lies in the *world* frame". At speed the tower then
 //! appears displaced toward the direction of motion (aberration), as it should. Rays are built
-//! in f64 (physics.md §4.3).
+//! in f64 (docs/physics.md §4.3).
 
 use crate::relativity::ObserverDir;
 use glam::{DMat3, DVec3};

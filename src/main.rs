@@ -183,9 +183,11 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
         &shot,
         path.as_ref(),
         range,
-        &dir,
-        args.exr,
-        args.force,
+        &journey::FrameFiles {
+            dir: &dir,
+            exr: args.exr,
+            force: args.force,
+        },
         &|_, _| bar.inc(1),
     )?;
     bar.finish_and_clear();

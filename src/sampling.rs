@@ -216,7 +216,7 @@ pub enum PixelFilter {
 /// Cells of the tabulated inverse CDF of the filters.
 const FILTER_CELLS: usize = 512;
 /// Half-width of the non-box filters, in pixels.
-const FILTER_RADIUS: f64 = 1.5;
+pub(crate) const FILTER_RADIUS: f64 = 1.5;
 
 impl PixelFilter {
     /// The filter's (unnormalised) weight at offset `x` pixels from the centre.

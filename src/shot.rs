@@ -21,7 +21,7 @@ pub mod limits {
     /// Image width or height (the film's memory is also checked against the machine's).
     pub const IMAGE_SIDE: RangeInclusive<u64> = 1..=32_768;
     /// Samples per pixel cost time, not memory; the sampler's sequences hold 2^16.
-    pub const SPP: RangeInclusive<u64> = 1..=crate::render::sampler::MAX_SAMPLES as u64;
+    pub const SPP: RangeInclusive<u64> = 1..=1 << 16;
     /// Sky-light directions per camera sample (each uses one 2-D sampler dimension).
     pub const SKY_SAMPLES: RangeInclusive<u64> = 0..=63;
     /// Path length with path tracing.

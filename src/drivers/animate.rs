@@ -11,6 +11,16 @@ use crate::world::World;
 use std::ops::Range;
 use std::path::PathBuf;
 
+/// Where and how [`animate`] writes its frames.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameFiles<'a> {
+    pub dir: &'a std::path::Path,
+    /// An EXR beside each PNG.
+    pub exr: bool,
+    /// Render frames whose files exist too (otherwise they are skipped).
+    pub force: bool,
+}
+
 /// What one call of [`animate`] did with a frame.
 #[derive(Clone, Debug, PartialEq)]
 pub enum FrameOutcome {
@@ -27,11 +37,10 @@ pub fn animate(
     base: &Shot,
     journey: Option<&Journey>,
     range: Range<u32>,
-    dir: &std::path::Path,
-    exr: bool,
-    force: bool,
+    files: &FrameFiles,
     done: &dyn Fn(u32, &FrameOutcome),
 ) -> Result<Vec<FrameOutcome>> {
+    let &FrameFiles { dir, exr, force } = files;
     let journey = journey.ok_or_else(|| Error::Option {
         option: "animate",
         message: format!("the scene {:?} has no [journey] to animate", world.name),

@@ -2,7 +2,7 @@
 //! of evenly spaced instants of world time or of the traveller's proper time.
 //!
 //! Each frame uses the observer's instantaneous comoving frame — position and 4-velocity at
-//! that event — which is exact for an accelerating observer (physics.md §5.5): the image at an
+//! that event — which is exact for an accelerating observer (docs/physics.md §5.5): the image at an
 //! event depends only on the light arriving there and on the camera's velocity there. The
 //! camera looks along the velocity (or at a fixed target) and moves along it.
 

@@ -6,8 +6,8 @@
 
 use super::write_atomically;
 use crate::error::{Error, Result};
+use crate::film::Accumulation;
 use crate::film::PixelSum;
-use crate::render::progressive::Accumulation;
 use exr::prelude::*;
 use glam::Vec3;
 use std::path::Path;

@@ -13,8 +13,8 @@
 
 use super::write_atomically;
 use crate::error::{Error, Result};
+use crate::film::Film;
 use crate::film::NO_OBJECT;
-use crate::render::Film;
 use exr::prelude::*;
 use std::path::Path;
 

@@ -5,7 +5,7 @@ use super::tonemap::{Display, display};
 use super::write_atomically;
 use crate::color::linear_to_srgb;
 use crate::error::Result;
-use crate::render::Film;
+use crate::film::Film;
 use std::path::Path;
 
 /// The film as 8-bit sRGB bytes (RGB, row-major), displayed as `d` says.

@@ -105,7 +105,7 @@ fn log_average(colors: &[Vec3]) -> f32 {
     ((sum / n).exp() as f32).max(1e-30)
 }
 
-/// Out-of-gamut colours (Doppler-shifted spectra leave sRGB quickly, physics.md §3.5) are
+/// Out-of-gamut colours (Doppler-shifted spectra leave sRGB quickly, docs/physics.md §3.5) are
 /// desaturated toward the grey of equal luminance until no channel is negative, then clipped
 /// to [0, 1].
 fn gamut_map(c: Vec3) -> Vec3 {

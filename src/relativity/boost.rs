@@ -1,8 +1,8 @@
-//! A pure Lorentz boost, stored as unit axis + rapidity η (physics.md §0, §4.3).
+//! A pure Lorentz boost, stored as unit axis + rapidity η (docs/physics.md §0, §4.3).
 //!
 //! β, γ and 1−β are derived from η on demand and never stored: in f64, β = 1−1e-12 already
-//! costs 1e-5 relative error in γ and D if β is the source of truth (physics.md §4.1). Every
-//! formula here is the half-angle ("stable") form of physics.md §1.3–§1.4, which stays within a
+//! costs 1e-5 relative error in γ and D if β is the source of truth (docs/physics.md §4.1). Every
+//! formula here is the half-angle ("stable") form of docs/physics.md §1.3–§1.4, which stays within a
 //! few ulps for every angle, including rays exactly along ±axis, and for every η up to
 //! [`MAX_RAPIDITY`].
 
@@ -92,7 +92,7 @@ impl Boost {
     }
 
     /// From δ = 1−β given exactly, so that speeds within 1e-15 of c are represented without loss:
-    /// η = ½ ln((2−δ)/δ) (physics.md §4.3).
+    /// η = ½ ln((2−δ)/δ) (docs/physics.md §4.3).
     pub fn from_one_minus_beta(axis: DVec3, one_minus_beta: f64) -> Result<Self, SpeedError> {
         let delta = one_minus_beta;
         if !delta.is_finite() {
@@ -176,7 +176,7 @@ impl Boost {
     }
 
     /// Observer → world aberration of a viewing direction, and the Doppler factor
-    /// D = ν_obs/ν_world of the light arriving from it (physics.md §1.3, "observer → world";
+    /// D = ν_obs/ν_world of the light arriving from it (docs/physics.md §1.3, "observer → world";
     /// thesis eq. 2.4 in its stable vector form): with c'², s'² the half-angle terms of d',
     /// Q = e^{−η}c'² + e^{η}s'² = 1/D and d = [d'⊥ + (e^{−η}c'² − e^{η}s'²) n] / Q.
     #[inline]
@@ -207,7 +207,7 @@ impl Boost {
 
     /// [`Boost::observer_to_world`] computed entirely in f32, as a GPU shader or an f32 ray
     /// generator would: the same stable formula, only the precision differs. Kept to measure
-    /// what f64 buys at extreme speeds (physics.md §4.1); the renderer uses the f64 form.
+    /// what f64 buys at extreme speeds (docs/physics.md §4.1); the renderer uses the f64 form.
     pub fn observer_to_world_f32(&self, dir: glam::Vec3) -> (glam::Vec3, f32) {
         let axis = self.axis.as_vec3();
         let (en, ep) = (self.exp_neg as f32, self.exp_pos as f32);
@@ -228,7 +228,7 @@ impl Boost {
         (world.normalize_or(axis), doppler)
     }
 
-    /// World → observer aberration (physics.md §1.3, stable form; thesis eq. 2.3):
+    /// World → observer aberration (docs/physics.md §1.3, stable form; thesis eq. 2.3):
     /// D = e^{η}c² + e^{−η}s², d' = [d⊥ + (e^{η}c² − e^{−η}s²) n] / D.
     #[inline]
     pub fn world_to_observer(&self, dir: WorldDir) -> (ObserverDir, f64) {
@@ -243,7 +243,7 @@ impl Boost {
     }
 
     /// D for light seen along a world-frame viewing direction: e^{η}cos²(θ/2) + e^{−η}sin²(θ/2),
-    /// a sum of positive terms (physics.md §1.4).
+    /// a sum of positive terms (docs/physics.md §1.4).
     #[inline]
     pub fn doppler_world(&self, dir: WorldDir) -> f64 {
         let h = HalfAngles::of(self.axis, dir.get());
@@ -251,7 +251,7 @@ impl Boost {
     }
 
     /// D for light seen along an observer-frame viewing direction:
-    /// 1 / (e^{−η}cos²(θ'/2) + e^{η}sin²(θ'/2)) (physics.md §1.4).
+    /// 1 / (e^{−η}cos²(θ'/2) + e^{η}sin²(θ'/2)) (docs/physics.md §1.4).
     #[inline]
     pub fn doppler_observer(&self, dir: ObserverDir) -> f64 {
         let h = HalfAngles::of(self.axis, dir.get());
@@ -273,7 +273,7 @@ impl Boost {
 }
 
 /// cos²(θ/2), sin²(θ/2) and the transverse part of a unit vector about `axis`, computed from
-/// the transverse components so that both stay accurate near θ = 0 and θ = π (physics.md §1.3;
+/// the transverse components so that both stay accurate near θ = 0 and θ = π (docs/physics.md §1.3;
 /// `|d ∓ n|²/4` would lose everything to one ulp of error in the axial component).
 struct HalfAngles {
     cos2: f64,

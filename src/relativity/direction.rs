@@ -1,8 +1,8 @@
 //! Unit viewing directions tagged with the frame they are expressed in.
 //!
-//! A *viewing direction* points from the camera toward what is seen (physics.md §1.1, **d**);
+//! A *viewing direction* points from the camera toward what is seen (docs/physics.md §1.1, **d**);
 //! the photon travels along −**d**. Both types hold f64 unit vectors: ray generation and frame
-//! changes are done in double precision (physics.md §4.3) and narrowed to f32 only for the BVH.
+//! changes are done in double precision (docs/physics.md §4.3) and narrowed to f32 only for the BVH.
 
 use glam::DVec3;
 

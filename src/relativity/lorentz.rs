@@ -1,4 +1,4 @@
-//! Events and full Lorentz transformations (physics.md §5.1–§5.2).
+//! Events and full Lorentz transformations (docs/physics.md §5.1–§5.2).
 //!
 //! Time is measured in length units (c = 1): an event is (t, x) with t in scene units of
 //! light-travel distance. A [`Lorentz`] is a 4×4 matrix acting on `DVec4(x, y, z, t)` (glam's
@@ -31,7 +31,7 @@ impl Event {
     }
 
     /// The event `mu` back along the past light cone in viewing direction `dir` (unit): light
-    /// that reaches this event from direction `dir` left (t − μ, x + μ·dir) (physics.md §5.1).
+    /// that reaches this event from direction `dir` left (t − μ, x + μ·dir) (docs/physics.md §5.1).
     #[inline]
     pub fn back_along(self, dir: DVec3, mu: f64) -> Event {
         Event {
@@ -120,7 +120,7 @@ impl Lorentz {
 
     /// Transforms the past-directed null vector ℓ = (−1, d) of viewing direction `dir` and
     /// returns the viewing direction in the new frame with the frequency ratio ν_new/ν_old =
-    /// −ℓ′⁰ (physics.md §5.1 steps 3–4).
+    /// −ℓ′⁰ (docs/physics.md §5.1 steps 3–4).
     pub fn view(&self, dir: DVec3) -> (DVec3, f64) {
         let l = self.apply(Event { t: -1.0, x: dir });
         (l.x / -l.t, -l.t)
@@ -128,7 +128,7 @@ impl Lorentz {
 
     /// Splits Λ = R · B into a pure boost B (the velocity of the new frame relative to the old,
     /// in old coordinates) followed by a spatial rotation R. For a composite of two boosts in
-    /// different directions, R is their Thomas–Wigner rotation (physics.md §5.2).
+    /// different directions, R is their Thomas–Wigner rotation (docs/physics.md §5.2).
     pub fn decompose(&self) -> (DVec3, DMat3) {
         // The new frame's origin moves with 4-velocity u = Λ⁻¹ (0, 1) in the old frame.
         let u = self.inverse().0.w_axis;

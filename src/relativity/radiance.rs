@@ -1,4 +1,4 @@
-//! How radiance changes between frames (physics.md §2).
+//! How radiance changes between frames (docs/physics.md §2).
 //!
 //! The invariant is I_ν/ν³ (photon phase-space density). With D = ν_obs/ν_src:
 //! - spectral radiance per wavelength: L'_λ(λ') = D⁵ L_λ(D λ') — the exact law, used once the
@@ -6,10 +6,10 @@
 //! - bolometric radiance: L' = D⁴ L — the "headlight" (searchlight) factor on an *unshifted*
 //!   spectrum, i.e. the brightness integrated over all wavelengths.
 //!
-//! The thesis's eq. 2.6 is identically D²/γ and is wrong for radiance (physics.md §1.5); it is
+//! The thesis's eq. 2.6 is identically D²/γ and is wrong for radiance (docs/physics.md §1.5); it is
 //! not used by the ground truth.
 
-/// Bolometric radiance factor L'/L = D⁴ (physics.md §2, "bolometric radiance").
+/// Bolometric radiance factor L'/L = D⁴ (docs/physics.md §2, "bolometric radiance").
 #[inline]
 pub fn bolometric_factor(doppler: f64) -> f64 {
     let d2 = doppler * doppler;
@@ -17,7 +17,7 @@ pub fn bolometric_factor(doppler: f64) -> f64 {
 }
 
 /// Spectral radiance factor per unit wavelength, D⁵, to be applied to L_λ evaluated at the
-/// source wavelength λ = D λ' (physics.md §2, §3.1).
+/// source wavelength λ = D λ' (docs/physics.md §2, §3.1).
 #[inline]
 pub fn spectral_factor(doppler: f64) -> f64 {
     bolometric_factor(doppler) * doppler
@@ -27,7 +27,7 @@ pub fn spectral_factor(doppler: f64) -> f64 {
 mod tests {
     use super::*;
 
-    /// T4 (physics.md §6): for isotropic radiation the observer-sky average of D⁴ is
+    /// T4 (docs/physics.md §6): for isotropic radiation the observer-sky average of D⁴ is
     /// γ²(1 + β²/3). Quadrature over the observer sphere with the exact D(θ').
     #[test]
     fn isotropic_energy_density_moment() {

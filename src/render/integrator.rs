@@ -2,7 +2,7 @@
 //! the transform of radiance to the camera.
 //!
 //! For a static scene the world-frame light field is static, so tracing the aberrated world
-//! direction from the observer's position is exact (physics.md §5.4): light-travel time is
+//! direction from the observer's position is exact (docs/physics.md §5.4): light-travel time is
 //! already built into "what the ray hits first". Shading computes world-frame radiance, in RGB
 //! or, when the scene asks for the Doppler shift, as a spectrum at the source wavelengths
 //! λ = D·λ′ ([`Radiometry`]); the frame change of radiance is applied once, at the camera.
@@ -29,7 +29,7 @@ use obvhs::ray::Ray;
 pub enum CameraMap {
     /// d_world = d_obs: the classical camera (observer at rest, or aberration switched off).
     Classical,
-    /// d_world from the exact inverse aberration (physics.md §1.3, observer → world).
+    /// d_world from the exact inverse aberration (docs/physics.md §1.3, observer → world).
     Aberrated(Boost),
     /// The same formula in f32 (an emulation, for measuring what f64 buys: `terrell study`).
     AberratedF32(Boost),
@@ -40,12 +40,12 @@ pub enum CameraMap {
 pub enum Transfer {
     /// World-frame RGB radiance as it is (no headlight, no Doppler, or observer at rest).
     Unchanged,
-    /// RGB × D⁴: the bolometric searchlight on an unshifted spectrum (physics.md §2).
+    /// RGB × D⁴: the bolometric searchlight on an unshifted spectrum (docs/physics.md §2).
     Bolometric,
-    /// RGB × D²/γ: the thesis's eq. 2.6, kept only to emulate it (physics.md §1.5: wrong).
+    /// RGB × D²/γ: the thesis's eq. 2.6, kept only to emulate it (docs/physics.md §1.5: wrong).
     ThesisEq26,
     /// The spectral path with `wavelengths` per sample: L′(λ′) = D⁵ L(Dλ′) with the headlight,
-    /// or L(Dλ′) — the colour shift alone — without it (physics.md §2, §3.1).
+    /// or L(Dλ′) — the colour shift alone — without it (docs/physics.md §2, §3.1).
     Spectral { wavelengths: u32, headlight: bool },
     /// The three-line RGB shortcut (emulation): RGB × the matrix of [`three_line_rgb`], × D⁴
     /// with the headlight.
@@ -285,7 +285,7 @@ impl<'a> Integrator<'a> {
         s: u32,
         sum: &mut PixelSum,
     ) {
-        // ν_camera/ν_emitter: the camera's factor over the moving emitter's (physics.md §5.1).
+        // ν_camera/ν_emitter: the camera's factor over the moving emitter's (docs/physics.md §5.1).
         let doppler = match hit {
             Some(h) if h.frame != Frame::Static => doppler_camera / h.doppler,
             _ => doppler_camera,
@@ -356,13 +356,13 @@ impl<'a> Integrator<'a> {
     }
 
     /// The camera-frame spectrum of one sample, integrated to linear sRGB: a packet of
-    /// camera-frame wavelengths λ′, source radiance at λ = D·λ′, times D⁵ (physics.md §3.1).
+    /// camera-frame wavelengths λ′, source radiance at λ = D·λ′, times D⁵ (docs/physics.md §3.1).
     fn spectral(&self, n: u32, headlight: bool, doppler: f64, seen: &Seen) -> Vec3 {
         let (u, _) = seen.sampler.get_2d(seen.s, Dimension::Wavelengths as u32);
         let camera = Wavelengths::uniform(n as usize, u);
         // Source wavelengths far beyond any spectrum's support are clamped to stay finite.
         let source = camera.scaled(doppler.clamp(1e-30, 1e30) as f32);
-        // D⁵ in f64 through ln D, so that it stays finite for every speed (physics.md §3.5);
+        // D⁵ in f64 through ln D, so that it stays finite for every speed (docs/physics.md §3.5);
         // applied to the emitters before their spectra are narrowed to f32 (see `Spectral`).
         let d5 = if headlight {
             (5.0 * doppler.ln()).min(700.0).exp()
@@ -390,7 +390,7 @@ impl<'a> Integrator<'a> {
     /// emission, sun and point lights with shadow rays, and sky light (BSDF-sampled, and with
     /// an environment map also light-sampled, combined by multiple importance sampling) with
     /// occlusion. On a moving surface every world-frame light is seen with its direction
-    /// aberrated, its flux scaled and its spectrum shifted (physics.md §5.3), and shadow rays
+    /// aberrated, its flux scaled and its spectrum shifted (docs/physics.md §5.3), and shadow rays
     /// are null rays through the moving occluders too.
     fn shade<R: Radiometry>(&self, r: &R, seen: &Seen, h: &SpacetimeHit) -> R::C {
         let v = self.vertex(h, self.event, seen.dir_world, seen.spread * h.mu as f32);
@@ -502,7 +502,7 @@ impl<'a> Integrator<'a> {
 
     /// Light reflected toward `v.wo` from the sun and point lights, with shadow rays; on a
     /// moving surface each light's direction is aberrated, its flux scaled and its spectrum
-    /// shifted (physics.md §5.3).
+    /// shifted (docs/physics.md §5.3).
     fn lights<R: Radiometry>(&self, r: &R, v: &Vertex, refl: &Reflectances<R::C>) -> R::C {
         let mut radiance = R::C::ZERO;
         for light in &self.world.lights {
@@ -633,7 +633,7 @@ pub(super) struct Vertex<'a> {
 
 impl Vertex<'_> {
     /// A world-frame direction in this point's frame, with the frequency ratio ν_surface/
-    /// ν_world of light arriving from it (physics.md §5.3).
+    /// ν_world of light arriving from it (docs/physics.md §5.3).
     #[inline]
     fn to_local(&self, wi_world: Vec3A) -> (Vec3A, f64) {
         match self.moving {
@@ -735,7 +735,7 @@ fn normal_mapped(n: Vec3A, tangent: glam::Vec4, ts: Vec3, n_geo: Vec3A) -> Vec3A
 struct Seen<'s> {
     dir_world: DVec3,
     /// The world-frame angle the pixel spans along the ray: D × its angle in the observer's
-    /// frame (the aberration's local scale is 1/D, physics.md §1.2), for texture filtering.
+    /// frame (the aberration's local scale is 1/D, docs/physics.md §1.2), for texture filtering.
     spread: f32,
     hit: Option<SpacetimeHit>,
     sampler: &'s PixelSampler,

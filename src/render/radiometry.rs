@@ -1,6 +1,6 @@
 //! How colour is carried through shading: as linear RGB triples (the classical path, and
 //! headlight-only renders), or as spectra sampled at a packet's *source-frame* wavelengths
-//! λ = D·λ′ (the Doppler path, physics.md §3.1). Shading is written once, generic over
+//! λ = D·λ′ (the Doppler path, docs/physics.md §3.1). Shading is written once, generic over
 //! [`Radiometry`]; the RGB instance is the identity and costs nothing.
 
 use crate::spectrum::blackbody::Blackbody;
@@ -46,7 +46,7 @@ pub trait Radiometry: Clone {
     fn blackbody(&self, b: &Blackbody, rgb: Vec3) -> Self::C;
     /// The radiometry for light that reaches a *moving* surface from a source at rest in the
     /// world, whose light the surface receives with frequency ratio `d` = ν_surface/ν_world,
-    /// and a brightness factor for the caller to apply (physics.md §5.3): spectra are evaluated
+    /// and a brightness factor for the caller to apply (docs/physics.md §5.3): spectra are evaluated
     /// at wavelengths d·λ and scaled by d³ (the flux of a point or distant source) or d⁵
     /// (radiance); in RGB the bolometric d² or d⁴ when the headlight is on.
     fn incoming(&self, d: f64, law: Incoming) -> (Self, f32)
@@ -62,7 +62,7 @@ pub trait Radiometry: Clone {
     }
 }
 
-/// How light from a world-frame source reaches a moving surface (physics.md §5.3).
+/// How light from a world-frame source reaches a moving surface (docs/physics.md §5.3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Incoming {
     /// A point source or the sun: flux, F′_λ(λ′) = d³ F_λ(dλ′), bolometric d².

@@ -16,6 +16,8 @@ pub use crate::sampling::PixelFilter;
 
 /// Most samples per pixel a Sobol-Burley sequence provides.
 pub const MAX_SAMPLES: u32 = 1 << 16;
+// The shot's limit on samples per pixel is what the sequences hold.
+const _: () = assert!(MAX_SAMPLES as u64 == *crate::shot::limits::SPP.end());
 
 /// The shading dimension pairs a camera sample uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -105,6 +107,7 @@ fn mix64(mut z: u64) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sampling::FILTER_RADIUS;
 
     /// Strata of `n` equal parts along one projection holding one sample each.
     fn one_per_stratum(values: impl Iterator<Item = f32>, n: u32) -> bool {

@@ -1,7 +1,7 @@
 //! Stars are point sources: no ray finds them, so after the image is traced each visible star
 //! is projected through the relativistic camera and splatted onto the film, its flux spread
 //! bilinearly over the four nearest pixel centres (flux-conserving, so a star drifting across
-//! pixels does not twinkle; physics.md T3/T7: flux per star D², star density per observer
+//! pixels does not twinkle; docs/physics.md T3/T7: flux per star D², star density per observer
 //! steradian D², so no "starbow" ring can appear).
 
 use super::integrator::{CameraMap, Integrator, Transfer};

@@ -1,4 +1,4 @@
-//! Moving objects: ray tracing in spacetime with light-travel time (physics.md §5).
+//! Moving objects: ray tracing in spacetime with light-travel time (docs/physics.md §5).
 //!
 //! A camera ray is a past-directed null ray: from the camera event E, light arrived along the
 //! world viewing direction d from the events E − μ·(1, −d), μ > 0. The static world is traced
@@ -6,7 +6,7 @@
 //! in its own rest frame ([`Mover`]); the null ray is carried there (the event by its Lorentz
 //! matrix, the direction by the stable aberration, which is the same map), intersected with the
 //! rest geometry, and only hits with s > 0 — the past light cone — are kept. Across objects the
-//! hit with the smallest world distance μ, i.e. the latest emission time, wins (physics.md
+//! hit with the smallest world distance μ, i.e. the latest emission time, wins (docs/physics.md
 //! §5.1 step 4). Rest-frame distance and world distance along one null ray are related by the
 //! frequency ratio: s = μ·D with D = ν_rest/ν_world.
 //!
@@ -119,7 +119,7 @@ impl Mover {
             }
         }
         // The exact map into the rest frame: the event by the Lorentz matrix, the direction
-        // by the stable aberration (physics.md §1.3), with its frequency ratio D.
+        // by the stable aberration (docs/physics.md §1.3), with its frequency ratio D.
         let e = p.to_rest(from, self.anchor);
         let (d_rest, doppler) = p.boost.world_to_observer(WorldDir::new_unchecked(dir));
         let (d_rest, scale, time_rate) = if light_travel_time {
@@ -141,7 +141,7 @@ impl Mover {
             return None;
         }
         let sq = disc.sqrt();
-        // s > 0 only: the past light cone (physics.md §5.2, "future light cone"); the piece's
+        // s > 0 only: the past light cone (docs/physics.md §5.2, "future light cone"); the piece's
         // time interval bounds it too (on the light cone, world time is t − s/D).
         let (mut s_start, mut s_end) = ((-b - sq).max(0.0), (-b + sq).min(mu_max * scale));
         if light_travel_time {

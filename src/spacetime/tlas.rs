@@ -2,7 +2,7 @@
 //!
 //! From a fixed event E = (t, x) every moving object is seen where its world tube meets E's
 //! past light cone: its *retarded image*. For an anchor on c(t′) = p + v(t′ − t_p) the
-//! light-cone delay τ solves |c(t − τ) − x| = τ (physics.md §5.4, in its branch-stable form).
+//! light-cone delay τ solves |c(t − τ) − x| = τ (docs/physics.md §5.4, in its branch-stable form).
 //! A point y of the object (|y| ≤ R about the anchor) changes the delay by at most R/(1−β)
 //! (the light-cone equation's slope in τ lies in [−1−β, −1+β]), so the whole retarded image
 //! lies in the ball of radius R/(1−β) about c(t − τ). An obvhs CWBVH over those balls, built
@@ -24,7 +24,7 @@ pub struct Tlas {
 }
 
 /// The light-cone delay τ > 0 of the world line x(t′) = `r0` + v(t′ − t) seen from the origin
-/// at time t: |r0 − vτ| = τ, with 1−β² given exactly (physics.md §5.4, branch-stable form).
+/// at time t: |r0 − vτ| = τ, with 1−β² given exactly (docs/physics.md §5.4, branch-stable form).
 pub fn light_cone_delay(r0: DVec3, v: DVec3, one_minus_beta2: f64) -> f64 {
     let q = r0.dot(v);
     let r2 = r0.length_squared();

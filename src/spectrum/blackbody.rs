@@ -1,4 +1,4 @@
-//! Planck's law, the spectrum of thermal emitters (physics.md §3.3: blackbodies are analytic at
+//! Planck's law, the spectrum of thermal emitters (docs/physics.md §3.3: blackbodies are analytic at
 //! every wavelength, and a blackbody at T seen with Doppler factor D is exactly one at D·T).
 
 use super::CIE_Y_INTEGRAL;
@@ -93,7 +93,7 @@ mod tests {
         assert!((integral / (sigma * t.powi(4) / std::f64::consts::PI) - 1.0).abs() < 1e-3);
     }
 
-    /// physics.md T5: D⁵ B(Dλ, T) = B(λ, DT), exactly (to rounding).
+    /// docs/physics.md T5: D⁵ B(Dλ, T) = B(λ, DT), exactly (to rounding).
     #[test]
     fn doppler_shifted_blackbody_is_a_blackbody() {
         for &(d, t) in &[(0.3f64, 5772.0), (2.0, 3000.0), (17.0, 2.725)] {

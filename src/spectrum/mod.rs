@@ -1,4 +1,4 @@
-//! Spectral radiometry for the Doppler shift (physics.md §2, §3).
+//! Spectral radiometry for the Doppler shift (docs/physics.md §2, §3).
 //!
 //! A camera sample carries a packet of camera-frame wavelengths λ′ ([`Wavelengths`]); the light
 //! it receives was emitted at λ = D·λ′, so every source spectrum is evaluated there
@@ -36,7 +36,7 @@ pub fn cmf(lambda: f32) -> Vec3 {
 
 /// XYZ of spectral radiance `values` (per nm) known at the packet's camera-frame wavelengths,
 /// scaled by `factor` (D⁵ or 1): X = factor·Δλ Σ_j L_j x̄(λ′_j) / ∫ȳ. The sum is the offset
-/// midpoint rule of physics.md §3.6, whose bias the random offset turns into zero-mean noise.
+/// midpoint rule of docs/physics.md §3.6, whose bias the random offset turns into zero-mean noise.
 /// The sum runs in f32 (a packet's terms are of one scale); `factor`, which can be huge (D⁵
 /// up to e^700), is applied in f64.
 #[inline]
@@ -48,7 +48,7 @@ pub fn xyz(values: &Sampled, camera: &Wavelengths, factor: f64) -> DVec3 {
     sum.as_dvec3() * (factor * camera.spacing() as f64 / CIE_Y_INTEGRAL)
 }
 
-/// XYZ → linear sRGB (IEC 61966-2-1, D65), rows as printed in physics.md §3.5.
+/// XYZ → linear sRGB (IEC 61966-2-1, D65), rows as printed in docs/physics.md §3.5.
 pub fn xyz_to_linear_srgb(xyz: DVec3) -> DVec3 {
     DVec3::new(
         3.240_6 * xyz.x - 1.537_2 * xyz.y - 0.498_6 * xyz.z,

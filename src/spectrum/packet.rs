@@ -9,7 +9,7 @@ pub const LAMBDA_MAX: f32 = 830.0;
 pub const MAX_WAVELENGTHS: usize = 64;
 
 /// Camera-frame wavelengths of one sample: a uniform grid over [360, 830] nm with one random
-/// offset, λ′_j = 360 + (j + u)·Δ, Δ = 470/n (physics.md §3.6: 32 of them give worst-case
+/// offset, λ′_j = 360 + (j + u)·Δ, Δ = 470/n (docs/physics.md §3.6: 32 of them give worst-case
 /// p95 ΔE2000 ≈ 0.22 with no other noise). All samples of a packet shift by the same D.
 #[derive(Clone, Copy, Debug)]
 pub struct Wavelengths {

@@ -32,7 +32,7 @@ pub enum Filter {
     Bilinear,
     /// Mipmapped (trilinear between bilinear levels), the level chosen from the pixel's
     /// footprint in the world, D × its angle in the observer's frame (the aberration is
-    /// conformal with local scale 1/D: physics.md §1.2), over the texel's angle.
+    /// conformal with local scale 1/D: docs/physics.md §1.2), over the texel's angle.
     Trilinear,
 }
 
@@ -304,7 +304,7 @@ impl Cubemap {
                         (d_obs.get(), boost.doppler_observer(d_obs))
                     };
                     // The pixel's angle in the observer's frame (pinhole: the image-plane
-                    // pixel, foreshortened), then ×D in the world (physics.md §1.2).
+                    // pixel, foreshortened), then ×D in the world (docs/physics.md §1.2).
                     let cz = (cam.observer_from_camera.transpose() * d_obs.get()).z.abs();
                     let pixel_angle = 2.0 * cam.tan_half_fov / h as f64 * cz * cz;
                     let t = self.lookup(d, filter, pixel_angle * dop);

@@ -1,5 +1,5 @@
 //! The thesis's aberration formulas exactly as printed, for the emulations and for showing
-//! where they break (physics.md §1.5). The renderer itself uses `relativity::Boost`.
+//! where they break (docs/physics.md §1.5). The renderer itself uses `relativity::Boost`.
 //!
 //! With θ the angle between the velocity and the viewing direction and k = √((1−β)/(1+β)):
 //! - eq. 2.3 (vertex, world → observer): θ′ = 2 atan(k tan(θ/2));

@@ -5,7 +5,7 @@
 //! seen by an ordinary pinhole camera. Ray tracing the morphed triangles from the camera is
 //! exactly what rasterising them with perspective-correct interpolation shows; so straight
 //! edges stay straight between vertices although the true image of an edge is a curve (the
-//! aberration is conformal, not projective: physics.md §5.4). Attributes are interpolated as a
+//! aberration is conformal, not projective: docs/physics.md §5.4). Attributes are interpolated as a
 //! rasteriser would: the point shaded is the one on the *original* triangle with the same
 //! barycentric coordinates, lit and shadowed in the world as the ground truth is.
 //!
@@ -52,14 +52,14 @@ pub const MAX_TRIANGLES: usize = 20_000_000;
 #[serde(rename_all = "kebab-case")]
 pub enum MoverMorph {
     /// Per vertex, solve the past light cone of the camera event for the vertex's world line
-    /// (physics.md §5.4, branch-stable form), then aberrate into the camera frame: exact at
+    /// (docs/physics.md §5.4, branch-stable form), then aberrate into the camera frame: exact at
     /// every vertex (what later real-time systems do).
     #[default]
     LightCone,
     /// The thesis's way: the object's vertices, relative to the camera in the object's rest
     /// frame, aberrated by the camera's velocity relative to the object as if the object were
     /// a static scene — exact for collinear motions, but without the Wigner rotation of the
-    /// composite boost (physics.md §5.2).
+    /// composite boost (docs/physics.md §5.2).
     Thesis,
 }
 
@@ -79,7 +79,7 @@ pub struct MorphedWorld {
 
 /// Where the light of rest point `p_rest` of mover `m` that reaches camera event `camera`
 /// left it: the world event, the piece it lies on, the world viewing direction toward it and
-/// the rest-frame time there (physics.md §5.4).
+/// the rest-frame time there (docs/physics.md §5.4).
 fn emission(m: &Mover, camera: Event, p_rest: DVec3) -> (Event, usize, DVec3, f64) {
     let mut j = m.line.piece_index(camera.t);
     let mut result = None;
@@ -354,6 +354,12 @@ impl MorphedWorld {
     }
 }
 
+impl crate::render::TechniqueGeometry for MorphedWorld {
+    fn trace(&self, dir_obs: DVec3, movers: &[Mover]) -> Option<SpacetimeHit> {
+        MorphedWorld::trace(self, dir_obs, movers)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -404,11 +410,5 @@ mod tests {
         // Only the 4-long edge (and the 4.12 one) exceed 3: split into pieces.
         assert!(count(3.0) > 1);
         assert!(count(0.5) > count(1.0));
-    }
-}
-
-impl crate::render::TechniqueGeometry for MorphedWorld {
-    fn trace(&self, dir_obs: DVec3, movers: &[Mover]) -> Option<SpacetimeHit> {
-        MorphedWorld::trace(self, dir_obs, movers)
     }
 }

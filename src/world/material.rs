@@ -33,7 +33,7 @@ pub enum Albedo {
     /// A clock face on the unit disc of texture coordinates (centre 0, 12 o'clock at +v): a
     /// hand of colour `hand` on `face`, turning once per `period` of the surface's own time
     /// (light-travel units, c = 1), plus twelve hour marks. Evaluated at the emission event,
-    /// so a clock seen in motion shows its retarded, Doppler-rated time (physics.md §5.1).
+    /// so a clock seen in motion shows its retarded, Doppler-rated time (docs/physics.md §5.1).
     Clock {
         period: f64,
         face: Vec3,

@@ -36,7 +36,7 @@ pub enum Sky {
         intensity: f32,
     },
     /// A uniform blackbody, e.g. a star's photosphere or (at 2.725 K) the cosmic microwave
-    /// background, which only a large Doppler factor makes visible (physics.md §3.3).
+    /// background, which only a large Doppler factor makes visible (docs/physics.md §3.3).
     Blackbody(Emitter),
 }
 

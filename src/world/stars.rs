@@ -1,4 +1,4 @@
-//! The star sky: a catalogue of point sources with blackbody spectra (physics.md §2: a point
+//! The star sky: a catalogue of point sources with blackbody spectra (docs/physics.md §2: a point
 //! source's spectral flux transforms as F′_λ(λ′) = D³ F_λ(D λ′), its bolometric flux as D²).
 //!
 //! Stars sit on the celestial sphere, infinitely far away, with the north celestial pole at

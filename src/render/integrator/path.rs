@@ -7,7 +7,7 @@
 //! at the camera ([`super::Integrator::record`]). A bounce off a moving object happens in its
 //! rest frame: the path's radiometry is re-expressed there on the way in (λ scaled by
 //! ν_world/ν_object, radiance by its fifth power with the headlight) and back in the world on
-//! the way out, the wavelength chain of physics.md §5.3 at each vertex.
+//! the way out, the wavelength chain of docs/physics.md §5.3 at each vertex.
 //!
 //! Each vertex adds its emission (surfaces are only found by BSDF sampling, so with weight 1),
 //! the sun and point lights (next-event estimation with shadow rays; they are deltas), and the

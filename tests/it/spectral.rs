@@ -1,9 +1,9 @@
-//! The spectral (Doppler) path against physics.md's analytic cases: a blackbody sky seen at D
+//! The spectral (Doppler) path against docs/physics.md's analytic cases: a blackbody sky seen at D
 //! is a blackbody at D·T (T5) in every pixel with D from the pixel's angle (T14); the D = 1
 //! ring keeps its colour; 32 wavelengths match a fine reference (T12); the headlight's energy
 //! over the whole sky is γ²(1 + β²/3) (T4/T13); D⁵ stays finite at rapidity 30.
 
-mod common;
+use crate::common;
 
 use glam::{DVec3, Vec3};
 use terrell::relativity::Boost;
@@ -46,8 +46,8 @@ fn blackbody_sky_is_a_hotter_blackbody_in_every_pixel() {
     for y in 0..film.height {
         for x in 0..film.width {
             let i = film.index(x, y);
-            let dir = s.camera.direction(x as f64 + 0.5, y as f64 + 0.5);
-            let d = s.observer.doppler_observer(dir);
+            let dir = s.shot.camera().direction(x as f64 + 0.5, y as f64 + 0.5);
+            let d = s.shot.observer().doppler_observer(dir);
             // The D layer (a one-sample mean) follows the formula, up to the sub-pixel offset.
             assert!((film.doppler[i] as f64 / d - 1.0).abs() < 0.05);
             let d = film.doppler[i] as f64;
@@ -99,7 +99,7 @@ fn the_d_equals_one_ring_keeps_its_colour() {
 
 #[test]
 fn thirty_two_wavelengths_match_a_fine_reference() {
-    // physics.md §3.6 / T12: one packet of 32 on a uniform grid with a random offset, against
+    // docs/physics.md §3.6 / T12: one packet of 32 on a uniform grid with a random offset, against
     // the 1 nm trapezoid rule, for Doppler-shifted blackbodies from 800 K to 1e5 K.
     let mut errors = Vec::new();
     let mut u = 0.123_f32;
@@ -137,12 +137,13 @@ fn d_to_the_fifth_stays_finite_up_to_rapidity_30() {
          [effects]\ndoppler = true\nheadlight = true\n[render]\nspp = 1\n\
          [sky.blackbody]\ntemperature = 2.725\nscale = 1.0\n",
     );
-    s.observer = Boost::from_rapidity(DVec3::new(0.0, 0.0, -1.0), 30.0).unwrap();
+    s.shot
+        .set_observer(Boost::from_rapidity(DVec3::new(0.0, 0.0, -1.0), 30.0).unwrap());
     let film = common::render(&s);
     assert!(film.color.iter().all(|c| c.is_finite()));
     // Straight ahead D = e^30 = 1.1e13: the 2.7 K background (black at rest) glows like a
     // 2.9e13 K blackbody — whose visible radiance, on the Rayleigh–Jeans tail, grows only ∝ T
-    // (physics.md §2): 2.6e15 W·m⁻²·sr⁻¹·nm⁻¹ at 550 nm, although D⁵ = 1.4e65.
+    // (docs/physics.md §2): 2.6e15 W·m⁻²·sr⁻¹·nm⁻¹ at 550 nm, although D⁵ = 1.4e65.
     let centre = film.color[film.index(8, 8)];
     let d = film.doppler[film.index(8, 8)] as f64;
     assert!((d / 30f64.exp() - 1.0).abs() < 0.05, "D = {d}");
@@ -154,7 +155,7 @@ fn d_to_the_fifth_stays_finite_up_to_rapidity_30() {
     );
     assert!(delta_e(got, expected, expected.y) < 0.5);
     // At rest it is black in the visible.
-    s.observer = Boost::IDENTITY;
+    s.shot.set_observer(Boost::IDENTITY);
     assert!(
         common::render(&s)
             .color

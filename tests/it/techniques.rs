@@ -2,14 +2,14 @@
 //! resampling), converging as their parameter grows, exact for a constant environment; the
 //! thesis's eq. 2.3/2.4 as printed agree with the stable forms in their valid range.
 
-mod common;
+use crate::common;
 
-use terrell::metrics;
+use terrell::drivers::metrics;
 use terrell::output::tonemap::Display;
 use terrell::techniques::{EdgeLimit, Filter, MoverMorph, Technique};
 
 /// A small, converged version of the thesis's world (no sky-light noise).
-fn world(beta: f64) -> terrell::Scene {
+fn world(beta: f64) -> terrell::Loaded {
     common::scene(&format!(
         "[camera]\nposition = [0, 3, 12]\nlook_at = [0, 2, 0]\nwidth = 160\nheight = 90\n\
          [observer]\nbeta = {beta}\n\
@@ -22,9 +22,11 @@ fn world(beta: f64) -> terrell::Scene {
     ))
 }
 
-fn measure(scene: &mut terrell::Scene, t: Technique) -> metrics::Metrics {
-    let reference = Technique::GroundTruth.render(scene).unwrap();
-    let test = t.render(scene).unwrap();
+fn measure(scene: &terrell::Loaded, t: Technique) -> metrics::Metrics {
+    let reference = Technique::GroundTruth
+        .render(&scene.world, &scene.shot)
+        .unwrap();
+    let test = t.render(&scene.world, &scene.shot).unwrap();
     let d = Display::default();
     let (a, b) = (
         terrell::output::to_srgb8(&reference, &d),
@@ -43,9 +45,9 @@ fn cube(size: u32, filter: Filter) -> Technique {
 
 #[test]
 fn at_rest_the_vertex_morph_is_the_ground_truth() {
-    let mut s = world(0.0);
+    let s = world(0.0);
     let m = measure(
-        &mut s,
+        &s,
         Technique::VertexMorph {
             max_edge: None,
             movers: MoverMorph::LightCone,
@@ -57,9 +59,9 @@ fn at_rest_the_vertex_morph_is_the_ground_truth() {
 
 #[test]
 fn at_rest_the_cubemap_differs_only_by_resampling() {
-    let mut s = world(0.0);
-    let coarse = measure(&mut s, cube(128, Filter::Bilinear));
-    let fine = measure(&mut s, cube(1024, Filter::Bilinear));
+    let s = world(0.0);
+    let coarse = measure(&s, cube(128, Filter::Bilinear));
+    let fine = measure(&s, cube(1024, Filter::Bilinear));
     assert!(fine.flip < coarse.flip, "{coarse:?} vs {fine:?}");
     // Without mipmaps the 1024² faces are minified (11 texels per degree into 1.5 pixels per
     // degree) and alias on the checker: what is left is that resampling error.
@@ -71,31 +73,31 @@ fn at_rest_the_cubemap_differs_only_by_resampling() {
 
 #[test]
 fn the_cubemap_error_falls_as_its_faces_grow() {
-    let mut s = world(0.9);
+    let s = world(0.9);
     let errors: Vec<f64> = [64, 256, 1024]
         .into_iter()
-        .map(|n| measure(&mut s, cube(n, Filter::Bilinear)).flip)
+        .map(|n| measure(&s, cube(n, Filter::Bilinear)).flip)
         .collect();
     assert!(errors[0] > errors[1] && errors[1] > errors[2], "{errors:?}");
     // Mipmapped (trilinear) sampling converges too.
-    let tri = [64, 1024].map(|n| measure(&mut s, cube(n, Filter::Trilinear)).flip);
+    let tri = [64, 1024].map(|n| measure(&s, cube(n, Filter::Trilinear)).flip);
     assert!(tri[1] < tri[0], "{tri:?}");
     // Nearest sampling converges too. (FLIP does not prefer bilinear: at 64² it scores the
     // blur of magnified texels above nearest's blockiness, 0.054 vs 0.049.)
-    let nearest = [64, 1024].map(|n| measure(&mut s, cube(n, Filter::Nearest)).flip);
+    let nearest = [64, 1024].map(|n| measure(&s, cube(n, Filter::Nearest)).flip);
     assert!(nearest[1] < nearest[0], "{nearest:?}");
 }
 
 #[test]
 fn a_constant_environment_is_exact_in_the_cubemap() {
-    let mut s = common::scene(
+    let s = common::scene(
         "[camera]\nposition = [0, 0, 0]\nwidth = 64\nheight = 48\n\
          [observer]\nbeta = 0.9\n[render]\nspp = 1\n\
          [sky.uniform]\nradiance = [0.3, 0.5, 0.7]\n",
     );
     for filter in [Filter::Nearest, Filter::Bilinear, Filter::Trilinear] {
-        let truth = Technique::GroundTruth.render(&mut s).unwrap();
-        let cube = cube(16, filter).render(&mut s).unwrap();
+        let truth = Technique::GroundTruth.render(&s.world, &s.shot).unwrap();
+        let cube = cube(16, filter).render(&s.world, &s.shot).unwrap();
         for (a, b) in truth.color.iter().zip(&cube.color) {
             assert!((*a - *b).abs().max_element() < 1e-6, "{a} vs {b}");
         }
@@ -104,12 +106,12 @@ fn a_constant_environment_is_exact_in_the_cubemap() {
 
 #[test]
 fn the_vertex_morph_error_falls_as_tessellation_grows() {
-    let mut s = world(0.9);
+    let s = world(0.9);
     let errors: Vec<f64> = [None, Some(16.0), Some(4.0), Some(1.0)]
         .into_iter()
         .map(|deg| {
             measure(
-                &mut s,
+                &s,
                 Technique::VertexMorph {
                     max_edge: deg.map(EdgeLimit::Degrees),
                     movers: MoverMorph::LightCone,
@@ -123,14 +125,14 @@ fn the_vertex_morph_error_falls_as_tessellation_grows() {
     }
     // World-unit tessellation converges too.
     let coarse = measure(
-        &mut s,
+        &s,
         Technique::VertexMorph {
             max_edge: Some(EdgeLimit::World(20.0)),
             movers: MoverMorph::LightCone,
         },
     );
     let fine = measure(
-        &mut s,
+        &s,
         Technique::VertexMorph {
             max_edge: Some(EdgeLimit::World(2.0)),
             movers: MoverMorph::LightCone,
@@ -168,8 +170,8 @@ fn techniques_parse_and_refuse_nonsense() {
     }
 }
 
-/// Thesis eq. 2.3 and 2.4 as printed agree with the stable vector forms (physics.md §1.3) in
-/// their valid range, and fail where physics.md §1.5 says they do.
+/// Thesis eq. 2.3 and 2.4 as printed agree with the stable vector forms (docs/physics.md §1.3) in
+/// their valid range, and fail where docs/physics.md §1.5 says they do.
 #[test]
 fn thesis_equations_agree_with_the_stable_forms_where_valid() {
     use glam::DVec3;
@@ -202,7 +204,7 @@ fn thesis_equations_agree_with_the_stable_forms_where_valid() {
     let stable = obs.get().x.atan2(obs.get().z);
     let printed = thesis::eq_2_3(std::f64::consts::FRAC_PI_2, 1.0 - delta);
     assert!(((printed - stable) / stable).abs() > 1e-6);
-    // In f32 at θ = fl32(π) the vertex flips to −π (physics.md §1.5).
+    // In f32 at θ = fl32(π) the vertex flips to −π (docs/physics.md §1.5).
     assert!(thesis::eq_2_3_f32(std::f32::consts::PI, 0.9) < 0.0);
 }
 
@@ -228,9 +230,9 @@ fn moving_objects_in_the_vertex_morph() {
         max_edge: Some(EdgeLimit::Degrees(1.0)),
         movers,
     };
-    let mut at_rest = scene("");
-    let exact = measure(&mut at_rest, morph(MoverMorph::LightCone));
-    let thesis = measure(&mut at_rest, morph(MoverMorph::Thesis));
+    let at_rest = scene("");
+    let exact = measure(&at_rest, morph(MoverMorph::LightCone));
+    let thesis = measure(&at_rest, morph(MoverMorph::Thesis));
     assert!(
         exact.object_mismatch < 3e-3 && exact.edge_displacement_px < 0.3,
         "{exact:?}"
@@ -239,9 +241,9 @@ fn moving_objects_in_the_vertex_morph() {
         (thesis.object_mismatch - exact.object_mismatch).abs() < 1e-3,
         "{thesis:?}"
     );
-    let mut crossing = scene("[observer]\nbeta = 0.6\ndirection = [0, 0, -1]\n");
-    let exact = measure(&mut crossing, morph(MoverMorph::LightCone));
-    let thesis = measure(&mut crossing, morph(MoverMorph::Thesis));
+    let crossing = scene("[observer]\nbeta = 0.6\ndirection = [0, 0, -1]\n");
+    let exact = measure(&crossing, morph(MoverMorph::LightCone));
+    let thesis = measure(&crossing, morph(MoverMorph::Thesis));
     assert!(exact.object_mismatch < 3e-3, "{exact:?}");
     assert!(
         thesis.object_mismatch > 10.0 * exact.object_mismatch.max(1e-3),

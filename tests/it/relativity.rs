@@ -1,4 +1,4 @@
-//! The relativity module against the analytic cases of physics.md §6 (T1–T3) and at the edges
+//! The relativity module against the analytic cases of docs/physics.md §6 (T1–T3) and at the edges
 //! of the parameter space (speeds within 1e-15 of c, rays exactly along ±motion).
 
 use glam::DVec3;
@@ -65,7 +65,7 @@ fn t1b_round_trip_inverts() {
     let mut rng = Rng(2);
     for &eta in &[0.5, 3.0, 14.0] {
         let b = Boost::from_rapidity(DVec3::new(1.0, 2.0, -0.5), eta).unwrap();
-        // Generic basis: conditioning allows ε·e^η (physics.md §6 T1b).
+        // Generic basis: conditioning allows ε·e^η (docs/physics.md §6 T1b).
         let tol = 10.0 * EPS * eta.exp();
         for _ in 0..2000 {
             let d = wdir(rng.sphere());
@@ -154,7 +154,7 @@ fn t2b_world_ninety_degrees_is_seen_at_cos_theta_prime_beta_with_d_gamma() {
 
 #[test]
 fn t2c_ring_of_zero_doppler_shift() {
-    // physics.md T2c: β = 0.5 → θ'₁ = 74.4577°; β = 0.9 → 51.1864°; 1−1e-6 → 3.0464°.
+    // docs/physics.md T2c: β = 0.5 → θ'₁ = 74.4577°; β = 0.9 → 51.1864°; 1−1e-6 → 3.0464°.
     for &(beta, published_deg) in &[(0.5, 74.4577), (0.9, 51.1864), (1.0 - 1e-6, 3.0464)] {
         let b = Boost::from_beta(DVec3::Z, beta).unwrap();
         let theta1 = 2.0 * (-0.5 * b.rapidity()).exp().atan();
@@ -216,7 +216,7 @@ fn ks_of_star_field(beta: f64, seed: u64, cdf: impl Fn(f64) -> f64) -> f64 {
 #[test]
 fn t3_star_field_density_follows_d_squared() {
     for (k, &beta) in [0.5, 0.9, 0.99].iter().enumerate() {
-        // pdf of μ' is D²/2 = 1/(2γ²(1−βμ')²) (physics.md T3); its CDF from −1:
+        // pdf of μ' is D²/2 = 1/(2γ²(1−βμ')²) (docs/physics.md T3); its CDF from −1:
         let g2 = 1.0 / (1.0 - beta * beta);
         let cdf = |x: f64| (1.0 / (1.0 - beta * x) - 1.0 / (1.0 + beta)) / (2.0 * g2 * beta);
         let p = ks_of_star_field(beta, 10 + k as u64, cdf);
@@ -363,7 +363,7 @@ fn log_doppler_matches_doppler_and_survives_huge_rapidity() {
 
 #[test]
 fn aberration_matches_the_angle_formula() {
-    // tan(θ'/2) = e^{−η} tan(θ/2) (physics.md §1.2; thesis eq. 2.3), azimuth unchanged.
+    // tan(θ'/2) = e^{−η} tan(θ/2) (docs/physics.md §1.2; thesis eq. 2.3), azimuth unchanged.
     let b = Boost::from_beta(DVec3::Z, 0.9).unwrap();
     for k in 1..90 {
         let theta = std::f64::consts::PI * k as f64 / 90.0;

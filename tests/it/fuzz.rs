@@ -6,13 +6,13 @@
 //! `tests/fuzz.proptest-regressions`, which is committed: the corpus of crashers found and
 //! fixed, replayed first on every run.
 
-mod common;
+use crate::common;
 
 use common::glb::{ONE_NODE, glb, good_bin, triangle_json};
 use proptest::prelude::*;
 use std::path::Path;
-use terrell::Scene;
-use terrell::scene::builtin;
+use terrell::Loaded;
+use terrell::loader::builtin;
 
 /// One edit of a text or byte string.
 #[derive(Clone, Debug)]
@@ -106,7 +106,7 @@ proptest! {
     fn mutated_scene_files(scene in 0..builtin::SCENES.len(), edits in proptest::collection::vec(edit(), 1..6)) {
         let text = apply(builtin::SCENES[scene].1.as_bytes().to_vec(), &edits);
         let text = String::from_utf8_lossy(&text);
-        let result = Scene::from_toml(&text, "fuzz.toml", "fuzz", Path::new("."));
+        let result = Loaded::from_toml(&text, "fuzz.toml", "fuzz", Path::new("."));
         if let Err(e) = result {
             let message = e.to_string();
             prop_assert!(!message.is_empty() && !message.contains('\n'), "{message:?}");
@@ -116,7 +116,7 @@ proptest! {
     /// Arbitrary text is refused (or, rarely, accepted) cleanly.
     #[test]
     fn arbitrary_scene_text(text in "(\\PC|\n|\\[|\\]|=|\"){0,200}") {
-        let _ = Scene::from_toml(&text, "fuzz.toml", "fuzz", Path::new("."));
+        let _ = Loaded::from_toml(&text, "fuzz.toml", "fuzz", Path::new("."));
     }
 
     /// A valid GLB, mutated: load it or refuse it, without a panic.
@@ -144,7 +144,7 @@ fn load_mutated(name: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
         "[camera]\nposition = [0.0, 0.5, 3.0]\nwidth = 8\nheight = 8\n[[gltf]]\npath = {:?}\n",
         path.display().to_string()
     );
-    if let Ok(scene) = Scene::from_toml(&text, "fuzz.toml", "fuzz", dir.path()) {
+    if let Ok(scene) = Loaded::from_toml(&text, "fuzz.toml", "fuzz", dir.path()) {
         let film = common::render(&scene);
         prop_assert!(film.color.iter().all(|c| c.is_finite()));
     }

@@ -1,8 +1,8 @@
 //! Path tracing (`shading = "path"`): the furnace tests, energy conservation, convergence,
-//! the classical limit, the whole-sphere headlight energy (physics.md T4/T13) through the
+//! the classical limit, the whole-sphere headlight energy (docs/physics.md T4/T13) through the
 //! path tracer, and paths that bounce off moving objects.
 
-mod common;
+use crate::common;
 
 use common::{render, scene};
 
@@ -102,7 +102,7 @@ fn albedo_below_one_never_exceeds_the_environment() {
 }
 
 /// The shared lit scene, 48 × 36, with `tables` (an observer, effects) added.
-fn lit(spp: u32, tables: &str) -> terrell::Scene {
+fn lit(spp: u32, tables: &str) -> terrell::Loaded {
     common::lit_scene(48, 36, spp, "", tables)
 }
 

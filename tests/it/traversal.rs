@@ -2,7 +2,7 @@
 //! at the same distance for closest hits, the same answer for shadow rays, on rays from
 //! inside, outside and along the scene's planes.
 
-mod common;
+use crate::common;
 
 use glam::Vec3A;
 use obvhs::ray::Ray;
@@ -31,7 +31,7 @@ fn the_wide_traversal_equals_obvhs_own() {
         transform = { position = [0.0, 6.0, 25.0] }
         "#,
     );
-    let accel = &s.world.accel;
+    let accel = &s.world.geometry.accel;
     // A deterministic spread of origins and directions (golden-ratio sequences).
     let (mut hits, mut same, mut same_filtered) = (0, 0, 0);
     let n = 100_000;

@@ -2,15 +2,15 @@
 //! geometry, the correct render it must still give): none may panic, allocate without bound,
 //! or leave a file behind. The files are generated here, byte by byte, so each case is readable.
 
-mod common;
+use crate::common;
 
 use common::glb::{ONE_NODE, f32_bytes, glb, good_bin, triangle_json};
 
 use std::path::{Path, PathBuf};
-use terrell::Scene;
+use terrell::Loaded;
 
 /// Writes `bytes` as `name` in a temporary folder and loads a scene that places it.
-fn load_model(name: &str, bytes: &[u8]) -> Result<Scene, String> {
+fn load_model(name: &str, bytes: &[u8]) -> Result<Loaded, String> {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join(name);
     std::fs::write(&path, bytes).unwrap();
@@ -20,14 +20,14 @@ fn load_model(name: &str, bytes: &[u8]) -> Result<Scene, String> {
     )
 }
 
-fn load_scene_with(objects: &str, dir: &Path) -> Result<Scene, String> {
+fn load_scene_with(objects: &str, dir: &Path) -> Result<Loaded, String> {
     let text = format!(
         "[camera]\nposition = [0.0, 0.5, 3.0]\nlook_at = [0.3, 0.3, 0.0]\nwidth = 16\nheight = 16\n{objects}"
     );
-    Scene::from_toml(&text, "hostile.toml", "hostile", dir).map_err(|e| e.to_string())
+    Loaded::from_toml(&text, "hostile.toml", "hostile", dir).map_err(|e| e.to_string())
 }
 
-fn expect_error(result: Result<Scene, String>, expected: &[&str]) {
+fn expect_error(result: Result<Loaded, String>, expected: &[&str]) {
     match result {
         Ok(_) => panic!("accepted; expected an error containing {expected:?}"),
         Err(e) => {
@@ -44,7 +44,7 @@ fn expect_error(result: Result<Scene, String>, expected: &[&str]) {
 fn a_good_generated_glb_loads() {
     let bytes = glb(&triangle_json(3, Some(3), ONE_NODE, 44), &good_bin());
     let s = load_model("good.glb", &bytes).unwrap();
-    assert_eq!(s.world.accel.len(), 1);
+    assert_eq!(s.world.geometry.accel.len(), 1);
 }
 
 #[test]
@@ -225,7 +225,7 @@ fn degenerate_and_zero_area_triangles_render_correctly() {
     let bytes = glb(&json, &f32_bytes(&positions));
     let s = load_model("degenerate.glb", &bytes).unwrap();
     // The two zero-area triangles can never be hit and are left out of the BVH.
-    assert_eq!(s.world.accel.len(), 1);
+    assert_eq!(s.world.geometry.accel.len(), 1);
     let film = common::render(&s);
     assert!(film.color.iter().all(|c| c.is_finite()));
     assert!(
@@ -239,7 +239,7 @@ fn absurd_sample_counts_and_image_sizes() {
     let dir = Path::new(".");
     let bad = |camera: &str, render: &str| {
         let text = format!("[camera]\nposition = [0.0, 0.0, 0.0]\n{camera}\n[render]\n{render}\n");
-        Scene::from_toml(&text, "hostile.toml", "hostile", dir)
+        Loaded::from_toml(&text, "hostile.toml", "hostile", dir)
             .map(|_| ())
             .map_err(|e| e.to_string())
     };
@@ -249,9 +249,10 @@ fn absurd_sample_counts_and_image_sizes() {
     assert!(e.contains("width must be between 1 and 32768"), "{e}");
     // The largest accepted size is still refused before allocating if memory cannot hold it.
     let mut s = common::scene("[camera]\nposition = [0.0, 0.0, 0.0]\n");
-    s.camera.width = 32768;
-    s.camera.height = 32768;
-    let e = terrell::render(&s, &|_, _| {}).unwrap_err().to_string();
+    s.shot.set_size(32768, 32768).unwrap();
+    let e = terrell::render(&s.world, &s.shot, &|_, _| {})
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("GiB"), "{e}");
 }
 
@@ -264,7 +265,7 @@ fn empty_scenes() {
     let film = common::render(&s);
     assert!(film.color.iter().all(|c| (c.x - 0.5).abs() < 1e-6));
     // An empty file: the camera is required.
-    let e = Scene::from_toml("", "empty.toml", "empty", Path::new("."))
+    let e = Loaded::from_toml("", "empty.toml", "empty", Path::new("."))
         .err()
         .unwrap()
         .to_string();

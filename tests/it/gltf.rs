@@ -2,7 +2,7 @@
 //! (translation, rotation and scale composed parent → child), a non-indexed and an indexed
 //! primitive, and an embedded (data-URI) buffer.
 
-mod common;
+use crate::common;
 
 use glam::Vec3;
 
@@ -81,7 +81,7 @@ fn node_hierarchy_and_both_primitive_kinds_are_placed_in_the_world() {
         "[camera]\nposition = [0.0, 0.0, 0.0]\nwidth = 8\nheight = 8\n[[gltf]]\npath = {:?}\ntransform = {{ position = [10.0, 0.0, 0.0] }}\n",
         path.display().to_string()
     ));
-    let (_, tris) = scene.world.accel.raw_parts();
+    let (_, tris) = scene.world.geometry.accel.raw_parts();
     assert_eq!(tris.len(), 2);
     // world = T(10,0,0) · T(0,0,−5) · R_y(90°) · S(2): x ↦ −z, z ↦ x.
     let place = |p: Vec3| Vec3::new(10.0, 0.0, -5.0) + Vec3::new(2.0 * p.z, 2.0 * p.y, -2.0 * p.x);

@@ -73,7 +73,7 @@ proptest! {
         prop_assert!(b.log_doppler_observer(ObserverDir::new_unchecked(d)).is_finite());
     }
 
-    /// World → observer → world is the identity within physics.md T1b's bound, ε·e^η·10 in
+    /// World → observer → world is the identity within docs/physics.md T1b's bound, ε·e^η·10 in
     /// a generic basis.
     #[test]
     fn round_trip_inverts((b, d) in boost_and_direction()) {
@@ -85,7 +85,7 @@ proptest! {
     }
 
     /// Both frames' formulas give the same D for the same photon, within the conditioning
-    /// bound of a generic basis (physics.md §4.1 item 5, T1b): the observer-frame direction
+    /// bound of a generic basis (docs/physics.md §4.1 item 5, T1b): the observer-frame direction
     /// near the forward axis is stored as components of size ~1 whose transverse part is tiny.
     #[test]
     fn doppler_agrees_in_both_frames((b, d) in boost_and_direction()) {
@@ -109,7 +109,7 @@ proptest! {
         prop_assert!(seen(lo) <= seen(hi) + 1e-15, "θ {lo} → {}, θ {hi} → {}", seen(lo), seen(hi));
     }
 
-    /// Collinear boosts add rapidities, for any pair and any direction (physics.md T1c).
+    /// Collinear boosts add rapidities, for any pair and any direction (docs/physics.md T1c).
     #[test]
     fn collinear_rapidities_add(a in axis(), e1 in 0.0f64..8.0, e2 in 0.0f64..8.0, z in -1.0f64..1.0, phi in 0.0f64..std::f64::consts::TAU) {
         let (b1, b2) = (Boost::from_rapidity(a, e1).unwrap(), Boost::from_rapidity(a, e2).unwrap());
@@ -133,7 +133,7 @@ proptest! {
         prop_assert!(b.gamma().is_finite() && b.gamma() >= 1.0);
     }
 
-    /// Moving objects (physics.md §5.1): camera → world → object with the stable forms is the
+    /// Moving objects (docs/physics.md §5.1): camera → world → object with the stable forms is the
     /// composite Λ_o Λ_c⁻¹ of the 4×4 matrices (Wigner rotation included), and the frequency
     /// ratio ν_camera/ν_object is D_c/D_o either way. Matrices cancel at high speed, so the
     /// comparison stays at η ≤ 4 (β ≤ 0.9993); the stable path alone is checked beyond.

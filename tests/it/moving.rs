@@ -1,8 +1,8 @@
-//! Moving objects: spacetime ray tracing against the analytic cases of physics.md §5 and §6
+//! Moving objects: spacetime ray tracing against the analytic cases of docs/physics.md §5 and §6
 //! (T6 Penrose–Terrell, T8 relativity principle, T9 frame independence), the Terrell rotation,
 //! the Wigner rotation, the past light cone, and clocks seen at their retarded time.
 
-mod common;
+use crate::common;
 
 use glam::DVec3;
 use terrell::relativity::{Boost, Lorentz, ObserverDir, WorldDir, lorentz::rotation_angle};
@@ -35,7 +35,7 @@ fn angle(a: DVec3, b: DVec3) -> f64 {
 }
 
 /// A scene in light-travel units (c = 1, so seconds are scene units) with an empty sky.
-fn scene(body: &str) -> terrell::Scene {
+fn scene(body: &str) -> terrell::Loaded {
     common::scene(&format!(
         "speed_of_light = 1.0\n[render]\nspp = 1\nsky_samples = 0\n{body}"
     ))
@@ -76,7 +76,7 @@ fn tangents(d: DVec3) -> (DVec3, DVec3) {
     (a, d.cross(a))
 }
 
-/// T6 (physics.md §6): the outline of a sphere moving past a camera at rest is a circle, with
+/// T6 (docs/physics.md §6): the outline of a sphere moving past a camera at rest is a circle, with
 /// the closed-form centre and radius; its centre is not the aberrated direction of the centre.
 #[test]
 fn t6_a_moving_sphere_is_seen_as_a_circle_of_the_closed_form() {
@@ -90,7 +90,7 @@ fn t6_a_moving_sphere_is_seen_as_a_circle_of_the_closed_form() {
              motion = {{ beta = {beta}, direction = [1, 0, 0] }}\n",
             c0.x, c0.y, c0.z
         ));
-        let int = Integrator::new(&s);
+        let int = Integrator::new(&s.world, &s.shot);
         let boost = Boost::from_beta(DVec3::X, beta).unwrap();
         let (n, eta, gamma) = (DVec3::X, boost.rapidity(), boost.gamma());
         // In the sphere's rest frame the camera moves along m = −n; the sphere is at c_s.
@@ -166,8 +166,11 @@ fn t8_moving_camera_equals_moving_scene() {
             &format!("motion = {{ beta = {beta}, direction = [-1, 0, 0] }}\n")
         )
     ));
-    assert!(a.movers.is_empty() && b.movers.len() == 1);
-    let (ia, ib) = (Integrator::new(&a), Integrator::new(&b));
+    assert!(a.world.movers.is_empty() && b.world.movers.len() == 1);
+    let (ia, ib) = (
+        Integrator::new(&a.world, &a.shot),
+        Integrator::new(&b.world, &b.shot),
+    );
     let mut rng = Lcg(8);
     let (mut both, mut mismatched) = (0, 0);
     for _ in 0..200_000 {
@@ -213,12 +216,12 @@ fn t9_object_frame_tracing_equals_world_frame_tracing_of_the_contracted_shape() 
          motion = {{ beta = {bo}, direction = [0, 1, 0] }}\n",
         c0.x, c0.y, c0.z
     ));
-    let int = Integrator::new(&s);
+    let int = Integrator::new(&s.world, &s.shot);
     let cam = Boost::from_beta(DVec3::X, bc).unwrap();
     let obj = Boost::from_beta(DVec3::Y, bo).unwrap();
     let (n, v, g) = (DVec3::Y, DVec3::Y * bo, obj.gamma());
     // World-frame ray against the moving ellipsoid |y|² + (γ²−1)(n·y)² = R², y = q + λw
-    // (physics.md §5.2); the smallest λ > 0 (past light cone) or none.
+    // (docs/physics.md §5.2); the smallest λ > 0 (past light cone) or none.
     let ellipsoid = |d: DVec3, r: f64| -> Option<f64> {
         let q = -c0;
         let w = d + v;
@@ -255,7 +258,7 @@ fn t9_object_frame_tracing_equals_world_frame_tracing_of_the_contracted_shape() 
                 "μ {} vs {lambda}",
                 h.mu
             );
-            // D = γ_c(1+β_c·d)/(γ_o(1+β_o·d)) (physics.md §5.1) ...
+            // D = γ_c(1+β_c·d)/(γ_o(1+β_o·d)) (docs/physics.md §5.1) ...
             let wd = w.get();
             let formula = cam.gamma() * (1.0 + bc * wd.x) / (g * (1.0 + bo * wd.y));
             assert!((d - formula).abs() < 1e-13 * formula, "D {d} vs {formula}");
@@ -270,7 +273,7 @@ fn t9_object_frame_tracing_equals_world_frame_tracing_of_the_contracted_shape() 
     );
 }
 
-/// physics.md §5.2: the camera-to-object map for 0.9c x̂ and 0.9c ŷ is a boost by the relative
+/// docs/physics.md §5.2: the camera-to-object map for 0.9c x̂ and 0.9c ŷ is a boost by the relative
 /// velocity *and* a rotation of 42.90° (cos θ = (γ₁+γ₂)/(1+γ₁γ₂)); the renderer's direction
 /// pipeline (camera → world → object, stable forms) is that composite.
 #[test]
@@ -318,8 +321,8 @@ fn terrell_rotation_of_a_small_cube_is_arcsin_beta() {
              motion = {{ beta = {beta}, direction = [1, 0, 0], start = {} }}\n",
             -dist, -dist
         ));
-        let int = Integrator::new(&s);
-        let mover = &s.movers[0];
+        let int = Integrator::new(&s.world, &s.shot);
+        let mover = &s.world.movers[0];
         let (mut front, mut side) = (0usize, 0usize);
         let samples = 40_000;
         let span = 2.0 / dist;
@@ -327,7 +330,11 @@ fn terrell_rotation_of_a_small_cube_is_arcsin_beta() {
             let a = -span + 2.0 * span * (i as f64 + 0.5) / samples as f64;
             let d = DVec3::new(a.sin(), 0.0, -a.cos());
             if let Some(h) = int.trace(d) {
-                let nrm = mover.world.accel.geometric_normal(h.hit.slot).normalize();
+                let nrm = mover
+                    .geometry
+                    .accel
+                    .geometric_normal(h.hit.slot)
+                    .normalize();
                 if nrm.z.abs() > 0.99 {
                     front += 1;
                 } else if nrm.x.abs() > 0.99 {
@@ -346,7 +353,7 @@ fn terrell_rotation_of_a_small_cube_is_arcsin_beta() {
 }
 
 /// Only the past light cone counts: a sphere that will cross the line of sight later is not
-/// seen there; it is seen where it was when its light left it (physics.md §5.2, §5.4).
+/// seen there; it is seen where it was when its light left it (docs/physics.md §5.2, §5.4).
 #[test]
 fn a_future_light_cone_root_is_never_taken() {
     let beta: f64 = 0.5;
@@ -356,9 +363,9 @@ fn a_future_light_cone_root_is_never_taken() {
          [[sphere]]\nradius = 1\nsegments = 32\ntransform = {{ position = [0, 0, -10] }}\n\
          motion = {{ beta = {beta}, direction = [1, 0, 0], start = 10 }}\n"
     ));
-    let int = Integrator::new(&s);
+    let int = Integrator::new(&s.world, &s.shot);
     assert!(!hits(&int, -DVec3::Z), "the future position was seen");
-    // Its past image: solve |r0 − βτ| = τ for r0 = its position at t = 0 (physics.md §5.4).
+    // Its past image: solve |r0 − βτ| = τ for r0 = its position at t = 0 (docs/physics.md §5.4).
     let r0 = DVec3::new(-5.0, 0.0, -10.0);
     let v = DVec3::X * beta;
     let q = r0.dot(v);
@@ -384,7 +391,9 @@ fn an_approaching_clock_runs_fast_by_d() {
             ));
             // Near the centre (not through the fan's shared vertex, an f32 edge case).
             let d = DVec3::new(1e-3, 1.3e-3, -1.0).normalize();
-            let h = Integrator::new(&s).trace(d).expect("clock centre");
+            let h = Integrator::new(&s.world, &s.shot)
+                .trace(d)
+                .expect("clock centre");
             times.push(h.time);
         }
         let rate = (times[1] - times[0]) / 5.0;
@@ -449,15 +458,15 @@ fn objects_with_one_world_line_collapse_to_one_frame() {
         ))
     };
     let shared = body("motion = { beta = 0.9, direction = [1, 0, 0] }");
-    assert_eq!(shared.movers.len(), 2);
+    assert_eq!(shared.world.movers.len(), 2);
     let other = body("motion = { beta = 0.5, direction = [1, 0, 0] }");
-    assert_eq!(other.movers.len(), 2);
+    assert_eq!(other.world.movers.len(), 2);
     let still = body("");
-    assert_eq!(still.movers.len(), 1);
+    assert_eq!(still.world.movers.len(), 1);
 }
 
 /// The headlight on a moving emitter: an emissive sphere approaching a camera at rest at 0.6c
-/// (D = 2) is 2⁴ = 16 times brighter (bolometric, physics.md §2); receding, 1/16.
+/// (D = 2) is 2⁴ = 16 times brighter (bolometric, docs/physics.md §2); receding, 1/16.
 #[test]
 fn a_moving_emitter_is_brighter_by_d_to_the_fourth() {
     for (dir, d) in [(1.0, 2.0f64), (-1.0, 0.5)] {
@@ -497,7 +506,7 @@ fn bad_motions_are_errors() {
             "less than light",
         ),
     ] {
-        let e = terrell::Scene::from_toml(
+        let e = terrell::Loaded::from_toml(
             &format!("{base}{motion}\n"),
             "bad.toml",
             "bad",
@@ -539,11 +548,11 @@ fn the_top_level_structure_finds_what_testing_every_object_finds() {
         );
     }
     let s = scene(&body);
-    assert_eq!(s.movers.len(), 60);
-    let int = Integrator::new(&s);
+    assert_eq!(s.world.movers.len(), 60);
+    let int = Integrator::new(&s.world, &s.shot);
     let every = terrell::spacetime::Spacetime {
-        world: &s.world,
-        movers: &s.movers,
+        world: &s.world.geometry,
+        movers: &s.world.movers,
         light_travel_time: true,
         hide_models: true,
     };
@@ -585,7 +594,7 @@ fn without_light_travel_time_a_sphere_is_seen_contracted_where_it_is_now() {
          motion = {{ beta = {beta}, direction = [1, 0, 0] }}\n",
         -d
     ));
-    let int = Integrator::new(&s);
+    let int = Integrator::new(&s.world, &s.shot);
     // Widths from a centre just off the axis (a ray through the mesh's vertex there is an f32
     // edge case); to first order the sum of both sides does not depend on the offset.
     let c = DVec3::new(1e-5, 1.3e-5, -1.0).normalize();
@@ -613,5 +622,5 @@ fn without_light_travel_time_a_sphere_is_seen_contracted_where_it_is_now() {
          motion = {{ beta = {beta}, direction = [1, 0, 0] }}\n",
         -d
     ));
-    assert!(!hits(&Integrator::new(&with), -DVec3::Z));
+    assert!(!hits(&Integrator::new(&with.world, &with.shot), -DVec3::Z));
 }

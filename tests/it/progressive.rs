@@ -2,7 +2,7 @@
 //! sums exactly, a killed render resumes to the same bits, adaptive sampling spends samples
 //! where the error is, and the pixel filters and the firefly clamp do what they say.
 
-mod common;
+use crate::common;
 
 use common::{render, scene};
 use std::time::Duration;
@@ -10,7 +10,7 @@ use terrell::output::checkpoint;
 use terrell::render::Integrator;
 use terrell::render::progressive::{self, Accumulation, Ended, Schedule};
 
-fn lit(spp: u32, extra: &str) -> terrell::Scene {
+fn lit(spp: u32, extra: &str) -> terrell::Loaded {
     common::lit_scene(40, 30, spp, extra, "")
 }
 
@@ -24,8 +24,8 @@ fn schedule(spp: u32) -> Schedule {
     }
 }
 
-fn run(s: &terrell::Scene, acc: &mut Accumulation, sch: &Schedule) -> Ended {
-    let integrator = Integrator::new(s);
+fn run(s: &terrell::Loaded, acc: &mut Accumulation, sch: &Schedule) -> Ended {
+    let integrator = Integrator::new(&s.world, &s.shot);
     progressive::render(&integrator, acc, sch, &mut |_| Ok(()), &|_, _| {}).unwrap()
 }
 

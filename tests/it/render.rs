@@ -2,10 +2,10 @@
 //! at rest reproduces the classical image bit for bit, images do not depend on the thread
 //! count, every built-in scene renders, and the EXR carries its layers and parameters.
 
-mod common;
+use crate::common;
 
 use common::{render, render_with_threads, scene};
-use terrell::scene::builtin;
+use terrell::loader::builtin;
 
 /// A black sky, no lights, one small emissive sphere at world angle `theta` (radians) from the
 /// direction of motion (−Z, where the camera looks) and azimuth `phi`, at distance 100.
@@ -65,7 +65,7 @@ fn pinhole_pixel(theta_obs: f64, phi: f64) -> (f64, f64) {
 fn beacon_appears_where_the_aberration_formula_puts_it() {
     let phi = 0.6;
     // The on-screen angle we aim for, and the world angle that the inverse formula
-    // tan(θ/2) = e^{η} tan(θ'/2) gives for it (physics.md §1.2).
+    // tan(θ/2) = e^{η} tan(θ'/2) gives for it (docs/physics.md §1.2).
     let theta_obs = 15f64.to_radians();
     for &beta in &[0.5, 0.9, 0.99] {
         let eta = f64::atanh(beta);
@@ -157,9 +157,9 @@ fn doppler_layer_matches_the_formula_at_the_image_centre() {
     ));
     let film = render(&s);
     // The corner pixels look away from the motion: D < 1 at wide angles, D > 1 near the axis.
-    let centre_dir = s.camera.direction(32.0, 18.0).get();
+    let centre_dir = s.shot.camera().direction(32.0, 18.0).get();
     let cos = centre_dir.dot(glam::DVec3::new(0.0, 0.0, -1.0));
-    let expected = 1.0 / (s.observer.gamma() * (1.0 - 0.9 * cos));
+    let expected = 1.0 / (s.shot.observer().gamma() * (1.0 - 0.9 * cos));
     let got = (film.doppler[film.index(31, 17)] + film.doppler[film.index(32, 18)]) as f64 / 2.0;
     assert!(
         (got / expected - 1.0).abs() < 0.02,
@@ -171,10 +171,8 @@ fn doppler_layer_matches_the_formula_at_the_image_centre() {
 #[test]
 fn every_built_in_scene_renders() {
     for (name, _) in builtin::SCENES {
-        let mut s = terrell::Scene::open(name).unwrap_or_else(|e| panic!("{name}: {e}"));
-        s.camera.width = 48;
-        s.camera.height = 27;
-        s.settings.spp = 1;
+        let mut s = terrell::Loaded::open(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        s.shot.set_size(48, 27).unwrap().set_spp(1).unwrap();
         let film = render(&s);
         assert!(film.color.iter().all(|c| c.is_finite()), "{name}");
         let max = film.color.iter().map(|c| c.y).fold(0.0, f32::max);
@@ -220,7 +218,8 @@ fn exr_carries_layers_and_parameters() {
     let film = render(&s);
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.exr");
-    terrell::output::write_exr(&film, &s.metadata(), &path).unwrap();
+    terrell::output::write_exr(&film, &terrell::drivers::metadata(&s.world, &s.shot), &path)
+        .unwrap();
     let exr = terrell::output::read_layers(&path).unwrap();
     for name in ["R", "G", "B", "Z", "D", "dir.X", "dir.Y", "dir.Z"] {
         assert_eq!(exr.channel(name).map(<[f32]>::len), Some(64 * 36), "{name}");
@@ -239,4 +238,89 @@ fn exr_carries_layers_and_parameters() {
         .map(|e| e.unwrap().file_name())
         .collect();
     assert_eq!(names, vec![std::ffi::OsString::from("out.exr")]);
+}
+
+/// One world, many shots: shots made from one loaded world (other speeds, directions,
+/// effects, sizes, views) render exactly what loading the scene with those values does, and
+/// the world is never rebuilt for them.
+#[test]
+fn many_shots_of_one_world_equal_their_scene_files() {
+    use terrell::relativity::Boost;
+    use terrell::{Loaded, Overrides, Speed};
+    let small = Overrides {
+        width: Some(40),
+        height: Some(24),
+        spp: Some(2),
+        ..Overrides::default()
+    };
+    for name in ["default", "passing", "stars"] {
+        let once = Loaded::open_with(name, &small).unwrap();
+        let forward = -once.shot.camera().observer_from_camera.z_axis;
+        type Change = Box<dyn Fn(&mut terrell::Shot)>;
+        let cases: Vec<(Overrides, Change)> = vec![
+            (
+                Overrides {
+                    speed: Some(Speed::Beta(0.9)),
+                    direction: Some(glam::DVec3::X),
+                    ..small.clone()
+                },
+                Box::new(|s| {
+                    s.set_observer(Boost::from_beta(glam::DVec3::X, 0.9).unwrap());
+                }),
+            ),
+            (
+                Overrides {
+                    speed: Some(Speed::OneMinusBeta(1e-6)),
+                    headlight: Some(true),
+                    doppler: Some(true),
+                    ..small.clone()
+                },
+                Box::new(move |s| {
+                    let axis = if s.observer().is_identity() {
+                        forward
+                    } else {
+                        s.observer().axis()
+                    };
+                    s.set_observer(Boost::from_one_minus_beta(axis, 1e-6).unwrap());
+                    let mut e = s.effects();
+                    e.headlight = true;
+                    e.doppler = true;
+                    s.set_effects(e).unwrap();
+                }),
+            ),
+            (
+                Overrides {
+                    fov_deg: Some(30.0),
+                    width: Some(32),
+                    seed: Some(7),
+                    time: Some(2e-7),
+                    ..small.clone()
+                },
+                Box::new(|s| {
+                    s.set_fov_deg(30.0)
+                        .unwrap()
+                        .set_size(32, 24)
+                        .unwrap()
+                        .set_seed(7);
+                    let c = s.camera_time();
+                    s.set_camera_time(c + 2e-7 * 299_792_458.0).unwrap();
+                }),
+            ),
+        ];
+        for (k, (overrides, change)) in cases.iter().enumerate() {
+            let file = Loaded::open_with(name, overrides).unwrap();
+            if overrides.time.is_some() && file.world.speed_of_light != 299_792_458.0 {
+                continue; // the shot's time change above assumes metres
+            }
+            let mut shot = once.shot.clone();
+            change(&mut shot);
+            assert_eq!(shot, file.shot, "{name}, case {k}: the shots differ");
+            let a = terrell::render(&once.world, &shot, &|_, _| {}).unwrap();
+            let b = common::render(&file);
+            assert!(
+                a.color == b.color && a.depth == b.depth && a.doppler == b.doppler,
+                "{name}, case {k}: the images differ"
+            );
+        }
+    }
 }

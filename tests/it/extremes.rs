@@ -1,18 +1,17 @@
 //! End-to-end extremes: every built-in scene at γ = 10⁶ and at 1−β = 1e-15 with every effect
 //! on gives finite images and EXR layers; the PNG copes with 30 decades; β = 0.999999999999 and
 //! one_minus_beta = 1e-12 give the same image; and ray generation is double precision where the
-//! conditioning of physics.md §4.1 (item 5) demands it.
+//! conditioning of docs/physics.md §4.1 (item 5) demands it.
 
-mod common;
+use crate::common;
 
 use glam::DVec3;
+use terrell::loader::builtin;
 use terrell::relativity::Boost;
-use terrell::scene::builtin;
-use terrell::{Overrides, Scene, Speed, output};
+use terrell::{Loaded, Overrides, Speed, output};
 
-fn small(name: &str, speed: Speed) -> Scene {
-    let mut s = Scene::open(name).unwrap();
-    Overrides {
+fn small(name: &str, speed: Speed) -> Loaded {
+    let overrides = Overrides {
         width: Some(48),
         height: Some(27),
         spp: Some(1),
@@ -20,10 +19,8 @@ fn small(name: &str, speed: Speed) -> Scene {
         headlight: Some(true),
         aberration: Some(true),
         ..Overrides::default()
-    }
-    .apply(&mut s)
-    .unwrap();
-    s
+    };
+    Loaded::open_with(name, &overrides).unwrap()
 }
 
 #[test]
@@ -34,7 +31,8 @@ fn every_built_in_scene_at_extreme_speeds_is_finite() {
             let s = small(name, speed);
             let film = common::render(&s);
             let path = dir.path().join(format!("{name}.exr"));
-            output::write_exr(&film, &s.metadata(), &path).unwrap();
+            output::write_exr(&film, &terrell::drivers::metadata(&s.world, &s.shot), &path)
+                .unwrap();
             let exr = output::read_layers(&path).unwrap();
             for (channel, values) in &exr.channels {
                 assert!(
@@ -50,7 +48,7 @@ fn every_built_in_scene_at_extreme_speeds_is_finite() {
                 .map(|c| c.max_element())
                 .fold(0.0f32, f32::max);
             assert!(max > 0.0, "{name} at {speed:?}: image flushed to black");
-            let png = output::to_srgb8(&film, &s.settings.display);
+            let png = output::to_srgb8(&film, &s.shot.settings().display);
             assert_eq!(png.len(), 48 * 27 * 3);
         }
     }
@@ -94,7 +92,7 @@ fn beta_and_one_minus_beta_give_the_same_image() {
     // to that order, not bit for bit.
     let a = small("default", Speed::Beta(0.999_999_999_999));
     let b = small("default", Speed::OneMinusBeta(1e-12));
-    let ratio = a.observer.one_minus_beta() / b.observer.one_minus_beta();
+    let ratio = a.shot.observer().one_minus_beta() / b.shot.observer().one_minus_beta();
     let representable = (1.0 - 0.999_999_999_999f64) / 1e-12;
     assert!(
         (ratio / representable - 1.0).abs() < 1e-12,
@@ -126,7 +124,7 @@ fn beta_and_one_minus_beta_give_the_same_image() {
     );
 }
 
-/// physics.md §4.1 item 5: with the motion along a generic axis and 1−β = 1e-12 (η = 14.5),
+/// docs/physics.md §4.1 item 5: with the motion along a generic axis and 1−β = 1e-12 (η = 14.5),
 /// a pixel 1e-3 rad from the forward axis looks at a world direction 179.9° from it, and the
 /// map amplifies the representation error of the camera direction by D ≈ 1.4e6. In f64 the
 /// world angle is right to 1e-9 rad; in f32 it would be off by ~0.1 rad. The reference is the
@@ -138,10 +136,11 @@ fn ray_generation_is_double_precision_where_conditioning_demands_it() {
         "[camera]\nposition = [0.0, 0.0, 0.0]\nlook_at = [{}, {}, {}]\nwidth = 2001\nheight = 2001\nfov_deg = 0.2\n",
         axis.x, axis.y, axis.z
     ));
-    s.observer = Boost::from_one_minus_beta(axis, 1e-12).unwrap();
-    let eta = s.observer.rapidity();
-    let rays = s.camera.rays();
-    let f = 1000.5 / s.camera.tan_half_fov; // pixels per unit of tan θ'
+    s.shot
+        .set_observer(Boost::from_one_minus_beta(axis, 1e-12).unwrap());
+    let eta = s.shot.observer().rapidity();
+    let rays = s.shot.camera().rays();
+    let f = 1000.5 / s.shot.camera().tan_half_fov; // pixels per unit of tan θ'
     for (px, py) in [
         (1000.5f64, 1000.5f64),
         (1001.5, 1000.5),
@@ -152,7 +151,7 @@ fn ray_generation_is_double_precision_where_conditioning_demands_it() {
         let (dx, dy) = (px - 1000.5, py - 1000.5);
         let theta_obs = ((dx * dx + dy * dy).sqrt() / f).atan();
         let theta_world = 2.0 * (eta.exp() * (theta_obs / 2.0).tan()).atan();
-        let (world, _) = s.observer.observer_to_world(rays.direction(px, py));
+        let (world, _) = s.shot.observer().observer_to_world(rays.direction(px, py));
         let got = world
             .get()
             .cross(axis)

@@ -1,34 +1,66 @@
 //! Journeys: a frame rendered alone equals the same frame of a full run, bit for bit; a run
 //! resumes by skipping finished frames; the frames follow hyperbolic motion.
 
-mod common;
+use crate::common;
 
-use terrell::journey::{FrameOutcome, animate};
-use terrell::{Overrides, Scene};
+use terrell::drivers::animate::FrameOutcome;
+use terrell::journey::Journey;
+use terrell::journey::views::View;
+use terrell::{Film, Loaded, Overrides};
 
-fn small(name: &str) -> Scene {
-    let mut s = Scene::open(name).unwrap();
-    Overrides {
+fn small(name: &str) -> Loaded {
+    let overrides = Overrides {
         width: Some(48),
         height: Some(27),
         spp: Some(2),
         ..Overrides::default()
-    }
-    .apply(&mut s)
-    .unwrap();
-    s
+    };
+    Loaded::open_with(name, &overrides).unwrap()
+}
+
+/// `terrell animate` of the loaded scene's journey.
+fn animate(
+    s: &Loaded,
+    range: std::ops::Range<u32>,
+    dir: &std::path::Path,
+    exr: bool,
+    force: bool,
+    done: &dyn Fn(u32, &FrameOutcome),
+) -> terrell::Result<Vec<FrameOutcome>> {
+    terrell::drivers::animate::animate(
+        &s.world,
+        &s.shot,
+        s.journey.as_ref(),
+        range,
+        &terrell::drivers::animate::FrameFiles { dir, exr, force },
+        done,
+    )
+}
+
+/// View `view` of frame `k` of `j` from the loaded scene's shot with base seed `seed`, with
+/// or without the moving objects.
+fn render_view(s: &Loaded, j: &Journey, k: u32, view: &View, seed: u64, movers: bool) -> Film {
+    let mut base = s.shot.clone();
+    base.set_seed(seed);
+    let mut shot = j.view_shot(&base, k, view).unwrap();
+    let visible = terrell::shot::Visible {
+        movers,
+        ..shot.visible()
+    };
+    shot.set_visible(visible);
+    terrell::render(&s.world, &shot, &|_, _| {}).unwrap()
 }
 
 #[test]
 fn a_frame_alone_equals_the_frame_of_a_full_run_and_runs_resume() {
     let dir = tempfile::tempdir().unwrap();
     let (full, part) = (dir.path().join("full"), dir.path().join("part"));
-    let mut s = small("journey-towers");
-    let out = animate(&mut s, 0..6, &full, true, false, &|_, _| {}).unwrap();
+    let s = small("journey-towers");
+    let out = animate(&s, 0..6, &full, true, false, &|_, _| {}).unwrap();
     assert!(out.iter().all(|o| matches!(o, FrameOutcome::Rendered(_))));
     // Frames 3..5 alone, on a freshly loaded scene (as another machine would).
-    let mut t = small("journey-towers");
-    animate(&mut t, 3..5, &part, true, false, &|_, _| {}).unwrap();
+    let t = small("journey-towers");
+    animate(&t, 3..5, &part, true, false, &|_, _| {}).unwrap();
     for k in 3..5 {
         let png = format!("frame_{k:04}.png");
         let same =
@@ -47,7 +79,7 @@ fn a_frame_alone_equals_the_frame_of_a_full_run_and_runs_resume() {
     }
     // Running again skips what exists and renders what is missing.
     std::fs::remove_file(full.join("frame_0002.png")).unwrap();
-    let again = animate(&mut s, 0..6, &full, true, false, &|_, _| {}).unwrap();
+    let again = animate(&s, 0..6, &full, true, false, &|_, _| {}).unwrap();
     let rendered: Vec<usize> = again
         .iter()
         .enumerate()
@@ -83,29 +115,29 @@ fn frames_follow_hyperbolic_motion() {
     }
     // The last frames coast at γ = 100, 1e19 m out, still looking exactly along the motion
     // (a view built as `position + direction` would have lost the direction to rounding).
-    let mut scene = small("journey-stars");
-    j.clone().apply(&mut scene, j.frames - 1, 0);
-    assert!((scene.observer.gamma() / 100.0 - 1.0).abs() < 1e-9);
+    let scene = small("journey-stars");
+    let shot = j.shot(&scene.shot, j.frames - 1).unwrap();
+    assert!((shot.observer().gamma() / 100.0 - 1.0).abs() < 1e-9);
     let st = j.state(j.frames - 1);
     assert!(st.position.length() > 1e18);
-    assert!((-scene.camera.observer_from_camera.z_axis - st.direction).length() < 1e-12);
+    assert!((-shot.camera().observer_from_camera.z_axis - st.direction).length() < 1e-12);
 }
 
 #[test]
 fn scenes_without_a_journey_and_bad_ranges_are_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let mut s = small("default");
-    let e = animate(&mut s, 0..2, dir.path(), false, false, &|_, _| {})
+    let s = small("default");
+    let e = animate(&s, 0..2, dir.path(), false, false, &|_, _| {})
         .unwrap_err()
         .to_string();
     assert!(e.contains("no [journey]"), "{e}");
-    let mut j = small("journey-towers");
-    let e = animate(&mut j, 40..60, dir.path(), false, false, &|_, _| {})
+    let j = small("journey-towers");
+    let e = animate(&j, 40..60, dir.path(), false, false, &|_, _| {})
         .unwrap_err()
         .to_string();
     assert!(e.contains("--frames"), "{e}");
     let bad = "[camera]\nposition = [0.0, 0.0, 0.0]\n[journey]\npath = [[0.0, 0.0, 0.0]]\nacceleration = 1.0\nduration = 1.0\n";
-    let e = Scene::from_toml(bad, "j.toml", "j", ".".as_ref())
+    let e = Loaded::from_toml(bad, "j.toml", "j", ".".as_ref())
         .err()
         .unwrap()
         .to_string();
@@ -119,19 +151,11 @@ fn scenes_without_a_journey_and_bad_ranges_are_refused() {
 /// own views leave its model out, while the observer's view sees it.
 #[test]
 fn the_layout_is_its_views_and_the_traveller_does_not_see_its_model() {
-    use terrell::journey::views::{Layout, View, render_view};
+    use terrell::journey::views::Layout;
     let dir = tempfile::tempdir().unwrap();
-    let mut s = small("journey-views");
+    let s = small("journey-views");
     let frame = 10;
-    animate(
-        &mut s,
-        frame..frame + 1,
-        dir.path(),
-        false,
-        false,
-        &|_, _| {},
-    )
-    .unwrap();
+    animate(&s, frame..frame + 1, dir.path(), false, false, &|_, _| {}).unwrap();
     let wide = image::open(dir.path().join(format!("frame_{frame:04}.png")))
         .unwrap()
         .to_rgb8();
@@ -142,7 +166,7 @@ fn the_layout_is_its_views_and_the_traveller_does_not_see_its_model() {
     let mut js = j.clone();
     js.layout = Layout::Separate;
     t.journey = Some(js);
-    animate(&mut t, frame..frame + 1, &sep, false, false, &|_, _| {}).unwrap();
+    animate(&t, frame..frame + 1, &sep, false, false, &|_, _| {}).unwrap();
     let mut x0 = 0;
     for name in ["traveller", "rear", "observer"] {
         let part = image::open(sep.join(format!("frame_{frame:04}_{name}.png")))
@@ -161,17 +185,15 @@ fn the_layout_is_its_views_and_the_traveller_does_not_see_its_model() {
     }
     assert_eq!(x0, wide.width());
     // The model is one mover; the traveller's view is the same with or without it.
-    assert_eq!(t.movers.len(), 1);
-    let seed = t.settings.seed;
-    let with = render_view(&mut t, &j, frame, &View::Traveller, seed);
-    let model = t.movers.pop().unwrap();
-    let without = render_view(&mut t, &j, frame, &View::Traveller, seed);
+    assert_eq!(t.world.movers.len(), 1);
+    let seed = t.shot.settings().seed;
+    let with = render_view(&t, &j, frame, &View::Traveller, seed, true);
+    let without = render_view(&t, &j, frame, &View::Traveller, seed, false);
     assert_eq!(with.color, without.color);
-    // The observer sees it: its image changes when the model is taken away.
+    // The observer sees it: its image changes when the model is left out.
     let observer = j.views[2].clone();
-    let bare = render_view(&mut t, &j, frame, &observer, seed);
-    t.movers.push(model);
-    let seen = render_view(&mut t, &j, frame, &observer, seed);
+    let bare = render_view(&t, &j, frame, &observer, seed, false);
+    let seen = render_view(&t, &j, frame, &observer, seed, true);
     assert_ne!(bare.object, seen.object);
 }
 
@@ -210,7 +232,7 @@ fn keyed_speeds_drive_a_journey() {
         "[[0.0, 0.0], [4.0, 0.9], [10.0, 0.5]]",
         "[[0.0, 0.0], [4.0, 1.0]]",
     );
-    let e = terrell::Scene::from_toml(&bad, "j.toml", "j", std::path::Path::new("."))
+    let e = terrell::Loaded::from_toml(&bad, "j.toml", "j", std::path::Path::new("."))
         .err()
         .unwrap();
     assert!(e.to_string().contains("journey.speeds"), "{e}");
@@ -225,16 +247,16 @@ fn keyed_look_at_targets_orient_the_camera() {
             "spacing = \"world-time\"",
             "spacing = \"world-time\"\nlook_at_keys = [[0.0, 0.0, 20.0, -60.0], [14.0, 100.0, 0.0, -200.0]]",
         );
-    let mut s = common::scene(&text);
+    let s = common::scene(&text);
     let j = s.journey.clone().unwrap();
     for k in [0, 10, 47] {
-        j.apply(&mut s, k, 0);
+        let shot = j.shot(&s.shot, k).unwrap();
         let st = j.state(k);
         let f = (st.instant.world_time / 14.0).clamp(0.0, 1.0);
         let target =
             glam::DVec3::new(0.0, 20.0, -60.0).lerp(glam::DVec3::new(100.0, 0.0, -200.0), f);
         let want = (target - st.position).normalize();
-        let got = -s.camera.observer_from_camera.z_axis;
+        let got = -shot.camera().observer_from_camera.z_axis;
         assert!((got - want).length() < 1e-9, "frame {k}: {got} vs {want}");
     }
 }
@@ -249,22 +271,22 @@ fn slowed_light_along_a_journey() {
             "acceleration = 22.0\nmax_beta = 0.99",
             "velocities = [[0.0, 0.0], [14.0, 20.0]]\nspeed_of_light_keys = [[0.0, 300.0], [14.0, 21.0]]",
         );
-    let mut s = common::scene(&text);
+    let s = common::scene(&text);
     let j = s.journey.clone().unwrap();
     for k in [0, 20, 47] {
-        j.apply(&mut s, k, 0);
+        let shot = j.shot(&s.shot, k).unwrap();
         let t = j.state(k).instant.world_time;
         let (v, c) = (20.0 * t / 14.0, 300.0 + (21.0 - 300.0) * t / 14.0);
-        assert!((s.speed_of_light - c).abs() < 1e-9, "frame {k}");
+        assert!((j.speed_of_light_at(k) - c).abs() < 1e-9, "frame {k}");
         assert!(
-            (s.observer.beta() - v / c).abs() < 1e-9,
+            (shot.observer().beta() - v / c).abs() < 1e-9,
             "frame {k}: {}",
-            s.observer.beta()
+            shot.observer().beta()
         );
     }
     // Faster than the slowed light is refused.
     let bad = text.replace("[14.0, 21.0]", "[14.0, 19.0]");
-    let e = terrell::Scene::from_toml(&bad, "j.toml", "j", std::path::Path::new("."))
+    let e = terrell::Loaded::from_toml(&bad, "j.toml", "j", std::path::Path::new("."))
         .err()
         .unwrap();
     assert!(e.to_string().contains("below the speed of light"), "{e}");

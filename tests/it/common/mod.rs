@@ -4,11 +4,11 @@
 pub mod glb;
 
 use std::path::{Path, PathBuf};
-use terrell::{Film, Scene};
+use terrell::{Film, Loaded};
 
 /// Parses and validates scene text (relative paths resolve against the project root).
-pub fn scene(toml: &str) -> Scene {
-    Scene::from_toml(
+pub fn scene(toml: &str) -> Loaded {
+    Loaded::from_toml(
         toml,
         "test.toml",
         "test",
@@ -18,17 +18,17 @@ pub fn scene(toml: &str) -> Scene {
 }
 
 /// Renders on a pool of `threads` threads.
-pub fn render_with_threads(scene: &Scene, threads: usize) -> Film {
+pub fn render_with_threads(scene: &Loaded, threads: usize) -> Film {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap()
-        .install(|| terrell::render(scene, &|_, _| {}).unwrap())
+        .install(|| render(scene))
 }
 
 /// Renders on the global pool.
-pub fn render(scene: &Scene) -> Film {
-    terrell::render(scene, &|_, _| {}).unwrap()
+pub fn render(scene: &Loaded) -> Film {
+    terrell::render(&scene.world, &scene.shot, &|_, _| {}).unwrap()
 }
 
 /// The shared assets folder, from TERRELL_SHARED (tests that need it are #[ignore]d).
@@ -46,7 +46,7 @@ pub fn root() -> PathBuf {
 /// A small lit scene for path-tracing tests: a glossy orange sphere on a checker ground, a sun
 /// and a gradient sky, `width × height`, `spp` samples, path traced; `extra` goes into
 /// `[render]`, `tables` (e.g. `[observer]`, `[effects]`) at the end.
-pub fn lit_scene(width: u32, height: u32, spp: u32, extra: &str, tables: &str) -> Scene {
+pub fn lit_scene(width: u32, height: u32, spp: u32, extra: &str, tables: &str) -> Loaded {
     scene(&format!(
         r#"
         [camera]
@@ -103,7 +103,7 @@ pub fn assert_headlight_energy(render: &str, objects: &str) {
 /// ∫ L dΩ′ over the observer's whole sphere of directions: six 90° square cube faces, the
 /// scene for each made by `face(yaw_deg, pitch_deg)` (its camera `n × n`, 90°), each pixel's
 /// luminance weighed by its solid angle.
-pub fn sphere_integral(n: u32, face: impl Fn(f64, f64) -> Scene) -> f64 {
+pub fn sphere_integral(n: u32, face: impl Fn(f64, f64) -> Loaded) -> f64 {
     let mut total = 0.0;
     for (yaw, pitch) in [
         (0.0, 0.0),

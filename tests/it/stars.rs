@@ -1,22 +1,22 @@
 //! The star sky: a star appears where the aberration formula puts it, with the flux of a
-//! point source (D² bolometric, D³ F_λ(Dλ′) spectrally, physics.md §2), and a moving
+//! point source (D² bolometric, D³ F_λ(Dλ′) spectrally, docs/physics.md §2), and a moving
 //! observer's sky has no "starbow" ring (McKinley & Doherty 1979).
 
-mod common;
+use crate::common;
 
 use glam::DVec3;
 use terrell::relativity::{Boost, WorldDir};
-use terrell::scene::stars::{direction, temperature_from_bv};
 use terrell::spectrum::blackbody::{planck, xyz_of};
+use terrell::world::stars::{direction, temperature_from_bv};
 
 /// A black sky, one star of V = 2 at (ra, dec), camera at the origin looking along −Z
 /// (fov 40°, 201 × 201), observer moving along −Z.
-fn one_star(ra: f64, dec: f64, beta: f64, effects: &str) -> terrell::Scene {
+fn one_star(ra: f64, dec: f64, beta: f64, effects: &str) -> terrell::Loaded {
     looking(ra, dec, beta, effects, DVec3::new(0.0, 0.0, -1.0))
 }
 
 /// The same, with the camera looking along `look`.
-fn looking(ra: f64, dec: f64, beta: f64, effects: &str, look: DVec3) -> terrell::Scene {
+fn looking(ra: f64, dec: f64, beta: f64, effects: &str, look: DVec3) -> terrell::Loaded {
     common::scene(&format!(
         "[camera]\nposition = [0.0, 0.0, 0.0]\nlook_at = [{}, {}, {}]\nfov_deg = 40.0\nwidth = 201\nheight = 201\n\
          [observer]\nbeta = {beta}\ndirection = [0.0, 0.0, -1.0]\n[effects]\n{effects}\n\
@@ -29,9 +29,9 @@ fn looking(ra: f64, dec: f64, beta: f64, effects: &str, look: DVec3) -> terrell:
 
 /// (centroid x, centroid y, total irradiance Y) of the splat, with the pixel solid angle at
 /// the image centre's scale: Σ L·Ω.
-fn measure(s: &terrell::Scene) -> (f64, f64, f64) {
+fn measure(s: &terrell::Loaded) -> (f64, f64, f64) {
     let film = common::render(s);
-    let pixel = 2.0 * s.camera.tan_half_fov / 201.0;
+    let pixel = 2.0 * s.shot.camera().tan_half_fov / 201.0;
     let (mut sx, mut sy, mut sw) = (0.0, 0.0, 0.0);
     let mut cos3 = 0.0;
     for y in 0..201u32 {
@@ -44,8 +44,12 @@ fn measure(s: &terrell::Scene) -> (f64, f64, f64) {
                 sy += l * (y as f64 + 0.5);
                 sw += l;
                 // Cosine to the optical axis, in camera coordinates.
-                let d = s.camera.direction(x as f64 + 0.5, y as f64 + 0.5).get();
-                cos3 = (-(s.camera.observer_from_camera.transpose() * d).z).powi(3);
+                let d = s
+                    .shot
+                    .camera()
+                    .direction(x as f64 + 0.5, y as f64 + 0.5)
+                    .get();
+                cos3 = (-(s.shot.camera().observer_from_camera.transpose() * d).z).powi(3);
             }
         }
     }
@@ -83,7 +87,7 @@ fn a_star_appears_at_its_aberrated_position_with_the_point_source_flux() {
             moving.0,
             moving.1
         );
-        // Bolometric point-source flux: F′ = D² F (physics.md §2, T7).
+        // Bolometric point-source flux: F′ = D² F (docs/physics.md §2, T7).
         let d = Boost::from_beta(DVec3::new(0.0, 0.0, -1.0), beta)
             .unwrap()
             .doppler_world(WorldDir::new(world).unwrap());
@@ -109,7 +113,10 @@ fn spectral_star_flux_is_d_cubed_at_the_shifted_wavelength() {
     let (_, _, y) = measure(&s);
     let t = temperature_from_bv(0.3);
     let scale = 10f64.powf(-0.8) / planck(550.0, t);
-    let d = s.observer.doppler_world(WorldDir::new(world).unwrap());
+    let d = s
+        .shot
+        .observer()
+        .doppler_world(WorldDir::new(world).unwrap());
     let expected = xyz_of(|l| scale * d.powi(-2) * planck(l, d * t)).y;
     assert!(
         (y / expected - 1.0).abs() < 0.02,
@@ -189,9 +196,8 @@ fn no_starbow_at_any_speed() {
 
 #[test]
 fn the_built_in_catalogue_renders_and_hidden_stars_stay_hidden() {
-    let mut s = terrell::Scene::open("stars").unwrap();
-    s.camera.width = 96;
-    s.camera.height = 54;
+    let mut s = terrell::Loaded::open("stars").unwrap();
+    s.shot.set_size(96, 54).unwrap();
     let film = common::render(&s);
     let lit = film.color.iter().filter(|c| c.max_element() > 0.0).count();
     assert!(lit > 20, "only {lit} pixels show stars");

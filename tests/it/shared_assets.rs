@@ -2,7 +2,7 @@
 //! Khronos glTF sample models and the HDR skies. `#[ignore]`d by default because a fresh clone
 //! has no shared folder; CI runs them with `-- --ignored`.
 
-mod common;
+use crate::common;
 
 use common::{render, scene, shared};
 
@@ -50,7 +50,7 @@ fn the_bunny_loads_whole_and_renders_in_the_middle() {
         path.display().to_string()
     );
     let s = scene(&text);
-    assert_eq!(s.world.accel.len(), 69_451);
+    assert_eq!(s.world.geometry.accel.len(), 69_451);
     let film = render(&s);
     let hits: Vec<(u32, u32)> = (0..film.height)
         .flat_map(|y| (0..film.width).map(move |x| (x, y)))
@@ -73,7 +73,7 @@ fn model(name: &str) -> String {
 #[test]
 #[ignore = "needs TERRELL_SHARED"]
 fn every_khronos_model_loads_with_the_maps_it_declares() {
-    use terrell::scene::material::{Albedo, Workflow};
+    use terrell::world::material::{Albedo, Workflow};
     let models = [
         ("Box/Box.glb", 12),
         ("BoxTextured/BoxTextured.glb", 12),
@@ -89,16 +89,16 @@ fn every_khronos_model_loads_with_the_maps_it_declares() {
         let s = scene(&model_scene(&model(name), ""));
         eprintln!(
             "{name}: {} triangles, warnings {:?}",
-            s.world.accel.len(),
+            s.world.geometry.accel.len(),
             s.warnings
         );
-        assert_eq!(s.world.accel.len(), triangles, "{name}");
+        assert_eq!(s.world.geometry.accel.len(), triangles, "{name}");
         let film = render(&s);
         assert!(film.color.iter().all(|c| c.is_finite()), "{name}");
     }
     // The helmet's one material has every core map.
     let helmet = scene(&model_scene(&model("DamagedHelmet/DamagedHelmet.glb"), ""));
-    let m = &helmet.world.materials[0];
+    let m = &helmet.world.geometry.materials[0];
     assert!(matches!(m.albedo, Albedo::Texture { .. }));
     assert!(matches!(
         m.workflow,
@@ -107,10 +107,11 @@ fn every_khronos_model_loads_with_the_maps_it_declares() {
     assert!(m.normal_map.is_some() && m.occlusion.is_some() && m.emission_texture.is_some());
     // SheenChair reads its occlusion from the second texture coordinate set.
     let chair = scene(&model_scene(&model("SheenChair/SheenChair.gltf"), ""));
-    assert!(!chair.world.extras.is_empty());
+    assert!(!chair.world.geometry.extras.is_empty());
     assert!(
         chair
             .world
+            .geometry
             .materials
             .iter()
             .any(|m| m.occlusion.is_some_and(|(t, _)| t.texcoord == 1))
@@ -121,7 +122,7 @@ fn every_khronos_model_loads_with_the_maps_it_declares() {
         "",
     ));
     let workflows = |sg: bool| {
-        bottles.world.materials.iter().any(|m| {
+        bottles.world.geometry.materials.iter().any(|m| {
             matches!(m.workflow, Workflow::SpecularGlossiness { .. }) == sg
                 && m.normal_map.is_some()
         })
@@ -198,7 +199,7 @@ fn cie_table_matches_the_shared_csv() {
 }
 
 /// NormalTangentMirrorTest seen face-on, lit by a sun from `sun` and a dim sky.
-fn mirror_test(sun: [f32; 3]) -> terrell::Scene {
+fn mirror_test(sun: [f32; 3]) -> terrell::Loaded {
     face_on(
         &model("NormalTangentMirrorTest/NormalTangentMirrorTest.glb"),
         sun,
@@ -251,7 +252,7 @@ fn normal_maps_light_mirrored_bumps_from_the_light() {
     for (sun, axis) in [([0.0, 1.0, 0.4], 1), ([1.0, 0.0, 0.4], 0)] {
         let contrasts = cell_contrasts(&render(&mirror_test(sun)), axis);
         let mut broken = mirror_test(sun);
-        for e in &mut broken.world.extras {
+        for e in &mut broken.world.geometry.extras {
             // Both tangent-plane axes reversed: every bump turns into a dimple.
             for t in &mut e.tangents {
                 *t = glam::Vec4::new(-t.x, -t.y, -t.z, t.w);
@@ -302,7 +303,7 @@ fn generated_tangents_match_the_exported_ones() {
                 ..Default::default()
             };
             let exported: Vec<Vec4> = r.read_tangents().unwrap().map(Vec4::from).collect();
-            let generated = terrell::scene::tangents::per_corner(&data, &data.uvs);
+            let generated = terrell::loader::tangents::per_corner(&data, &data.uvs);
             for (tri, corners) in data.indices.iter().zip(&generated) {
                 for (k, g) in corners.iter().enumerate() {
                     let e = exported[tri[k] as usize];
@@ -320,7 +321,7 @@ fn generated_tangents_match_the_exported_ones() {
 
 /// A face-on view (480 × 480) of a model in the unit box, lit by a sun from `sun` with
 /// `irradiance` under a uniform sky of `sky` that lights nothing (no sky samples).
-fn face_on(path: &str, sun: [f32; 3], sky: f32, irradiance: f32) -> terrell::Scene {
+fn face_on(path: &str, sun: [f32; 3], sky: f32, irradiance: f32) -> terrell::Loaded {
     scene(&format!(
         r#"
         [camera]
@@ -413,7 +414,7 @@ fn orientation_test_arrows_point_into_their_targets() {
     let path = model("OrientationTest/OrientationTest.glb");
     let s = scene(&model_scene(&path, ""));
     let (doc, _, _) = gltf::import(&path).unwrap();
-    let world = &s.world;
+    let world = &s.world.geometry;
     let corners = world.accel.triangles();
     let mut checked = 0;
     for node in doc.nodes() {
@@ -434,7 +435,7 @@ fn orientation_test_arrows_point_into_their_targets() {
             .iter()
             .position(|m| {
                 m.albedo
-                    == terrell::scene::material::Albedo::Constant(Vec3::new(
+                    == terrell::world::material::Albedo::Constant(Vec3::new(
                         colour[0], colour[1], colour[2],
                     ))
             })
@@ -460,7 +461,7 @@ fn orientation_test_arrows_point_into_their_targets() {
 }
 
 /// A model seen from `eye` toward `at` (320 × 240, 40°), with `lights` (TOML) and no others.
-fn view(path: &str, eye: [f32; 3], at: [f32; 3], lights: &str) -> terrell::Scene {
+fn view(path: &str, eye: [f32; 3], at: [f32; 3], lights: &str) -> terrell::Loaded {
     scene(&format!(
         r#"
         [camera]
@@ -514,11 +515,13 @@ fn damaged_helmet_glows_only_where_its_emissive_map_says() {
     assert!(black > 0.5, "{black} of the helmet is black");
     let mut s = view(&path, [0.0, 0.0, 3.0], [0.0, 0.0, 0.0], dark);
     s.world
+        .geometry
         .materials
         .iter_mut()
         .for_each(|m| m.emission_texture = None);
     // (The emissive factor alone, white, would light everything: remove it too.)
     s.world
+        .geometry
         .materials
         .iter_mut()
         .for_each(|m| m.emission = glam::Vec3::ZERO);
@@ -538,12 +541,13 @@ fn sheen_chair_uses_its_occlusion_map_on_the_second_uv_set() {
     let mut without = make();
     without
         .world
+        .geometry
         .materials
         .iter_mut()
         .for_each(|m| m.occlusion = None);
     let without = render(&without);
     let mut first_set = make();
-    for m in &mut first_set.world.materials {
+    for m in &mut first_set.world.geometry.materials {
         if let Some((t, _)) = &mut m.occlusion {
             t.texcoord = 0;
         }

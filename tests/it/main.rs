@@ -1,0 +1,20 @@
+//! terrell's integration tests, one binary (one link on 2 cores instead of nineteen).
+
+mod cli;
+mod common;
+mod extremes;
+mod fuzz;
+mod gltf;
+mod hostile;
+mod journey;
+mod moving;
+mod path;
+mod progressive;
+mod properties;
+mod relativity;
+mod render;
+mod shared_assets;
+mod spectral;
+mod stars;
+mod techniques;
+mod traversal;
