@@ -192,7 +192,7 @@ pub struct RenderArgs {
     pub no_aberration: bool,
     /// How surfaces are lit: direct (sun, lights, sky; default), path (global illumination)
     /// or none (primary visibility only).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = words::<terrell::format::Shading>())]
     pub shading: Option<terrell::format::Shading>,
     /// Longest path with --shading path.
     #[arg(long, value_name = "N")]
@@ -268,7 +268,7 @@ pub struct LookArgs {
     pub no_doppler: bool,
     /// How --doppler computes the shift: spectral (exact) or three-line-rgb (the shortcut of
     /// real-time renderers, for comparison).
-    #[arg(long, value_name = "MODEL")]
+    #[arg(long, value_name = "MODEL", value_parser = words::<terrell::format::DopplerModel>())]
     pub doppler_model: Option<terrell::format::DopplerModel>,
     /// PNG exposure: stops (physical, for comparisons), or "auto" from the log-average
     /// luminance (the EXR stays linear).
@@ -276,7 +276,7 @@ pub struct LookArgs {
     pub exposure: Option<terrell::output::tonemap::Exposure>,
     /// PNG tone curve: clip, reinhard (hue-preserving, for many decades) or false-colour
     /// (log luminance).
-    #[arg(long, value_name = "CURVE")]
+    #[arg(long, value_name = "CURVE", value_parser = words::<terrell::format::ToneMap>())]
     pub tone_map: Option<terrell::format::ToneMap>,
 }
 
@@ -355,4 +355,20 @@ fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
             .ok_or_else(|| format!("{t:?} is not a finite number"))
     };
     Ok([num(x)?, num(y)?, num(z)?])
+}
+
+/// A parser of the scene file's words for an option (`terrell::format::Words`), listing them
+/// with their help in `--help`.
+fn words<T>() -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: terrell::format::Words + Default + Clone + Send + Sync,
+{
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(
+        T::WORDS
+            .iter()
+            .map(|(word, _, help)| PossibleValue::new(*word).help(*help)),
+    )
+    // The words were checked by the parser above, so the lookup cannot miss.
+    .map(|word: String| T::from_word(&word).unwrap_or_default())
 }

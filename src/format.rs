@@ -153,7 +153,7 @@ pub struct EffectsFile {
 }
 
 /// How the Doppler colour shift is computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum DopplerModel {
     /// Spectra at λ = D·λ′, integrated against the CIE 1931 functions (exact).
@@ -209,7 +209,7 @@ pub enum ExposureFile {
 }
 
 /// `render.shading`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Shading {
     /// Direct light with shadow rays (default).
@@ -424,7 +424,7 @@ macro_rules! object_file {
 object_file!(
     /// `[[ground]]`: a square plane at y = 0 (before the transform).
     GroundFile {
-        /// Edge length (default 2000).
+        /// Edge length. (Defaults of every object kind: `loader::procedural::KINDS`.)
         size: Option<Spanned<Num>>,
     }
 );
@@ -432,9 +432,9 @@ object_file!(
     /// `[[lattice_tower]]`: an Eiffel-like lattice tower standing on y = 0.
     LatticeTowerFile {
         height: Option<Spanned<Num>>,
-        /// Base width (default 0.4 × height).
+        /// Base width.
         base: Option<Spanned<Num>>,
-        /// Number of lattice storeys (default 24).
+        /// Number of lattice storeys.
         levels: Option<Spanned<u64>>,
     }
 );
@@ -443,9 +443,9 @@ object_file!(
     TwistedTowerFile {
         height: Option<Spanned<Num>>,
         width: Option<Spanned<Num>>,
-        /// Number of segments (default 9).
+        /// Number of segments.
         segments: Option<Spanned<u64>>,
-        /// Total twist in degrees (default 90).
+        /// Total twist in degrees.
         twist_deg: Option<Num>,
     }
 );
@@ -453,7 +453,7 @@ object_file!(
     /// `[[hollow_cube]]`: a cube frame with open faces, large enough to fly through.
     HollowCubeFile {
         size: Option<Spanned<Num>>,
-        /// Thickness of the frame bars (default 0.08 × size).
+        /// Thickness of the frame bars.
         bar: Option<Spanned<Num>>,
     }
 );
@@ -461,7 +461,7 @@ object_file!(
     /// `[[sphere]]`: a tessellated sphere.
     SphereFile {
         radius: Spanned<Num>,
-        /// Latitude bands (default 48); longitude gets twice as many.
+        /// Latitude bands; longitude gets twice as many.
         segments: Option<Spanned<u64>>,
     }
 );
@@ -469,9 +469,9 @@ object_file!(
     /// `[[clock]]`: a clock face (a disc facing +Z before the transform) whose hand turns once
     /// per `period` of the clock's own time, seen at the time its light left it.
     ClockFile {
-        /// Face radius (default 1).
+        /// Face radius.
         radius: Option<Spanned<Num>>,
-        /// Seconds per turn of the hand (default 12).
+        /// Seconds per turn of the hand.
         period: Option<Spanned<Num>>,
         /// Colour of the hand and hour marks, linear RGB (default near black).
         hand: Option<Spanned<Vec3>>,
@@ -497,7 +497,7 @@ pub struct GltfFile {
 }
 
 /// `render.tone_map`: the PNG's tone curve.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ToneMap {
     /// Linear, clipped at 1.
@@ -538,4 +538,91 @@ pub enum Layout {
     Separate,
     /// All views in a row in one image.
     SideBySide,
+}
+
+/// The words the scene file (and the command line, which writes into it) uses for an option's
+/// values, with a line of help for each: one list, so the two cannot disagree (a test checks
+/// them against serde's names).
+pub trait Words: Sized + Copy + 'static {
+    const WORDS: &'static [(&'static str, Self, &'static str)];
+
+    /// The value called `word`.
+    fn from_word(word: &str) -> Option<Self> {
+        Self::WORDS
+            .iter()
+            .find(|(w, ..)| *w == word)
+            .map(|(_, v, _)| *v)
+    }
+}
+
+impl Words for Shading {
+    const WORDS: &'static [(&'static str, Self, &'static str)] = &[
+        (
+            "direct",
+            Shading::Direct,
+            "sun, point lights and sky light with shadow rays",
+        ),
+        ("path", Shading::Path, "path-traced global illumination"),
+        (
+            "none",
+            Shading::None,
+            "primary visibility only: depth, D, directions",
+        ),
+    ];
+}
+
+impl Words for DopplerModel {
+    const WORDS: &'static [(&'static str, Self, &'static str)] = &[
+        (
+            "spectral",
+            DopplerModel::Spectral,
+            "spectra at λ = D·λ′, integrated against the CIE 1931 functions (exact)",
+        ),
+        (
+            "three-line-rgb",
+            DopplerModel::ThreeLineRgb,
+            "each RGB channel one spectral line shifted to λ/D: the real-time shortcut, emulated",
+        ),
+    ];
+}
+
+impl Words for ToneMap {
+    const WORDS: &'static [(&'static str, Self, &'static str)] = &[
+        ("clip", ToneMap::Clip, "linear, clipped at 1"),
+        (
+            "reinhard",
+            ToneMap::Reinhard,
+            "Reinhard on luminance, hue-preserving",
+        ),
+        (
+            "false-colour",
+            ToneMap::FalseColour,
+            "log₁₀ luminance in false colour",
+        ),
+    ];
+}
+
+#[cfg(test)]
+mod words {
+    use super::*;
+
+    /// Every word parses through serde to its value, as a scene file would write it.
+    fn agree<T: Words + PartialEq + std::fmt::Debug + for<'de> Deserialize<'de>>() {
+        #[derive(Deserialize)]
+        struct One<T> {
+            v: T,
+        }
+        for (word, value, _) in T::WORDS {
+            let one: One<T> = toml::from_str(&format!("v = {word:?}")).unwrap();
+            assert_eq!(one.v, *value, "{word}");
+            assert_eq!(T::from_word(word), Some(*value));
+        }
+    }
+
+    #[test]
+    fn the_words_are_serdes_names() {
+        agree::<Shading>();
+        agree::<DopplerModel>();
+        agree::<ToneMap>();
+    }
 }

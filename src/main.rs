@@ -265,33 +265,17 @@ fn compare(args: &cli::CompareArgs) -> Result<(), Error> {
         terrell::drivers::compare::compare(&world, &shot, &args.techniques, &dir, &|label| {
             eprintln!("rendering {label}")
         })?;
+    use terrell::drivers::metrics::Metrics;
     println!(
-        "{:<28} {:>8} {:>7} {:>8} {:>6} {:>8} {:>8} {:>9} {:>8}",
+        "{:<28} {:>8} {}",
         "technique",
         "time s",
-        "FLIP",
-        "PSNR dB",
-        "SSIM",
-        "ΔE mean",
-        "ΔE p95",
-        "mismatch",
-        "edge px"
+        Metrics::table_header()
     );
     for e in &report.entries {
         match e.metrics {
             None => println!("{:<28} {:>8.3}", e.label, e.seconds),
-            Some(m) => println!(
-                "{:<28} {:>8.3} {:>7.4} {:>8.2} {:>6.3} {:>8.3} {:>8.3} {:>9.4} {:>8.3}",
-                e.label,
-                e.seconds,
-                m.flip,
-                m.psnr_db,
-                m.ssim,
-                m.de2000_mean,
-                m.de2000_p95,
-                m.object_mismatch,
-                m.edge_displacement_px
-            ),
+            Some(m) => println!("{:<28} {:>8.3} {}", e.label, e.seconds, m.table_row()),
         }
     }
     eprintln!(

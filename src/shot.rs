@@ -18,6 +18,9 @@ use crate::sampling::PixelFilter;
 pub mod limits {
     use std::ops::RangeInclusive;
 
+    /// The camera of a scene file that says nothing else: 960 × 540, 60° vertical field.
+    pub const DEFAULT_SIZE: (u32, u32) = (960, 540);
+    pub const DEFAULT_FOV_DEG: f64 = 60.0;
     /// Image width or height (the film's memory is also checked against the machine's).
     pub const IMAGE_SIDE: RangeInclusive<u64> = 1..=32_768;
     /// Samples per pixel cost time, not memory; the sampler's sequences hold 2^16.
@@ -69,7 +72,7 @@ pub mod limits {
 }
 
 /// How surfaces are lit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Shading {
     /// Direct light: sun, point lights and sky with shadow rays.
     #[default]
@@ -81,7 +84,7 @@ pub enum Shading {
 }
 
 /// How the Doppler colour shift is computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DopplerModel {
     /// Spectra at λ = D·λ′, integrated against the CIE 1931 functions (exact).
     #[default]

@@ -110,22 +110,9 @@ pub fn compare(
 }
 
 fn csv_text(entries: &[Entry]) -> String {
-    let mut s = String::from(
-        "label,seconds,flip,psnr_db,ssim,de2000_mean,de2000_p95,object_mismatch,edge_displacement_px\n",
-    );
+    let mut s = format!("label,seconds,{}\n", Metrics::csv_header());
     for e in entries {
-        let m = e.metrics.map_or(String::from(",,,,,,"), |m| {
-            format!(
-                "{:.5},{:.3},{:.5},{:.4},{:.4},{:.5},{:.4}",
-                m.flip,
-                m.psnr_db,
-                m.ssim,
-                m.de2000_mean,
-                m.de2000_p95,
-                m.object_mismatch,
-                m.edge_displacement_px
-            )
-        });
+        let m = Metrics::csv_fields(e.metrics.as_ref());
         s += &format!("{},{:.4},{m}\n", e.label, e.seconds);
     }
     s

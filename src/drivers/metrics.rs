@@ -41,6 +41,100 @@ impl Metrics {
     }
 }
 
+/// One column of the metrics tables: its name in CSV files, its heading in the printed table,
+/// and how it is written. Every table of metrics (`compare`'s CSV and printout, the study's
+/// CSV) is made from [`COLUMNS`].
+pub struct Column {
+    pub csv: &'static str,
+    pub heading: &'static str,
+    pub get: fn(&Metrics) -> f64,
+    /// Decimals in CSV files.
+    pub csv_decimals: usize,
+    /// Width and decimals in the printed table.
+    pub width: usize,
+    pub decimals: usize,
+}
+
+/// The metric columns, in order.
+pub const COLUMNS: [Column; 7] = [
+    column("flip", "FLIP", |m| m.flip, 5, 7, 4),
+    column("psnr_db", "PSNR dB", |m| m.psnr_db, 3, 8, 2),
+    column("ssim", "SSIM", |m| m.ssim, 5, 6, 3),
+    column("de2000_mean", "ΔE mean", |m| m.de2000_mean, 4, 8, 3),
+    column("de2000_p95", "ΔE p95", |m| m.de2000_p95, 4, 8, 3),
+    column(
+        "object_mismatch",
+        "mismatch",
+        |m| m.object_mismatch,
+        5,
+        9,
+        4,
+    ),
+    column(
+        "edge_displacement_px",
+        "edge px",
+        |m| m.edge_displacement_px,
+        4,
+        8,
+        3,
+    ),
+];
+
+const fn column(
+    csv: &'static str,
+    heading: &'static str,
+    get: fn(&Metrics) -> f64,
+    csv_decimals: usize,
+    width: usize,
+    decimals: usize,
+) -> Column {
+    Column {
+        csv,
+        heading,
+        get,
+        csv_decimals,
+        width,
+        decimals,
+    }
+}
+
+impl Metrics {
+    /// The CSV header of the metric columns: `flip,psnr_db,…`.
+    pub fn csv_header() -> String {
+        COLUMNS.map(|c| c.csv).join(",")
+    }
+
+    /// This comparison's values as CSV fields; `None` (nothing compared) as empty fields.
+    pub fn csv_fields(metrics: Option<&Metrics>) -> String {
+        COLUMNS
+            .iter()
+            .map(|c| match metrics {
+                Some(m) => format!("{:.*}", c.csv_decimals, (c.get)(m)),
+                None => String::new(),
+            })
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+
+    /// The headings of the printed table, right-aligned to their widths.
+    pub fn table_header() -> String {
+        COLUMNS
+            .iter()
+            .map(|c| format!("{:>w$}", c.heading, w = c.width))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    /// This comparison's row of the printed table.
+    pub fn table_row(&self) -> String {
+        COLUMNS
+            .iter()
+            .map(|c| format!("{:>w$.d$}", (c.get)(self), w = c.width, d = c.decimals))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+}
+
 /// Per-pixel error images of one comparison.
 pub struct ErrorMaps {
     pub flip: Vec<f32>,

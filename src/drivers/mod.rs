@@ -1,13 +1,17 @@
 //! The drivers: each makes shots of a [`World`] and does something with the films — render a
 //! still ([`still`]), a journey ([`animate`]), a gallery of speeds ([`gallery`]), a comparison of
 //! the emulated techniques ([`compare`], with its [`metrics`]), a study of what accuracy costs
-//! ([`study`]). None changes the world; the binary is a thin layer over them.
+//! ([`study`]). None changes the world; the binary is a thin layer over them. The lab —
+//! compare, metrics, study, with their image-metric and plotting crates — is the feature `lab`.
 
 pub mod animate;
+#[cfg(feature = "lab")]
 pub mod compare;
 pub mod gallery;
+#[cfg(feature = "lab")]
 pub mod metrics;
 pub mod still;
+#[cfg(feature = "lab")]
 pub mod study;
 
 use crate::shot::Shot;

@@ -2,6 +2,153 @@
 //! Eiffel tower, a twisted tower like the Turning Torso, a hollow cube to fly through, and the
 //! primitives (sphere, cuboid). Each generator returns a [`MeshData`] in object coordinates,
 //! standing on y = 0 where that makes sense; no external files are needed.
+//!
+//! [`KINDS`] is the one table of these objects as a scene file names them: each kind's
+//! parameters with their defaults and its default albedo. The loader reads defaults from it,
+//! and `scenes/README.md` is tested against it.
+
+/// How a parameter of an object kind defaults.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fallback {
+    /// This value.
+    Value(f64),
+    /// This multiple of another parameter of the same object (read before it).
+    Times(f64, &'static str),
+    /// No default: the key is required.
+    Required,
+}
+
+/// A parameter of an object kind.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Param {
+    pub key: &'static str,
+    pub default: Fallback,
+    /// The unit or kind of value, for the documentation ("" for lengths in scene units).
+    pub unit: &'static str,
+}
+
+/// A kind of procedural object, as `[[table]]` in a scene file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Kind {
+    pub table: &'static str,
+    /// What it is, for the documentation.
+    pub what: &'static str,
+    pub params: &'static [Param],
+    /// The albedo of its default material (linear RGB).
+    pub albedo: [f32; 3],
+}
+
+const fn param(key: &'static str, default: Fallback, unit: &'static str) -> Param {
+    Param { key, default, unit }
+}
+
+use Fallback::{Required, Times, Value};
+
+/// Every procedural object kind, in the order the loader places them.
+pub const KINDS: &[Kind] = &[
+    Kind {
+        table: "ground",
+        what: "square plane at y = 0, texture coordinates in scene units",
+        params: &[param("size", Value(2000.0), "")],
+        albedo: [0.6, 0.6, 0.6],
+    },
+    Kind {
+        table: "lattice_tower",
+        what: "Eiffel-like lattice standing on y = 0",
+        params: &[
+            param("height", Value(300.0), ""),
+            param("base", Times(0.4, "height"), ""),
+            param("levels", Value(24.0), "storeys"),
+        ],
+        albedo: [0.45, 0.33, 0.22],
+    },
+    Kind {
+        table: "twisted_tower",
+        what: "Turning-Torso-like stack of twisted boxes",
+        params: &[
+            param("height", Value(190.0), ""),
+            param("width", Times(0.16, "height"), ""),
+            param("segments", Value(9.0), "boxes"),
+            param("twist_deg", Value(90.0), "degrees"),
+        ],
+        albedo: [0.8, 0.8, 0.8],
+    },
+    Kind {
+        table: "hollow_cube",
+        what: "cube edges only, standing on y = 0",
+        params: &[
+            param("size", Value(40.0), ""),
+            param("bar", Times(0.08, "size"), ""),
+        ],
+        albedo: [0.7, 0.15, 0.1],
+    },
+    Kind {
+        table: "sphere",
+        what: "tessellated sphere about the origin",
+        params: &[
+            param("radius", Required, ""),
+            param("segments", Value(48.0), "latitude bands"),
+        ],
+        albedo: [0.6, 0.6, 0.6],
+    },
+    Kind {
+        table: "cuboid",
+        what: "axis-aligned box centred on the origin",
+        params: &[param("size", Required, "[x, y, z]")],
+        albedo: [0.6, 0.6, 0.6],
+    },
+    Kind {
+        table: "clock",
+        what: "clock face (a disc facing +Z) whose hand turns once per period of its own time",
+        params: &[
+            param("radius", Value(1.0), ""),
+            param("period", Value(12.0), "s"),
+        ],
+        albedo: [0.85, 0.85, 0.85],
+    },
+];
+
+/// The kind called `table`.
+///
+/// # Panics
+/// If `table` is not in [`KINDS`] (a programming error: the loader names only listed kinds).
+pub fn kind(table: &str) -> &'static Kind {
+    KINDS
+        .iter()
+        .find(|k| k.table == table)
+        .unwrap_or_else(|| panic!("{table} is not a procedural object kind"))
+}
+
+impl Kind {
+    /// The default of parameter `key`, given the values of the parameters read before it.
+    pub fn default_of(&self, key: &str, known: &[(&str, f64)]) -> Option<f64> {
+        let p = self.params.iter().find(|p| p.key == key)?;
+        match p.default {
+            Value(v) => Some(v),
+            Times(f, of) => known.iter().find(|(k, _)| *k == of).map(|(_, v)| f * v),
+            Required => None,
+        }
+    }
+
+    /// The parameters and their defaults as `scenes/README.md` lists them:
+    /// `height (300), base (0.4 × height), levels (24)`.
+    pub fn doc(&self) -> String {
+        self.params
+            .iter()
+            .map(|p| match p.default {
+                Value(v) => format!("{} ({v})", p.key),
+                Times(f, of) => format!("{} ({f} × {of})", p.key),
+                Required => format!("{} (required)", p.key),
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The default albedo as a vector.
+    pub fn albedo(&self) -> Vec3 {
+        Vec3::from_array(self.albedo)
+    }
+}
 
 use crate::world::geometry::MeshData;
 use glam::{Quat, Vec2, Vec3};
@@ -329,6 +476,63 @@ mod tests {
             let q = (*p - Vec3::new(0.0, 5.0, 0.0)).abs();
             let on_edge = [q.x, q.y, q.z].iter().filter(|&&v| v >= 4.0 - 1e-4).count() >= 2;
             assert!(on_edge, "{p}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod kind_table {
+    use super::*;
+
+    /// scenes/README.md lists every kind with the defaults of this table, word for word.
+    #[test]
+    fn the_scene_reference_lists_the_table() {
+        let readme = include_str!("../../scenes/README.md");
+        for k in KINDS {
+            let line = format!("# [[{}]]: {}: {}", k.table, k.what, k.doc());
+            assert!(readme.contains(&line), "scenes/README.md lacks {line:?}");
+        }
+    }
+
+    /// A default that scales another parameter names one listed before it.
+    #[test]
+    fn scaled_defaults_refer_to_earlier_parameters() {
+        for k in KINDS {
+            for (i, p) in k.params.iter().enumerate() {
+                if let Fallback::Times(_, of) = p.default {
+                    assert!(
+                        k.params[..i].iter().any(|q| q.key == of),
+                        "{}.{} scales {of}, which is not read before it",
+                        k.table,
+                        p.key
+                    );
+                }
+            }
+        }
+    }
+
+    /// Every key of the table is a key of the scene file (which rejects unknown keys), and a
+    /// file giving each of them loads.
+    #[test]
+    fn every_key_of_the_table_is_a_file_key() {
+        for k in KINDS {
+            let mut text = format!("[camera]\nposition = [0.0, 5.0, 50.0]\n[[{}]]\n", k.table);
+            for p in k.params {
+                let value = match (p.key, p.unit) {
+                    (_, "[x, y, z]") => "[1.0, 2.0, 3.0]",
+                    ("levels" | "segments", _) => "8",
+                    ("bar", _) => "0.5",
+                    _ => "4.0",
+                };
+                text += &format!("{} = {value}\n", p.key);
+            }
+            let loaded = crate::loader::Loaded::from_toml(&text, "t.toml", "t", ".".as_ref());
+            assert!(
+                loaded.is_ok(),
+                "{}: {:?}",
+                k.table,
+                loaded.err().map(|e| e.to_string())
+            );
         }
     }
 }

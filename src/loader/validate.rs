@@ -417,15 +417,16 @@ impl Validator<'_> {
             }
         };
         let fov = match &c.fov_deg {
-            None => 60.0,
+            None => DEFAULT_FOV_DEG,
             Some(v) => self.num_in(
                 v,
                 |x| x > 0.0 && x < 180.0,
                 "fov_deg must lie strictly between 0 and 180",
             )?,
         };
-        let width = self.count(&c.width, 960, IMAGE_SIDE, "width")? as u32;
-        let height = self.count(&c.height, 540, IMAGE_SIDE, "height")? as u32;
+        let (w, h) = DEFAULT_SIZE;
+        let width = self.count(&c.width, w as u64, IMAGE_SIDE, "width")? as u32;
+        let height = self.count(&c.height, h as u64, IMAGE_SIDE, "height")? as u32;
         Ok(Camera {
             position,
             observer_from_camera,
@@ -834,23 +835,6 @@ impl Validator<'_> {
         })
     }
 
-    /// Adds one built-in object; `span` is its table in the file, for errors.
-    #[allow(clippy::too_many_arguments)]
-    fn place(
-        &self,
-        w: &mut Builders,
-        (motion, ctx): (&Option<Spanned<file::MotionFile>>, &motion::Context),
-        span: Range<usize>,
-        name: String,
-        mesh: MeshData,
-        t: &TransformFile,
-        m: &MaterialFile,
-        default_albedo: Vec3,
-    ) -> Result<()> {
-        let material = self.material(m, default_albedo)?;
-        self.place_material(w, (motion, ctx), span, name, mesh, t, material)
-    }
-
     /// Adds one built-in object with a material already built.
     #[allow(clippy::too_many_arguments)]
     fn place_material(
@@ -872,6 +856,153 @@ impl Validator<'_> {
             .map_err(|e| self.err(span, format!("{name}: {e}")))
     }
 
+    /// Every procedural object of the file, kind by kind in the order of
+    /// [`procedural::KINDS`], with its mesh and material built (defaults from that table),
+    /// handed to `place` one after the other.
+    fn procedural<'f>(
+        &self,
+        f: &'f SceneFile,
+        speed_of_light: f64,
+        place: &mut dyn FnMut(Procedural<'f>) -> Result<()>,
+    ) -> Result<()> {
+        let mut add = |table: &str,
+                       i: usize,
+                       span: Range<usize>,
+                       common: (&'f TransformFile, &'f Option<Spanned<file::MotionFile>>),
+                       mesh: MeshData,
+                       material: Material| {
+            place(Procedural {
+                name: format!("{table}[{i}]"),
+                span,
+                transform: common.0,
+                motion: common.1,
+                mesh,
+                material,
+            })
+        };
+        let kind = procedural::kind;
+        let material = |m: &MaterialFile, table: &str| self.material(m, kind(table).albedo());
+        for (i, g) in f.ground.iter().enumerate() {
+            let (o, k) = (g.get_ref(), kind("ground"));
+            let size = self.length(k, "size", &o.size, &[], "ground size")?;
+            let mesh = procedural::ground(size);
+            let m = material(&o.material, k.table)?;
+            add(k.table, i, g.span(), (&o.transform, &o.motion), mesh, m)?;
+        }
+        for (i, t) in f.lattice_tower.iter().enumerate() {
+            let (o, k) = (t.get_ref(), kind("lattice_tower"));
+            let height = self.length(k, "height", &o.height, &[], "height")?;
+            let base = self.length(k, "base", &o.base, &[("height", height as f64)], "base")?;
+            let levels = self.segments(k, "levels", &o.levels, 2)?;
+            let mesh = procedural::lattice_tower(height, base, levels);
+            let m = material(&o.material, k.table)?;
+            add(k.table, i, t.span(), (&o.transform, &o.motion), mesh, m)?;
+        }
+        for (i, t) in f.twisted_tower.iter().enumerate() {
+            let (o, k) = (t.get_ref(), kind("twisted_tower"));
+            let height = self.length(k, "height", &o.height, &[], "height")?;
+            let width = self.length(k, "width", &o.width, &[("height", height as f64)], "width")?;
+            let segments = self.segments(k, "segments", &o.segments, 1)?;
+            let twist = o
+                .twist_deg
+                .map_or_else(|| k.default_of("twist_deg", &[]).unwrap_or(0.0), |x| x.0)
+                .to_radians() as f32;
+            let mesh = procedural::twisted_tower(height, width, segments, twist);
+            let m = material(&o.material, k.table)?;
+            add(k.table, i, t.span(), (&o.transform, &o.motion), mesh, m)?;
+        }
+        for (i, c) in f.hollow_cube.iter().enumerate() {
+            let (o, span, k) = (c.get_ref(), c.span(), kind("hollow_cube"));
+            let size = self.length(k, "size", &o.size, &[], "size")?;
+            let bar = self.length(k, "bar", &o.bar, &[("size", size as f64)], "bar")?;
+            if bar >= 0.5 * size {
+                let at = o.bar.as_ref().map_or(span.clone(), |b| b.span());
+                return Err(self.err(at, "bar must be thinner than half the size"));
+            }
+            let mesh = procedural::hollow_cube(size, bar);
+            let m = material(&o.material, k.table)?;
+            add(k.table, i, span, (&o.transform, &o.motion), mesh, m)?;
+        }
+        for (i, s) in f.sphere.iter().enumerate() {
+            let (o, k) = (s.get_ref(), kind("sphere"));
+            let radius = self.positive_at(&o.radius, "radius")?;
+            let bands = self.segments(k, "segments", &o.segments, 2)?;
+            let mesh = procedural::sphere(radius, bands);
+            let m = material(&o.material, k.table)?;
+            add(k.table, i, s.span(), (&o.transform, &o.motion), mesh, m)?;
+        }
+        for (i, c) in f.cuboid.iter().enumerate() {
+            let (o, k) = (c.get_ref(), kind("cuboid"));
+            let size = v3(o.size.get_ref());
+            if !(size.cmpgt(Vec3::ZERO).all() && size.is_finite()) {
+                return Err(self.err(
+                    o.size.span(),
+                    "cuboid size components must be positive and below 3.4e38",
+                ));
+            }
+            let mesh = procedural::cuboid(size);
+            let m = material(&o.material, k.table)?;
+            add(k.table, i, c.span(), (&o.transform, &o.motion), mesh, m)?;
+        }
+        for (i, c) in f.clock.iter().enumerate() {
+            let (o, span, k) = (c.get_ref(), c.span(), kind("clock"));
+            let radius = self.length(k, "radius", &o.radius, &[], "radius")?;
+            let period =
+                self.length(k, "period", &o.period, &[], "period")? as f64 * speed_of_light;
+            let hand = match &o.hand {
+                None => Vec3::splat(0.03),
+                Some(h) => self.unit_interval(h, "hand")?,
+            };
+            if o.material.pattern.is_some() {
+                return Err(self.err(span, "a clock's face takes an albedo, not a pattern"));
+            }
+            let mut m = material(&o.material, k.table)?;
+            if let Albedo::Constant(face) = m.albedo {
+                m.albedo = Albedo::Clock { period, face, hand };
+            }
+            add(
+                k.table,
+                i,
+                span,
+                (&o.transform, &o.motion),
+                procedural::disc(radius, 96),
+                m,
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Positive parameter `key` of `kind`: the file's value, else the table's default given
+    /// the parameters `known` so far; `what` names it in errors.
+    fn length(
+        &self,
+        kind: &procedural::Kind,
+        key: &str,
+        v: &Option<Spanned<Num>>,
+        known: &[(&str, f64)],
+        what: &str,
+    ) -> Result<f32> {
+        match v {
+            Some(v) => self.positive_at(v, what),
+            None => Ok(kind
+                .default_of(key, known)
+                .unwrap_or_else(|| panic!("{}.{key} has a default in KINDS", kind.table))
+                as f32),
+        }
+    }
+
+    /// A tessellation count `key` of `kind`, at least `min`.
+    fn segments(
+        &self,
+        kind: &procedural::Kind,
+        key: &str,
+        v: &Option<Spanned<u64>>,
+        min: u64,
+    ) -> Result<u32> {
+        let default = kind.default_of(key, &[]).unwrap_or(min as f64) as u64;
+        Ok(self.count(v, default, min..=MAX_SEGMENTS, key)? as u32)
+    }
+
     /// The static world and the moving objects; `speed_of_light` (seconds → light
     /// travel units for motions) and the journey (for the traveller's model).
     fn world(
@@ -890,142 +1021,18 @@ impl Validator<'_> {
             journey,
         };
         let mut warnings = Vec::new();
-        let grey = Vec3::splat(0.6);
-        for (i, g) in f.ground.iter().enumerate() {
-            let (o, span) = (g.get_ref(), g.span());
-            let size = self.positive(&o.size, 2000.0, "ground size")?;
-            let mesh = procedural::ground(size);
-            self.place(
-                &mut w,
-                (&o.motion, &ctx),
-                span,
-                format!("ground[{i}]"),
-                mesh,
-                &o.transform,
-                &o.material,
-                grey,
-            )?;
-        }
-        for (i, t) in f.lattice_tower.iter().enumerate() {
-            let (o, span) = (t.get_ref(), t.span());
-            let height = self.positive(&o.height, 300.0, "height")?;
-            let base = self.positive(&o.base, 0.4 * height as f64, "base")?;
-            let levels = self.count(&o.levels, 24, 2..=MAX_SEGMENTS, "levels")? as u32;
-            let mesh = procedural::lattice_tower(height, base, levels);
-            let brown = Vec3::new(0.45, 0.33, 0.22);
-            self.place(
-                &mut w,
-                (&o.motion, &ctx),
-                span,
-                format!("lattice_tower[{i}]"),
-                mesh,
-                &o.transform,
-                &o.material,
-                brown,
-            )?;
-        }
-        for (i, t) in f.twisted_tower.iter().enumerate() {
-            let (o, span) = (t.get_ref(), t.span());
-            let height = self.positive(&o.height, 190.0, "height")?;
-            let width = self.positive(&o.width, 0.16 * height as f64, "width")?;
-            let segments = self.count(&o.segments, 9, 1..=MAX_SEGMENTS, "segments")? as u32;
-            let twist = o.twist_deg.map_or(90.0, |x| x.0).to_radians() as f32;
-            let mesh = procedural::twisted_tower(height, width, segments, twist);
-            let white = Vec3::splat(0.8);
-            self.place(
-                &mut w,
-                (&o.motion, &ctx),
-                span,
-                format!("twisted_tower[{i}]"),
-                mesh,
-                &o.transform,
-                &o.material,
-                white,
-            )?;
-        }
-        for (i, c) in f.hollow_cube.iter().enumerate() {
-            let (o, span) = (c.get_ref(), c.span());
-            let size = self.positive(&o.size, 40.0, "size")?;
-            let bar = self.positive(&o.bar, 0.08 * size as f64, "bar")?;
-            if bar >= 0.5 * size {
-                let at = o.bar.as_ref().map_or(span.clone(), |b| b.span());
-                return Err(self.err(at, "bar must be thinner than half the size"));
-            }
-            let mesh = procedural::hollow_cube(size, bar);
-            let red = Vec3::new(0.7, 0.15, 0.1);
-            self.place(
-                &mut w,
-                (&o.motion, &ctx),
-                span,
-                format!("hollow_cube[{i}]"),
-                mesh,
-                &o.transform,
-                &o.material,
-                red,
-            )?;
-        }
-        for (i, s) in f.sphere.iter().enumerate() {
-            let (o, span) = (s.get_ref(), s.span());
-            let radius = self.positive_at(&o.radius, "radius")?;
-            let bands = self.count(&o.segments, 48, 2..=MAX_SEGMENTS, "segments")? as u32;
-            let mesh = procedural::sphere(radius, bands);
-            self.place(
-                &mut w,
-                (&o.motion, &ctx),
-                span,
-                format!("sphere[{i}]"),
-                mesh,
-                &o.transform,
-                &o.material,
-                grey,
-            )?;
-        }
-        for (i, c) in f.cuboid.iter().enumerate() {
-            let (o, span) = (c.get_ref(), c.span());
-            let size = v3(o.size.get_ref());
-            if !(size.cmpgt(Vec3::ZERO).all() && size.is_finite()) {
-                return Err(self.err(
-                    o.size.span(),
-                    "cuboid size components must be positive and below 3.4e38",
-                ));
-            }
-            let mesh = procedural::cuboid(size);
-            self.place(
-                &mut w,
-                (&o.motion, &ctx),
-                span,
-                format!("cuboid[{i}]"),
-                mesh,
-                &o.transform,
-                &o.material,
-                grey,
-            )?;
-        }
-        for (i, k) in f.clock.iter().enumerate() {
-            let (o, span) = (k.get_ref(), k.span());
-            let radius = self.positive(&o.radius, 1.0, "radius")?;
-            let period = self.positive(&o.period, 12.0, "period")? as f64 * speed_of_light;
-            let hand = match &o.hand {
-                None => Vec3::splat(0.03),
-                Some(h) => self.unit_interval(h, "hand")?,
-            };
-            if o.material.pattern.is_some() {
-                return Err(self.err(span, "a clock's face takes an albedo, not a pattern"));
-            }
-            let mut m = self.material(&o.material, Vec3::splat(0.85))?;
-            if let Albedo::Constant(face) = m.albedo {
-                m.albedo = Albedo::Clock { period, face, hand };
-            }
+        // Each object is placed as soon as it is built, so that only one mesh is held at once.
+        self.procedural(f, speed_of_light, &mut |o| {
             self.place_material(
                 &mut w,
-                (&o.motion, &ctx),
-                span,
-                format!("clock[{i}]"),
-                procedural::disc(radius, 96),
-                &o.transform,
-                m,
-            )?;
-        }
+                (o.motion, &ctx),
+                o.span,
+                o.name,
+                o.mesh,
+                o.transform,
+                o.material,
+            )
+        })?;
         for g in &f.gltf {
             let o = g.get_ref();
             let path = self.path(&o.path)?;
@@ -1083,4 +1090,14 @@ fn filter(f: file::PixelFilter) -> PixelFilter {
         file::PixelFilter::Gaussian => PixelFilter::Gaussian,
         file::PixelFilter::BlackmanHarris => PixelFilter::BlackmanHarris,
     }
+}
+
+/// A procedural object read from its table, ready to place.
+struct Procedural<'f> {
+    name: String,
+    span: Range<usize>,
+    transform: &'f TransformFile,
+    motion: &'f Option<Spanned<file::MotionFile>>,
+    mesh: MeshData,
+    material: Material,
 }

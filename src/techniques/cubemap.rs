@@ -24,7 +24,7 @@ use glam::{DMat3, DVec3, Vec3};
 use rayon::prelude::*;
 
 /// How the cube is sampled.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Filter {
     Nearest,

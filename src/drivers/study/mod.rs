@@ -49,29 +49,89 @@ pub struct EffectCost {
     pub added_seconds: f64,
 }
 
-/// How thorough a study is.
+/// What a study sweeps, as data: one table for the quick mode and one for the full study.
+#[derive(Clone, Copy, Debug)]
+pub struct Sweeps {
+    /// Timing repeats per point (their median is reported).
+    pub repeats: u32,
+    /// Samples per pixel of the reference every point is judged against.
+    pub reference_spp: u32,
+    /// Samples per pixel of every point that does not sweep them.
+    pub base_spp: u32,
+    pub spp: &'static [u32],
+    /// Cube-map face sizes (each with the nearest and the bilinear filter), and the samples
+    /// per texel of the faces.
+    pub cube_sizes: &'static [u32],
+    pub cube_spp: u32,
+    /// Vertex-morph tessellation, degrees per edge seen from the camera (0: none).
+    pub morph_degrees: &'static [f64],
+    /// obvhs build presets, by name.
+    pub bvh: &'static [&'static str],
+    /// Wavelengths per sample on the spectral path.
+    pub wavelengths: &'static [u32],
+    /// f32 ray generation at 1−β = 10⁻ᵏ.
+    pub one_minus_beta_exponents: &'static [f64],
+    /// Image sizes of the thesis's time-against-resolution curve.
+    pub resolutions: &'static [(u32, u32)],
+    /// Latitude bands of the sphere of the time-against-vertices curve.
+    pub sphere_segments: &'static [u32],
+}
+
+/// `terrell study --quick`: about a minute on two cores.
+pub const QUICK: Sweeps = Sweeps {
+    repeats: 1,
+    reference_spp: 16,
+    base_spp: 2,
+    spp: &[1, 2, 4],
+    cube_sizes: &[64, 256],
+    cube_spp: 1,
+    morph_degrees: &[0.0, 8.0, 2.0],
+    bvh: &["fastest", "medium"],
+    wavelengths: &[8, 32],
+    one_minus_beta_exponents: &[4.0, 8.0],
+    resolutions: &[(160, 120), (320, 240)],
+    sphere_segments: &[32, 128],
+};
+
+/// `terrell study`.
+pub const FULL: Sweeps = Sweeps {
+    repeats: 3,
+    reference_spp: 128,
+    base_spp: 8,
+    spp: &[1, 2, 4, 8, 16, 32],
+    cube_sizes: &[128, 256, 512, 1024],
+    cube_spp: 2,
+    morph_degrees: &[0.0, 16.0, 8.0, 4.0, 2.0, 1.0],
+    bvh: &["fastest", "fast", "medium", "slow"],
+    wavelengths: &[8, 16, 24, 32, 48, 64],
+    one_minus_beta_exponents: &[2.0, 4.0, 6.0, 8.0, 10.0],
+    resolutions: &[(320, 240), (640, 480), (1024, 768)],
+    sphere_segments: &[32, 128, 256, 512],
+};
+
+/// How thorough a study is: its sweeps and whether they are the quick ones.
 #[derive(Clone, Copy, Debug)]
 pub struct Plan {
     pub quick: bool,
+    pub sweeps: Sweeps,
     /// Timing repeats per point (their median is reported).
     pub repeats: u32,
 }
 
 impl Plan {
     pub fn new(quick: bool) -> Self {
+        let sweeps = if quick { QUICK } else { FULL };
         Plan {
             quick,
-            repeats: if quick { 1 } else { 3 },
+            sweeps,
+            repeats: sweeps.repeats,
         }
     }
-    fn pick<T: Clone>(&self, quick: &[T], full: &[T]) -> Vec<T> {
-        if self.quick { quick } else { full }.to_vec()
-    }
     fn reference_spp(&self) -> u32 {
-        if self.quick { 16 } else { 128 }
+        self.sweeps.reference_spp
     }
     fn base_spp(&self) -> u32 {
-        if self.quick { 2 } else { 8 }
+        self.sweeps.base_spp
     }
 }
 
@@ -176,7 +236,7 @@ pub fn study(
         });
     };
     // Samples per pixel.
-    for spp in plan.pick(&[1, 2, 4], &[1, 2, 4, 8, 16, 32]) {
+    for &spp in plan.sweeps.spp {
         progress(&format!("spp {spp}"));
         let (film, t) = timed(
             &world,
@@ -199,13 +259,13 @@ pub fn study(
 
     // Cube-map face size and filter.
     for filter in [Filter::Nearest, Filter::Bilinear] {
-        for size in plan.pick(&[64, 256], &[128, 256, 512, 1024]) {
+        for &size in plan.sweeps.cube_sizes {
             // Two samples per texel: a cube's faces hold 6N² texels, far more than the image's
             // pixels, so they are sampled less than the image.
             let t = Technique::Cubemap {
                 size,
                 filter,
-                spp: Some(if plan.quick { 1 } else { 2 }),
+                spp: Some(plan.sweeps.cube_spp),
             };
             progress(&t.label());
             let (film, secs) = timed(&world, shot, t, plan.repeats)?;
@@ -223,7 +283,7 @@ pub fn study(
     }
 
     // Vertex-morph tessellation (degrees per edge seen from the camera; 0 = none).
-    for deg in plan.pick(&[0.0, 8.0, 2.0], &[0.0, 16.0, 8.0, 4.0, 2.0, 1.0]) {
+    for &deg in plan.sweeps.morph_degrees {
         let t = Technique::VertexMorph {
             max_edge: (deg > 0.0).then_some(EdgeLimit::Degrees(deg)),
             movers: MoverMorph::LightCone,
@@ -287,7 +347,7 @@ pub fn study(
         };
         progress("spectral reference");
         let spectral_ref = Reference::new(&world, &wavelengths(64)?, plan.reference_spp())?;
-        for n in plan.pick(&[8, 32], &[8, 16, 24, 32, 48, 64]) {
+        for &n in plan.sweeps.wavelengths {
             progress(&format!("{n} wavelengths"));
             let (film, secs) = timed(
                 &world,
@@ -316,7 +376,7 @@ pub fn study(
     } else {
         observer.axis()
     };
-    for k in plan.pick(&[4.0, 8.0], &[2.0, 4.0, 6.0, 8.0, 10.0]) {
+    for &k in plan.sweeps.one_minus_beta_exponents {
         let boost = Boost::from_one_minus_beta(axis, 10f64.powf(-k)).unwrap_or(observer);
         let mut fast = shot.clone();
         fast.set_observer(boost);
@@ -343,10 +403,7 @@ pub fn study(
     }
 
     // The thesis's cost curve: time against resolution for the three techniques.
-    let sizes = plan.pick(
-        &[(160, 120), (320, 240)],
-        &[(320, 240), (640, 480), (1024, 768)],
-    );
+    let sizes = plan.sweeps.resolutions;
     for t in [
         Technique::GroundTruth,
         Technique::VertexMorph {
@@ -359,7 +416,7 @@ pub fn study(
             spp: None,
         },
     ] {
-        for &(w, h) in &sizes {
+        for &(w, h) in sizes {
             progress(&format!("{} at {w}×{h}", t.label()));
             let mut sized = shot.clone();
             sized.set_size(w, h).map_err(study_error)?;
@@ -377,7 +434,7 @@ pub fn study(
 
     // The thesis's other cost curve: time against the number of vertices, on a generated
     // scene (a tessellated sphere over a ground) at this study's size and speed.
-    for segments in plan.pick(&[32u32, 128], &[32, 128, 256, 512]) {
+    for &segments in plan.sweeps.sphere_segments {
         let field = vertex_scene(shot, segments)?;
         let vertices = (segments + 1) * (2 * segments + 1);
         for t in [
@@ -440,11 +497,9 @@ fn bvh_presets(plan: Plan) -> Vec<(&'static str, obvhs::BvhBuildParams)> {
         ("medium", P::medium_build()),
         ("slow", P::slow_build()),
     ];
-    if plan.quick {
-        vec![all[0], all[2]]
-    } else {
-        all.to_vec()
-    }
+    all.into_iter()
+        .filter(|(name, _)| plan.sweeps.bvh.contains(name))
+        .collect()
 }
 
 /// `world` with its static BVH rebuilt with other obvhs parameters (the image is the same).
@@ -569,26 +624,20 @@ fn write_outputs(
     effects: &[EffectCost],
 ) -> Result<PathBuf> {
     let write = |name: &str, text: String| crate::output::write_text(&dir.join(name), &text);
-    let mut csv = String::from(
-        "sweep,setting,value,seconds,rays_per_second,flip,psnr_db,ssim,de2000_mean,de2000_p95,object_mismatch,edge_displacement_px\n",
+    let mut csv = format!(
+        "sweep,setting,value,seconds,rays_per_second,{}\n",
+        Metrics::csv_header()
     );
     for p in points {
-        let m = &p.metrics;
         let _ = writeln!(
             csv,
-            "{},{},{},{:.6},{:.0},{:.5},{:.3},{:.5},{:.4},{:.4},{:.5},{:.4}",
+            "{},{},{},{:.6},{:.0},{}",
             p.sweep,
             p.setting.replace(',', ";"),
             p.value,
             p.seconds,
             p.rays_per_second,
-            m.flip,
-            m.psnr_db,
-            m.ssim,
-            m.de2000_mean,
-            m.de2000_p95,
-            m.object_mismatch,
-            m.edge_displacement_px
+            Metrics::csv_fields(Some(&p.metrics)),
         );
     }
     write("study.csv", csv)?;
@@ -784,7 +833,7 @@ mod tests {
     fn the_reference_outsamples_every_point() {
         for quick in [true, false] {
             let plan = Plan::new(quick);
-            let swept = plan.pick(&[1, 2, 4], &[1, 2, 4, 8, 16, 32]);
+            let swept = plan.sweeps.spp;
             assert!(swept.iter().all(|&s| s < plan.reference_spp()));
             assert!(plan.base_spp() < plan.reference_spp());
             assert!(plan.repeats >= 1 && (quick || plan.repeats >= 3));
