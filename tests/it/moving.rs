@@ -3,6 +3,7 @@
 //! the Wigner rotation, the past light cone, and clocks seen at their retarded time.
 
 use crate::common;
+use crate::common::builder::SceneText;
 
 use glam::DVec3;
 use terrell::relativity::{Boost, Lorentz, ObserverDir, WorldDir, lorentz::rotation_angle};
@@ -32,6 +33,15 @@ impl Lcg {
 fn angle(a: DVec3, b: DVec3) -> f64 {
     // atan2 of |a×b| and a·b: accurate at small angles.
     a.cross(b).length().atan2(a.dot(b))
+}
+
+/// A camera at the origin looking along −Z, in light-travel units (c = 1, so seconds are
+/// scene units), one sample per pixel, an empty sky: add what the test looks at.
+fn lit_by_nothing() -> SceneText {
+    SceneText::looking_down_z()
+        .top("speed_of_light", 1.0)
+        .set("render", "spp", 1)
+        .set("render", "sky_samples", 0)
 }
 
 /// A scene in light-travel units (c = 1, so seconds are scene units) with an empty sky.
@@ -83,13 +93,14 @@ fn t6_a_moving_sphere_is_seen_as_a_circle_of_the_closed_form() {
     let c0 = DVec3::new(3.0, 1.0, -10.0);
     let radius = 1.0;
     for beta in [0.5, 0.9, 0.99] {
-        let s = scene(&format!(
-            "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\n\
-             [[sphere]]\nradius = {radius}\nsegments = 400\n\
-             transform = {{ position = [{}, {}, {}] }}\n\
-             motion = {{ beta = {beta}, direction = [1, 0, 0] }}\n",
-            c0.x, c0.y, c0.z
-        ));
+        let s = lit_by_nothing()
+            .sphere(
+                radius,
+                400,
+                c0.to_array(),
+                Some(&format!("beta = {beta}, direction = [1, 0, 0]")),
+            )
+            .load();
         let int = Integrator::new(&s.world, &s.shot);
         let boost = Boost::from_beta(DVec3::X, beta).unwrap();
         let (n, eta, gamma) = (DVec3::X, boost.rapidity(), boost.gamma());
@@ -208,14 +219,16 @@ fn t9_object_frame_tracing_equals_world_frame_tracing_of_the_contracted_shape() 
     let c0 = DVec3::new(-2.0, 0.5, -8.0);
     let radius = 2.0;
     let bands = 200;
-    let s = scene(&format!(
-        "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\n\
-         [observer]\nbeta = {bc}\ndirection = [1, 0, 0]\n\
-         [[sphere]]\nradius = {radius}\nsegments = {bands}\n\
-         transform = {{ position = [{}, {}, {}] }}\n\
-         motion = {{ beta = {bo}, direction = [0, 1, 0] }}\n",
-        c0.x, c0.y, c0.z
-    ));
+    let s = lit_by_nothing()
+        .set("observer", "beta", bc)
+        .set("observer", "direction", "[1, 0, 0]")
+        .sphere(
+            radius,
+            bands,
+            c0.to_array(),
+            Some(&format!("beta = {bo}, direction = [0, 1, 0]")),
+        )
+        .load();
     let int = Integrator::new(&s.world, &s.shot);
     let cam = Boost::from_beta(DVec3::X, bc).unwrap();
     let obj = Boost::from_beta(DVec3::Y, bo).unwrap();
@@ -358,11 +371,14 @@ fn terrell_rotation_of_a_small_cube_is_arcsin_beta() {
 fn a_future_light_cone_root_is_never_taken() {
     let beta: f64 = 0.5;
     // The sphere is at (0, 0, −10) at t = +10, i.e. on the camera's future light cone.
-    let s = scene(&format!(
-        "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\n\
-         [[sphere]]\nradius = 1\nsegments = 32\ntransform = {{ position = [0, 0, -10] }}\n\
-         motion = {{ beta = {beta}, direction = [1, 0, 0], start = 10 }}\n"
-    ));
+    let s = lit_by_nothing()
+        .sphere(
+            1.0,
+            32,
+            [0.0, 0.0, -10.0],
+            Some(&format!("beta = {beta}, direction = [1, 0, 0], start = 10")),
+        )
+        .load();
     let int = Integrator::new(&s.world, &s.shot);
     assert!(!hits(&int, -DVec3::Z), "the future position was seen");
     // Its past image: solve |r0 − βτ| = τ for r0 = its position at t = 0 (docs/physics.md §5.4).
@@ -587,13 +603,11 @@ fn the_top_level_structure_finds_what_testing_every_object_finds() {
 fn without_light_travel_time_a_sphere_is_seen_contracted_where_it_is_now() {
     let (beta, radius, d): (f64, f64, f64) = (0.9, 1.0, 10.0);
     let gamma = 1.0 / (1.0 - beta * beta).sqrt();
-    let s = scene(&format!(
-        "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\n\
-         [effects]\nlight_travel_time = false\n\
-         [[sphere]]\nradius = {radius}\nsegments = 400\ntransform = {{ position = [0, 0, {}] }}\n\
-         motion = {{ beta = {beta}, direction = [1, 0, 0] }}\n",
-        -d
-    ));
+    let motion = format!("beta = {beta}, direction = [1, 0, 0]");
+    let s = lit_by_nothing()
+        .set("effects", "light_travel_time", false)
+        .sphere(radius, 400, [0.0, 0.0, -d], Some(&motion))
+        .load();
     let int = Integrator::new(&s.world, &s.shot);
     // Widths from a centre just off the axis (a ray through the mesh's vertex there is an f32
     // edge case); to first order the sum of both sides does not depend on the offset.
@@ -616,11 +630,8 @@ fn without_light_travel_time_a_sphere_is_seen_contracted_where_it_is_now() {
         "{half_y} vs {expect_y}"
     );
     // With light-travel time it is a circle instead, elsewhere (T6).
-    let with = scene(&format!(
-        "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\n\
-         [[sphere]]\nradius = {radius}\nsegments = 64\ntransform = {{ position = [0, 0, {}] }}\n\
-         motion = {{ beta = {beta}, direction = [1, 0, 0] }}\n",
-        -d
-    ));
+    let with = lit_by_nothing()
+        .sphere(radius, 64, [0.0, 0.0, -d], Some(&motion))
+        .load();
     assert!(!hits(&Integrator::new(&with.world, &with.shot), -DVec3::Z));
 }

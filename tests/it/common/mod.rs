@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod builder;
 pub mod glb;
 
 use std::path::{Path, PathBuf};
