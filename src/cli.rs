@@ -304,16 +304,16 @@ fn flag(on: bool, off: bool) -> Option<bool> {
 #[group(multiple = false)]
 pub struct SpeedArgs {
     /// Speed as a fraction of the speed of light, 0 <= β < 1.
-    #[arg(long, value_name = "β")]
+    #[arg(long, value_name = "β", allow_negative_numbers = true)]
     pub beta: Option<f64>,
     /// Speed as the Lorentz factor γ >= 1.
-    #[arg(long, value_name = "γ")]
+    #[arg(long, value_name = "γ", allow_negative_numbers = true)]
     pub gamma: Option<f64>,
     /// Speed as the rapidity η = atanh β >= 0.
-    #[arg(long, value_name = "η")]
+    #[arg(long, value_name = "η", allow_negative_numbers = true)]
     pub rapidity: Option<f64>,
     /// Speed as 1 − β, exact even within 1e-15 of the speed of light.
-    #[arg(long, value_name = "1−β")]
+    #[arg(long, value_name = "1−β", allow_negative_numbers = true)]
     pub one_minus_beta: Option<f64>,
 }
 

@@ -20,6 +20,10 @@ fn main() -> ExitCode {
             ..RenderArgs::default()
         }))
     });
+    if let Err(message) = terrell::memory::check_budget_variable() {
+        eprintln!("error: {message}");
+        return ExitCode::FAILURE;
+    }
     let result = match command {
         Command::Render(args) => render(&args),
         Command::Gallery(args) => gallery(&args),
@@ -109,14 +113,15 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         still::write(&world, &shot, &image, &png, &exr)?;
         let film = &image.film;
         eprintln!(
-            "{} and {}: {}×{}, {} spp{}, β = {:.6}, {} triangles{}; scene {:.2} s, render {:.2} s ({:.2} M camera rays/s)",
+            "{} and {}: {}×{}, {} spp{}, {} ({}), {} triangles{}; scene {:.2} s, render {:.2} s ({:.2} M camera rays/s)",
             png.display(),
             exr.display(),
             film.width,
             film.height,
             shot.settings().spp,
             image.note,
-            shot.observer().beta(),
+            still::speed_label(shot.observer()),
+            still::effects_label(&world, &shot),
             world.triangle_count(),
             match world.movers.len() {
                 0 => String::new(),
@@ -124,7 +129,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
             },
             loaded.as_secs_f64(),
             rendered.as_secs_f64(),
-            image.samples as f64 / rendered.as_secs_f64() / 1e6
+            image.samples_this_run as f64 / rendered.as_secs_f64() / 1e6
         );
         Ok(())
     })

@@ -42,7 +42,19 @@ pub fn metadata(world: &World, shot: &Shot) -> Vec<(String, String)> {
         ),
         ("observer.gamma", format!("{:.17e}", b.gamma())),
         ("observer.rapidity", format!("{:.17e}", b.rapidity())),
-        ("observer.direction", format!("{:?}", b.axis().to_array())),
+        // At rest the boost has no axis of its own: the direction the scene moves along
+        // then is where the camera looks (the default direction of motion).
+        (
+            "observer.direction",
+            format!(
+                "{:?}",
+                if b.is_identity() {
+                    (-c.observer_from_camera.z_axis).to_array()
+                } else {
+                    b.axis().to_array()
+                }
+            ),
+        ),
         ("speed_of_light", format!("{}", world.speed_of_light)),
         ("effects.aberration", e.aberration.to_string()),
         ("effects.headlight", e.headlight.to_string()),

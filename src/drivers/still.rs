@@ -42,8 +42,14 @@ impl Default for Progressive {
 /// What a render produced.
 pub struct Still {
     pub film: Film,
-    /// Samples this run took (a resumed run counts only its own).
+    /// Samples in the image, over every run that contributed (a resumed render counts the
+    /// checkpoint's too).
     pub samples: u64,
+    /// Samples this run took (for its rate).
+    pub samples_this_run: u64,
+    /// Samples per pixel every pixel reached, when a time limit stopped the render short of
+    /// the shot's; `None` when it completed.
+    pub spp_reached: Option<u32>,
     /// A note for the summary line (why a progressive render ended), or empty.
     pub note: String,
 }
@@ -112,6 +118,8 @@ pub fn render(
     Ok(Still {
         film,
         samples,
+        samples_this_run: samples,
+        spp_reached: None,
         note: String::new(),
     })
 }
@@ -132,7 +140,7 @@ pub fn render_progressive(
     let spp = shot.settings().spp;
     let mut acc = match &how.checkpoint {
         Some(p) if p.exists() => {
-            let acc = checkpoint::read(p, &fingerprint)?;
+            let acc = checkpoint::read(p, &fingerprint, (w, h))?;
             notice(&format!(
                 "resuming from {} ({} of {spp} samples per pixel)",
                 p.display(),
@@ -184,9 +192,53 @@ pub fn render_progressive(
     };
     Ok(Still {
         film,
-        samples: acc.total_samples() - before,
+        samples: acc.total_samples(),
+        samples_this_run: acc.total_samples() - before,
+        spp_reached: (ended == Ended::TimeLimit).then(|| acc.min_samples()),
         note,
     })
+}
+
+/// The observer's speed as a summary line shows it: β to six decimals while they mean
+/// something, γ and 1 − β once β would print as 1.000000 (which terrell refuses as a speed).
+pub fn speed_label(observer: crate::relativity::Boost) -> String {
+    if observer.one_minus_beta() >= 5e-7 {
+        format!("β = {:.6}", observer.beta())
+    } else {
+        format!(
+            "γ = {:.4e}, 1−β = {:.3e}",
+            observer.gamma(),
+            observer.one_minus_beta()
+        )
+    }
+}
+
+/// The relativistic effects `shot` asks for, as a summary line lists them.
+pub fn effects_label(world: &World, shot: &Shot) -> String {
+    use crate::shot::{DopplerModel, HeadlightModel};
+    let e = shot.effects();
+    let mut on = Vec::new();
+    if e.aberration {
+        on.push("aberration");
+    }
+    match (e.headlight, e.headlight_model) {
+        (true, HeadlightModel::Radiance) => on.push("headlight"),
+        (true, HeadlightModel::ThesisEq26) => on.push("headlight (thesis eq. 2.6)"),
+        _ => {}
+    }
+    match (e.doppler, e.doppler_model) {
+        (true, DopplerModel::Spectral) => on.push("Doppler (spectral)"),
+        (true, DopplerModel::ThreeLineRgb) => on.push("Doppler (three-line RGB)"),
+        _ => {}
+    }
+    if e.light_travel_time && !world.movers.is_empty() {
+        on.push("light-travel time");
+    }
+    if on.is_empty() {
+        "no relativistic effects".into()
+    } else {
+        on.join(", ")
+    }
 }
 
 /// OUT.png and OUT.exr for `-o OUT`; an OUT that already ends in .png or .exr names both by
@@ -213,6 +265,16 @@ pub fn output_paths(out: &Path) -> (PathBuf, PathBuf) {
 pub fn write(world: &World, shot: &Shot, still: &Still, png: &Path, exr: &Path) -> Result<()> {
     output::write_png(&still.film, &shot.settings().display, png)?;
     let mut metadata = super::metadata(world, shot);
+    if let Some(reached) = still.spp_reached {
+        // Stopped by the time limit: `spp` says what every pixel has (the `spp` layer says
+        // what each has), and what was asked for is kept beside it.
+        for (key, value) in metadata.iter_mut() {
+            if key == "spp" {
+                *value = reached.to_string();
+            }
+        }
+        metadata.push(("spp_requested".into(), shot.settings().spp.to_string()));
+    }
     metadata.push(("samples_taken".into(), still.samples.to_string()));
     output::write_exr(&still.film, &metadata, exr)
 }

@@ -38,11 +38,7 @@ pub fn load_into(
     object: u32,
 ) -> Result<Vec<String>, String> {
     let mut warnings = precheck(path)?;
-    // The gltf crate can still panic on malformed data we do not pre-check (its reader has
-    // `unreachable!()` arms); such a panic becomes this error.
-    let loaded = quiet_catch(|| load_checked(world, path, world_from_file, object))
-        .map_err(|_| "the glTF importer failed on malformed data in this file".to_owned())??;
-    warnings.extend(loaded);
+    warnings.extend(load_checked(world, path, world_from_file, object)?);
     Ok(warnings)
 }
 
@@ -52,7 +48,11 @@ fn load_checked(
     world_from_file: Affine3A,
     object: u32,
 ) -> Result<Vec<String>, String> {
-    let (doc, buffers, images) = gltf::import(path).map_err(describe)?;
+    // The gltf crate can still panic on malformed data we do not pre-check; only its own
+    // calls are guarded (here and in `read_mesh`), so a panic in terrell's code is never hidden.
+    let (doc, buffers, images) = quiet_catch(|| gltf::import(path))
+        .map_err(|_| GLTF_PANICKED.to_owned())?
+        .map_err(describe)?;
     let mut loader = Loader {
         world,
         buffers: &buffers,
@@ -113,6 +113,7 @@ fn precheck(path: &Path) -> Result<Vec<String>, String> {
             }
         }
     }
+    check_accessors(root)?;
     let uris = root.buffers.iter().filter_map(|b| b.uri.as_deref());
     let uris = uris.chain(root.images.iter().filter_map(|i| i.uri.as_deref()));
     for uri in uris {
@@ -136,6 +137,146 @@ fn precheck(path: &Path) -> Result<Vec<String>, String> {
         }
     }
     Ok(warnings)
+}
+
+/// The sizes the accessors claim, checked before the `gltf` crate reads them: each accessor's
+/// elements must lie inside its buffer view, and each view inside its buffer; a sparse
+/// accessor's indices and values must fit theirs; and what all accessors expand into must fit
+/// the memory budget (a sparse accessor without a view claims its whole count in memory).
+fn check_accessors(root: &gltf::json::Root) -> Result<(), String> {
+    use gltf::json::validation::Checked;
+    let view_bytes = |v: usize| -> Result<(u64, Option<u64>), String> {
+        let view = root.buffer_views.get(v).ok_or_else(|| {
+            format!(
+                "buffer view {v} does not exist (the file has {})",
+                root.buffer_views.len()
+            )
+        })?;
+        let (offset, length) = (view.byte_offset.map_or(0, |o| o.0), view.byte_length.0);
+        let buffer = root.buffers.get(view.buffer.value()).ok_or_else(|| {
+            format!(
+                "buffer view {v} refers to buffer {}, which does not exist",
+                view.buffer.value()
+            )
+        })?;
+        if offset
+            .checked_add(length)
+            .is_none_or(|end| end > buffer.byte_length.0)
+        {
+            return Err(format!(
+                "buffer view {v} (bytes {offset}..{}) reaches past the end of buffer {} ({} bytes)",
+                offset.saturating_add(length),
+                view.buffer.value(),
+                buffer.byte_length.0
+            ));
+        }
+        Ok((length, view.byte_stride.map(|s| s.0 as u64)))
+    };
+    // Whether `count` elements of `element` bytes, `stride` apart from `offset`, fit `length`.
+    let fits = |offset: u64, count: u64, element: u64, stride: u64, length: u64| {
+        count == 0
+            || (count - 1)
+                .checked_mul(stride)
+                .and_then(|b| b.checked_add(offset))
+                .and_then(|b| b.checked_add(element))
+                .is_some_and(|end| end <= length)
+    };
+    let mut total: u64 = 0;
+    for (i, a) in root.accessors.iter().enumerate() {
+        let (Checked::Valid(component), Checked::Valid(kind)) = (&a.component_type, &a.type_)
+        else {
+            continue; // the crate's own validation reports these
+        };
+        let element = (component.0.size() * kind.multiplicity()) as u64;
+        let count = a.count.0;
+        // In memory an element becomes at most 16 f32 (a 4 × 4 matrix), usually 3 or 4.
+        total = total.saturating_add(count.saturating_mul(element.max(16)));
+        if let Some(v) = a.buffer_view {
+            let (length, stride) = view_bytes(v.value())?;
+            let offset = a.byte_offset.map_or(0, |o| o.0);
+            if !fits(offset, count, element, stride.unwrap_or(element), length) {
+                return Err(format!(
+                    "accessor {i} claims {count} elements of {element} bytes, more than its buffer \
+                     view {} holds ({length} bytes)",
+                    v.value()
+                ));
+            }
+        }
+        if let Some(sparse) = &a.sparse {
+            let n = sparse.count.0;
+            if n > count {
+                return Err(format!(
+                    "accessor {i} has {n} sparse entries but only {count} elements"
+                ));
+            }
+            let index = match &sparse.indices.component_type {
+                Checked::Valid(t) => t.0.size() as u64,
+                Checked::Invalid => continue,
+            };
+            for (what, view, offset, size) in [
+                (
+                    "indices",
+                    sparse.indices.buffer_view.value(),
+                    sparse.indices.byte_offset.0,
+                    index,
+                ),
+                (
+                    "values",
+                    sparse.values.buffer_view.value(),
+                    sparse.values.byte_offset.0,
+                    element,
+                ),
+            ] {
+                let (length, _) = view_bytes(view)?;
+                if !fits(offset, n, size, size, length) {
+                    return Err(format!(
+                        "accessor {i}'s {n} sparse {what} do not fit buffer view {view} ({length} bytes)"
+                    ));
+                }
+            }
+        }
+    }
+    crate::memory::check("reading the file's accessors", total)
+}
+
+/// What a panic inside the `gltf` crate becomes.
+const GLTF_PANICKED: &str =
+    "the glTF importer (the gltf crate) failed on malformed data in this file";
+
+/// The attributes and indices of `prim`, read by the `gltf` crate's reader (the calls that may
+/// panic on data its validation lets through; `None` without positions). Nothing of
+/// terrell's own runs here, so guarding this call hides no bug of ours.
+fn read_mesh(prim: &gltf::Primitive, buffers: &[gltf::buffer::Data]) -> Option<MeshData> {
+    let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+    let positions: Vec<Vec3> = reader.read_positions()?.map(Vec3::from).collect();
+    let normals = reader
+        .read_normals()
+        .map(|n| n.map(Vec3::from).collect())
+        .unwrap_or_default();
+    let uv_set = |set| {
+        reader
+            .read_tex_coords(set)
+            .map(|t| t.into_f32().map(Vec2::from).collect())
+            .unwrap_or_default()
+    };
+    let (uvs, uvs1): (Vec<Vec2>, Vec<Vec2>) = (uv_set(0), uv_set(1));
+    let tangents = reader
+        .read_tangents()
+        .map(|t| t.map(Vec4::from).collect())
+        .unwrap_or_default();
+    let flat: Vec<u32> = match reader.read_indices() {
+        Some(ix) => ix.into_u32().collect(),
+        None => (0..positions.len() as u32).collect(),
+    };
+    let indices = flat.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+    Some(MeshData {
+        positions,
+        normals,
+        uvs,
+        uvs1,
+        tangents,
+        indices,
+    })
 }
 
 /// Runs `f`, turning a panic into `Err` without printing it: the last line of defence against
@@ -292,40 +433,9 @@ impl Loader<'_> {
             check_accessor(&accessor).map_err(|e| format!("{name}: {e}"))?;
         }
         check_types(prim).map_err(|e| format!("{name}: {e}"))?;
-        let reader = prim.reader(|b| self.buffers.get(b.index()).map(|d| &d.0[..]));
-        let positions: Vec<Vec3> = reader
-            .read_positions()
-            .ok_or_else(|| format!("{name}: a primitive has no POSITION attribute"))?
-            .map(Vec3::from)
-            .collect();
-        let normals = reader
-            .read_normals()
-            .map(|n| n.map(Vec3::from).collect())
-            .unwrap_or_default();
-        let uv_set = |set| {
-            reader
-                .read_tex_coords(set)
-                .map(|t| t.into_f32().map(Vec2::from).collect())
-                .unwrap_or_default()
-        };
-        let (uvs, uvs1): (Vec<Vec2>, Vec<Vec2>) = (uv_set(0), uv_set(1));
-        let tangents = reader
-            .read_tangents()
-            .map(|t| t.map(Vec4::from).collect())
-            .unwrap_or_default();
-        let flat: Vec<u32> = match reader.read_indices() {
-            Some(ix) => ix.into_u32().collect(),
-            None => (0..positions.len() as u32).collect(),
-        };
-        let indices = flat.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
-        let mut data = MeshData {
-            positions,
-            normals,
-            uvs,
-            uvs1,
-            tangents,
-            indices,
-        };
+        let mut data = quiet_catch(|| read_mesh(prim, self.buffers))
+            .map_err(|_| format!("{name}: {GLTF_PANICKED}"))?
+            .ok_or_else(|| format!("{name}: a primitive has no POSITION attribute"))?;
         data.check().map_err(|e| format!("{name}: {e}"))?;
         // A normal map needs tangents: generate them (per corner) when the file has none.
         if let Some(normal) = prim.material().normal_texture()

@@ -91,6 +91,24 @@ impl Loaded {
                 Path::new("."),
                 overrides,
             ),
+            // A bare name (no folder, no extension) that is neither: say what names exist.
+            None if !path.exists()
+                && path.extension().is_none()
+                && path.components().count() == 1 =>
+            {
+                Err(Error::file(
+                    path,
+                    format!(
+                        "no such scene file, and no built-in scene of that name (built in: {}; \
+                     `terrell scenes` lists them)",
+                        builtin::SCENES
+                            .iter()
+                            .map(|(n, _)| *n)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ))
+            }
             _ => Self::load_with(path, overrides),
         }
     }

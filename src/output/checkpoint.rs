@@ -71,23 +71,33 @@ pub fn write(acc: &Accumulation, fingerprint: &str, path: &Path) -> Result<()> {
     );
     let image = Image::from_layer(layer);
     write_atomically(path, |tmp| {
-        image.write().to_file(tmp).map_err(|e| e.to_string())
+        image.write().to_file(tmp).map_err(|e| e.to_string())?;
+        // Attributes in a fixed order: the same state gives the same file.
+        let mut bytes = std::fs::read(tmp).map_err(|e| e.to_string())?;
+        super::exr::sort_header_attributes(&mut bytes)?;
+        std::fs::write(tmp, &bytes).map_err(|e| e.to_string())
     })
 }
 
-/// Reads the checkpoint at `path`, refusing one made by another scene (other size, seed,
-/// speed, effects, ...) with a message saying what to do.
-pub fn read(path: &Path, fingerprint: &str) -> Result<Accumulation> {
-    let image =
-        read_all_flat_layers_from_file(path).map_err(|e| Error::file(path, e.to_string()))?;
-    let layer = image
-        .layer_data
+/// Reads the checkpoint at `path` of a `width × height` image, refusing one made by another
+/// scene (other size, seed, speed, effects, ...) with a message saying what to do. The header
+/// is checked before any pixel is read: a data window of another size, or one beyond the
+/// memory budget, is refused without allocating it.
+pub fn read(path: &Path, fingerprint: &str, (width, height): (u32, u32)) -> Result<Accumulation> {
+    let meta = exr::meta::MetaData::read_from_file(path, false)
+        .map_err(|e| Error::file(path, format!("not a checkpoint: {e}")))?;
+    let header = meta
+        .headers
         .first()
         .ok_or_else(|| Error::file(path, "not a checkpoint: no layer"))?;
-    let saved = layer.attributes.other.iter().find_map(|(k, v)| match v {
-        AttributeValue::Text(t) if k == FINGERPRINT => Some(t.to_string()),
-        _ => None,
-    });
+    let saved = header
+        .own_attributes
+        .other
+        .iter()
+        .find_map(|(k, v)| match v {
+            AttributeValue::Text(t) if k == FINGERPRINT => Some(t.to_string()),
+            _ => None,
+        });
     match saved {
         None => return Err(Error::file(path, "not a terrell checkpoint")),
         Some(s) if s != fingerprint => {
@@ -99,6 +109,31 @@ pub fn read(path: &Path, fingerprint: &str) -> Result<Accumulation> {
         }
         Some(_) => {}
     }
+    let size = header.layer_size;
+    if (size.width(), size.height()) != (width as usize, height as usize) {
+        return Err(Error::file(
+            path,
+            format!(
+                "the checkpoint holds {} × {} pixels, the image is {width} × {height}; delete it \
+                 or choose another --checkpoint path to start afresh",
+                size.width(),
+                size.height()
+            ),
+        ));
+    }
+    let channels = header.channels.list.len() as u64;
+    crate::memory::check(
+        &format!("the {width} × {height} checkpoint"),
+        (width as u64 * height as u64)
+            .saturating_mul(channels * 4 + 2 * std::mem::size_of::<PixelSum>() as u64),
+    )
+    .map_err(|m| Error::file(path, m))?;
+    let image =
+        read_all_flat_layers_from_file(path).map_err(|e| Error::file(path, e.to_string()))?;
+    let layer = image
+        .layer_data
+        .first()
+        .ok_or_else(|| Error::file(path, "not a checkpoint: no layer"))?;
     let size = layer.size;
     let n = size.width() * size.height();
     let channel = |name: &str| {

@@ -68,10 +68,63 @@ pub fn write_exr(film: &Film, metadata: &[(String, String)], path: &Path) -> Res
         }
     }
     let layer = Layer::new(size, attributes, Encoding::SMALL_LOSSLESS, channels);
-    let image = Image::from_layer(layer);
+    let mut image = Image::from_layer(layer);
+    // The standard attribute that says what R, G, B mean: linear sRGB (Rec. 709) primaries
+    // and the D65 white point.
+    image.attributes.chromaticities = Some(exr::meta::attribute::Chromaticities {
+        red: Vec2(0.64, 0.33),
+        green: Vec2(0.30, 0.60),
+        blue: Vec2(0.15, 0.06),
+        white: Vec2(0.3127, 0.3290),
+    });
     write_atomically(path, |tmp| {
-        image.write().to_file(tmp).map_err(|e| e.to_string())
+        image.write().to_file(tmp).map_err(|e| e.to_string())?;
+        // The exr crate writes header attributes in hash-map order, different on every run:
+        // sort them, so that identical renders give identical files.
+        let mut bytes = std::fs::read(tmp).map_err(|e| e.to_string())?;
+        sort_header_attributes(&mut bytes)?;
+        std::fs::write(tmp, &bytes).map_err(|e| e.to_string())
     })
+}
+
+/// Sorts the attributes of a single-part OpenEXR header by name, in place. The header keeps
+/// its length, so the offset table and chunks that follow stay where they are.
+pub fn sort_header_attributes(bytes: &mut [u8]) -> std::result::Result<(), String> {
+    const MULTIPART: u8 = 0x10; // bit 12 of the version field, in its second byte
+    if bytes.len() < 8 || bytes[..4] != [0x76, 0x2f, 0x31, 0x01] || bytes[5] & MULTIPART != 0 {
+        return Err("not a single-part OpenEXR file".into());
+    }
+    let bad = || "malformed OpenEXR header".to_string();
+    let start = 8;
+    let mut at = start;
+    let mut attributes: Vec<(usize, usize)> = Vec::new(); // (start, end) of each
+    while *bytes.get(at).ok_or_else(bad)? != 0 {
+        let begin = at;
+        for _ in 0..2 {
+            // The name, then the type: null-terminated strings.
+            let len = bytes[at..].iter().position(|&b| b == 0).ok_or_else(bad)?;
+            at += len + 1;
+        }
+        let size = bytes.get(at..at + 4).ok_or_else(bad)?;
+        let size = u32::from_le_bytes(size.try_into().map_err(|_| bad())?) as usize;
+        at = at
+            .checked_add(4 + size)
+            .filter(|&e| e < bytes.len())
+            .ok_or_else(bad)?;
+        attributes.push((begin, at));
+    }
+    let name = |&(b, _): &(usize, usize)| {
+        let len = bytes[b..].iter().position(|&c| c == 0).unwrap_or(0);
+        bytes[b..b + len].to_vec()
+    };
+    let mut sorted = attributes.clone();
+    sorted.sort_by_key(name);
+    let reordered: Vec<u8> = sorted
+        .iter()
+        .flat_map(|&(b, e)| bytes[b..e].to_vec())
+        .collect();
+    bytes[start..at].copy_from_slice(&reordered);
+    Ok(())
 }
 
 /// The channels (name, values; sorted by name) and text header attributes of an EXR layer.

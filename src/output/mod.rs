@@ -3,7 +3,7 @@
 //! a half-written image behind.
 
 pub mod checkpoint;
-mod exr;
+pub(crate) mod exr;
 mod png;
 pub mod tonemap;
 

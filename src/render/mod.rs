@@ -129,20 +129,13 @@ pub(crate) fn sample_pixel(
     }
 }
 
-/// Refuses images whose film would not fit in memory, before allocating anything.
+/// Refuses images whose film would not fit in the memory budget, before allocating anything.
 pub(crate) fn check_memory(width: u32, height: u32) -> Result<()> {
     let need = width as u64 * height as u64 * BYTES_PER_PIXEL;
-    let available = crate::memory::available();
-    if need > crate::memory::budget() {
-        return Err(Error::Option {
+    crate::memory::check(&format!("a {width} × {height} film"), need).map_err(|message| {
+        Error::Option {
             option: "image size",
-            message: format!(
-                "{width} × {height} needs {:.1} GiB for the film, more than half of the {:.1} GiB \
-                 of memory available; render a smaller image",
-                need as f64 / (1u64 << 30) as f64,
-                available as f64 / (1u64 << 30) as f64
-            ),
-        });
-    }
-    Ok(())
+            message: format!("{message}; render a smaller image"),
+        }
+    })
 }

@@ -68,7 +68,20 @@ pub fn render(
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> crate::Result<Ended> {
     let cam = integrator.shot().camera();
-    assert!(acc.width == cam.width && acc.height == cam.height);
+    let n = cam.width as usize * cam.height as usize;
+    if acc.width != cam.width
+        || acc.height != cam.height
+        || acc.sums.len() != n
+        || acc.samples.len() != n
+    {
+        return Err(crate::Error::Option {
+            option: "--checkpoint",
+            message: format!(
+                "the accumulation is {} × {} for a {} × {} image",
+                acc.width, acc.height, cam.width, cam.height
+            ),
+        });
+    }
     let rays = cam.rays();
     let width = cam.width;
     let start = Instant::now();

@@ -188,8 +188,34 @@ impl EnvMap {
     }
 }
 
+/// Bytes a decoded sky map of `width × height` texels may take at its peak: the decoder's
+/// image, our texels and the sampling distribution, each about one f32 RGB texel.
+fn sky_bytes(width: u64, height: u64) -> u64 {
+    width
+        .saturating_mul(height)
+        .saturating_mul(3 * std::mem::size_of::<Vec3>() as u64)
+}
+
+/// The size of the first layer in the file's header, refused before any pixel is allocated
+/// when it is empty or beyond the memory budget.
+fn check_exr_header(path: &Path) -> Result<(), String> {
+    let meta = exr::meta::MetaData::read_from_file(path, false)
+        .map_err(|e| format!("cannot read the OpenEXR header: {e}"))?;
+    let header = meta
+        .headers
+        .first()
+        .ok_or("the OpenEXR file has no image layer")?;
+    let size = header.layer_size;
+    let (w, h) = (size.width() as u64, size.height() as u64);
+    if w == 0 || h == 0 {
+        return Err(format!("the OpenEXR image is empty ({w} × {h} pixels)"));
+    }
+    crate::memory::check(&format!("the {w} × {h} sky map"), sky_bytes(w, h))
+}
+
 fn load_exr(path: &Path) -> Result<EnvMap, String> {
     use exr::prelude::*;
+    check_exr_header(path)?;
     let image = read_first_rgba_layer_from_file(
         path,
         |resolution, _| {
@@ -209,7 +235,26 @@ fn load_exr(path: &Path) -> Result<EnvMap, String> {
 }
 
 fn load_hdr(path: &Path) -> Result<EnvMap, String> {
-    let img = image::open(path).map_err(|e| format!("cannot read Radiance HDR image: {e}"))?;
+    let reader = || {
+        image::ImageReader::open(path)
+            .and_then(|r| r.with_guessed_format())
+            .map_err(|e| format!("cannot read Radiance HDR image: {e}"))
+    };
+    let (w, h) = reader()?
+        .into_dimensions()
+        .map_err(|e| format!("cannot read the Radiance HDR header: {e}"))?;
+    if w == 0 || h == 0 {
+        return Err(format!(
+            "the Radiance HDR image is empty ({w} × {h} pixels)"
+        ));
+    }
+    crate::memory::check(
+        &format!("the {w} × {h} sky map"),
+        sky_bytes(w as u64, h as u64),
+    )?;
+    let img = reader()?
+        .decode()
+        .map_err(|e| format!("cannot read Radiance HDR image: {e}"))?;
     let rgb = img.to_rgb32f();
     let texels = rgb.pixels().map(|p| Vec3::from(p.0)).collect();
     finish(rgb.width() as usize, rgb.height() as usize, texels)

@@ -303,3 +303,116 @@ fn animate_encodes_a_video_with_ffmpeg() {
         assert!(!video.exists());
     }
 }
+
+/// Near c the summary line gives γ and 1 − β (β would print as 1.000000, which terrell refuses
+/// as a speed), and it names the effects in force.
+#[test]
+fn the_summary_line_stays_meaningful_near_c_and_names_the_effects() {
+    let (ok, stderr, _) = run(GOOD, &["--one-minus-beta", "1e-9", "--headlight"]);
+    assert!(ok, "{stderr}");
+    assert!(stderr.contains("γ = 2.2361e4, 1−β = 1.000e-9"), "{stderr}");
+    assert!(!stderr.contains("β = 1.000000"), "{stderr}");
+    assert!(stderr.contains("(aberration, headlight)"), "{stderr}");
+    let (ok, stderr, _) = run(GOOD, &["--beta", "0.9", "--doppler", "--no-aberration"]);
+    assert!(ok, "{stderr}");
+    assert!(
+        stderr.contains("β = 0.900000 (Doppler (spectral))"),
+        "{stderr}"
+    );
+}
+
+/// Negative speeds reach terrell's own range check (not clap's "unexpected argument").
+#[test]
+fn negative_speeds_get_the_range_message() {
+    let (ok, stderr, files) = run(GOOD, &["--beta", "-0.1"]);
+    assert!(!ok && files.is_empty());
+    assert!(
+        stderr.contains("--beta") && stderr.contains("0 <= beta < 1"),
+        "{stderr}"
+    );
+    let (ok, stderr, _) = run(GOOD, &["--rapidity", "-1"]);
+    assert!(!ok);
+    assert!(
+        stderr.contains("--rapidity") && stderr.contains("0 <= rapidity"),
+        "{stderr}"
+    );
+}
+
+/// A scene name that is neither a file nor built in says which names are built in.
+#[test]
+fn an_unknown_scene_name_lists_the_built_in_ones() {
+    let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args(["render", "towerz", "--quiet"])
+        .current_dir(tempfile::tempdir().unwrap().path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stderr.contains("towerz: no such scene file, and no built-in scene of that name")
+            && stderr.contains("towers")
+            && stderr.contains("`terrell scenes`"),
+        "{stderr}"
+    );
+}
+
+/// The EXR header tells the truth after a time limit and after a resume: `spp` is what every
+/// pixel reached, `samples_taken` counts every sample in the image; the standard
+/// `chromaticities` attribute says the primaries are sRGB's with the D65 white.
+#[test]
+fn exr_headers_are_true_after_time_limits_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), GOOD).unwrap();
+    let render = |extra: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
+            .args([
+                "render",
+                "scene.toml",
+                "--quiet",
+                "--spp",
+                "64",
+                "-o",
+                "image",
+            ])
+            .args(extra)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let meta =
+            exr::meta::MetaData::read_from_file(dir.path().join("image.exr"), false).unwrap();
+        let header = &meta.headers[0];
+        let text = |key: &str| {
+            header
+                .own_attributes
+                .other
+                .iter()
+                .find(|(k, _)| k.to_string() == format!("terrell.{key}"))
+                .map(|(_, v)| match v {
+                    exr::meta::attribute::AttributeValue::Text(t) => t.to_string(),
+                    other => format!("{other:?}"),
+                })
+        };
+        let c = header
+            .shared_attributes
+            .chromaticities
+            .expect("chromaticities");
+        assert!((c.red.0 - 0.64).abs() < 1e-6 && (c.white.1 - 0.329).abs() < 1e-6);
+        (text("spp"), text("spp_requested"), text("samples_taken"))
+    };
+    let pixels = 32 * 18;
+    // A time limit of zero stops after the first pass of 4 samples.
+    let (spp, requested, taken) = render(&["--time-limit", "0", "--checkpoint", "c.exr"]);
+    assert_eq!(spp.as_deref(), Some("4"));
+    assert_eq!(requested.as_deref(), Some("64"));
+    assert_eq!(taken, Some((pixels * 4).to_string()));
+    // Resumed to the end: every sample of the image is counted, the checkpoint's too.
+    let (spp, requested, taken) = render(&["--checkpoint", "c.exr"]);
+    assert_eq!(spp.as_deref(), Some("64"));
+    assert_eq!(requested, None);
+    assert_eq!(taken, Some((pixels * 64).to_string()));
+}

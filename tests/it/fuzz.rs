@@ -144,9 +144,17 @@ fn load_mutated(name: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
         "[camera]\nposition = [0.0, 0.5, 3.0]\nwidth = 8\nheight = 8\n[[gltf]]\npath = {:?}\n",
         path.display().to_string()
     );
-    if let Ok(scene) = Loaded::from_toml(&text, "fuzz.toml", "fuzz", dir.path()) {
-        let film = common::render(&scene);
-        prop_assert!(film.color.iter().all(|c| c.is_finite()));
+    match Loaded::from_toml(&text, "fuzz.toml", "fuzz", dir.path()) {
+        Ok(scene) => {
+            let film = common::render(&scene);
+            prop_assert!(film.color.iter().all(|c| c.is_finite()));
+        }
+        // A panic inside the gltf crate is caught and named; the fuzzers count it as a failure:
+        // every such input needs a check before the crate sees it, with its own message.
+        Err(e) => prop_assert!(
+            !e.to_string().contains("failed on malformed data"),
+            "the gltf crate panicked: {e}"
+        ),
     }
     Ok(())
 }

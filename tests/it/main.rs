@@ -2,6 +2,8 @@
 
 mod cli;
 mod common;
+mod determinism;
+mod drivers;
 mod extremes;
 mod fuzz;
 mod gltf;
@@ -14,6 +16,7 @@ mod properties;
 mod relativity;
 mod render;
 mod shared_assets;
+mod sizes;
 mod spectral;
 mod stars;
 mod techniques;

@@ -54,7 +54,7 @@ fn a_checkpoint_resumes_to_the_uninterrupted_bits() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("c.exr");
     checkpoint::write(&acc, fingerprint, &path).unwrap();
-    let mut resumed = checkpoint::read(&path, fingerprint).unwrap();
+    let mut resumed = checkpoint::read(&path, fingerprint, (40, 30)).unwrap();
     // The sums survive the file exactly.
     for (x, y) in resumed.sums.iter().zip(&acc.sums) {
         assert!(
@@ -67,7 +67,7 @@ fn a_checkpoint_resumes_to_the_uninterrupted_bits() {
     run(&s, &mut whole, &schedule(12));
     assert!(resumed.film().color == whole.film().color);
     // Another scene's checkpoint is refused with what to do.
-    let err = checkpoint::read(&path, "another scene")
+    let err = checkpoint::read(&path, "another scene", (40, 30))
         .err()
         .unwrap()
         .to_string();

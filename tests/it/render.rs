@@ -324,3 +324,25 @@ fn many_shots_of_one_world_equal_their_scene_files() {
         }
     }
 }
+
+/// Identical renders give identical EXR files, byte for byte (the header's attributes are
+/// written in sorted order, not in hash-map order), and the files still read back whole.
+#[test]
+fn identical_renders_give_identical_exr_files() {
+    let s = common::scene(
+        "[camera]\nposition = [0.0, 1.0, 5.0]\nwidth = 12\nheight = 8\n[render]\nspp = 1\n[[sphere]]\nradius = 1.0\n",
+    );
+    let film = render(&s);
+    let metadata = terrell::drivers::metadata(&s.world, &s.shot);
+    let dir = tempfile::tempdir().unwrap();
+    let files: Vec<Vec<u8>> = (0..3)
+        .map(|k| {
+            let path = dir.path().join(format!("{k}.exr"));
+            terrell::output::write_exr(&film, &metadata, &path).unwrap();
+            let back = terrell::output::read_layers(&path).unwrap();
+            assert_eq!(back.attributes.len(), metadata.len());
+            std::fs::read(&path).unwrap()
+        })
+        .collect();
+    assert!(files[0] == files[1] && files[1] == files[2]);
+}
