@@ -697,6 +697,13 @@ impl Validator<'_> {
                 }
                 Some(p) => {
                     let path = self.path(p)?;
+                    // The parsed JSON takes several times the text: check before reading.
+                    let bytes = std::fs::metadata(&path).map_or(0, |m| m.len());
+                    crate::memory::check(
+                        &format!("the star catalogue {} ({bytes} bytes)", path.display()),
+                        bytes.saturating_mul(8),
+                    )
+                    .map_err(|e| self.err(p.span(), e))?;
                     let text = std::fs::read_to_string(&path).map_err(|e| {
                         self.err(
                             p.span(),

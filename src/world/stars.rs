@@ -68,6 +68,9 @@ pub fn builtin(magnitude_limit: f64, brightness: f64) -> Vec<Star> {
         .collect()
 }
 
+/// The brightest V magnitude a catalogue star may have: brighter would overflow the flux.
+pub const BRIGHTEST_MAGNITUDE: f64 = -30.0;
+
 /// A d3-celestial GeoJSON star catalogue (`features[].properties.{mag, bv}`,
 /// `features[].geometry.coordinates = [ra, dec]` in degrees).
 pub fn from_geojson(
@@ -100,11 +103,20 @@ pub fn from_geojson(
         if !(mag.is_finite() && ra.is_finite() && dec.is_finite()) {
             return Err(bad());
         }
+        if mag < BRIGHTEST_MAGNITUDE {
+            return Err(format!(
+                "feature {i}: magnitude {mag} is brighter than anything in the sky (the Sun is \
+                 −26.7); expected mag ≥ {BRIGHTEST_MAGNITUDE}"
+            ));
+        }
+        // A colour that is not a finite number ("nan", "inf", text) is taken as the Sun's.
         let bv = match f.pointer("/properties/bv") {
-            Some(serde_json::Value::String(s)) => s.parse().unwrap_or(SOLAR_BV),
-            Some(v) => v.as_f64().unwrap_or(SOLAR_BV),
-            None => SOLAR_BV,
-        };
+            Some(serde_json::Value::String(s)) => s.parse().ok(),
+            Some(v) => v.as_f64(),
+            None => None,
+        }
+        .filter(|b: &f64| b.is_finite())
+        .unwrap_or(SOLAR_BV);
         if mag <= magnitude_limit {
             stars.push(Star::new(ra, dec, mag, bv, brightness));
         }

@@ -178,7 +178,15 @@ fn truncated_or_corrupt_gltf() {
             "{GOOD}\n[[gltf]]\npath = {:?}\n",
             path.display().to_string()
         );
-        fails(&text, &[], &["scene.toml:15:8", "glTF"]);
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        fails(
+            &text,
+            &[],
+            &[
+                "scene.toml:15:8",
+                &format!("{name}: not a valid glTF 2.0 file:"),
+            ],
+        );
     }
 }
 

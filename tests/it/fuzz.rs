@@ -158,3 +158,86 @@ fn load_mutated(name: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
     }
     Ok(())
 }
+
+/// A small valid OpenEXR image (4 × 2 RGBA f32), as bytes.
+fn small_exr() -> Vec<u8> {
+    use exr::prelude::*;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.exr");
+    write_rgba_file(&path, 4, 2, |x, y| (x as f32, y as f32, 0.5f32, 1.0f32)).unwrap();
+    std::fs::read(path).unwrap()
+}
+
+/// A small valid Radiance HDR image (3 × 2, flat RGBE), as bytes.
+fn small_hdr() -> Vec<u8> {
+    let mut bytes = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 3\n".to_vec();
+    bytes.extend([128u8, 64, 32, 129].repeat(6));
+    bytes
+}
+
+/// A real checkpoint of a 6 × 4 image, and the fingerprint it was written with.
+fn small_checkpoint() -> Vec<u8> {
+    use terrell::render::progressive::Accumulation;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("c.exr");
+    let mut acc = Accumulation::new(6, 4);
+    acc.samples.iter_mut().for_each(|n| *n = 3);
+    terrell::output::checkpoint::write(&acc, "fuzz", &path).unwrap();
+    std::fs::read(path).unwrap()
+}
+
+const CATALOGUE: &str = r#"{"type":"FeatureCollection","features":[
+{"type":"Feature","id":1,"properties":{"mag":1.0,"bv":"0.5"},"geometry":{"type":"Point","coordinates":[10.0,20.0]}},
+{"type":"Feature","id":2,"properties":{"mag":-1.5,"bv":"-0.2"},"geometry":{"type":"Point","coordinates":[-170.0,-60.0]}}]}"#;
+
+/// Loads a scene whose `table` names `file` (written from `bytes`); a refusal must be one
+/// line, and an accepted scene must render finite values.
+fn load_with_file(file: &str, bytes: &[u8], table: &str) -> Result<(), TestCaseError> {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join(file), bytes).unwrap();
+    let text = format!("[camera]\nposition = [0.0, 0.0, 0.0]\nwidth = 8\nheight = 8\n{table}\n");
+    match Loaded::from_toml(&text, "fuzz.toml", "fuzz", dir.path()) {
+        Ok(scene) => {
+            let film = common::render(&scene);
+            prop_assert!(film.color.iter().all(|c| c.is_finite()));
+        }
+        Err(e) => {
+            let message = e.to_string();
+            prop_assert!(!message.contains('\n'), "{message:?}");
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    /// An OpenEXR sky map, mutated.
+    #[test]
+    fn mutated_exr_skies(edits in proptest::collection::vec(edit(), 1..5)) {
+        load_with_file("sky.exr", &apply(small_exr(), &edits), "[sky.map]\npath = \"sky.exr\"")?;
+    }
+
+    /// A Radiance HDR sky map, mutated.
+    #[test]
+    fn mutated_hdr_skies(edits in proptest::collection::vec(edit(), 1..5)) {
+        load_with_file("sky.hdr", &apply(small_hdr(), &edits), "[sky.map]\npath = \"sky.hdr\"")?;
+    }
+
+    /// A GeoJSON star catalogue, mutated.
+    #[test]
+    fn mutated_star_catalogues(edits in proptest::collection::vec(edit(), 1..6)) {
+        let bytes = apply(CATALOGUE.as_bytes().to_vec(), &edits);
+        load_with_file("stars.json", &bytes, "[stars]\ncatalogue = \"stars.json\"")?;
+    }
+
+    /// A checkpoint, mutated: read back or refused, never a panic or an oversized allocation.
+    #[test]
+    fn mutated_checkpoints(edits in proptest::collection::vec(edit(), 1..5)) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("c.exr");
+        std::fs::write(&path, apply(small_checkpoint(), &edits)).unwrap();
+        match terrell::output::checkpoint::read(&path, "fuzz", (6, 4)) {
+            Ok(acc) => prop_assert!(acc.sums.len() == 24 && acc.samples.len() == 24),
+            Err(e) => prop_assert!(!e.to_string().contains('\n')),
+        }
+    }
+}

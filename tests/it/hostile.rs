@@ -51,7 +51,13 @@ fn a_good_generated_glb_loads() {
 fn glb_with_bad_magic() {
     let mut bytes = glb(&triangle_json(3, None, ONE_NODE, 44), &good_bin());
     bytes[..4].copy_from_slice(b"glTX");
-    expect_error(load_model("magic.glb", &bytes), &["hostile.toml:", "glTF"]);
+    expect_error(
+        load_model("magic.glb", &bytes),
+        &[
+            "hostile.toml:7:8: glTF",
+            "magic.glb: not a valid glTF 2.0 file: expected value at line 1 column 1",
+        ],
+    );
 }
 
 #[test]
@@ -60,16 +66,30 @@ fn glb_with_bad_chunk_lengths() {
     // The JSON chunk claims a billion bytes.
     let mut bytes = good.clone();
     bytes[12..16].copy_from_slice(&1_000_000_000u32.to_le_bytes());
-    expect_error(load_model("json-chunk.glb", &bytes), &["glTF"]);
+    expect_error(
+        load_model("json-chunk.glb", &bytes),
+        &["json-chunk.glb: not a valid glTF 2.0 file: JSON chunk length exceeds that of slice"],
+    );
     // The total length in the header exceeds the file.
     let mut bytes = good.clone();
     bytes[8..12].copy_from_slice(&u32::MAX.to_le_bytes());
-    expect_error(load_model("total.glb", &bytes), &["glTF"]);
+    expect_error(
+        load_model("total.glb", &bytes),
+        &["total.glb: not a valid glTF 2.0 file: could not completely read the object"],
+    );
     // The BIN chunk is shorter than the buffer the JSON declares.
     let bytes = glb(&triangle_json(3, None, ONE_NODE, 4000), &good_bin());
-    expect_error(load_model("short-bin.glb", &bytes), &["glTF"]);
+    expect_error(
+        load_model("short-bin.glb", &bytes),
+        &[
+            "short-bin.glb: not a valid glTF 2.0 file: buffer 0: expected 4000 bytes but received 44 bytes",
+        ],
+    );
     // Cut in the middle of the BIN chunk.
-    expect_error(load_model("cut.glb", &good[..good.len() - 10]), &["glTF"]);
+    expect_error(
+        load_model("cut.glb", &good[..good.len() - 10]),
+        &["cut.glb: not a valid glTF 2.0 file: could not completely read the object"],
+    );
 }
 
 #[test]
@@ -109,10 +129,16 @@ fn nan_and_inf_vertex_positions() {
 fn node_cycles() {
     let cycle = r#"[ { "mesh": 0, "children": [1] }, { "children": [0] } ]"#;
     let bytes = glb(&triangle_json(3, None, cycle, 44), &good_bin());
-    expect_error(load_model("cycle.glb", &bytes), &["glTF"]);
+    expect_error(
+        load_model("cycle.glb", &bytes),
+        &["cycle.glb: node 0 is its own ancestor: the node hierarchy has a cycle"],
+    );
     let self_loop = r#"[ { "mesh": 0, "children": [0] } ]"#;
     let bytes = glb(&triangle_json(3, None, self_loop, 44), &good_bin());
-    expect_error(load_model("self.glb", &bytes), &["glTF"]);
+    expect_error(
+        load_model("self.glb", &bytes),
+        &["self.glb: node 0 is its own ancestor: the node hierarchy has a cycle"],
+    );
 }
 
 /// A PNG whose header claims 65535 × 65535 pixels (with a valid CRC), followed by a tiny
@@ -178,7 +204,12 @@ fn image_claiming_65535_by_65535() {
         &format!("[[gltf]]\npath = {:?}\n", path.display().to_string()),
         dir.path(),
     );
-    expect_error(result, &["glTF"]);
+    // The decoder's own limit refuses it from the header (IHDR), before the (empty) image
+    // data is looked at: only the size produces this message.
+    expect_error(
+        result,
+        &["huge.gltf: not a valid glTF 2.0 file: Memory limit exceeded"],
+    );
 }
 
 #[test]
@@ -379,7 +410,10 @@ fn texture_that_fails_to_decode() {
         &format!("[[gltf]]\npath = {:?}\n", path.display().to_string()),
         dir.path(),
     );
-    expect_error(result, &["glTF"]);
+    expect_error(
+        result,
+        &["textured.gltf: not a valid glTF 2.0 file: Format error decoding Png"],
+    );
 }
 
 #[test]

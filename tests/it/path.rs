@@ -71,6 +71,20 @@ fn white_furnace_concave() {
     let film = render(&scene(&furnace(objects, 1.0, 16)));
     let mean = film.color.iter().map(|c| c.y as f64).sum::<f64>() / film.color.len() as f64;
     assert!((mean - 1.0).abs() < 0.01, "mean {mean}");
+    // Per pixel: every one is the environment's radiance within five standard errors of its
+    // own estimate (the film's variance layer; Russian roulette is the only noise), and
+    // pixels without that noise are exact to f32 rounding.
+    let mut worst: f32 = 0.0;
+    for (i, c) in film.color.iter().enumerate() {
+        let se = film.variance[i].max_element().max(0.0).sqrt();
+        let off = (*c - glam::Vec3::ONE).abs().max_element();
+        assert!(
+            off <= 5.0 * se + 1e-4,
+            "pixel {i}: {c}, standard error {se}"
+        );
+        worst = worst.max(off / (5.0 * se + 1e-4));
+    }
+    eprintln!("concave furnace: worst pixel at {worst:.2} of its tolerance");
 }
 
 /// Energy is never created: with albedo 0.8 every surface is darker than the environment

@@ -67,7 +67,9 @@ fn beacon_appears_where_the_aberration_formula_puts_it() {
     // The on-screen angle we aim for, and the world angle that the inverse formula
     // tan(θ/2) = e^{η} tan(θ'/2) gives for it (docs/physics.md §1.2).
     let theta_obs = 15f64.to_radians();
-    for &beta in &[0.5, 0.9, 0.99] {
+    // The tolerances README.md states (the centroid of a sphere's image is not quite the
+    // aberrated centre: the outline of a sphere is a circle about another point, T6).
+    for &(beta, tolerance) in &[(0.5, 0.04), (0.9, 0.10), (0.99, 0.27)] {
         let eta = f64::atanh(beta);
         let theta_world = 2.0 * (eta.exp() * (theta_obs / 2.0).tan()).atan();
         // Size the sphere so that its image is about 4 pixels in radius: images shrink by 1/D.
@@ -79,8 +81,8 @@ fn beacon_appears_where_the_aberration_formula_puts_it() {
         let err = ((cx - px).powi(2) + (cy - py).powi(2)).sqrt();
         eprintln!("β={beta}: beacon centroid off the prediction by {err:.3} px");
         assert!(
-            err < 0.5,
-            "β={beta}: centroid ({cx:.2}, {cy:.2}), predicted ({px:.2}, {py:.2})"
+            err < tolerance,
+            "β={beta}: centroid ({cx:.3}, {cy:.3}), predicted ({px:.3}, {py:.3}), {err:.3} px off"
         );
         // Control: without aberration a beacon at world angle 20° sits at 20° on screen, and with
         // it the same beacon moves toward the direction of motion by many pixels.

@@ -29,10 +29,32 @@ fn percentile(mut v: Vec<f32>, p: f64) -> f32 {
     v[((v.len() - 1) as f64 * p) as usize]
 }
 
+/// Planck's law written out here with the SI constants, per nm (independent of the
+/// renderer's own `planck`).
+fn planck_si(lambda_nm: f64, t: f64) -> f64 {
+    let (h, c, k) = (6.626_070_15e-34, 299_792_458.0, 1.380_649e-23);
+    let l = lambda_nm * 1e-9;
+    2.0 * h * c * c / l.powi(5) / ((h * c / (l * k * t)).exp() - 1.0) * 1e-9
+}
+
+/// CIE XYZ of `spectrum` integrated at 0.1 nm over 360–830 nm (the colour-matching functions
+/// interpolated from their 1 nm table), normalised by ∫ȳ at the same step.
+fn xyz_fine(spectrum: impl Fn(f64) -> f64) -> DVec3 {
+    let (mut sum, mut y) = (DVec3::ZERO, 0.0);
+    for k in 0..=4700 {
+        let l = 360.0 + 0.1 * k as f64;
+        let cmf = terrell::spectrum::cmf(l as f32).as_dvec3();
+        sum += cmf * spectrum(l);
+        y += cmf.y;
+    }
+    sum / y
+}
+
 #[test]
 fn blackbody_sky_is_a_hotter_blackbody_in_every_pixel() {
-    // T5 through the whole pipeline and T14: pixel colour = blackbody at D·T, where
-    // D = 1/(γ(1 − β cos θ′)) is the pixel's Doppler factor.
+    // T5 through the whole pipeline and T14: pixel colour = blackbody at D·T, with D the exact
+    // Doppler factor of the pixel's one camera sample, D = 1/(γ(1 − β cos θ′)), and the
+    // expected colour integrated here at 0.1 nm from Planck's law.
     let t = 5772.0;
     let s = common::scene(
         "[camera]\nposition = [0.0, 0.0, 0.0]\nfov_deg = 120.0\nwidth = 48\nheight = 32\n\
@@ -41,17 +63,28 @@ fn blackbody_sky_is_a_hotter_blackbody_in_every_pixel() {
          [render]\nspp = 1\n[sky.blackbody]\ntemperature = 5772.0\nluminance = 1.0\n",
     );
     let film = common::render(&s);
-    let sky = Blackbody::with_luminance(t, 1.0);
+    // Luminance 1 at rest: the scale that makes ∫ scale·B(λ, T) ȳ / ∫ȳ = 1.
+    let scale = 1.0 / xyz_fine(|l| planck_si(l, t)).y;
     let mut errors = Vec::new();
     for y in 0..film.height {
         for x in 0..film.width {
             let i = film.index(x, y);
-            let dir = s.shot.camera().direction(x as f64 + 0.5, y as f64 + 0.5);
+            // The pixel's one sample, where the renderer's sampler puts it (box filter).
+            let sampler = terrell::render::sampler::PixelSampler::new(
+                s.shot.settings().seed,
+                y as u64 * film.width as u64 + x as u64,
+            );
+            let (jx, jy) = sampler.pixel(0);
+            let dir = s.shot.camera().direction(x as f64 + jx, y as f64 + jy);
             let d = s.shot.observer().doppler_observer(dir);
-            // The D layer (a one-sample mean) follows the formula, up to the sub-pixel offset.
-            assert!((film.doppler[i] as f64 / d - 1.0).abs() < 0.05);
-            let d = film.doppler[i] as f64;
-            let expected = xyz_of(|l| sky.scale * terrell::spectrum::blackbody::planck(l, d * t));
+            // The D layer is that sample's D, to f32 rounding.
+            let rel = (film.doppler[i] as f64 / d - 1.0).abs();
+            assert!(
+                rel < 1e-6,
+                "pixel ({x}, {y}): D layer {} vs {d}",
+                film.doppler[i]
+            );
+            let expected = xyz_fine(|l| scale * planck_si(l, d * t));
             let got = rgb_to_xyz(film.color[i]);
             errors.push(delta_e(got, expected, expected.y));
         }
