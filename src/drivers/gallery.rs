@@ -26,6 +26,15 @@ impl Gallery {
     /// Renders every scene at every speed; calls `wrote` with each file written, and returns
     /// them all.
     pub fn render(&self, wrote: &dyn Fn(&Path)) -> Result<Vec<PathBuf>> {
+        // Every speed is checked before anything renders, so a bad one leaves no files.
+        for &beta in &self.betas {
+            crate::relativity::Boost::from_beta(glam::DVec3::NEG_Z, beta).map_err(|e| {
+                crate::Error::Option {
+                    option: "--betas",
+                    message: e.to_string(),
+                }
+            })?;
+        }
         let mut written = Vec::new();
         for name in &self.scenes {
             let mut tiles = Vec::new();

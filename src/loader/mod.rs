@@ -22,6 +22,17 @@ use crate::world::World;
 pub use overrides::{Overrides, Speed};
 use std::path::Path;
 
+/// serde's type names in TOML errors, in the words of the scene file (`expected u64` says
+/// nothing to someone who wrote `width = "640"`).
+fn plain_words(message: &str) -> String {
+    message
+        .replace("expected u64", "expected a whole number (without quotes)")
+        .replace(
+            "expected a boolean",
+            "expected true or false (without quotes)",
+        )
+}
+
 /// What a scene file describes: the world, the shot it asks for, and its journey, if any.
 pub struct Loaded {
     pub world: World,
@@ -68,7 +79,7 @@ impl Loaded {
                 file,
                 source,
                 span,
-                e.message().trim_end().replace('\n', "; "),
+                plain_words(e.message().trim_end()).replace('\n', "; "),
             )
         })?;
         overrides.apply_to(&mut parsed);

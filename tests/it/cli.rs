@@ -424,3 +424,54 @@ fn exr_headers_are_true_after_time_limits_and_resumes() {
     assert_eq!(requested, None);
     assert_eq!(taken, Some((pixels * 64).to_string()));
 }
+
+/// A gallery's speeds are all checked before anything is written, and the error names
+/// `--betas`.
+#[test]
+fn gallery_speeds_are_checked_before_any_image_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args([
+            "gallery", "--betas", "0,1", "--scenes", "towers", "--width", "16", "--height", "9",
+            "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("--betas") && stderr.contains("0 <= beta < 1"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "files were written"
+    );
+}
+
+/// Type errors in the scene file are said in the file's words.
+#[test]
+fn a_quoted_number_is_named_for_what_it_should_be() {
+    let text = GOOD.replace("width = 32", "width = \"32\"");
+    let (ok, stderr, _) = run(&text, &[]);
+    assert!(!ok);
+    assert!(
+        stderr.contains("scene.toml:5:9")
+            && stderr.contains("expected a whole number (without quotes)"),
+        "{stderr}"
+    );
+}
+
+/// A moving object with a speed but no direction is told that the direction is required.
+#[test]
+fn a_motion_without_a_direction_is_told_to_give_one() {
+    let text = format!("{GOOD}motion = {{ beta = 0.5 }}\n");
+    let (ok, stderr, _) = run(&text, &[]);
+    assert!(!ok);
+    assert!(
+        stderr.contains("a motion with a speed (beta) needs its direction"),
+        "{stderr}"
+    );
+}

@@ -102,6 +102,16 @@ impl Validator<'_> {
             .direction
             .as_ref()
             .map_or(DVec3::ZERO, |d| super::dv3(d.get_ref()));
+        let speed_given = speeds.iter().find(|(_, v)| v.is_some());
+        if let (Some((key, _)), None) = (speed_given, &f.direction) {
+            return Err(self.err(
+                span,
+                format!(
+                    "a motion with a speed ({key}) needs its direction: add direction = [x, y, z] \
+                     (world frame) to the motion"
+                ),
+            ));
+        }
         let boost = self.speed("motion", &speeds, axis, f.direction.as_ref(), c)?;
         if f.journey == Some(true) {
             if boost.is_some() || f.keyframes.is_some() {
