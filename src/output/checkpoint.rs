@@ -73,9 +73,7 @@ pub fn write(acc: &Accumulation, fingerprint: &str, path: &Path) -> Result<()> {
     write_atomically(path, |tmp| {
         image.write().to_file(tmp).map_err(|e| e.to_string())?;
         // Attributes in a fixed order: the same state gives the same file.
-        let mut bytes = std::fs::read(tmp).map_err(|e| e.to_string())?;
-        super::exr::sort_header_attributes(&mut bytes)?;
-        std::fs::write(tmp, &bytes).map_err(|e| e.to_string())
+        super::exr::sort_file_header(tmp)
     })
 }
 

@@ -79,12 +79,17 @@ pub fn write_exr(film: &Film, metadata: &[(String, String)], path: &Path) -> Res
     });
     write_atomically(path, |tmp| {
         image.write().to_file(tmp).map_err(|e| e.to_string())?;
-        // The exr crate writes header attributes in hash-map order, different on every run:
-        // sort them, so that identical renders give identical files.
-        let mut bytes = std::fs::read(tmp).map_err(|e| e.to_string())?;
-        sort_header_attributes(&mut bytes)?;
-        std::fs::write(tmp, &bytes).map_err(|e| e.to_string())
+        sort_file_header(tmp)
     })
+}
+
+/// Sorts the header attributes of the single-part OpenEXR file at `path`. The exr crate
+/// writes them in hash-map order, different on every run: sorted, identical images give
+/// identical files.
+pub fn sort_file_header(path: &Path) -> std::result::Result<(), String> {
+    let mut bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    sort_header_attributes(&mut bytes)?;
+    std::fs::write(path, &bytes).map_err(|e| e.to_string())
 }
 
 /// Sorts the attributes of a single-part OpenEXR header by name, in place. The header keeps
