@@ -200,6 +200,23 @@ fn coverage_hash(slot: u32, ray: &Ray, t: f32) -> f32 {
 /// BVH itself (measured on a 1M-triangle scene, rounded up).
 pub const BYTES_PER_TRIANGLE: u64 = 400;
 
+/// Refuses a scene of `total` triangles that would not fit the memory budget once built (the
+/// loader also calls this before expanding a file's instances, with what they expand into).
+pub fn check_triangle_budget(total: u64) -> Result<(), String> {
+    let budget = crate::memory::budget();
+    let need = total.saturating_mul(BYTES_PER_TRIANGLE);
+    if need > budget {
+        return Err(format!(
+            "the scene would hold {total} triangles, about {} once built, more than the {} it \
+             may use; use fewer or coarser objects (or set {})",
+            crate::memory::gib(need),
+            crate::memory::gib(budget),
+            crate::memory::BUDGET_VARIABLE
+        ));
+    }
+    Ok(())
+}
+
 /// Collects placed meshes, then builds the [`World`].
 #[derive(Default)]
 pub struct GeometryBuilder {
@@ -242,16 +259,7 @@ impl GeometryBuilder {
         object: u32,
     ) -> Result<(), String> {
         debug_assert!(mesh.check().is_ok());
-        let total = (self.triangles.len() + mesh.indices.len()) as u64;
-        let budget = crate::memory::budget();
-        if total * BYTES_PER_TRIANGLE > budget {
-            return Err(format!(
-                "the scene would hold {total} triangles, about {:.1} GiB once built, more than the \
-                 {:.1} GiB it may use; use fewer or coarser objects",
-                (total * BYTES_PER_TRIANGLE) as f64 / (1u64 << 30) as f64,
-                budget as f64 / (1u64 << 30) as f64
-            ));
-        }
+        check_triangle_budget(self.triangles.len() as u64 + mesh.indices.len() as u64)?;
         // Normals transform with the inverse transpose of the linear part, tangents with the
         // linear part; a mirroring transform flips the bitangent's handedness.
         let normal_from_object = world_from_object.matrix3.inverse().transpose();

@@ -4,6 +4,7 @@ mod cli;
 mod common;
 mod determinism;
 mod drivers;
+mod expansion;
 mod extremes;
 mod fuzz;
 mod gltf;

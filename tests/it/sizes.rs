@@ -10,7 +10,7 @@ use std::process::Command;
 
 /// Runs `terrell render scene.toml` in `dir` under a 1 GiB address-space limit; returns (exit
 /// code, stderr, files in `dir/out`).
-fn render_limited(dir: &Path, scene: &str) -> (Option<i32>, String, Vec<String>) {
+pub(crate) fn render_limited(dir: &Path, scene: &str) -> (Option<i32>, String, Vec<String>) {
     std::fs::write(dir.join("scene.toml"), scene).unwrap();
     std::fs::create_dir_all(dir.join("out")).unwrap();
     let bin = env!("CARGO_BIN_EXE_terrell");
@@ -35,7 +35,7 @@ fn render_limited(dir: &Path, scene: &str) -> (Option<i32>, String, Vec<String>)
 }
 
 /// `render_limited` must refuse with exactly one line containing every one of `expected`.
-fn refused(dir: &Path, scene: &str, expected: &[&str]) {
+pub(crate) fn refused(dir: &Path, scene: &str, expected: &[&str]) {
     let (code, stderr, files) = render_limited(dir, scene);
     assert_eq!(code, Some(1), "exit code {code:?}; stderr: {stderr}");
     assert_eq!(stderr.lines().count(), 1, "not one line: {stderr}");
@@ -45,7 +45,7 @@ fn refused(dir: &Path, scene: &str, expected: &[&str]) {
     assert!(files.is_empty(), "left behind: {files:?}");
 }
 
-const CAMERA: &str = "[camera]\nposition = [0.0, 0.5, 3.0]\nwidth = 16\nheight = 16\n";
+pub(crate) const CAMERA: &str = "[camera]\nposition = [0.0, 0.5, 3.0]\nwidth = 16\nheight = 16\n";
 
 /// The first abort: POSITION is a sparse accessor without a buffer view claiming 2³¹
 /// elements (25.8 GB once expanded), in a GLB under 1 KB.

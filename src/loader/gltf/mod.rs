@@ -17,8 +17,11 @@ use glam::{Affine3A, Mat4, Vec2, Vec3, Vec4};
 use std::collections::HashMap;
 use std::path::Path;
 
+mod precheck;
+use precheck::precheck;
+
 /// Deepest node hierarchy accepted (real files have a handful of levels).
-const MAX_NODE_DEPTH: usize = 256;
+pub(super) const MAX_NODE_DEPTH: usize = 256;
 
 /// The extensions terrell implements (enabled as features of the `gltf` crate).
 pub const SUPPORTED_EXTENSIONS: [&str; 5] = [
@@ -74,169 +77,6 @@ fn load_checked(
         return Err("the file's scene contains no triangles".into());
     }
     Ok(loader.warnings)
-}
-
-/// Checks made on the raw JSON before the `gltf` crate validates the file: the references its
-/// validation follows without bounds checks (a primitive's attribute or index accessor past the
-/// end of `accessors` panics inside gltf-json 1.4.1: found by `tests/fuzz.rs`), and the files
-/// the model refers to. A model may use buffers and images beside it (or embedded), but not
-/// files outside its own folder: a downloaded model should not make the renderer read
-/// `/etc/passwd` or `../../secrets`.
-fn precheck(path: &Path) -> Result<Vec<String>, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read the file: {e}"))?;
-    let gltf = gltf::Gltf::from_slice_without_validation(&bytes).map_err(describe)?;
-    let root = gltf.document.as_json();
-    let supported = |e: &String| SUPPORTED_EXTENSIONS.contains(&e.as_str());
-    if let Some(e) = root.extensions_required.iter().find(|e| !supported(e)) {
-        return Err(format!(
-            "the file requires the glTF extension {e}, which terrell does not implement \
-             (it implements {})",
-            SUPPORTED_EXTENSIONS.join(", ")
-        ));
-    }
-    let warnings = root
-        .extensions_used
-        .iter()
-        .filter(|e| !supported(e))
-        .map(|e| format!("ignored the optional glTF extension {e}"))
-        .collect();
-    let accessors = root.accessors.len();
-    for (m, mesh) in root.meshes.iter().enumerate() {
-        for (p, prim) in mesh.primitives.iter().enumerate() {
-            for index in prim.attributes.values().chain(prim.indices.iter()) {
-                if index.value() >= accessors {
-                    return Err(format!(
-                        "mesh {m} primitive {p} refers to accessor {}, but the file has {accessors}",
-                        index.value()
-                    ));
-                }
-            }
-        }
-    }
-    check_accessors(root)?;
-    let uris = root.buffers.iter().filter_map(|b| b.uri.as_deref());
-    let uris = uris.chain(root.images.iter().filter_map(|i| i.uri.as_deref()));
-    for uri in uris {
-        if uri.starts_with("data:") {
-            continue;
-        }
-        // Undo the percent-encoding of the characters that matter here.
-        let decoded = uri
-            .to_ascii_lowercase()
-            .replace("%2e", ".")
-            .replace("%2f", "/")
-            .replace("%5c", "\\");
-        let escapes = decoded.contains(':')
-            || decoded.starts_with('/')
-            || decoded.starts_with('\\')
-            || decoded.split(['/', '\\']).any(|part| part == "..");
-        if escapes {
-            return Err(format!(
-                "refers to {uri:?}, outside the model's folder; a glTF file may only use files beside it"
-            ));
-        }
-    }
-    Ok(warnings)
-}
-
-/// The sizes the accessors claim, checked before the `gltf` crate reads them: each accessor's
-/// elements must lie inside its buffer view, and each view inside its buffer; a sparse
-/// accessor's indices and values must fit theirs; and what all accessors expand into must fit
-/// the memory budget (a sparse accessor without a view claims its whole count in memory).
-fn check_accessors(root: &gltf::json::Root) -> Result<(), String> {
-    use gltf::json::validation::Checked;
-    let view_bytes = |v: usize| -> Result<(u64, Option<u64>), String> {
-        let view = root.buffer_views.get(v).ok_or_else(|| {
-            format!(
-                "buffer view {v} does not exist (the file has {})",
-                root.buffer_views.len()
-            )
-        })?;
-        let (offset, length) = (view.byte_offset.map_or(0, |o| o.0), view.byte_length.0);
-        let buffer = root.buffers.get(view.buffer.value()).ok_or_else(|| {
-            format!(
-                "buffer view {v} refers to buffer {}, which does not exist",
-                view.buffer.value()
-            )
-        })?;
-        if offset
-            .checked_add(length)
-            .is_none_or(|end| end > buffer.byte_length.0)
-        {
-            return Err(format!(
-                "buffer view {v} (bytes {offset}..{}) reaches past the end of buffer {} ({} bytes)",
-                offset.saturating_add(length),
-                view.buffer.value(),
-                buffer.byte_length.0
-            ));
-        }
-        Ok((length, view.byte_stride.map(|s| s.0 as u64)))
-    };
-    // Whether `count` elements of `element` bytes, `stride` apart from `offset`, fit `length`.
-    let fits = |offset: u64, count: u64, element: u64, stride: u64, length: u64| {
-        count == 0
-            || (count - 1)
-                .checked_mul(stride)
-                .and_then(|b| b.checked_add(offset))
-                .and_then(|b| b.checked_add(element))
-                .is_some_and(|end| end <= length)
-    };
-    let mut total: u64 = 0;
-    for (i, a) in root.accessors.iter().enumerate() {
-        let (Checked::Valid(component), Checked::Valid(kind)) = (&a.component_type, &a.type_)
-        else {
-            continue; // the crate's own validation reports these
-        };
-        let element = (component.0.size() * kind.multiplicity()) as u64;
-        let count = a.count.0;
-        // In memory an element becomes at most 16 f32 (a 4 × 4 matrix), usually 3 or 4.
-        total = total.saturating_add(count.saturating_mul(element.max(16)));
-        if let Some(v) = a.buffer_view {
-            let (length, stride) = view_bytes(v.value())?;
-            let offset = a.byte_offset.map_or(0, |o| o.0);
-            if !fits(offset, count, element, stride.unwrap_or(element), length) {
-                return Err(format!(
-                    "accessor {i} claims {count} elements of {element} bytes, more than its buffer \
-                     view {} holds ({length} bytes)",
-                    v.value()
-                ));
-            }
-        }
-        if let Some(sparse) = &a.sparse {
-            let n = sparse.count.0;
-            if n > count {
-                return Err(format!(
-                    "accessor {i} has {n} sparse entries but only {count} elements"
-                ));
-            }
-            let index = match &sparse.indices.component_type {
-                Checked::Valid(t) => t.0.size() as u64,
-                Checked::Invalid => continue,
-            };
-            for (what, view, offset, size) in [
-                (
-                    "indices",
-                    sparse.indices.buffer_view.value(),
-                    sparse.indices.byte_offset.0,
-                    index,
-                ),
-                (
-                    "values",
-                    sparse.values.buffer_view.value(),
-                    sparse.values.byte_offset.0,
-                    element,
-                ),
-            ] {
-                let (length, _) = view_bytes(view)?;
-                if !fits(offset, n, size, size, length) {
-                    return Err(format!(
-                        "accessor {i}'s {n} sparse {what} do not fit buffer view {view} ({length} bytes)"
-                    ));
-                }
-            }
-        }
-    }
-    crate::memory::check("reading the file's accessors", total)
 }
 
 /// What a panic inside the `gltf` crate becomes.
