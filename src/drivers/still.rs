@@ -98,13 +98,16 @@ pub fn checkpoint_path(stem: &Path) -> PathBuf {
 }
 
 /// Everything that fixes the samples' values of `shot` of `world`, but not how many are
-/// wanted: a checkpoint of another scene, size or seed is refused.
+/// wanted: a checkpoint of another scene (by the world's digest, so edited geometry under the
+/// same name counts), size or seed is refused.
 pub fn fingerprint(world: &World, shot: &Shot) -> String {
-    super::metadata(world, shot)
+    let mut text: String = super::metadata(world, shot)
         .iter()
         .filter(|(k, _)| k != "spp")
         .map(|(k, v)| format!("{k}={v};"))
-        .collect()
+        .collect();
+    text.push_str(&format!("world.digest={};", world.digest()));
+    text
 }
 
 /// Renders `shot` in one go; `progress(done, total)` as bands finish.

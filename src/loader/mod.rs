@@ -52,6 +52,8 @@ impl Loaded {
 
     /// [`Loaded::load`] with `overrides` applied to the file before validation.
     pub fn load_with(path: &Path, overrides: &Overrides) -> Result<Loaded> {
+        let bytes = std::fs::metadata(path).map_or(0, |m| m.len());
+        check_scene_size(bytes).map_err(|e| Error::file(path, e))?;
         let source = std::fs::read_to_string(path)
             .map_err(|e| Error::file(path, format!("cannot read the scene file: {e}")))?;
         let dir = path.parent().unwrap_or(Path::new("."));
@@ -73,6 +75,7 @@ impl Loaded {
         dir: &Path,
         overrides: &Overrides,
     ) -> Result<Loaded> {
+        check_scene_size(source.len() as u64).map_err(|e| Error::file(Path::new(file), e))?;
         let mut parsed: format::SceneFile = toml::from_str(source).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
             Error::at(
@@ -123,4 +126,17 @@ impl Loaded {
             _ => Self::load_with(path, overrides),
         }
     }
+}
+
+/// Bytes of memory one byte of scene text may take once parsed: measured at 78 for an array of
+/// one-digit numbers (`0,0,0,…`, the densest case; empty arrays and tables give 68), each
+/// element a spanned TOML value.
+const PARSED_BYTES_PER_SCENE_BYTE: u64 = 80;
+
+/// A scene file too large to parse within the memory budget is refused before it is read.
+fn check_scene_size(bytes: u64) -> std::result::Result<(), String> {
+    crate::memory::check(
+        &format!("parsing this scene file of {bytes} bytes"),
+        bytes.saturating_mul(PARSED_BYTES_PER_SCENE_BYTE),
+    )
 }

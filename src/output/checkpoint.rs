@@ -15,6 +15,39 @@ use std::path::Path;
 /// The header key holding the fingerprint of the scene that made the sums.
 const FINGERPRINT: &str = "terrell.checkpoint.scene";
 
+/// The header key and value of the checkpoint layout this terrell writes and reads.
+const VERSION: &str = "terrell.checkpoint.version";
+const THIS_VERSION: &str = "1";
+
+/// The header key holding [`checksum`] of the sums, so that a corrupted file (a flipped
+/// bit that still decompresses) is refused rather than resumed into a wrong image.
+const CHECKSUM: &str = "terrell.checkpoint.checksum";
+
+/// FNV-1a (64 bit) over every stored bit of `acc`, in pixel order; written as 16 hex digits.
+/// A fixed, documented function (not the standard library's hasher, which may change between
+/// Rust releases), so that a checkpoint stays readable by later builds.
+fn checksum(acc: &Accumulation) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |word: u64| {
+        for b in word.to_le_bytes() {
+            h = (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for (s, &n) in acc.sums.iter().zip(&acc.samples) {
+        for (_, get) in vec3_fields() {
+            for c in get(s).to_array() {
+                eat(c.to_bits() as u64);
+            }
+        }
+        eat(s.depth.to_bits());
+        eat(s.doppler.to_bits());
+        eat(s.hits as u64);
+        eat(s.object.unwrap_or(u32::MAX) as u64);
+        eat(n as u64);
+    }
+    format!("{h:016x}")
+}
+
 /// Writes `acc` to `path` (atomically) with `fingerprint`, the parameters that must match to
 /// resume (the scene's metadata without its sample count).
 pub fn write(acc: &Accumulation, fingerprint: &str, path: &Path) -> Result<()> {
@@ -59,6 +92,12 @@ pub fn write(acc: &Accumulation, fingerprint: &str, path: &Path) -> Result<()> {
     attributes
         .other
         .insert(text(FINGERPRINT)?, AttributeValue::Text(text(fingerprint)?));
+    attributes
+        .other
+        .insert(text(VERSION)?, AttributeValue::Text(text(THIS_VERSION)?));
+    attributes
+        .other
+        .insert(text(CHECKSUM)?, AttributeValue::Text(text(&checksum(acc))?));
     attributes.other.insert(
         text("terrell.checkpoint.samples")?,
         AttributeValue::Text(text(&acc.total_samples().to_string())?),
@@ -88,14 +127,27 @@ pub fn read(path: &Path, fingerprint: &str, (width, height): (u32, u32)) -> Resu
         .headers
         .first()
         .ok_or_else(|| Error::file(path, "not a checkpoint: no layer"))?;
-    let saved = header
-        .own_attributes
-        .other
-        .iter()
-        .find_map(|(k, v)| match v {
-            AttributeValue::Text(t) if k == FINGERPRINT => Some(t.to_string()),
-            _ => None,
-        });
+    let attribute = |key: &str| {
+        header
+            .own_attributes
+            .other
+            .iter()
+            .find_map(|(k, v)| match v {
+                AttributeValue::Text(t) if k == key => Some(t.to_string()),
+                _ => None,
+            })
+    };
+    let saved = attribute(FINGERPRINT);
+    if saved.is_some() && attribute(VERSION).as_deref() != Some(THIS_VERSION) {
+        return Err(Error::file(
+            path,
+            format!(
+                "the checkpoint's layout is version {}, this terrell reads version \
+                 {THIS_VERSION}; delete it or choose another --checkpoint path to start afresh",
+                attribute(VERSION).unwrap_or_else(|| "0 (before versions)".into())
+            ),
+        ));
+    }
     match saved {
         None => return Err(Error::file(path, "not a terrell checkpoint")),
         Some(s) if s != fingerprint => {
@@ -126,8 +178,15 @@ pub fn read(path: &Path, fingerprint: &str, (width, height): (u32, u32)) -> Resu
             .saturating_mul(channels * 4 + 2 * std::mem::size_of::<PixelSum>() as u64),
     )
     .map_err(|m| Error::file(path, m))?;
-    let image =
-        read_all_flat_layers_from_file(path).map_err(|e| Error::file(path, e.to_string()))?;
+    let image = read_all_flat_layers_from_file(path).map_err(|e| {
+        Error::file(
+            path,
+            format!(
+                "cannot read the checkpoint's sums ({e}); delete it or choose another \
+                 --checkpoint path to start afresh"
+            ),
+        )
+    })?;
     let layer = image
         .layer_data
         .first()
@@ -181,12 +240,20 @@ pub fn read(path: &Path, fingerprint: &str, (width, height): (u32, u32)) -> Resu
         s.hits = hits[i];
         s.object = (samples[i] > 0).then_some(object[i]);
     }
-    Ok(Accumulation {
+    let acc = Accumulation {
         width: size.width() as u32,
         height: size.height() as u32,
         sums,
         samples,
-    })
+    };
+    if attribute(CHECKSUM).as_deref() != Some(checksum(&acc).as_str()) {
+        return Err(Error::file(
+            path,
+            "the checkpoint is corrupted (its sums do not match the checksum in its header); \
+             delete it or choose another --checkpoint path to start afresh",
+        ));
+    }
+    Ok(acc)
 }
 
 type Field = fn(&PixelSum) -> Vec3;

@@ -50,6 +50,22 @@ impl MeshData {
         if let Some(p) = self.positions.iter().find(|p| !p.is_finite()) {
             return Err(format!("non-finite vertex position {p}"));
         }
+        // A NaN normal, texture coordinate or tangent would reach the shading of every ray
+        // that hits its triangle.
+        fn finite<T: std::fmt::Display>(
+            what: &str,
+            values: &[T],
+            ok: impl Fn(&T) -> bool,
+        ) -> Result<(), String> {
+            match values.iter().position(|v| !ok(v)) {
+                Some(i) => Err(format!("vertex {i} has a non-finite {what} {}", values[i])),
+                None => Ok(()),
+            }
+        }
+        finite("normal", &self.normals, |v| v.is_finite())?;
+        finite("texture coordinate", &self.uvs, |v| v.is_finite())?;
+        finite("second texture coordinate", &self.uvs1, |v| v.is_finite())?;
+        finite("tangent", &self.tangents, |v| v.is_finite())?;
         if let Some(t) = self
             .indices
             .iter()

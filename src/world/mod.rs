@@ -7,6 +7,7 @@
 //! needs other geometry (the vertex morph's morphed triangles) builds and owns that geometry
 //! itself.
 
+pub mod digest;
 pub mod geometry;
 pub mod light;
 pub mod material;

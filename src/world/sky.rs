@@ -41,6 +41,23 @@ pub enum Sky {
 }
 
 impl Sky {
+    /// Feeds the sky to `d` (see [`super::digest`]); a map by its texels.
+    pub fn digest(&self, d: &mut super::digest::Digest) {
+        match self {
+            Sky::Map {
+                map,
+                rotation,
+                intensity,
+            } => {
+                d.debug(&(map.width, map.height, rotation, intensity));
+                for t in &map.texels {
+                    d.f32s(&t.to_array());
+                }
+            }
+            other => d.debug(other),
+        }
+    }
+
     /// Radiance seen along the world-frame viewing direction `dir` (unit).
     pub fn radiance(&self, dir: Vec3) -> Vec3 {
         match self {
@@ -83,16 +100,17 @@ impl EnvMap {
         if width == 0 || height == 0 || texels.len() != width as usize * height as usize {
             return Err("the image is empty".into());
         }
-        let texels: Vec<Vec3> = texels
-            .into_iter()
-            .map(|t| {
-                if t.is_finite() {
-                    t.max(Vec3::ZERO)
-                } else {
-                    Vec3::ZERO
-                }
-            })
-            .collect();
+        if let Some(i) = texels.iter().position(|t| !t.is_finite()) {
+            let (x, y) = (i % width as usize, i / width as usize);
+            return Err(format!(
+                "texel ({x}, {y}) (column, row from the top) is {}; a sky map must hold finite \
+                 radiance",
+                texels[i]
+            ));
+        }
+        // Small negative values are common in processed HDR images (ringing of resampling
+        // filters): no radiance is negative, so they are read as zero.
+        let texels: Vec<Vec3> = texels.into_iter().map(|t| t.max(Vec3::ZERO)).collect();
         let weights: Vec<f32> = texels
             .iter()
             .enumerate()
@@ -205,6 +223,32 @@ fn check_exr_header(path: &Path) -> Result<(), String> {
         .headers
         .first()
         .ok_or("the OpenEXR file has no image layer")?;
+    let names: Vec<String> = header
+        .channels
+        .list
+        .iter()
+        .map(|c| c.name.to_string())
+        .collect();
+    if !["R", "G", "B"].iter().all(|c| names.iter().any(|n| n == c)) {
+        return Err(format!(
+            "the OpenEXR image has no R, G and B channels (its first layer has {}); a sky map \
+             must be colour",
+            names.join(", ")
+        ));
+    }
+    if let Some(c) = header
+        .channels
+        .list
+        .iter()
+        .find(|c| ["R", "G", "B"].contains(&c.name.to_string().as_str()))
+        .filter(|c| c.sample_type == exr::meta::attribute::SampleType::U32)
+    {
+        return Err(format!(
+            "the OpenEXR image's channel {} holds unsigned integers; a sky map's radiance must \
+             be half or float",
+            c.name
+        ));
+    }
     let size = header.layer_size;
     let (w, h) = (size.width() as u64, size.height() as u64);
     if w == 0 || h == 0 {

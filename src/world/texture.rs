@@ -67,6 +67,15 @@ pub struct Texture {
 static SRGB8: LazyLock<[f32; 256]> = LazyLock::new(crate::color::srgb8_table);
 
 impl Texture {
+    /// Feeds the sampler and every level's texels to `d` (see [`super::digest`]).
+    pub fn digest(&self, d: &mut super::digest::Digest) {
+        d.debug(&(self.encoding, self.wrap, self.filter));
+        for l in &self.levels {
+            d.debug(&(l.width, l.height));
+            d.bytes(l.texels.as_flattened());
+        }
+    }
+
     /// A texture from `width × height` RGBA texels (top row first). Builds the mip pyramid
     /// when the filter asks for one. `texels.len()` must be `width·height`.
     pub fn new(

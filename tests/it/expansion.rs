@@ -238,7 +238,7 @@ fn images_are_measured_from_their_headers_wherever_they_are() {
     }
     let small = png_claiming(3000, 3000);
     std::fs::write(dir.path().join("small.png"), &small).unwrap();
-    let four = vec![r#"{ "uri": "small.png" }"#; 4].join(", ");
+    let four = [r#"{ "uri": "small.png" }"#; 4].join(", ");
     std::fs::write(
         dir.path().join("four.glb"),
         textured_glb(&format!("[{four}]"), "", &[]),

@@ -6,6 +6,7 @@ mod determinism;
 mod drivers;
 mod expansion;
 mod extremes;
+mod families;
 mod fuzz;
 mod gltf;
 mod hostile;

@@ -11,13 +11,22 @@ use std::process::Command;
 /// Runs `terrell render scene.toml` in `dir` under a 1 GiB address-space limit; returns (exit
 /// code, stderr, files in `dir/out`).
 pub(crate) fn render_limited(dir: &Path, scene: &str) -> (Option<i32>, String, Vec<String>) {
+    render_limited_with(dir, scene, "")
+}
+
+/// `render_limited` with more arguments (`args`, as shell words).
+pub(crate) fn render_limited_with(
+    dir: &Path,
+    scene: &str,
+    args: &str,
+) -> (Option<i32>, String, Vec<String>) {
     std::fs::write(dir.join("scene.toml"), scene).unwrap();
     std::fs::create_dir_all(dir.join("out")).unwrap();
     let bin = env!("CARGO_BIN_EXE_terrell");
     let out = Command::new("sh")
         .arg("-c")
         .arg(format!(
-            "ulimit -v 1048576 && exec {bin} render scene.toml -o out/image --quiet"
+            "ulimit -v 1048576 && exec {bin} render scene.toml -o out/image --quiet {args}"
         ))
         .current_dir(dir)
         .env_remove("TERRELL_MEMORY_BUDGET")
@@ -36,7 +45,12 @@ pub(crate) fn render_limited(dir: &Path, scene: &str) -> (Option<i32>, String, V
 
 /// `render_limited` must refuse with exactly one line containing every one of `expected`.
 pub(crate) fn refused(dir: &Path, scene: &str, expected: &[&str]) {
-    let (code, stderr, files) = render_limited(dir, scene);
+    refused_with(dir, scene, "", expected)
+}
+
+/// `refused` with more arguments.
+pub(crate) fn refused_with(dir: &Path, scene: &str, args: &str, expected: &[&str]) {
+    let (code, stderr, files) = render_limited_with(dir, scene, args);
     assert_eq!(code, Some(1), "exit code {code:?}; stderr: {stderr}");
     assert_eq!(stderr.lines().count(), 1, "not one line: {stderr}");
     for x in expected {

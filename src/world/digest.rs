@@ -1,0 +1,88 @@
+//! A digest of everything a loaded world holds (geometry, attributes, materials, textures,
+//! lights, sky, stars, moving objects), so that a checkpoint made of one world is never
+//! resumed into another: the same scene name over edited geometry, a re-exported model or a
+//! changed sky map all change it. FNV-1a (64 bit), a fixed function, so that a later build
+//! computes the same digest.
+
+use super::World;
+use super::geometry::Geometry;
+use std::fmt::Write;
+
+/// FNV-1a over bytes; also a `fmt::Write`, so that small values are fed their `Debug` text
+/// without building a string.
+pub struct Digest(u64);
+
+impl Digest {
+    fn new() -> Self {
+        Digest(0xcbf2_9ce4_8422_2325)
+    }
+
+    pub fn bytes(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+
+    pub fn f32s(&mut self, values: &[f32]) {
+        for v in values {
+            self.bytes(&v.to_bits().to_le_bytes());
+        }
+    }
+
+    /// `value`'s `Debug` text.
+    pub fn debug(&mut self, value: &impl std::fmt::Debug) {
+        // Writing into a digest cannot fail.
+        let _ = write!(self, "{value:?}");
+    }
+}
+
+impl Write for Digest {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        self.bytes(s.as_bytes());
+        Ok(())
+    }
+}
+
+fn geometry(d: &mut Digest, g: &Geometry) {
+    for t in g.accel.triangles() {
+        for v in [t.v0, t.v1, t.v2] {
+            d.f32s(&v.to_array());
+        }
+    }
+    for a in &g.attributes {
+        for n in a.normals {
+            d.f32s(&n.to_array());
+        }
+        for uv in a.uvs {
+            d.f32s(&uv.to_array());
+        }
+        d.bytes(&a.material.to_le_bytes());
+        d.bytes(&a.object.to_le_bytes());
+    }
+    for e in &g.extras {
+        d.debug(e);
+    }
+    d.debug(&g.materials);
+    for t in &g.textures {
+        t.digest(d);
+    }
+    d.debug(&g.objects);
+}
+
+impl World {
+    /// The world's digest as 16 hex digits.
+    pub fn digest(&self) -> String {
+        let mut d = Digest::new();
+        d.debug(&self.name);
+        geometry(&mut d, &self.geometry);
+        for m in &self.movers {
+            d.debug(&(&m.name, &m.line, m.anchor, m.radius, m.traveller_model));
+            geometry(&mut d, &m.geometry);
+        }
+        d.debug(&self.lights);
+        self.sky.digest(&mut d);
+        d.debug(&self.stars);
+        d.debug(&self.speed_of_light);
+        format!("{:016x}", d.0)
+    }
+}
