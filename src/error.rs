@@ -56,6 +56,21 @@ pub enum Error {
     },
 }
 
+/// `text` (a name or value read from a file) with its control characters escaped (`\n`,
+/// `\u{1b}`), so that a message quoting it stays on one line and cannot move the terminal's
+/// cursor.
+pub fn printable(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 impl Error {
     /// A scene error at byte range `span` of `source`.
     pub fn at(file: &str, source: &str, span: Range<usize>, message: impl Into<String>) -> Error {

@@ -40,7 +40,8 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // One line whatever a file put into the message.
+            eprintln!("error: {}", terrell::error::printable(&e.to_string()));
             ExitCode::FAILURE
         }
     }

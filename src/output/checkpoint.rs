@@ -144,7 +144,9 @@ pub fn read(path: &Path, fingerprint: &str, (width, height): (u32, u32)) -> Resu
             format!(
                 "the checkpoint's layout is version {}, this terrell reads version \
                  {THIS_VERSION}; delete it or choose another --checkpoint path to start afresh",
-                attribute(VERSION).unwrap_or_else(|| "0 (before versions)".into())
+                attribute(VERSION).map_or("0 (before versions)".into(), |v| {
+                    crate::error::printable(&v)
+                })
             ),
         ));
     }

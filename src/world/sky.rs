@@ -223,17 +223,19 @@ fn check_exr_header(path: &Path) -> Result<(), String> {
         .headers
         .first()
         .ok_or("the OpenEXR file has no image layer")?;
+    // Quoted with escapes: a name is bytes from the file and may hold a line break.
     let names: Vec<String> = header
         .channels
         .list
         .iter()
         .map(|c| c.name.to_string())
         .collect();
+    let quoted: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
     if !["R", "G", "B"].iter().all(|c| names.iter().any(|n| n == c)) {
         return Err(format!(
             "the OpenEXR image has no R, G and B channels (its first layer has {}); a sky map \
              must be colour",
-            names.join(", ")
+            quoted.join(", ")
         ));
     }
     if let Some(c) = header
@@ -244,9 +246,9 @@ fn check_exr_header(path: &Path) -> Result<(), String> {
         .filter(|c| c.sample_type == exr::meta::attribute::SampleType::U32)
     {
         return Err(format!(
-            "the OpenEXR image's channel {} holds unsigned integers; a sky map's radiance must \
-             be half or float",
-            c.name
+            "the OpenEXR image's channel {:?} holds unsigned integers; a sky map's radiance \
+             must be half or float",
+            c.name.to_string()
         ));
     }
     let size = header.layer_size;

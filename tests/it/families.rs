@@ -123,7 +123,9 @@ fn exr_skies_without_colour_channels_or_of_integer_type() {
     refused(
         dir.path(),
         &sky_scene("z.exr"),
-        &["sky map z.exr: the OpenEXR image has no R, G and B channels (its first layer has Z)"],
+        &[
+            "sky map z.exr: the OpenEXR image has no R, G and B channels (its first layer has \"Z\")",
+        ],
     );
     let rgb: Vec<AnyChannel<FlatSamples>> = ["B", "G", "R"]
         .iter()
@@ -142,7 +144,7 @@ fn exr_skies_without_colour_channels_or_of_integer_type() {
     refused(
         dir.path(),
         &sky_scene("u32.exr"),
-        &["sky map u32.exr: the OpenEXR image's channel B holds unsigned integers"],
+        &["sky map u32.exr: the OpenEXR image's channel \"B\" holds unsigned integers"],
     );
 }
 

@@ -3,7 +3,8 @@
 //!
 //! Bounded by the case count: proptest's default (256 per target) in `cargo test`, more in CI
 //! (`.ci/run` sets `PROPTEST_CASES`). Failures are minimised and recorded by proptest in
-//! `tests/fuzz.proptest-regressions`, which is committed: the corpus of crashers found and
+//! `tests/it/fuzz.proptest-regressions` (named in [`config`]: proptest's default would put it
+//! elsewhere for a module of a test binary), which is committed: the corpus of crashers found and
 //! fixed, replayed first on every run.
 
 use crate::common;
@@ -13,6 +14,19 @@ use proptest::prelude::*;
 use std::path::Path;
 use terrell::Loaded;
 use terrell::loader::builtin;
+
+/// The case count from `PROPTEST_CASES` (proptest's default), with the committed corpus of
+/// past failures read from and written to this module's own file.
+fn config() -> ProptestConfig {
+    ProptestConfig {
+        failure_persistence: Some(Box::new(
+            proptest::test_runner::FileFailurePersistence::Direct(
+                "tests/it/fuzz.proptest-regressions",
+            ),
+        )),
+        ..ProptestConfig::default()
+    }
+}
 
 /// One edit of a text or byte string.
 #[derive(Clone, Debug)]
@@ -101,6 +115,8 @@ fn apply(mut data: Vec<u8>, edits: &[Edit]) -> Vec<u8> {
 }
 
 proptest! {
+    #![proptest_config(config())]
+
     /// Every built-in scene, mutated: parse and validate (which builds the BVH) without a panic.
     #[test]
     fn mutated_scene_files(scene in 0..builtin::SCENES.len(), edits in proptest::collection::vec(edit(), 1..6)) {
@@ -210,6 +226,8 @@ fn load_with_file(file: &str, bytes: &[u8], table: &str) -> Result<(), TestCaseE
 }
 
 proptest! {
+    #![proptest_config(config())]
+
     /// An OpenEXR sky map, mutated.
     #[test]
     fn mutated_exr_skies(edits in proptest::collection::vec(edit(), 1..5)) {

@@ -56,7 +56,14 @@ fn boost_and_direction() -> impl Strategy<Value = (Boost, DVec3)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #![proptest_config(ProptestConfig {
+        failure_persistence: Some(Box::new(
+            proptest::test_runner::FileFailurePersistence::Direct(
+                "tests/it/properties.proptest-regressions",
+            ),
+        )),
+        ..ProptestConfig::with_cases(2000)
+    })]
 
     /// No NaN or Inf anywhere; unit directions; D positive.
     #[test]

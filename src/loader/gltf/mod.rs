@@ -261,7 +261,7 @@ impl Loader<'_> {
     ) -> Result<(), String> {
         let name = mesh
             .name()
-            .map_or(format!("mesh {}", mesh.index()), str::to_owned);
+            .map_or(format!("mesh {}", mesh.index()), crate::error::printable);
         if prim.mode() != gltf::mesh::Mode::Triangles {
             self.warnings.push(format!(
                 "{name}: skipped a {:?} primitive (only triangles are rendered)",
