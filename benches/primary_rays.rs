@@ -234,8 +234,7 @@ fn colour_paths(bencher: Bencher, which: &str) {
         .unwrap()
         .set_spp(1)
         .unwrap()
-        .set_effects(effects)
-        .unwrap();
+        .set_effects(effects);
     let pool = pool(1);
     let mut film = terrell::Film::new(256, 144);
     bencher

@@ -25,9 +25,11 @@ pub enum Command {
     /// Render a journey (the scene's [journey]) as a numbered frame sequence, resumably, and
     /// encode it with ffmpeg when that is installed.
     Animate(Box<AnimateArgs>),
-    /// Compare the ground truth with the thesis's real-time techniques, emulated: images side by
-    /// side, FLIP and ΔE2000 heatmaps, and metrics (FLIP, PSNR, SSIM, ΔE2000, object mismatch,
-    /// edge displacement) as JSON and CSV in renders/compare/<scene>/.
+    /// Compare the thesis's real-time techniques, emulated, with a converged reference: each
+    /// technique's error on the linear image and perceptually (FLIP, PSNR, SSIM, ΔE2000, object
+    /// mismatch, edge displacement) beside the noise floor, and its error budget (geometry,
+    /// colour model, brightness law alone), as PNG, EXR, JSON, CSV and plots in
+    /// renders/compare/<scene>/.
     Compare(Box<CompareArgs>),
     /// What accuracy costs in time: sweep samples, wavelengths, cube-map size and filter,
     /// vertex-morph tessellation, BVH quality and f32 rays against a reference; CSV, plots
@@ -63,16 +65,36 @@ pub struct StudyArgs {
 pub struct CompareArgs {
     /// A scene file or the name of a built-in scene.
     pub scene: String,
-    /// Techniques besides the ground truth: vertex-morph[:EDGE|:Ndeg] (tessellated to edges of
-    /// at most EDGE world units, or N degrees seen from the camera),
-    /// cubemap[:SIZE[:nearest|bilinear]]. Repeat or separate by commas.
+    /// What to compare with the reference, each a technique's geometry with optionally a
+    /// colour model and a brightness law: TECHNIQUE[+COLOUR][+BRIGHTNESS]. TECHNIQUE is
+    /// ground-truth; vertex-morph[:EDGE|:Ndeg|:untessellated][:thesis] (tessellated to edges
+    /// of at most EDGE world units or N degrees seen from the camera, default 1deg; :thesis
+    /// places moving objects by the relative velocity alone, the default on the light cone);
+    /// or cubemap[:SIZE][:nearest|bilinear|trilinear][:thesis|:in-faces] (face size, default
+    /// 1024; filter, default bilinear; moving objects composited by the vertex morph, placed on
+    /// the light cone by default or the thesis's way, or rendered into the faces). COLOUR is
+    /// spectral (the exact shift; for the cube map, of the looked-up colour, upsampled),
+    /// three-line (the RGB shortcut) or no-doppler; BRIGHTNESS is radiance-law, eq2.6 (the
+    /// thesis's D²/γ) or no-headlight. Omitted parts follow the scene and --doppler,
+    /// --doppler-model and --headlight, the same for every technique. Repeat or separate by
+    /// commas.
     #[arg(
         long = "technique",
         value_delimiter = ',',
-        value_parser = terrell::techniques::Technique::parse,
+        value_parser = terrell::techniques::Combination::parse,
         default_value = "vertex-morph,cubemap:1024:bilinear"
     )]
-    pub techniques: Vec<terrell::techniques::Technique>,
+    pub techniques: Vec<terrell::techniques::Combination>,
+    /// Samples per pixel of the reference (default: 32 × the techniques' --spp, so that its
+    /// noise is under a quarter of the noise floor's); the report says whether it converged.
+    #[arg(long, value_name = "N")]
+    pub reference_spp: Option<u32>,
+    /// Random seed of the sampler.
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// How surfaces are lit: direct (default), path or none.
+    #[arg(long, value_parser = words::<terrell::format::Shading>())]
+    pub shading: Option<terrell::format::Shading>,
     /// Output folder (default: renders/compare/<scene name>).
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,

@@ -258,6 +258,8 @@ fn compare(args: &cli::CompareArgs) -> Result<(), Error> {
         width: args.size.width,
         height: args.size.height,
         spp: args.size.spp,
+        seed: args.seed,
+        shading: args.shading,
         speed: args.speed.speed(),
         direction: args.direction.map(glam::DVec3::from),
         ..args.look.overrides()
@@ -267,28 +269,49 @@ fn compare(args: &cli::CompareArgs) -> Result<(), Error> {
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from("renders/compare").join(&world.name));
-    let report =
-        terrell::drivers::compare::compare(&world, &shot, &args.techniques, &dir, &|label| {
-            eprintln!("rendering {label}")
-        })?;
+    let reference_spp = args
+        .reference_spp
+        .unwrap_or(shot.settings().spp.saturating_mul(32));
+    let report = terrell::drivers::compare::compare(
+        &world,
+        &shot,
+        &args.techniques,
+        reference_spp,
+        &dir,
+        &|label| eprintln!("rendering {label}"),
+    )?;
     use terrell::drivers::metrics::Metrics;
+    let width = report
+        .entries
+        .iter()
+        .map(|e| e.label.len())
+        .max()
+        .unwrap_or(9);
     println!(
-        "{:<28} {:>8} {}",
-        "technique",
+        "{:<width$} {:>8} {}",
+        "image",
         "time s",
         Metrics::table_header()
     );
     for e in &report.entries {
         match e.metrics {
-            None => println!("{:<28} {:>8.3}", e.label, e.seconds),
-            Some(m) => println!("{:<28} {:>8.3} {}", e.label, e.seconds, m.table_row()),
+            None => println!("{:<width$} {:>8.3}", e.label, e.seconds),
+            Some(m) => println!("{:<width$} {:>8.3} {}", e.label, e.seconds, m.table_row()),
         }
     }
+    println!(
+        "reference noise {:.5} (relative RMS from its variance): {}",
+        report.reference_noise,
+        if report.reference_converged {
+            "converged (at most a quarter of the noise floor, a tenth of every error)"
+        } else {
+            "NOT converged (more than a quarter of the noise floor or a tenth of an error); \
+             raise --reference-spp"
+        }
+    );
     eprintln!(
-        "{}, {}, {}",
-        report.plate.display(),
-        report.json.display(),
-        report.csv.display()
+        "{}: plate.png, budget.png, *.exr, metrics and budget as JSON and CSV",
+        dir.display()
     );
     Ok(())
 }

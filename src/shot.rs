@@ -137,20 +137,6 @@ impl Default for Effects {
     }
 }
 
-impl Effects {
-    /// The thesis's eq. 2.6 is an RGB law: it cannot be combined with the spectral shift.
-    pub fn check(self) -> Result<Self, String> {
-        if self.doppler && self.headlight_model == HeadlightModel::ThesisEq26 {
-            return Err(
-                "the thesis's eq. 2.6 is an RGB brightness law; it cannot be combined with the \
-                 Doppler shift"
-                    .into(),
-            );
-        }
-        Ok(self)
-    }
-}
-
 /// Sampling and output settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RenderSettings {
@@ -342,9 +328,11 @@ impl Shot {
         Ok(self)
     }
 
-    pub fn set_effects(&mut self, effects: Effects) -> Result<&mut Self, String> {
-        self.effects = effects.check()?;
-        Ok(self)
+    /// Every combination of effects is meaningful: the thesis's eq. 2.6 with the colour shift
+    /// is the shifted spectrum (no D⁵) times D²/γ.
+    pub fn set_effects(&mut self, effects: Effects) -> &mut Self {
+        self.effects = effects;
+        self
     }
 
     pub fn set_settings(&mut self, settings: RenderSettings) -> Result<&mut Self, String> {

@@ -2,6 +2,8 @@
 //! and in geometry. Colour metrics compare the two images as displayed (8-bit sRGB with one
 //! shared exposure); geometric ones use the object-id layers.
 //!
+//! - the relative RMS error of the linear radiance, √(Σ‖a − b‖² / Σ‖b‖²) over pixels and
+//!   channels: on the HDR data, before any exposure or clipping (the error budget's metric);
 //! - FLIP (NVIDIA's perceptual difference, LDR, through `nv-flip`), mean over the image;
 //! - PSNR in dB on display values in [0, 1];
 //! - SSIM (8 × 8 windows, the minimum over channels, through `image-compare`);
@@ -15,6 +17,8 @@ use glam::{DVec3, Vec3};
 /// The numbers of one comparison.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Metrics {
+    /// Relative RMS error of the linear radiance (no tone mapping, no clipping).
+    pub linear_rel_rms: f64,
     pub flip: f64,
     pub psnr_db: f64,
     pub ssim: f64,
@@ -30,6 +34,7 @@ impl Metrics {
     /// No comparison made (a timing-only measurement): every field NaN.
     pub fn unmeasured() -> Self {
         Metrics {
+            linear_rel_rms: f64::NAN,
             flip: f64::NAN,
             psnr_db: f64::NAN,
             ssim: f64::NAN,
@@ -56,7 +61,8 @@ pub struct Column {
 }
 
 /// The metric columns, in order.
-pub const COLUMNS: [Column; 7] = [
+pub const COLUMNS: [Column; 8] = [
+    column("linear_rel_rms", "lin rRMS", |m| m.linear_rel_rms, 5, 9, 4),
     column("flip", "FLIP", |m| m.flip, 5, 7, 4),
     column("psnr_db", "PSNR dB", |m| m.psnr_db, 3, 8, 2),
     column("ssim", "SSIM", |m| m.ssim, 5, 6, 3),
@@ -139,6 +145,8 @@ impl Metrics {
 pub struct ErrorMaps {
     pub flip: Vec<f32>,
     pub de2000: Vec<f32>,
+    /// Per pixel, the linear colour error over the reference's mean colour length.
+    pub linear: Vec<f32>,
 }
 
 /// Pixels per degree for FLIP: NVIDIA's default (a 0.7 m distant 68 cm monitor at 3840 px).
@@ -165,7 +173,9 @@ pub fn compare(
         .zip(test_srgb.chunks_exact(3))
         .map(|(a, b)| empfindung::cie00::diff(srgb8_to_lab(a), srgb8_to_lab(b)))
         .collect();
+    let (linear_rel_rms, linear) = linear_error(reference, test);
     let metrics = Metrics {
+        linear_rel_rms,
         flip,
         psnr_db: psnr(reference_srgb, test_srgb),
         ssim: ssim(reference_srgb, test_srgb, w, h),
@@ -179,8 +189,30 @@ pub fn compare(
         ErrorMaps {
             flip: flip_map,
             de2000: de,
+            linear,
         },
     )
+}
+
+/// The relative RMS error of `test`'s linear colour against `reference`'s, and per pixel the
+/// error's length over the reference's mean colour length (so that the map's values add up to
+/// the image's relative error and share one scale).
+pub fn linear_error(reference: &Film, test: &Film) -> (f64, Vec<f32>) {
+    let (mut err, mut norm) = (0.0f64, 0.0f64);
+    for (a, b) in test.color.iter().zip(&reference.color) {
+        err += (*a - *b).as_dvec3().length_squared();
+        norm += b.as_dvec3().length_squared();
+    }
+    let n = reference.color.len().max(1) as f64;
+    let mean_length = (norm / n).sqrt().max(f64::MIN_POSITIVE);
+    let map = test
+        .color
+        .iter()
+        .zip(&reference.color)
+        .map(|(a, b)| ((*a - *b).as_dvec3().length() / mean_length) as f32)
+        .collect();
+    // A black reference leaves the error relative to the smallest positive norm: finite.
+    ((err / norm.max(f64::MIN_POSITIVE)).sqrt(), map)
 }
 
 fn mean(v: &[f32]) -> f64 {

@@ -165,7 +165,6 @@ impl Validator<'_> {
             .set_camera_time(camera_time)
             .map_err(at_camera)?
             .set_effects(effects)
-            .map_err(at_camera)?
             .set_settings(settings)
             .map_err(at_camera)?;
         Ok(Loaded {
@@ -512,19 +511,7 @@ impl Validator<'_> {
             doppler_model: e.doppler_model.map_or(default.doppler_model, doppler_model),
             light_travel_time: e.light_travel_time.unwrap_or(default.light_travel_time),
         };
-        effects.check().map_err(|m| {
-            // At the value that came last: a command-line --doppler, else the file's model.
-            match e.doppler.as_ref().map(|d| d.span()) {
-                Some(d) if overrides::option_of(&d).is_some() => self.err(d, m),
-                _ => {
-                    let at = e.headlight_model.as_ref().map_or(0..0, |m| m.span());
-                    self.err(
-                        at,
-                        format!("{m}; set doppler = false to emulate the thesis"),
-                    )
-                }
-            }
-        })
+        Ok(effects)
     }
 
     fn temperature(&self, t: &Spanned<Num>) -> Result<f64> {

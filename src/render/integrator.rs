@@ -103,6 +103,8 @@ pub struct Integrator<'a> {
     morph: Option<&'a dyn TechniqueGeometry>,
     /// The angle one pixel spans at the image centre (radians), for texture filtering.
     pixel_angle: f64,
+    /// The thesis's eq. 2.6 (D²/γ) applied after a colour shift (an emulated combination).
+    eq_2_6_after_shift: bool,
 }
 
 mod path;
@@ -126,14 +128,17 @@ impl<'a> Integrator<'a> {
             _ => CameraMap::Classical,
         };
         let e = &shot.effects();
+        // With the colour shift, the radiance law's headlight goes with it (D⁵ per wavelength);
+        // the thesis's eq. 2.6 is a factor applied after the shift (`eq_2_6_after_shift`).
+        let law = e.headlight && e.headlight_model == HeadlightModel::Radiance;
         let transfer = match (shifted, e.doppler, e.headlight, e.headlight_model) {
             (false, ..) => Transfer::Unchanged,
-            (true, true, headlight, _) if e.doppler_model == DopplerModel::ThreeLineRgb => {
-                Transfer::ThreeLine { headlight }
+            (true, true, ..) if e.doppler_model == DopplerModel::ThreeLineRgb => {
+                Transfer::ThreeLine { headlight: law }
             }
-            (true, true, headlight, _) => Transfer::Spectral {
+            (true, true, ..) => Transfer::Spectral {
                 wavelengths: shot.settings().wavelengths,
-                headlight,
+                headlight: law,
             },
             (true, false, true, HeadlightModel::Radiance) => Transfer::Bolometric,
             (true, false, true, HeadlightModel::ThesisEq26) => Transfer::ThesisEq26,
@@ -171,6 +176,10 @@ impl<'a> Integrator<'a> {
                 .collect(),
             morph: None,
             pixel_angle: 2.0 * camera.tan_half_fov / camera.height.max(1) as f64,
+            eq_2_6_after_shift: shifted
+                && e.doppler
+                && e.headlight
+                && e.headlight_model == HeadlightModel::ThesisEq26,
         }
     }
 
@@ -322,6 +331,11 @@ impl<'a> Integrator<'a> {
                     (rgb * factor as f32).clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
                 }
             };
+            let c = if self.eq_2_6_after_shift {
+                c * (doppler * doppler / self.shot.observer().gamma()) as f32
+            } else {
+                c
+            };
             // The optional firefly clamp scales the whole sample down, keeping its hue.
             let c = match self.shot.settings().clamp {
                 Some(max) if c.max_element() > max => c * (max / c.max_element()),
@@ -359,22 +373,45 @@ impl<'a> Integrator<'a> {
     /// camera-frame wavelengths λ′, source radiance at λ = D·λ′, times D⁵ (docs/physics.md §3.1).
     fn spectral(&self, n: u32, headlight: bool, doppler: f64, seen: &Seen) -> Vec3 {
         let (u, _) = seen.sampler.get_2d(seen.s, Dimension::Wavelengths as u32);
-        let camera = Wavelengths::uniform(n as usize, u);
-        // Source wavelengths far beyond any spectrum's support are clamped to stay finite.
-        let source = camera.scaled(doppler.clamp(1e-30, 1e30) as f32);
-        // D⁵ in f64 through ln D, so that it stays finite for every speed (docs/physics.md §3.5);
-        // applied to the emitters before their spectra are narrowed to f32 (see `Spectral`).
-        let d5 = if headlight {
-            (5.0 * doppler.ln()).min(700.0).exp()
-        } else {
-            1.0
-        };
-        let l = self.radiance(&Spectral::new(source, d5, headlight), seen);
-        let rgb = spectrum::xyz_to_linear_srgb(spectrum::xyz(&l, &camera, 1.0));
-        rgb.as_vec3()
-            .clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
+        let (camera, radiometry) = spectral_packet(n, u, doppler, headlight);
+        camera_rgb(&self.radiance(&radiometry, seen), &camera)
     }
+}
 
+/// The camera-frame wavelengths of one sample (`n` of them, stratified by `u`) and the
+/// radiometry at their source-frame wavelengths λ = D·λ′, with D⁵ for the headlight.
+pub fn spectral_packet(n: u32, u: f32, doppler: f64, headlight: bool) -> (Wavelengths, Spectral) {
+    let camera = Wavelengths::uniform(n as usize, u);
+    // Source wavelengths far beyond any spectrum's support are clamped to stay finite.
+    let source = camera.scaled(doppler.clamp(1e-30, 1e30) as f32);
+    // D⁵ in f64 through ln D, so that it stays finite for every speed (docs/physics.md §3.5);
+    // applied to the emitters before their spectra are narrowed to f32 (see `Spectral`).
+    let d5 = if headlight {
+        (5.0 * doppler.ln()).min(700.0).exp()
+    } else {
+        1.0
+    };
+    (camera, Spectral::new(source, d5, headlight))
+}
+
+/// A camera-frame spectrum integrated to linear sRGB, kept finite.
+fn camera_rgb(l: &crate::spectrum::Sampled, camera: &Wavelengths) -> Vec3 {
+    let rgb = spectrum::xyz_to_linear_srgb(spectrum::xyz(l, camera, 1.0));
+    rgb.as_vec3()
+        .clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
+}
+
+/// The exact spectral shift of an RGB radiance as an emitter (upsampled like every RGB emitter
+/// of the scene, docs/physics.md §3): what a shader could do with a precomputed table, and
+/// what the ground truth does for an RGB-described sky. On a lit surface it is not what the
+/// ground truth does (the shifted product of upsampled spectra is not the upsampling of the
+/// RGB product): the residual is the colour model's own error.
+pub fn spectral_shift_of_rgb(rgb: Vec3, doppler: f64, headlight: bool, n: u32, u: f32) -> Vec3 {
+    let (camera, radiometry) = spectral_packet(n, u, doppler, headlight);
+    camera_rgb(&radiometry.emission(rgb), &camera)
+}
+
+impl<'a> Integrator<'a> {
     /// Radiance arriving along the camera ray, in the frame of what it hits: the world's sky,
     /// or what leaves the surface (in the surface's rest frame).
     #[inline]

@@ -6,18 +6,21 @@
 //! by the exact inverse aberration and looked up in the cube with GPU-like filtering: nearest
 //! texel, or bilinear with seamless filtering across faces (a tap beyond a face's edge is taken
 //! from the face its direction lands on). The headlight is applied afterwards as a per-pixel
-//! factor (D⁴, or the thesis's eq. 2.6), as the thesis did; the Doppler shift, which an RGB
-//! cube cannot do spectrally, by the three-line RGB shortcut. What remains wrong is the
-//! resampling: texels are magnified where D > 1 (ahead) and aliased where D < 1.
+//! factor (D⁴, or the thesis's eq. 2.6), as the thesis did; the Doppler shift in the shot's
+//! colour model: the exact spectral shift of the looked-up colour, upsampled (what a shader
+//! with a precomputed table could do), or the three-line RGB shortcut. What remains wrong is
+//! the resampling (texels are magnified where D > 1, ahead, and aliased where D < 1), and
+//! on lit surfaces the colour model's residual: the looked-up colour is already a product of
+//! light and reflectance, which the ground truth shifts as spectra before multiplying.
 
 use crate::camera::Camera;
 use crate::error::{Error, Result};
 use crate::film::{NO_SURFACE, PixelSum};
 use crate::relativity::{ObserverDir, radiance};
-use crate::render::integrator::three_line_rgb;
-use crate::render::sampler::PixelSampler;
+use crate::render::integrator::{spectral_shift_of_rgb, three_line_rgb};
+use crate::render::sampler::{Dimension, PixelSampler};
 use crate::render::{Film, Integrator};
-use crate::shot::{HeadlightModel, Shot, Visible};
+use crate::shot::{DopplerModel, HeadlightModel, Shot, Visible};
 use crate::techniques::MorphedWorld;
 use crate::world::World;
 use glam::{DMat3, DVec3, Vec3};
@@ -332,7 +335,8 @@ impl Cubemap {
                         }
                         None => {
                             first.get_or_insert(t);
-                            color += post_process(shot, t.color, dop);
+                            let (u, _) = sampler.get_2d(s, Dimension::Wavelengths as u32);
+                            color += post_process(shot, t.color, dop, u);
                         }
                     }
                     doppler += dop;
@@ -366,20 +370,28 @@ impl Cubemap {
     }
 }
 
-/// The thesis's post-process: the headlight factor (and the three-line Doppler shortcut) on a
-/// looked-up world-frame colour, with the pixel's D.
-fn post_process(shot: &Shot, rgb: Vec3, d: f64) -> Vec3 {
+/// The post-process on a looked-up world-frame colour, with the pixel's D, in the shot's
+/// colour model and brightness law: the exact spectral shift of the upsampled colour (with
+/// D⁵ per wavelength under the radiance law), or the three-line RGB shortcut (with D⁴), or no
+/// shift; then the thesis's eq. 2.6 or the bolometric D⁴ where the shift did not include the
+/// brightness. `u` stratifies the sample's wavelengths, as in the integrator.
+fn post_process(shot: &Shot, rgb: Vec3, d: f64, u: f32) -> Vec3 {
     let e = &shot.effects();
     if shot.observer().is_identity() {
         return rgb;
     }
-    let rgb = if e.doppler {
-        three_line_rgb(rgb, d)
-    } else {
-        rgb
+    let law = e.headlight && e.headlight_model == HeadlightModel::Radiance;
+    let (rgb, law_applied) = match (e.doppler, e.doppler_model) {
+        (false, _) => (rgb, false),
+        (true, DopplerModel::ThreeLineRgb) => (three_line_rgb(rgb, d), false),
+        (true, DopplerModel::Spectral) => (
+            spectral_shift_of_rgb(rgb, d, law, shot.settings().wavelengths, u),
+            law,
+        ),
     };
     let factor = match (e.headlight, e.headlight_model) {
         (false, _) => 1.0,
+        (true, HeadlightModel::Radiance) if law_applied => 1.0,
         (true, HeadlightModel::Radiance) => radiance::bolometric_factor(d),
         (true, HeadlightModel::ThesisEq26) => d * d / shot.observer().gamma(),
     };

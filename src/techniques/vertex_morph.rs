@@ -44,6 +44,55 @@ impl EdgeLimit {
     }
 }
 
+impl std::fmt::Display for EdgeLimit {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            EdgeLimit::World(l) => write!(f, "edges of at most {l} world units"),
+            EdgeLimit::Degrees(d) => write!(f, "edges of at most {d}° seen from the camera"),
+        }
+    }
+}
+
+/// How many triangles tessellating `world`'s and `moving`'s triangles to `max_edge`, seen
+/// from `camera`, makes — counted without building anything, and stopping once past
+/// [`MAX_TRIANGLES`] — so that a specification can be refused before anything renders.
+pub fn tessellated_triangles(
+    world: &Geometry,
+    moving: &[Mover],
+    camera: Event,
+    max_edge: EdgeLimit,
+) -> usize {
+    let mut count = 0usize;
+    let sources = std::iter::once((world, camera.x)).chain(
+        moving
+            .iter()
+            .map(|m| (&m.geometry, m.line.pieces[0].to_rest(camera, m.anchor).x)),
+    );
+    for (geometry, eye) in sources {
+        let limit = |a: DVec3, b: DVec3| max_edge.exceeded(a, b, eye);
+        let (_, tris) = geometry.accel.raw_parts();
+        for t in tris {
+            let c = |p: Vec3A, bary: glam::DVec2| Corner {
+                p: p.as_dvec3(),
+                bary,
+            };
+            let corners = [
+                c(t.v0, glam::DVec2::ZERO),
+                c(t.v0 - t.e1, glam::DVec2::X),
+                c(t.v0 + t.e2, glam::DVec2::Y),
+            ];
+            let within = tessellate(corners, &limit, 0, &mut |_| {
+                count += 1;
+                count <= MAX_TRIANGLES
+            });
+            if !within {
+                return count;
+            }
+        }
+    }
+    count
+}
+
 /// The most triangles tessellation may create (about 400 bytes each once built).
 pub const MAX_TRIANGLES: usize = 20_000_000;
 
@@ -53,7 +102,7 @@ pub const MAX_TRIANGLES: usize = 20_000_000;
 pub enum MoverMorph {
     /// Per vertex, solve the past light cone of the camera event for the vertex's world line
     /// (docs/physics.md §5.4, branch-stable form), then aberrate into the camera frame: exact at
-    /// every vertex (what later real-time systems do).
+    /// every vertex (what later real-time systems do). The default.
     #[default]
     LightCone,
     /// The thesis's way: the object's vertices, relative to the camera in the object's rest
@@ -266,7 +315,8 @@ impl MorphedWorld {
                 });
                 if !ok {
                     return Err(format!(
-                        "tessellating to {max_edge:?} would make more than {MAX_TRIANGLES} triangles; use a larger edge length"
+                        "tessellating to {} would make more than {MAX_TRIANGLES} triangles; use a larger edge length",
+                        max_edge.map_or("no limit".into(), |l| l.to_string())
                     ));
                 }
             }

@@ -287,7 +287,7 @@ fn many_shots_of_one_world_equal_their_scene_files() {
                     let mut e = s.effects();
                     e.headlight = true;
                     e.doppler = true;
-                    s.set_effects(e).unwrap();
+                    s.set_effects(e);
                 }),
             ),
             (

@@ -6,7 +6,7 @@ use crate::common;
 
 use terrell::drivers::metrics;
 use terrell::output::tonemap::Display;
-use terrell::techniques::{EdgeLimit, Filter, MoverMorph, Technique};
+use terrell::techniques::{CubeMovers, EdgeLimit, Filter, MoverMorph, Technique};
 
 /// A small, converged version of the thesis's world (no sky-light noise).
 fn world(beta: f64) -> terrell::Loaded {
@@ -40,6 +40,7 @@ fn cube(size: u32, filter: Filter) -> Technique {
         size,
         filter,
         spp: None,
+        movers: CubeMovers::default(),
     }
 }
 

@@ -18,7 +18,7 @@ use crate::film::Film;
 use crate::loader::Loaded;
 use crate::relativity::Boost;
 use crate::shot::{DopplerModel, Effects, HeadlightModel, RenderSettings, Shot, Visible};
-use crate::techniques::{EdgeLimit, Filter, MoverMorph, Technique};
+use crate::techniques::{CubeMovers, EdgeLimit, Filter, MoverMorph, Technique};
 use crate::world::World;
 use pareto::{Candidate, cheapest_below, median, pareto_front};
 use plot::{Series, plot};
@@ -266,6 +266,7 @@ pub fn study(
                 size,
                 filter,
                 spp: Some(plan.sweeps.cube_spp),
+                movers: CubeMovers::default(),
             };
             progress(&t.label());
             let (film, secs) = timed(&world, shot, t, plan.repeats)?;
@@ -327,15 +328,13 @@ pub fn study(
     // 64-wavelength reference; only for a moving observer.
     if !shot.observer().is_identity() {
         let mut spectral = shot.clone();
-        spectral
-            .set_effects(Effects {
-                doppler: true,
-                headlight: true,
-                headlight_model: HeadlightModel::Radiance,
-                doppler_model: DopplerModel::Spectral,
-                ..shot.effects()
-            })
-            .map_err(study_error)?;
+        spectral.set_effects(Effects {
+            doppler: true,
+            headlight: true,
+            headlight_model: HeadlightModel::Radiance,
+            doppler_model: DopplerModel::Spectral,
+            ..shot.effects()
+        });
         let wavelengths = |n| {
             with_settings(
                 &spectral,
@@ -414,6 +413,7 @@ pub fn study(
             size: 512,
             filter: Filter::Bilinear,
             spp: None,
+            movers: CubeMovers::default(),
         },
     ] {
         for &(w, h) in sizes {
@@ -447,6 +447,7 @@ pub fn study(
                 size: 512,
                 filter: Filter::Bilinear,
                 spp: None,
+                movers: CubeMovers::default(),
             },
         ] {
             progress(&format!("{} with {vertices} vertices", t.label()));
@@ -530,7 +531,8 @@ fn effect_costs(
     let effects = |s: &mut Shot, change: fn(&mut Effects)| {
         let mut e = s.effects();
         change(&mut e);
-        s.set_effects(e).map(|_| ())
+        s.set_effects(e);
+        Ok::<(), String>(())
     };
     let mut steps: Vec<(&str, Step)> = vec![
         (

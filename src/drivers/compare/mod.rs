@@ -1,0 +1,355 @@
+//! `terrell compare`: each combination of a technique's parts (geometry × colour model ×
+//! brightness law, [`Combination`]) against a converged reference, with the error of each part
+//! alone beside the noise floor.
+//!
+//! - The **reference** is the ground truth with the exact colour and brightness, rendered at
+//!   `reference_spp` samples per pixel. Its own noise (the relative RMS its variance layer
+//!   predicts) is reported, and the reference counts as converged when that noise is at most a
+//!   quarter of the noise floor (which it then inflates by at most 3 %, errors adding in
+//!   quadrature) and a tenth of every technique's error.
+//! - Every combination is rendered at the shot's samples per pixel, and so is the ground truth
+//!   once more: its error against the reference is the **noise floor**, the error a technique
+//!   would show if it were exact.
+//! - The **error budget** renders each part alone on otherwise exact parts.
+//! - Errors are measured on the linear HDR images (relative RMS), and perceptually (FLIP and
+//!   the other display metrics) on display images with one exposure fixed from the reference.
+//!
+//! Outputs: `LABEL.png` and `LABEL.exr` (linear, with the scene's parameters) per image,
+//! `errors.exr` (float FLIP and linear error maps per combination), `plate.png`,
+//! `metrics.json`/`.csv`, `budget.json`/`.csv` and `budget.png`.
+
+pub mod budget;
+pub mod plate;
+
+use super::metrics::{self, Metrics};
+use crate::error::{Error, Result};
+use crate::output;
+use crate::render::Film;
+use crate::shot::Shot;
+use crate::techniques::{BrightnessLaw, ColourModel, Combination, Technique};
+use crate::world::World;
+use budget::Budget;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// One rendered image's result.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Entry {
+    pub label: String,
+    #[serde(flatten)]
+    pub combination: Combination,
+    pub spp: u32,
+    /// Wall time of one render, s (a cube's faces and a morph's BVH included).
+    pub seconds: f64,
+    /// Against the reference (`None` for the reference itself).
+    pub metrics: Option<Metrics>,
+}
+
+/// What a comparison measured and wrote.
+#[derive(Debug, serde::Serialize)]
+pub struct Report {
+    pub reference_spp: u32,
+    pub spp: u32,
+    /// The reference's own noise: the relative RMS error its variance layer predicts.
+    pub reference_noise: f64,
+    /// Whether the reference's noise is at most a quarter of the noise floor and a tenth of
+    /// every technique's error.
+    pub reference_converged: bool,
+    /// The reference, the noise floor (ground truth at `spp`), then each combination.
+    pub entries: Vec<Entry>,
+    pub budgets: Vec<Budget>,
+    #[serde(skip)]
+    pub plate: PathBuf,
+    #[serde(skip)]
+    pub dir: PathBuf,
+}
+
+/// The exact parts for `shot`: the spectral shift if it asks for a shift, the radiance law if
+/// it asks for a headlight.
+fn exact(shot: &Shot) -> (ColourModel, BrightnessLaw) {
+    let e = shot.effects();
+    (
+        if e.doppler {
+            ColourModel::Spectral
+        } else {
+            ColourModel::NoDoppler
+        },
+        if e.headlight {
+            BrightnessLaw::RadianceLaw
+        } else {
+            BrightnessLaw::NoHeadlight
+        },
+    )
+}
+
+fn combination(technique: Technique, (c, b): (ColourModel, BrightnessLaw)) -> Combination {
+    Combination {
+        technique,
+        colour: Some(c),
+        brightness: Some(b),
+    }
+}
+
+/// Renders and compares `combinations` of `shot` of `world` (see the module's comment) into
+/// `dir`. Every combination is checked before anything renders. `progress` hears each label
+/// as its render starts.
+pub fn compare(
+    world: &World,
+    shot: &Shot,
+    combinations: &[Combination],
+    reference_spp: u32,
+    dir: &Path,
+    progress: &dyn Fn(&str),
+) -> Result<Report> {
+    let exact_models = exact(shot);
+    let reference = combination(Technique::GroundTruth, exact_models);
+    // Each combination with its parts alone; the same render is made once.
+    let mut wanted: Vec<Combination> = vec![reference];
+    let mut parts = Vec::new();
+    for c in combinations {
+        let (colour, brightness) = c.models(shot);
+        let full = combination(c.technique, (colour, brightness));
+        let geometry =
+            (c.technique != Technique::GroundTruth).then(|| combination(c.technique, exact_models));
+        let colour_alone = (colour != exact_models.0)
+            .then(|| combination(Technique::GroundTruth, (colour, exact_models.1)));
+        let brightness_alone = (brightness != exact_models.1)
+            .then(|| combination(Technique::GroundTruth, (exact_models.0, brightness)));
+        for x in [Some(full), geometry, colour_alone, brightness_alone]
+            .into_iter()
+            .flatten()
+        {
+            if !wanted.contains(&x) {
+                wanted.push(x);
+            }
+        }
+        parts.push((full, geometry, colour_alone, brightness_alone));
+    }
+    for c in &wanted {
+        c.check(world, shot).map_err(|message| Error::Option {
+            option: "--technique",
+            message,
+        })?;
+    }
+    let with_spp = |spp: u32| -> Result<Shot> {
+        let mut s = shot.clone();
+        s.set_spp(spp).map_err(|message| Error::Option {
+            option: "--reference-spp",
+            message,
+        })?;
+        Ok(s)
+    };
+    let reference_shot = with_spp(reference_spp)?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Error::file(dir, format!("cannot create the folder: {e}")))?;
+
+    // Renders: the reference at its sample count, then everything at the shot's.
+    let mut films: Vec<(Combination, u32, Film, f64)> = Vec::new();
+    for (k, c) in wanted.iter().enumerate() {
+        let s = if k == 0 { &reference_shot } else { shot };
+        let label = c.label(s);
+        progress(&format!("{label} at {} spp", s.settings().spp));
+        let start = Instant::now();
+        let film = c.render(world, s)?;
+        films.push((*c, s.settings().spp, film, start.elapsed().as_secs_f64()));
+    }
+    // The noise floor: the reference's combination at the shot's samples.
+    let spp = shot.settings().spp;
+    progress(&format!(
+        "{} at {spp} spp (noise floor)",
+        reference.label(shot)
+    ));
+    let start = Instant::now();
+    let floor = reference.render(world, shot)?;
+    films.insert(1, (reference, spp, floor, start.elapsed().as_secs_f64()));
+
+    let reference_film = &films[0].2;
+    let display = shot.settings().display.fixed_for(&reference_film.color);
+    let reference_srgb = output::to_srgb8(reference_film, &display);
+    let (w, h) = (reference_film.width, reference_film.height);
+    let meta = super::metadata(world, shot);
+    let mut entries = Vec::new();
+    let mut tiles = Vec::new();
+    let mut maps: Vec<(String, Vec<f32>)> = Vec::new();
+    let k_shrink = w.div_ceil(480).max(1);
+    for (k, (c, n, film, seconds)) in films.iter().enumerate() {
+        let s = if k == 0 { &reference_shot } else { shot };
+        let label = if k == 1 {
+            format!("{}+{n}spp", c.label(s))
+        } else {
+            c.label(s)
+        };
+        let srgb = output::to_srgb8(film, &display);
+        output::write_rgb8(&dir.join(format!("{label}.png")), &srgb, w, h)?;
+        // The scene's parameters, with this image's own combination and sample count.
+        let mut m: Vec<(String, String)> = meta
+            .iter()
+            .filter(|(key, _)| key != "spp")
+            .cloned()
+            .collect();
+        m.push(("spp".into(), n.to_string()));
+        m.push(("compare.combination".into(), label.clone()));
+        output::exr::write_exr(film, &m, &dir.join(format!("{label}.exr")))?;
+        let metrics = (k > 0).then(|| {
+            let (metrics, error_maps) =
+                metrics::compare(reference_film, &reference_srgb, film, &srgb);
+            maps.push((format!("{label}.flip"), error_maps.flip.clone()));
+            maps.push((format!("{label}.linear"), error_maps.linear));
+            tiles.push(plate::Tile {
+                label: label.clone(),
+                image: plate::shrink(&srgb, w, h, k_shrink),
+                flip: Some(plate::shrink_values(&error_maps.flip, w, h, k_shrink)),
+            });
+            metrics
+        });
+        if k == 0 {
+            tiles.push(plate::Tile {
+                label: format!("reference+{n}spp"),
+                image: plate::shrink(&srgb, w, h, k_shrink),
+                flip: None,
+            });
+        }
+        entries.push(Entry {
+            label,
+            combination: *c,
+            spp: *n,
+            seconds: *seconds,
+            metrics,
+        });
+    }
+    let error_of = |c: &Option<Combination>| -> Option<f64> {
+        let c = (*c)?;
+        films
+            .iter()
+            .zip(&entries)
+            .skip(2)
+            .find(|((x, ..), _)| *x == c)
+            .and_then(|(_, e)| e.metrics.map(|m| m.linear_rel_rms))
+    };
+    let noise_floor = entries[1].metrics.map_or(0.0, |m| m.linear_rel_rms);
+    let budgets: Vec<Budget> = parts
+        .iter()
+        .map(|(full, geometry, colour, brightness)| Budget {
+            combination: full.label(shot),
+            noise_floor,
+            geometry: error_of(geometry),
+            colour: error_of(colour),
+            brightness: error_of(brightness),
+            all: error_of(&Some(*full)).unwrap_or(noise_floor),
+        })
+        .collect();
+    let reference_noise = predicted_noise(reference_film);
+    let smallest = entries
+        .iter()
+        .skip(2)
+        .filter_map(|e| e.metrics.map(|m| m.linear_rel_rms))
+        .fold(f64::MAX, f64::min);
+    let report = Report {
+        reference_spp,
+        spp,
+        reference_noise,
+        reference_converged: reference_noise <= 0.25 * noise_floor
+            && reference_noise <= 0.1 * smallest,
+        entries,
+        budgets,
+        plate: dir.join("plate.png"),
+        dir: dir.to_path_buf(),
+    };
+    let (pw, ph, pixels) = plate::plate(&tiles, w / k_shrink, h / k_shrink);
+    output::write_rgb8(&report.plate, &pixels, pw, ph)?;
+    write_maps(&dir.join("errors.exr"), &maps, w, h, &meta)?;
+    let json = |name: &str, value: &dyn erased::Json| -> Result<()> {
+        let path = dir.join(name);
+        output::write_text(&path, &value.json().map_err(|e| Error::file(&path, e))?)
+    };
+    json("metrics.json", &report)?;
+    json("budget.json", &report.budgets)?;
+    output::write_text(&dir.join("metrics.csv"), &csv_text(&report.entries))?;
+    output::write_text(&dir.join("budget.csv"), &budget::csv(&report.budgets))?;
+    budget::plot(
+        &dir.join("budget.png"),
+        &format!(
+            "{}: error of each part alone (reference {reference_spp} spp, parts at {spp} spp)",
+            world.name
+        ),
+        &report.budgets,
+    )?;
+    Ok(report)
+}
+
+/// JSON for the two kinds of record written, without a generic closure.
+mod erased {
+    pub trait Json {
+        fn json(&self) -> Result<String, String>;
+    }
+    impl<T: serde::Serialize> Json for T {
+        fn json(&self) -> Result<String, String> {
+            serde_json::to_string_pretty(self).map_err(|e| e.to_string())
+        }
+    }
+}
+
+/// The relative RMS error a film's own noise predicts: √(Σ variance / Σ ‖colour‖²), the
+/// variance layer being the estimate's (the samples' variance over their number).
+pub fn predicted_noise(film: &Film) -> f64 {
+    let var: f64 = film
+        .variance
+        .iter()
+        .map(|v| v.as_dvec3().element_sum())
+        .sum();
+    let norm: f64 = film
+        .color
+        .iter()
+        .map(|c| c.as_dvec3().length_squared())
+        .sum();
+    (var / norm.max(f64::MIN_POSITIVE)).sqrt()
+}
+
+/// Float error maps, one channel each, in one EXR.
+fn write_maps(
+    path: &Path,
+    maps: &[(String, Vec<f32>)],
+    w: u32,
+    h: u32,
+    meta: &[(String, String)],
+) -> Result<()> {
+    use exr::prelude::*;
+    if maps.is_empty() {
+        return Ok(());
+    }
+    let channels: Vec<AnyChannel<FlatSamples>> = maps
+        .iter()
+        .map(|(name, v)| AnyChannel::new(name.as_str(), FlatSamples::F32(v.clone())))
+        .collect();
+    let mut attributes = LayerAttributes::named("errors");
+    for (k, v) in meta {
+        if let (Some(k), Some(v)) = (
+            Text::new_or_none(format!("terrell.{k}")),
+            Text::new_or_none(v),
+        ) {
+            attributes.other.insert(k, AttributeValue::Text(v));
+        }
+    }
+    let layer = Layer::new(
+        (w as usize, h as usize),
+        attributes,
+        Encoding::SMALL_LOSSLESS,
+        AnyChannels::sort(channels.into()),
+    );
+    output::write_atomically(path, |tmp| {
+        Image::from_layer(layer)
+            .write()
+            .to_file(tmp)
+            .map_err(|e| e.to_string())?;
+        output::exr::sort_file_header(tmp)
+    })
+}
+
+fn csv_text(entries: &[Entry]) -> String {
+    let mut s = format!("label,spp,seconds,{}\n", Metrics::csv_header());
+    for e in entries {
+        let m = Metrics::csv_fields(e.metrics.as_ref());
+        s += &format!("{},{},{:.4},{m}\n", e.label, e.spp, e.seconds);
+    }
+    s
+}
