@@ -303,10 +303,9 @@ fn compare(args: &cli::CompareArgs) -> Result<(), Error> {
         "reference noise {:.5} (relative RMS from its variance): {}",
         report.reference_noise,
         if report.reference_converged {
-            "converged (at most a quarter of the noise floor, a tenth of every error)"
+            "converged (at most a quarter of the noise floor: every error inflated ≤ 3 %)"
         } else {
-            "NOT converged (more than a quarter of the noise floor or a tenth of an error); \
-             raise --reference-spp"
+            "NOT converged (more than a quarter of the noise floor); raise --reference-spp"
         }
     );
     eprintln!(

@@ -5,8 +5,9 @@
 //! - The **reference** is the ground truth with the exact colour and brightness, rendered at
 //!   `reference_spp` samples per pixel. Its own noise (the relative RMS its variance layer
 //!   predicts) is reported, and the reference counts as converged when that noise is at most a
-//!   quarter of the noise floor (which it then inflates by at most 3 %, errors adding in
-//!   quadrature) and a tenth of every technique's error.
+//!   quarter of the noise floor: every error is measured against the reference, its noise adds
+//!   in quadrature, and so inflates the smallest error (the floor) by at most 3 % and every
+//!   larger one by less.
 //! - Every combination is rendered at the shot's samples per pixel, and so is the ground truth
 //!   once more: its error against the reference is the **noise floor**, the error a technique
 //!   would show if it were exact.
@@ -52,8 +53,7 @@ pub struct Report {
     pub spp: u32,
     /// The reference's own noise: the relative RMS error its variance layer predicts.
     pub reference_noise: f64,
-    /// Whether the reference's noise is at most a quarter of the noise floor and a tenth of
-    /// every technique's error.
+    /// Whether the reference's noise is at most a quarter of the noise floor.
     pub reference_converged: bool,
     /// The reference, the noise floor (ground truth at `spp`), then each combination.
     pub entries: Vec<Entry>,
@@ -239,17 +239,11 @@ pub fn compare(
         })
         .collect();
     let reference_noise = predicted_noise(reference_film);
-    let smallest = entries
-        .iter()
-        .skip(2)
-        .filter_map(|e| e.metrics.map(|m| m.linear_rel_rms))
-        .fold(f64::MAX, f64::min);
     let report = Report {
         reference_spp,
         spp,
         reference_noise,
-        reference_converged: reference_noise <= 0.25 * noise_floor
-            && reference_noise <= 0.1 * smallest,
+        reference_converged: reference_noise <= 0.25 * noise_floor,
         entries,
         budgets,
         plate: dir.join("plate.png"),

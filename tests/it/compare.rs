@@ -1,0 +1,165 @@
+//! The fair comparison (`terrell compare`): combinations of a technique's parts, each part's
+//! error zero where it must be, the noise floor falling as 1/√spp, specifications refused
+//! before anything renders.
+
+use crate::common;
+use terrell::techniques::{BrightnessLaw, ColourModel, Combination, Technique};
+
+/// A lit scene at `beta`: a checkered ground, a tower, a gradient sky, no sky-light noise.
+fn lit(beta: f64, effects: &str) -> terrell::Loaded {
+    common::scene(&format!(
+        "[camera]\nposition = [0, 3, 12]\nlook_at = [0, 2, 0]\nwidth = 64\nheight = 36\n\
+         [observer]\nbeta = {beta}\n[effects]\n{effects}\n\
+         [render]\nspp = 2\nsky_samples = 0\n\
+         [sky.gradient]\nzenith = [0.2, 0.3, 0.8]\nhorizon = [0.8, 0.8, 0.9]\nground = [0.3, 0.3, 0.3]\n\
+         [[sun]]\ndirection = [0.3, 0.8, 0.5]\nirradiance = [2, 2, 2]\n\
+         [[ground]]\nsize = 400\nmaterial = {{ albedo = [0.8, 0.8, 0.8], pattern = {{ checker = {{ size = 2, albedo = [0.1, 0.1, 0.1] }} }} }}\n\
+         [[lattice_tower]]\nheight = 8\ntransform = {{ position = [-3, 0, -4] }}\n"
+    ))
+}
+
+fn with(technique: Technique, colour: ColourModel, brightness: BrightnessLaw) -> Combination {
+    Combination {
+        technique,
+        colour: Some(colour),
+        brightness: Some(brightness),
+    }
+}
+
+const COLOURS: [ColourModel; 3] = [
+    ColourModel::Spectral,
+    ColourModel::ThreeLine,
+    ColourModel::NoDoppler,
+];
+const LAWS: [BrightnessLaw; 3] = [
+    BrightnessLaw::RadianceLaw,
+    BrightnessLaw::Eq26,
+    BrightnessLaw::NoHeadlight,
+];
+
+/// At rest D = 1 everywhere: every colour model and brightness law leaves the image the
+/// classical one, bit for bit.
+#[test]
+fn at_rest_every_colour_model_and_brightness_law_is_the_classical_image() {
+    let s = lit(0.0, "doppler = false\nheadlight = false");
+    let classical = Combination::GROUND_TRUTH.render(&s.world, &s.shot).unwrap();
+    for c in COLOURS {
+        for b in LAWS {
+            let film = with(Technique::GroundTruth, c, b)
+                .render(&s.world, &s.shot)
+                .unwrap();
+            assert!(film.color == classical.color, "{c:?} {b:?}");
+        }
+    }
+}
+
+/// Under a constant sky the cube map holds the exact radiance in every texel: with the exact
+/// colour model (the looked-up colour upsampled and shifted, as the ground truth shifts an
+/// RGB sky) and the radiance law it is the ground truth, to float rounding.
+#[test]
+fn a_constant_sky_makes_the_cube_map_exact_in_colour_and_brightness() {
+    let s = common::scene(
+        "[camera]\nposition = [0, 0, 0]\nwidth = 48\nheight = 27\n\
+         [observer]\nbeta = 0.6\n[effects]\ndoppler = true\nheadlight = true\n\
+         [render]\nspp = 2\n[sky.uniform]\nradiance = [0.6, 0.4, 0.2]\n",
+    );
+    let exact = Combination::GROUND_TRUTH.render(&s.world, &s.shot).unwrap();
+    let cube = Combination::parse("cubemap:16:nearest+spectral+radiance-law")
+        .unwrap()
+        .render(&s.world, &s.shot)
+        .unwrap();
+    for (a, b) in cube.color.iter().zip(&exact.color) {
+        let scale = b.length().max(1e-30);
+        assert!((*a - *b).length() / scale < 1e-5, "{a} vs {b}");
+    }
+    // And the shortcut is not: the three-line colour differs from the spectral one.
+    let shortcut = Combination::parse("cubemap:16:nearest+three-line")
+        .unwrap()
+        .render(&s.world, &s.shot)
+        .unwrap();
+    let (e, _) = terrell::drivers::metrics::linear_error(&exact, &shortcut);
+    assert!(e > 0.05, "three-line vs spectral: {e}");
+}
+
+/// The noise floor (the ground truth at the techniques' samples against the reference) falls
+/// as 1/√spp: 4× the samples, half the error (within the estimate's own scatter).
+#[test]
+fn the_noise_floor_falls_as_one_over_root_spp() {
+    let s = common::scene(
+        "[camera]\nposition = [0, 3, 12]\nlook_at = [0, 2, 0]\nwidth = 64\nheight = 36\n\
+         [render]\nspp = 2\nsky_samples = 4\n\
+         [sky.gradient]\nzenith = [0.2, 0.3, 0.8]\nhorizon = [0.8, 0.8, 0.9]\nground = [0.3, 0.3, 0.3]\n\
+         [[ground]]\nsize = 400\nmaterial = { albedo = [0.8, 0.8, 0.8], pattern = { checker = { size = 2, albedo = [0.1, 0.1, 0.1] } } }\n\
+         [[lattice_tower]]\nheight = 8\ntransform = { position = [-3, 0, -4] }\n",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let floor = |spp: u32| {
+        let mut shot = s.shot.clone();
+        shot.set_spp(spp).unwrap();
+        let r = terrell::drivers::compare::compare(&s.world, &shot, &[], 1024, dir.path(), &|_| {})
+            .unwrap();
+        assert!(r.reference_noise < 0.25 * r.budgets.first().map_or(1.0, |b| b.noise_floor).min(1.0));
+        r.entries[1].metrics.unwrap().linear_rel_rms
+    };
+    let (f4, f16) = (floor(4), floor(16));
+    let ratio = f4 / f16;
+    assert!((ratio - 2.0).abs() < 0.3, "floor at 4 spp {f4}, at 16 spp {f16}: ratio {ratio}");
+}
+
+#[test]
+fn combinations_parse_label_and_refuse_nonsense() {
+    let s = lit(0.5, "doppler = true\nheadlight = false");
+    let c = Combination::parse("cubemap:512:nearest+three-line+eq2.6").unwrap();
+    assert_eq!(c.label(&s.shot), "cubemap-512-nearest+three-line+eq2.6");
+    // Omitted parts follow the shot: the same for every technique.
+    let v = Combination::parse("vertex-morph").unwrap();
+    assert_eq!(v.label(&s.shot), "vertex-morph-1deg+spectral+no-headlight");
+    let gt = Combination::parse("ground-truth").unwrap();
+    assert_eq!(gt.label(&s.shot), "ground-truth+spectral+no-headlight");
+    for (bad, expected) in [
+        ("cubemap+three-line+spectral", "names two colour models"),
+        ("cubemap+eq2.6+no-headlight", "names two brightness laws"),
+        ("cubemap+sepia", "\"sepia\" is neither a colour model"),
+        ("cubemap:64:nearest:bilinear", "names its filter twice"),
+        ("vertex-morph:1deg:2deg", "names its tessellation twice"),
+        ("raster", "expected ground-truth, vertex-morph"),
+    ] {
+        let e = Combination::parse(bad).unwrap_err();
+        assert!(e.contains(expected), "{bad}: {e}");
+    }
+}
+
+/// A specification that cannot be built is refused before anything renders: one line, exit
+/// code 1, nothing written.
+#[test]
+fn specifications_are_checked_before_anything_renders() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args([
+            "compare",
+            "default",
+            "--width",
+            "32",
+            "--height",
+            "18",
+            "--spp",
+            "1",
+            "--technique",
+            "cubemap:16,vertex-morph:0.01",
+            "-o",
+        ])
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains(
+            "vertex-morph-edge-0.01: tessellating to edges of at most 0.01 world units would \
+             make more than 20000000 triangles"
+        ),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("out").exists());
+}
