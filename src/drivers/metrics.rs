@@ -2,8 +2,10 @@
 //! and in geometry. Colour metrics compare the two images as displayed (8-bit sRGB with one
 //! shared exposure); geometric ones use the object-id layers.
 //!
-//! - the relative RMS error of the linear radiance, √(Σ‖a − b‖² / Σ‖b‖²) over pixels and
-//!   channels: on the HDR data, before any exposure or clipping (the error budget's metric);
+//! - the relative mean absolute error of the linear radiance, Σ|a − b| / Σ|b| over pixels and
+//!   channels, and the relative RMS error √(Σ(a − b)² / Σb²): on the HDR data, before any
+//!   exposure or clipping. The absolute error is the error budget's metric: a few fireflies of
+//!   a bright sky in a metal dominate the squared one;
 //! - FLIP (NVIDIA's perceptual difference, LDR, through `nv-flip`), mean over the image;
 //! - PSNR in dB on display values in [0, 1];
 //! - SSIM (8 × 8 windows, the minimum over channels, through `image-compare`);
@@ -17,7 +19,9 @@ use glam::{DVec3, Vec3};
 /// The numbers of one comparison.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Metrics {
-    /// Relative RMS error of the linear radiance (no tone mapping, no clipping).
+    /// Relative mean absolute error of the linear radiance (no tone mapping, no clipping).
+    pub linear_rel_mae: f64,
+    /// Relative RMS error of the linear radiance.
     pub linear_rel_rms: f64,
     pub flip: f64,
     pub psnr_db: f64,
@@ -34,6 +38,7 @@ impl Metrics {
     /// No comparison made (a timing-only measurement): every field NaN.
     pub fn unmeasured() -> Self {
         Metrics {
+            linear_rel_mae: f64::NAN,
             linear_rel_rms: f64::NAN,
             flip: f64::NAN,
             psnr_db: f64::NAN,
@@ -61,7 +66,8 @@ pub struct Column {
 }
 
 /// The metric columns, in order.
-pub const COLUMNS: [Column; 8] = [
+pub const COLUMNS: [Column; 9] = [
+    column("linear_rel_mae", "lin rMAE", |m| m.linear_rel_mae, 5, 9, 4),
     column("linear_rel_rms", "lin rRMS", |m| m.linear_rel_rms, 5, 9, 4),
     column("flip", "FLIP", |m| m.flip, 5, 7, 4),
     column("psnr_db", "PSNR dB", |m| m.psnr_db, 3, 8, 2),
@@ -175,6 +181,7 @@ pub fn compare(
         .collect();
     let (linear_rel_rms, linear) = linear_error(reference, test);
     let metrics = Metrics {
+        linear_rel_mae: linear_absolute_error(reference, test),
         linear_rel_rms,
         flip,
         psnr_db: psnr(reference_srgb, test_srgb),
@@ -192,6 +199,17 @@ pub fn compare(
             linear,
         },
     )
+}
+
+/// The relative mean absolute error of `test`'s linear colour against `reference`'s:
+/// Σ|a − b| / Σ|b| over pixels and channels.
+pub fn linear_absolute_error(reference: &Film, test: &Film) -> f64 {
+    let (mut err, mut norm) = (0.0f64, 0.0f64);
+    for (a, b) in test.color.iter().zip(&reference.color) {
+        err += (*a - *b).abs().as_dvec3().element_sum();
+        norm += b.abs().as_dvec3().element_sum();
+    }
+    err / norm.max(f64::MIN_POSITIVE)
 }
 
 /// The relative RMS error of `test`'s linear colour against `reference`'s, and per pixel the

@@ -82,7 +82,7 @@ fn a_constant_sky_makes_the_cube_map_exact_in_colour_and_brightness() {
 }
 
 /// The noise floor (the ground truth at the techniques' samples against the reference) falls
-/// as 1/√spp: 4× the samples, half the error (within the estimate's own scatter).
+/// as 1/√spp or faster: 4× the samples, at most half the error.
 #[test]
 fn the_noise_floor_falls_as_one_over_root_spp() {
     let s = common::scene(
@@ -98,12 +98,24 @@ fn the_noise_floor_falls_as_one_over_root_spp() {
         shot.set_spp(spp).unwrap();
         let r = terrell::drivers::compare::compare(&s.world, &shot, &[], 1024, dir.path(), &|_| {})
             .unwrap();
-        assert!(r.reference_noise < 0.25 * r.budgets.first().map_or(1.0, |b| b.noise_floor).min(1.0));
-        r.entries[1].metrics.unwrap().linear_rel_rms
+        assert!(
+            r.reference_converged,
+            "reference noise {}",
+            r.reference_noise
+        );
+        let m = r.entries[1].metrics.unwrap();
+        (m.linear_rel_mae, m.linear_rel_rms)
     };
     let (f4, f16) = (floor(4), floor(16));
-    let ratio = f4 / f16;
-    assert!((ratio - 2.0).abs() < 0.3, "floor at 4 spp {f4}, at 16 spp {f16}: ratio {ratio}");
+    // Independent samples would halve it (up to scatter); terrell's low-discrepancy sampler
+    // may do better on smooth parts of the image, but never better than 1/spp.
+    for (a, b) in [(f4.0, f16.0), (f4.1, f16.1)] {
+        let ratio = a / b;
+        assert!(
+            (1.7..4.0).contains(&ratio),
+            "floor at 4 spp {a}, at 16 spp {b}: ratio {ratio}"
+        );
+    }
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! The error budget of each combination: the error of its geometry alone (with exact colour and
 //! brightness), of its colour model alone (on the exact geometry), of its brightness law alone,
-//! and of all together, each as the relative RMS error of the linear image against the
+//! and of all together, each as the relative mean absolute error of the linear image against the
 //! converged reference, beside the noise floor (the ground truth at the same sample count).
 //! Errors of parts do not add (they can cancel or compound), so the plot shows them side by
 //! side, not stacked.
@@ -102,9 +102,10 @@ where
     // Whole decades, so that the log axis's ticks are powers of ten, with at least half a
     // decade left of the smallest value so that its bar shows.
     let first = (lo.log10() - 0.5).floor();
+    // (Just beyond the decades, so that both end decades get their tick labels.)
     let (x0, x1) = (
-        10f64.powf(first),
-        10f64.powf(hi.log10().ceil().max(first + 1.0)),
+        10f64.powf(first) * 0.98,
+        10f64.powf(hi.log10().ceil().max(first + 1.0)) * 1.02,
     );
     let n = budgets.len() as f64;
     let mut chart = ChartBuilder::on(&root)
@@ -118,7 +119,8 @@ where
         .configure_mesh()
         .disable_y_mesh()
         .y_labels(0)
-        .x_desc("relative RMS error of the linear image (log scale)")
+        .x_desc("relative mean absolute error of the linear image (log scale)")
+        .x_labels(12)
         .x_label_formatter(&|v| format!("{v:.0e}"))
         .label_style(("sans-serif", 13))
         .draw()

@@ -12,8 +12,9 @@
 //!   once more: its error against the reference is the **noise floor**, the error a technique
 //!   would show if it were exact.
 //! - The **error budget** renders each part alone on otherwise exact parts.
-//! - Errors are measured on the linear HDR images (relative RMS), and perceptually (FLIP and
-//!   the other display metrics) on display images with one exposure fixed from the reference.
+//! - Errors are measured on the linear HDR images (relative mean absolute error, the budget's
+//!   metric, and relative RMS), and perceptually (FLIP and the other display metrics) on
+//!   display images with one exposure fixed from the reference.
 //!
 //! Outputs: `LABEL.png` and `LABEL.exr` (linear, with the scene's parameters) per image,
 //! `errors.exr` (float FLIP and linear error maps per combination), `plate.png`,
@@ -224,9 +225,11 @@ pub fn compare(
             .zip(&entries)
             .skip(2)
             .find(|((x, ..), _)| *x == c)
-            .and_then(|(_, e)| e.metrics.map(|m| m.linear_rel_rms))
+            .and_then(|(_, e)| e.metrics.map(|m| m.linear_rel_mae))
     };
-    let noise_floor = entries[1].metrics.map_or(0.0, |m| m.linear_rel_rms);
+    let noise_floor = entries[1].metrics.map_or(0.0, |m| m.linear_rel_mae);
+    // The reference's predicted noise is an RMS: against the floor's RMS.
+    let floor_rms = entries[1].metrics.map_or(0.0, |m| m.linear_rel_rms);
     let budgets: Vec<Budget> = parts
         .iter()
         .map(|(full, geometry, colour, brightness)| Budget {
@@ -243,7 +246,7 @@ pub fn compare(
         reference_spp,
         spp,
         reference_noise,
-        reference_converged: reference_noise <= 0.25 * noise_floor,
+        reference_converged: reference_noise <= 0.25 * floor_rms,
         entries,
         budgets,
         plate: dir.join("plate.png"),
