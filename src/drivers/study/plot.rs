@@ -25,6 +25,25 @@ pub(crate) fn register_font() {
     });
 }
 
+/// A tick label: at most four significant digits, no float noise (`0.30000000000000004` is
+/// `0.3`), powers of ten in scientific notation when small or large.
+fn tick(v: &f64) -> String {
+    let a = v.abs();
+    if *v == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e5).contains(&a) {
+        format!("{v:.0e}")
+    } else {
+        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.digits$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    }
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
@@ -38,6 +57,12 @@ where
 {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
+    // A log axis says so.
+    let x_desc = if log_x && !x_label.contains("log") {
+        format!("{x_label} (log scale)")
+    } else {
+        x_label.to_owned()
+    };
     let all: Vec<(f64, f64)> = series
         .iter()
         .flat_map(|s| s.points.iter().copied())
@@ -72,19 +97,23 @@ where
         ($chart:expr) => {{
             let mut c = $chart;
             c.configure_mesh()
-                .x_desc(x_label)
+                .x_desc(x_desc.as_str())
                 .y_desc(y_label)
+                .x_label_formatter(&tick)
+                .y_label_formatter(&tick)
                 .label_style(("sans-serif", 13))
                 .draw()
                 .map_err(e)?;
             for (k, s) in series.iter().enumerate() {
                 let colour = colours[k % colours.len()];
-                let pts: Vec<(f64, f64)> = s
+                // Joined in the order of x, the swept parameter or the time.
+                let mut pts: Vec<(f64, f64)> = s
                     .points
                     .iter()
                     .copied()
                     .filter(|(x, y)| x.is_finite() && y.is_finite() && *x > 0.0)
                     .collect();
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
                 c.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(1)))
                     .map_err(e)?
                     .label(s.name.clone())
@@ -148,4 +177,19 @@ pub fn plot(
             .map_err(|m| Error::file(&png_path, format!("cannot draw the plot: {m}")))?;
     }
     crate::output::write_rgb8(&png_path, &pixels, SIZE.0, SIZE.1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick;
+
+    #[test]
+    fn ticks_are_short_and_free_of_float_noise() {
+        assert_eq!(tick(&0.30000000000000004), "0.3");
+        assert_eq!(tick(&2.0), "2");
+        assert_eq!(tick(&1234.5), "1234");
+        assert_eq!(tick(&0.0125), "0.0125");
+        assert_eq!(tick(&1e-6), "1e-6");
+        assert_eq!(tick(&0.0), "0");
+    }
 }
