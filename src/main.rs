@@ -188,7 +188,7 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
         &world,
         &shot,
         path.as_ref(),
-        range,
+        range.clone(),
         &journey::FrameFiles {
             dir: &dir,
             exr: args.exr,
@@ -211,7 +211,7 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
     if let Some(n) = args.sheet {
         eprintln!(
             "{}",
-            journey::contact_sheet_of(&dir, frames, n, &suffix)?.display()
+            journey::contact_sheet_of(&dir, range.clone(), n, &suffix)?.display()
         );
     }
     eprintln!(

@@ -206,9 +206,13 @@ fn write_frame(
     Ok(())
 }
 
-/// Tiles `count` evenly spaced frames of `dir` (0 … frames − 1) into `dir/sheet.png`, two to a
-/// row, for looking at a journey at a glance.
-pub fn contact_sheet(dir: &std::path::Path, frames: u32, count: u32) -> Result<PathBuf> {
+/// Tiles `count` evenly spaced frames of `dir` among `frames` (the range rendered, end
+/// exclusive) into `dir/sheet.png`, two to a row, for looking at a journey at a glance.
+pub fn contact_sheet(
+    dir: &std::path::Path,
+    frames: std::ops::Range<u32>,
+    count: u32,
+) -> Result<PathBuf> {
     contact_sheet_of(dir, frames, count, "")
 }
 
@@ -225,16 +229,18 @@ pub fn frame_suffix(journey: &Journey) -> String {
 /// [`contact_sheet`] of the frames `frame_NNNN<suffix>.png`.
 pub fn contact_sheet_of(
     dir: &std::path::Path,
-    frames: u32,
+    frames: std::ops::Range<u32>,
     count: u32,
     suffix: &str,
 ) -> Result<PathBuf> {
-    let count = count.clamp(1, frames.max(1));
+    let n = frames.len() as u32;
+    let count = count.clamp(1, n.max(1));
+    // Evenly spaced over the range, its first and last frames included.
     let pick = |i: u32| {
         if count > 1 {
-            i * (frames - 1) / (count - 1)
+            frames.start + (i as u64 * (n - 1) as u64 / (count - 1) as u64) as u32
         } else {
-            0
+            frames.start
         }
     };
     let mut tiles = Vec::new();

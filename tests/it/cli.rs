@@ -475,3 +475,41 @@ fn a_motion_without_a_direction_is_told_to_give_one() {
         "{stderr}"
     );
 }
+
+/// A contact sheet of part of a journey picks its frames from the range rendered (it once
+/// picked from the whole journey and failed on a frame it had not rendered).
+#[test]
+fn a_contact_sheet_of_a_frame_range_uses_the_frames_rendered() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args([
+            "animate",
+            "journey-stars",
+            "--frames",
+            "2..7",
+            "--sheet",
+            "3",
+            "--width",
+            "32",
+            "--height",
+            "18",
+            "--spp",
+            "1",
+            "-o",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    // Three evenly spaced frames of 2..7: 2, 4 and 6, two to a row (32 × 18 each).
+    let sheet = image::open(dir.path().join("sheet.png")).unwrap();
+    assert_eq!(sheet.width() % 32, 0, "{}", sheet.width());
+    assert!(sheet.height() >= 2 * 18, "{}", sheet.height());
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("frame_"))
+        .collect();
+    assert_eq!(names.len(), 5, "{names:?}");
+}
