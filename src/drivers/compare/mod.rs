@@ -255,12 +255,8 @@ pub fn compare(
     let (pw, ph, pixels) = plate::plate(&tiles, w / k_shrink, h / k_shrink);
     output::write_rgb8(&report.plate, &pixels, pw, ph)?;
     write_maps(&dir.join("errors.exr"), &maps, w, h, &meta)?;
-    let json = |name: &str, value: &dyn erased::Json| -> Result<()> {
-        let path = dir.join(name);
-        output::write_text(&path, &value.json().map_err(|e| Error::file(&path, e))?)
-    };
-    json("metrics.json", &report)?;
-    json("budget.json", &report.budgets)?;
+    write_json(&dir.join("metrics.json"), &report)?;
+    write_json(&dir.join("budget.json"), &report.budgets)?;
     output::write_text(&dir.join("metrics.csv"), &csv_text(&report.entries))?;
     output::write_text(&dir.join("budget.csv"), &budget::csv(&report.budgets))?;
     budget::plot(
@@ -274,16 +270,9 @@ pub fn compare(
     Ok(report)
 }
 
-/// JSON for the two kinds of record written, without a generic closure.
-mod erased {
-    pub trait Json {
-        fn json(&self) -> Result<String, String>;
-    }
-    impl<T: serde::Serialize> Json for T {
-        fn json(&self) -> Result<String, String> {
-            serde_json::to_string_pretty(self).map_err(|e| e.to_string())
-        }
-    }
+fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<()> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| Error::file(path, e.to_string()))?;
+    output::write_text(path, &text)
 }
 
 /// The relative RMS error a film's own noise predicts: √(Σ variance / Σ ‖colour‖²), the
