@@ -174,6 +174,16 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from("renders/journeys").join(&world.name));
+    // Checked before any frame is rendered.
+    if let Some(n) = args.sheet.filter(|&n| n == 0 || n as usize > range.len()) {
+        return Err(Error::Option {
+            option: "--sheet",
+            message: format!(
+                "must be between 1 and the {} frames rendered ({range:?}), found {n}",
+                range.len()
+            ),
+        });
+    }
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
@@ -194,7 +204,24 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
             exr: args.exr,
             force: args.force,
         },
-        &|_, _| bar.inc(1),
+        &|k, outcome| {
+            let speed = path
+                .as_ref()
+                .and_then(|j| j.shot(&shot, k).ok())
+                .map_or(String::new(), |s| still::speed_label(s.observer()));
+            let what = match outcome {
+                FrameOutcome::Rendered(p) => format!("{}", p.display()),
+                FrameOutcome::Skipped(p) => format!("{} (already there)", p.display()),
+            };
+            let line = format!("frame {k:4}  {speed}  {what}");
+            match (args.quiet, bar.is_hidden()) {
+                (true, _) => {}
+                // Not a terminal: indicatif would drop the line.
+                (false, true) => eprintln!("{line}"),
+                (false, false) => bar.println(line),
+            }
+            bar.inc(1);
+        },
     )?;
     bar.finish_and_clear();
     let rendered = outcomes

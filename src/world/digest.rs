@@ -29,6 +29,13 @@ impl Digest {
         }
     }
 
+    /// The digest of `value`'s `Debug` text alone, as 16 hex digits.
+    pub fn of_debug(value: &impl std::fmt::Debug) -> String {
+        let mut d = Digest::new();
+        d.debug(value);
+        format!("{:016x}", d.0)
+    }
+
     /// `value`'s `Debug` text.
     pub fn debug(&mut self, value: &impl std::fmt::Debug) {
         // Writing into a digest cannot fail.

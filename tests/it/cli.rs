@@ -513,3 +513,117 @@ fn a_contact_sheet_of_a_frame_range_uses_the_frames_rendered() {
         .collect();
     assert_eq!(names.len(), 5, "{names:?}");
 }
+
+/// `terrell animate` of the built-in `scene` at 32 × 18, 1 spp, into `dir` with `args`:
+/// (exit success, stderr).
+fn animate(scene: &str, dir: &Path, args: &[&str]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args([
+            "animate", scene, "--width", "32", "--height", "18", "--spp", "1",
+        ])
+        .args(args)
+        .arg("-o")
+        .arg(dir)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Frames of other settings are never mixed with a run's own: resuming into their folder is
+/// refused in one line that names what changed, and `--force` clears them and starts again.
+#[test]
+fn animate_refuses_to_resume_frames_of_other_settings() {
+    let dir = tempfile::tempdir().unwrap();
+    let (ok, stderr) = animate("journey-stars", dir.path(), &["--frames", "0..2"]);
+    assert!(ok, "{stderr}");
+    // Each frame's line gives its speed.
+    assert!(stderr.contains("frame    1  β = 0.334701"), "{stderr}");
+    let (ok, stderr) = animate(
+        "journey-stars",
+        dir.path(),
+        &["--frames", "0..3", "--no-headlight"],
+    );
+    assert!(!ok);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("holds 2 files (frames, sheet, video) of a run with other settings (effects.headlight true → false)")
+            && stderr.contains("pass --force"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("frame_0002.png").exists());
+    // The same settings resume.
+    let (ok, stderr) = animate("journey-stars", dir.path(), &["--frames", "0..3"]);
+    assert!(
+        ok && stderr.contains("1 frames rendered, 2 already there"),
+        "{stderr}"
+    );
+    // --force clears the old frames (outside the range too) and renders the range.
+    let (ok, stderr) = animate(
+        "journey-stars",
+        dir.path(),
+        &["--frames", "1..2", "--no-headlight", "--force"],
+    );
+    assert!(ok, "{stderr}");
+    let frames: Vec<String> = files_in(dir.path())
+        .into_iter()
+        .filter(|n| n.starts_with("frame_"))
+        .collect();
+    assert_eq!(frames, ["frame_0001.png"], "{stderr}");
+}
+
+/// A sheet count of 0 or beyond the range is refused before anything is rendered.
+#[test]
+fn animate_validates_the_sheet_count_first() {
+    let dir = tempfile::tempdir().unwrap();
+    for n in ["0", "6"] {
+        let (ok, stderr) = animate(
+            "journey-stars",
+            dir.path(),
+            &["--frames", "0..5", "--sheet", n],
+        );
+        assert!(!ok);
+        assert_eq!(
+            stderr.trim(),
+            format!(
+                "error: --sheet: must be between 1 and the 5 frames rendered (0..5), found {n}"
+            )
+        );
+    }
+    assert!(files_in(dir.path()).is_empty());
+}
+
+/// The video is encoded again only when a frame changed (where ffmpeg is installed).
+#[test]
+fn animate_encodes_the_video_again_only_when_frames_changed() {
+    if !Command::new("ffmpeg")
+        .arg("-version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+    {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let (ok, stderr) = animate("journey-towers", dir.path(), &["--quiet"]);
+    assert!(ok, "{stderr}");
+    let video = dir.path().join("journey-towers.mp4");
+    let written = std::fs::metadata(&video).unwrap().modified().unwrap();
+    let (ok, stderr) = animate("journey-towers", dir.path(), &["--quiet"]);
+    assert!(
+        ok && stderr.contains("(up to date: no frame changed)"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::metadata(&video).unwrap().modified().unwrap(),
+        written
+    );
+    let (ok, stderr) = animate(
+        "journey-towers",
+        dir.path(),
+        &["--quiet", "--frames", "3..4", "--force"],
+    );
+    assert!(ok && !stderr.contains("up to date"), "{stderr}");
+    assert!(std::fs::metadata(&video).unwrap().modified().unwrap() > written);
+}

@@ -1,6 +1,10 @@
 //! `terrell animate`: a journey's frames, one shot each ([`Journey::shot`]), written as PNG
 //! (and EXR), resumable (finished frames are skipped), with contact sheets of the result.
 
+mod settings;
+
+pub use settings::SETTINGS_FILE;
+
 use crate::error::{Error, Result};
 use crate::film::Film;
 use crate::journey::{Journey, views};
@@ -54,6 +58,7 @@ pub fn animate(
             ),
         });
     }
+    settings::claim(dir, &settings::record(world, base, journey), force)?;
     let mut outcomes = Vec::new();
     let single = journey.views.len() <= 1
         && journey
@@ -284,8 +289,8 @@ pub fn side_by_side(films: &[Film]) -> Film {
     out
 }
 
-/// Encodes `dir/frame_%04d<suffix>.png` into `dir/NAME.mp4` with ffmpeg when it is installed
-/// and every frame exists. Returns what it did, as a line for the user: the video's path, or
+/// Encodes `dir/frame_%04d<suffix>.png` into `dir/NAME.mp4` with ffmpeg when it is installed,
+/// every frame exists and one is newer than the video. Returns what it did, as a line for the user: the video's path, or
 /// why there is none (a missing ffmpeg is not an error: the frames are the result).
 pub fn encode_video(dir: &std::path::Path, name: &str, frames: u32, suffix: &str) -> String {
     let all = (0..frames).all(|k| dir.join(format!("frame_{k:04}{suffix}.png")).exists());
@@ -304,6 +309,9 @@ pub fn encode_video(dir: &std::path::Path, name: &str, frames: u32, suffix: &str
         );
     }
     let video = dir.join(format!("{name}.mp4"));
+    if is_newer_than_frames(&video, dir, frames, suffix) {
+        return format!("{} (up to date: no frame changed)", video.display());
+    }
     let status = std::process::Command::new("ffmpeg")
         .args(["-y", "-loglevel", "error", "-framerate", "24", "-i"])
         .arg(dir.join(format!("frame_%04d{suffix}.png")))
@@ -323,4 +331,21 @@ pub fn encode_video(dir: &std::path::Path, name: &str, frames: u32, suffix: &str
         Ok(s) if s.success() => video.display().to_string(),
         _ => format!("ffmpeg failed to encode {}", video.display()),
     }
+}
+
+/// Whether `video` exists and was written after every frame (so encoding it again would give
+/// the same video).
+fn is_newer_than_frames(
+    video: &std::path::Path,
+    dir: &std::path::Path,
+    frames: u32,
+    suffix: &str,
+) -> bool {
+    let modified = |p: &std::path::Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let Some(written) = modified(video) else {
+        return false;
+    };
+    (0..frames).all(|k| {
+        modified(&dir.join(format!("frame_{k:04}{suffix}.png"))).is_some_and(|f| f <= written)
+    })
 }
