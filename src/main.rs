@@ -194,6 +194,12 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
             .expect("a valid template"),
         )
     };
+    // Frame k's speed, as the summary line shows speeds.
+    let speed_of = |k: u32| {
+        path.as_ref()
+            .and_then(|j| j.shot(&shot, k).ok())
+            .map_or(String::new(), |s| still::speed_label(s.observer()))
+    };
     let outcomes = journey::animate(
         &world,
         &shot,
@@ -205,10 +211,7 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
             force: args.force,
         },
         &|k, outcome| {
-            let speed = path
-                .as_ref()
-                .and_then(|j| j.shot(&shot, k).ok())
-                .map_or(String::new(), |s| still::speed_label(s.observer()));
+            let speed = speed_of(k);
             let what = match outcome {
                 FrameOutcome::Rendered(p) => format!("{}", p.display()),
                 FrameOutcome::Skipped(p) => format!("{} (already there)", p.display()),
@@ -238,7 +241,10 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
     if let Some(n) = args.sheet {
         eprintln!(
             "{}",
-            journey::contact_sheet_of(&dir, range.clone(), n, &suffix)?.display()
+            journey::contact_sheet_of(&dir, range.clone(), n, &suffix, &|k| {
+                format!("frame {k}  {}", speed_of(k))
+            })?
+            .display()
         );
     }
     eprintln!(

@@ -1,11 +1,10 @@
 //! Contact sheets: a scene rendered at several speeds, each image written on its own and all
-//! of them tiled into one 2-column sheet (left to right, top to bottom), so that the effect of
-//! speed can be seen at a glance. `terrell gallery` writes `renders/gallery/`.
+//! of them tiled into one 2-column sheet (left to right, top to bottom), each under its speed,
+//! so that the effect of speed can be seen at a glance. `terrell gallery` writes `renders/gallery/`.
 
 use crate::error::Result;
 use crate::loader::{Loaded, Overrides, Speed};
-use crate::output::{self, write_atomically};
-use image::{RgbImage, imageops};
+use crate::output::{self, annotate, write_atomically};
 use std::path::{Path, PathBuf};
 
 /// What a gallery renders.
@@ -52,8 +51,8 @@ impl Gallery {
                 output::write_png(&film, display, &path)?;
                 wrote(&path);
                 written.push(path);
-                let bytes = output::to_srgb8(&film, display);
-                tiles.push(RgbImage::from_raw(film.width, film.height, bytes).unwrap_or_default());
+                let caption = super::still::speed_label(shot.observer());
+                tiles.push((caption, output::display_image(&film, display)));
             }
             let path = self.out_dir.join(format!(
                 "{}{}_sheet.png",
@@ -63,7 +62,8 @@ impl Gallery {
                     .unwrap_or(name),
                 self.tag
             ));
-            let sheet = sheet(&tiles);
+            let (w, h) = tiles.first().map_or((1, 1), |(_, t)| t.dimensions());
+            let sheet = annotate::sheet(&tiles, annotate::sheet_columns(w, h));
             write_atomically(&path, |tmp| {
                 sheet
                     .save_with_format(tmp, image::ImageFormat::Png)
@@ -74,16 +74,4 @@ impl Gallery {
         }
         Ok(written)
     }
-}
-
-/// Tiles equally sized images two to a row.
-pub fn sheet(tiles: &[RgbImage]) -> RgbImage {
-    let (w, h) = tiles.first().map_or((1, 1), |t| t.dimensions());
-    let rows = tiles.len().div_ceil(2) as u32;
-    let mut sheet = RgbImage::new(2 * w, rows * h);
-    for (i, tile) in tiles.iter().enumerate() {
-        let (x, y) = ((i as u32 % 2) * w, (i as u32 / 2) * h);
-        imageops::overlay(&mut sheet, tile, x as i64, y as i64);
-    }
-    sheet
 }

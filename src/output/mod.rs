@@ -2,13 +2,14 @@
 //! file beside its destination and renamed into place, so a crash or a full disk never leaves
 //! a half-written image behind.
 
+pub mod annotate;
 pub mod checkpoint;
 pub(crate) mod exr;
 mod png;
 pub mod tonemap;
 
 pub use self::exr::{ExrLayers, read_layers, write_exr};
-pub use self::png::{to_srgb8, write_png, write_rgb8};
+pub use self::png::{FALSE_COLOUR_TITLE, display_image, to_srgb8, write_png, write_rgb8};
 
 use crate::error::{Error, Result};
 use std::path::Path;

@@ -123,6 +123,12 @@ fn gamut_map(c: Vec3) -> Vec3 {
     c.clamp(Vec3::ZERO, Vec3::ONE)
 }
 
+/// The false-colour map (viridis) at `t` in 0..1 (clamped), as sRGB8.
+pub fn false_colour_map(t: f32) -> [u8; 3] {
+    let c = colorous::VIRIDIS.eval_continuous(t.clamp(0.0, 1.0) as f64);
+    [c.r, c.g, c.b]
+}
+
 fn false_colour(colors: &[Vec3]) -> (Vec<Vec3>, Option<(f32, f32)>) {
     let logs: Vec<f32> = colors
         .iter()
@@ -141,8 +147,8 @@ fn false_colour(colors: &[Vec3]) -> (Vec<Vec3>, Option<(f32, f32)>) {
     let out = logs
         .iter()
         .map(|&l| {
-            let c = colorous::VIRIDIS.eval_continuous(((l - lo) / span).clamp(0.0, 1.0) as f64);
-            Vec3::new(c.r as f32, c.g as f32, c.b as f32) / 255.0
+            let [r, g, b] = false_colour_map((l - lo) / span);
+            Vec3::new(r as f32, g as f32, b as f32) / 255.0
         })
         .map(|c| c.map(crate::color::srgb_to_linear))
         .collect();

@@ -502,10 +502,13 @@ fn a_contact_sheet_of_a_frame_range_uses_the_frames_rendered() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
-    // Three evenly spaced frames of 2..7: 2, 4 and 6, two to a row (32 × 18 each).
-    let sheet = image::open(dir.path().join("sheet.png")).unwrap();
-    assert_eq!(sheet.width() % 32, 0, "{}", sheet.width());
-    assert!(sheet.height() >= 2 * 18, "{}", sheet.height());
+    // Three evenly spaced frames of 2..7: 2, 4 and 6, two to a row (32 × 18 each), each
+    // under its caption band, with gaps between.
+    use terrell::output::annotate::{GAP, caption_height};
+    let sheet = image::open(dir.path().join("sheet.png")).unwrap().to_rgb8();
+    let cell = caption_height(32) + 18;
+    assert_eq!(sheet.dimensions(), (2 * 32 + GAP, 2 * cell + GAP));
+    assert!(stderr.contains("frame    4  β = "), "{stderr}");
     let names: Vec<String> = std::fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -626,4 +629,72 @@ fn animate_encodes_the_video_again_only_when_frames_changed() {
     );
     assert!(ok && !stderr.contains("up to date"), "{stderr}");
     assert!(std::fs::metadata(&video).unwrap().modified().unwrap() > written);
+}
+
+/// A false-colour PNG carries its colour bar: a band under the image whose bar runs from the
+/// map's darkest colour (viridis: purple) on the left to its brightest (yellow) on the right.
+#[test]
+fn a_false_colour_png_has_its_colour_bar() {
+    use terrell::output::annotate::colour_bar_height;
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("s.toml");
+    std::fs::write(&scene, GOOD).unwrap();
+    let out = dir.path().join("fc");
+    let status = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args([
+            "render",
+            "--quiet",
+            "--tone-map",
+            "false-colour",
+            "--width",
+            "300",
+        ])
+        .arg(&scene)
+        .arg("-o")
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let png = image::open(out.with_extension("png")).unwrap().to_rgb8();
+    assert_eq!(png.dimensions(), (300, 18 + colour_bar_height(300)));
+    // viridis(0) = #440154, viridis(1) = #fde725 (d3's table).
+    let (left, right) = (png.get_pixel(4, 18 + 8), png.get_pixel(300 - 5, 18 + 8));
+    assert!(left[2] > left[1] && left[0] > left[1], "{left:?}");
+    assert!(
+        right[0] > 200 && right[1] > 200 && right[2] < 80,
+        "{right:?}"
+    );
+}
+
+/// Gallery sheets put each image under its speed, with gaps between.
+#[test]
+fn gallery_sheets_are_captioned_with_the_speed() {
+    use terrell::output::annotate::{GAP, caption_height};
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args(["gallery", "--scenes", "towers", "--betas", "0,0.9"])
+        .args(["--width", "32", "--height", "18", "--spp", "1", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let sheet = image::open(dir.path().join("towers_sheet.png"))
+        .unwrap()
+        .to_rgb8();
+    assert_eq!(sheet.dimensions(), (2 * 32 + GAP, caption_height(32) + 18));
+    // Each caption band holds white text.
+    for x0 in [0, 32 + GAP] {
+        let white = (x0..x0 + 32)
+            .flat_map(|x| (0..caption_height(32)).map(move |y| (x, y)))
+            .filter(|&(x, y)| sheet.get_pixel(x, y).0 == [255; 3])
+            .count();
+        assert!(
+            white > 20,
+            "{white} white pixels in the caption at x = {x0}"
+        );
+    }
 }

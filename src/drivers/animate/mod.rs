@@ -100,7 +100,7 @@ fn single_view_frame(
         journey,
         k,
         &film,
-        &png,
+        Some(&png),
         exr.then_some(&exr_path),
     )?;
     Ok(FrameOutcome::Rendered(png))
@@ -131,28 +131,59 @@ fn views_frame(
     if !force && done {
         return Ok(FrameOutcome::Skipped(pngs[0].clone()));
     }
-    let films = journey
+    let shots = journey
         .views
         .iter()
-        .map(|v| render::render(world, &journey.view_shot(base, k, v)?, &|_, _| {}))
+        .map(|v| journey.view_shot(base, k, v))
+        .collect::<Result<Vec<Shot>>>()?;
+    let films = shots
+        .iter()
+        .map(|s| render::render(world, s, &|_, _| {}))
         .collect::<Result<Vec<Film>>>()?;
-    let films = match journey.layout {
-        views::Layout::SideBySide => vec![side_by_side(&films)],
-        views::Layout::Separate => films,
-    };
     // The header describes the traveller's frame.
     let shot = journey.shot(base, k)?;
-    for (film, png) in films.iter().zip(&pngs) {
-        let exr_path = png.with_extension("exr");
-        write_frame(
-            world,
-            &shot,
-            journey,
-            k,
-            film,
-            png,
-            exr.then_some(&exr_path),
-        )?;
+    match journey.layout {
+        views::Layout::SideBySide => {
+            // The EXR holds the views side by side as rendered; the PNG shows them shown
+            // alike (one exposure), each under its name and speed, with gaps between.
+            let joined = side_by_side(&films);
+            let exr_path = pngs[0].with_extension("exr");
+            write_frame(
+                world,
+                &shot,
+                journey,
+                k,
+                &joined,
+                None,
+                exr.then_some(&exr_path),
+            )?;
+            let display = shot.settings().display.fixed_for(&joined.color);
+            let tiles: Vec<_> = films
+                .iter()
+                .zip(&shots)
+                .zip(&names)
+                .map(|((film, s), name)| {
+                    let caption = format!("{name}  {}", super::still::speed_label(s.observer()));
+                    (caption, output::display_image(film, &display))
+                })
+                .collect();
+            let img = output::annotate::sheet(&tiles, tiles.len() as u32);
+            output::write_rgb8(&pngs[0], img.as_raw(), img.width(), img.height())?;
+        }
+        views::Layout::Separate => {
+            for (film, png) in films.iter().zip(&pngs) {
+                let exr_path = png.with_extension("exr");
+                write_frame(
+                    world,
+                    &shot,
+                    journey,
+                    k,
+                    film,
+                    Some(png),
+                    exr.then_some(&exr_path),
+                )?;
+            }
+        }
     }
     Ok(FrameOutcome::Rendered(pngs[0].clone()))
 }
@@ -174,17 +205,19 @@ pub fn view_names(views: &[views::View]) -> Vec<String> {
         .collect()
 }
 
-/// Writes one frame's PNG and, if asked, its EXR with the frame's times in the header.
+/// Writes one frame's PNG and its EXR with the frame's times in the header, those asked for.
 fn write_frame(
     world: &World,
     shot: &Shot,
     journey: &Journey,
     k: u32,
     film: &Film,
-    png: &std::path::Path,
+    png: Option<&std::path::Path>,
     exr: Option<&PathBuf>,
 ) -> Result<()> {
-    output::write_png(film, &shot.settings().display, png)?;
+    if let Some(png) = png {
+        output::write_png(film, &shot.settings().display, png)?;
+    }
     if let Some(exr_path) = exr {
         let mut meta = super::metadata(world, shot);
         // The frame's own speed of light (the thesis's slowed light changes it).
@@ -212,13 +245,15 @@ fn write_frame(
 }
 
 /// Tiles `count` evenly spaced frames of `dir` among `frames` (the range rendered, end
-/// exclusive) into `dir/sheet.png`, two to a row, for looking at a journey at a glance.
+/// exclusive) into `dir/sheet.png`, each under `caption(k)` (its number and speed), for
+/// looking at a journey at a glance.
 pub fn contact_sheet(
     dir: &std::path::Path,
     frames: std::ops::Range<u32>,
     count: u32,
+    caption: &dyn Fn(u32) -> String,
 ) -> Result<PathBuf> {
-    contact_sheet_of(dir, frames, count, "")
+    contact_sheet_of(dir, frames, count, "", caption)
 }
 
 /// The file suffix of the frames that sheets and videos are made of: none for one image per
@@ -237,6 +272,7 @@ pub fn contact_sheet_of(
     frames: std::ops::Range<u32>,
     count: u32,
     suffix: &str,
+    caption: &dyn Fn(u32) -> String,
 ) -> Result<PathBuf> {
     let n = frames.len() as u32;
     let count = count.clamp(1, n.max(1));
@@ -253,9 +289,10 @@ pub fn contact_sheet_of(
         let path = dir.join(format!("frame_{:04}{suffix}.png", pick(i)));
         let img = image::open(&path)
             .map_err(|e| Error::file(&path, format!("cannot read the frame: {e}")))?;
-        tiles.push(img.to_rgb8());
+        tiles.push((caption(pick(i)), img.to_rgb8()));
     }
-    let sheet = super::gallery::sheet(&tiles);
+    let (w, h) = tiles.first().map_or((1, 1), |(_, t)| t.dimensions());
+    let sheet = output::annotate::sheet(&tiles, output::annotate::sheet_columns(w, h));
     let path = dir.join("sheet.png");
     output::write_atomically(&path, |tmp| {
         sheet

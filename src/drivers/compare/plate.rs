@@ -3,6 +3,11 @@
 //! top and its FLIP map below, under each map a colour bar with its scale (one scale, 0 to 1,
 //! across the plate) and the map's mean value.
 
+use crate::output::annotate::draw_text;
+use image::{Rgb, RgbImage};
+
+const WHITE: Rgb<u8> = Rgb([255; 3]);
+
 /// One column of the plate.
 pub struct Tile {
     pub label: String,
@@ -60,55 +65,52 @@ pub fn plate(tiles: &[Tile], w: u32, h: u32) -> (u32, u32, Vec<u8>) {
     let label_h = label_lines * LINE + 6;
     let pw = tiles.len() as u32 * (w + GAP) - GAP;
     let ph = label_h + h + GAP + h + BAR;
-    let mut out = vec![BACKGROUND; (pw * ph * 3) as usize];
+    let mut out = RgbImage::from_pixel(pw, ph, Rgb([BACKGROUND; 3]));
     for (k, tile) in tiles.iter().enumerate() {
         let x0 = k as u32 * (w + GAP);
         for (i, line) in wrapped[k].iter().enumerate() {
-            draw_text(&mut out, pw, x0 + 4, 4 + i as u32 * LINE, line);
+            draw_text(&mut out, x0 + 4, 4 + i as u32 * LINE, line, 2, WHITE);
         }
-        blit(&mut out, pw, &tile.image, w, h, x0, label_h);
+        blit(&mut out, &tile.image, w, h, x0, label_h);
         let map_y = label_h + h + GAP;
         match &tile.flip {
             Some(flip) => {
-                blit(&mut out, pw, &heatmap(flip, 1.0), w, h, x0, map_y);
+                blit(&mut out, &heatmap(flip, 1.0), w, h, x0, map_y);
                 let mean = flip.iter().map(|&v| v as f64).sum::<f64>() / flip.len().max(1) as f64;
-                colour_bar(&mut out, pw, x0, map_y + h, w, mean);
+                colour_bar(&mut out, x0, map_y + h, w, mean);
             }
             None => {
-                draw_text(&mut out, pw, x0 + 4, map_y + 4, "reference");
+                draw_text(&mut out, x0 + 4, map_y + 4, "reference", 2, WHITE);
             }
         }
     }
-    (pw, ph, out)
+    (pw, ph, out.into_raw())
 }
 
 /// Under a map: "FLIP 0.0312", a magma bar from 0 to 1 with its end values.
-fn colour_bar(out: &mut [u8], pw: u32, x0: u32, y0: u32, w: u32, mean: f64) {
-    draw_text(out, pw, x0 + 4, y0 + 2, &format!("FLIP {mean:.4}"));
+fn colour_bar(out: &mut RgbImage, x0: u32, y0: u32, w: u32, mean: f64) {
+    draw_text(out, x0 + 4, y0 + 2, &format!("FLIP {mean:.4}"), 2, WHITE);
     let (bx, by, bw, bh) = (x0 + 4, y0 + LINE + 2, w.saturating_sub(8), 10);
     for x in 0..bw {
-        let c = magma(x as f32 / bw.saturating_sub(1).max(1) as f32);
+        let c = Rgb(magma(x as f32 / bw.saturating_sub(1).max(1) as f32));
         for y in 0..bh {
-            let j = (((by + y) * pw + bx + x) * 3) as usize;
-            out[j..j + 3].copy_from_slice(&c);
+            out.put_pixel(bx + x, by + y, c);
         }
     }
     // The mean marked on the bar.
     let mx = bx + ((mean.clamp(0.0, 1.0) * bw.saturating_sub(1) as f64) as u32);
     for y in by.saturating_sub(3)..by + bh + 3 {
-        let j = ((y * pw + mx) * 3) as usize;
-        out[j..j + 3].copy_from_slice(&[0, 255, 255]);
+        out.put_pixel(mx, y, Rgb([0, 255, 255]));
     }
     let ty = by + bh + 2;
-    draw_text(out, pw, bx, ty, "0");
-    draw_text(out, pw, (bx + bw).saturating_sub(16), ty, "1");
+    draw_text(out, bx, ty, "0", 2, WHITE);
+    draw_text(out, (bx + bw).saturating_sub(16), ty, "1", 2, WHITE);
 }
 
-fn blit(out: &mut [u8], pw: u32, src: &[u8], w: u32, h: u32, x0: u32, y0: u32) {
-    for y in 0..h {
-        let from = (y * w * 3) as usize;
-        let to = (((y0 + y) * pw + x0) * 3) as usize;
-        out[to..to + (w * 3) as usize].copy_from_slice(&src[from..from + (w * 3) as usize]);
+/// Copies RGB8 pixels of `w` × `h` into `out` at (`x0`, `y0`).
+fn blit(out: &mut RgbImage, src: &[u8], w: u32, h: u32, x0: u32, y0: u32) {
+    if let Some(tile) = RgbImage::from_raw(w, h, src.to_vec()) {
+        image::imageops::replace(out, &tile, x0 as i64, y0 as i64);
     }
 }
 
@@ -154,32 +156,6 @@ pub fn shrink_values(values: &[f32], w: u32, h: u32, k: u32) -> Vec<f32> {
             sum / (k * k) as f32
         })
         .collect()
-}
-
-/// Draws `text` in white with the 8 × 8 public-domain font, scaled 2×.
-fn draw_text(out: &mut [u8], pw: u32, x0: u32, y0: u32, text: &str) {
-    use font8x8::UnicodeFonts;
-    let ph = out.len() as u32 / (3 * pw);
-    for (i, ch) in text.chars().enumerate() {
-        let Some(glyph) = font8x8::BASIC_FONTS.get(ch) else {
-            continue;
-        };
-        for (gy, bits) in glyph.iter().enumerate() {
-            for gx in 0..8 {
-                if bits & (1 << gx) == 0 {
-                    continue;
-                }
-                for (sx, sy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                    let x = x0 + (i as u32 * 8 + gx) * 2 + sx;
-                    let y = y0 + gy as u32 * 2 + sy;
-                    if x < pw && y < ph {
-                        let j = ((y * pw + x) * 3) as usize;
-                        out[j..j + 3].copy_from_slice(&[255, 255, 255]);
-                    }
-                }
-            }
-        }
-    }
 }
 
 #[cfg(test)]
