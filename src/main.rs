@@ -73,10 +73,14 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
             world,
             shot,
             warnings,
+            notes,
             ..
         } = Loaded::open_with(&args.scene, &overrides(args))?;
         for w in &warnings {
             eprintln!("warning: {w}");
+        }
+        for n in &notes {
+            eprintln!("note: {n}");
         }
         let loaded = start.elapsed();
         let bar = progress_bar(args.quiet);

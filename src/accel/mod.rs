@@ -94,6 +94,24 @@ pub struct Accel {
     wide: bool,
 }
 
+/// The largest coordinate the BVH accepts, scene units. obvhs' surface-area heuristic works in
+/// f32: a box much wider than 10¹⁹ has an infinite area, and its build then degenerates (a
+/// fuzzed sphere of radius 10²² beside unit boxes made it index out of bounds; 10¹⁹ took 80×
+/// longer to build). Areas times triangle counts must stay finite: 10¹⁵ leaves that margin for
+/// 10⁷ triangles, and is 40 light-days in metres.
+pub const MAX_COORDINATE: f32 = 1e15;
+
+/// Refuses a point the BVH cannot hold: not finite, or beyond ±[`MAX_COORDINATE`].
+pub fn check_coordinate(p: Vec3A) -> Result<(), String> {
+    if p.is_finite() && p.abs().max_element() <= MAX_COORDINATE {
+        return Ok(());
+    }
+    Err(format!(
+        "a vertex is placed at {p}, beyond ±{MAX_COORDINATE:e} scene units (the largest \
+         coordinate the BVH holds); use smaller sizes or scales"
+    ))
+}
+
 impl Accel {
     /// Builds the CWBVH with obvhs' `slow_build` preset, without its spatial pre-splits (so
     /// every slot holds one distinct triangle and slot order is a permutation of the input).
@@ -119,13 +137,23 @@ impl Accel {
             std::thread::Builder::new()
                 .stack_size(BUILD_STACK)
                 .spawn_scoped(scope, || {
-                    match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+                    // `install` runs the build on the pool's workers, not on this thread:
+                    // they need the large stack too.
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(threads)
+                        .stack_size(BUILD_STACK);
+                    match pool.build() {
                         Ok(pool) => pool.install(build),
                         Err(_) => build(),
                     }
                 })
                 .ok()
-                .and_then(|h| h.join().ok())
+                // A panic in the build is passed on as it is, never retried (a retry in place,
+                // on a small stack, once turned one into a stack overflow).
+                .map(|h| {
+                    h.join()
+                        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+                })
         });
         // Spawning can only fail if the system cannot create a thread; build in place then.
         let bvh = bvh.unwrap_or_else(build);

@@ -42,6 +42,9 @@ pub struct Loaded {
     pub journey: Option<Journey>,
     /// Things that were accepted but skipped (e.g. non-triangle glTF primitives).
     pub warnings: Vec<String>,
+    /// Choices made for the user that they should hear of (e.g. the exposure the headlight
+    /// needs, when none is set).
+    pub notes: Vec<String>,
 }
 
 impl Loaded {

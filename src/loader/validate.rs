@@ -128,7 +128,19 @@ impl Validator<'_> {
         let forward = -camera.observer_from_camera.z_axis;
         let observer = self.observer(&f.observer, forward, speed_of_light)?;
         let effects = self.effects(&f.effects)?;
-        let settings = self.settings(&f.render)?;
+        let mut settings = self.settings(&f.render)?;
+        let mut notes = Vec::new();
+        // The headlight multiplies radiance ahead by D⁴ (10⁴ at β = 0.9): at the default fixed
+        // exposure everything ahead clips to white. Without an exposure of the user's, the PNG
+        // is exposed for the image (the EXR is linear either way).
+        if effects.headlight && !observer.is_identity() && f.render.exposure.is_none() {
+            settings.display.exposure = Exposure::Auto(0.0);
+            notes.push(
+                "the headlight is on and no exposure is set: the PNG is exposed automatically \
+                 (--exposure EV or render.exposure fixes one)"
+                    .to_owned(),
+            );
+        }
         let sky = self.sky(&f.sky)?;
         let lights = self.lights(&f)?;
         let stars = self.stars(&f)?;
@@ -180,6 +192,7 @@ impl Validator<'_> {
             shot,
             journey,
             warnings,
+            notes,
         })
     }
 

@@ -13,7 +13,7 @@
 //! midpoint, recursively; the decision depends on the edge alone, so neighbours agree and no
 //! cracks open.
 
-use crate::accel::{Accel, Hit};
+use crate::accel::{Accel, Hit, check_coordinate};
 use crate::relativity::{Boost, Event, Lorentz, WorldDir};
 use crate::spacetime::{Frame, Mover, SpacetimeHit, light_cone_delay};
 use crate::world::Geometry;
@@ -247,6 +247,8 @@ impl MorphedWorld {
         };
         let mut morphed = Vec::new();
         let mut corners = Vec::new();
+        // The first morphed vertex the BVH cannot hold, which stops the tessellation.
+        let mut far = None;
         for (source, tris) in original.iter().enumerate() {
             let mover = source.checked_sub(1).map(|i| &moving[i]);
             // The camera's position in the source's frame, for the tessellation's angles.
@@ -305,6 +307,13 @@ impl MorphedWorld {
                         return false;
                     }
                     let [a, b, c] = piece.map(|k| morph(k.p));
+                    if let Some(e) = [a, b, c]
+                        .into_iter()
+                        .find_map(|v| check_coordinate(v).err())
+                    {
+                        far = Some(e);
+                        return false;
+                    }
                     morphed.push(Triangle {
                         v0: a,
                         v1: b,
@@ -313,6 +322,9 @@ impl MorphedWorld {
                     corners.push((source as u32, slot as u32, piece.map(|k| k.bary.as_vec2())));
                     true
                 });
+                if let Some(e) = far.take() {
+                    return Err(format!("the morphed geometry: {e}"));
+                }
                 if !ok {
                     return Err(format!(
                         "tessellating to {} would make more than {MAX_TRIANGLES} triangles; use a larger edge length",

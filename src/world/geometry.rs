@@ -290,10 +290,8 @@ impl GeometryBuilder {
             .iter()
             .map(|&p| world_from_object.transform_point3a(p.into()))
             .collect();
-        if let Some(p) = positions.iter().find(|p| !p.is_finite()) {
-            return Err(format!(
-                "a vertex is placed at {p}, outside the range of 32-bit floats; use smaller sizes or scales"
-            ));
+        for &p in &positions {
+            crate::accel::check_coordinate(p)?;
         }
         self.triangles.reserve(mesh.indices.len());
         self.attributes.reserve(mesh.indices.len());

@@ -698,3 +698,25 @@ fn gallery_sheets_are_captioned_with_the_speed() {
         );
     }
 }
+
+/// With the headlight on and no exposure set, the PNG is exposed for the image (at β = 0.9 the
+/// fixed default would clip everything ahead to white), and the output says so; an exposure of
+/// the user's is kept.
+#[test]
+fn the_headlight_without_an_exposure_is_exposed_automatically() {
+    let ahead = format!(
+        "{GOOD}[[sphere]]\nradius = 50.0\ntransform = {{ position = [0.0, 0.0, -200.0] }}\n"
+    );
+    let (ok, stderr, _) = run(&ahead, &["--beta", "0.9", "--headlight"]);
+    assert!(ok, "{stderr}");
+    assert!(
+        stderr.contains(
+            "note: the headlight is on and no exposure is set: the PNG is exposed automatically"
+        ),
+        "{stderr}"
+    );
+    let (ok, stderr, _) = run(&ahead, &["--beta", "0.9", "--headlight", "--exposure", "0"]);
+    assert!(ok && !stderr.contains("note:"), "{stderr}");
+    let (ok, stderr, _) = run(&ahead, &["--beta", "0.9"]);
+    assert!(ok && !stderr.contains("note:"), "{stderr}");
+}

@@ -111,7 +111,16 @@ fn apply(mut data: Vec<u8>, edits: &[Edit]) -> Vec<u8> {
             Edit::Truncate { len } => data.truncate(len % n),
         }
     }
+    keep_case(&data);
     data
+}
+
+/// Writes the input about to be tried to the file `FUZZ_LAST_CASE` names, if set: a crash that
+/// no test harness survives (a stack overflow, an abort) leaves its culprit there.
+fn keep_case(data: &[u8]) {
+    if let Some(path) = std::env::var_os("FUZZ_LAST_CASE") {
+        let _ = std::fs::write(path, data);
+    }
 }
 
 proptest! {

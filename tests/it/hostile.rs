@@ -248,9 +248,23 @@ fn values_beyond_the_f32_geometry_range() {
     .err()
     .unwrap();
     assert!(
-        e.contains("hostile.toml:6:1") && e.contains("32-bit"),
+        e.contains("hostile.toml:6:1") && e.contains("beyond ±1e15 scene units"),
         "{e}"
     );
+    // Found by the fuzzer: a sphere of radius 1e27 (finite in f32) made the BVH builder's
+    // surface areas infinite; its build overflowed the stack, then indexed out of bounds.
+    let e = load_scene_with(
+        "[[cuboid]]\nsize = [2.0, 2.0, 2.0]\n[[sphere]]\nradius = 1.0506893771261986e27\n",
+        Path::new("."),
+    )
+    .err()
+    .unwrap();
+    assert!(
+        e.contains("sphere[0]: a vertex is placed at") && e.contains("beyond ±1e15 scene units"),
+        "{e}"
+    );
+    // Far but within the bound: a sphere 10¹⁴ units across loads.
+    assert!(load_scene_with("[[sphere]]\nradius = 1e14\n", Path::new(".")).is_ok());
     let e = load_scene_with(
         "[[sphere]]\nradius = 1.0\ntransform = { position = [1e39, 0.0, 0.0] }\n",
         Path::new("."),

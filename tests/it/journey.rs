@@ -167,23 +167,27 @@ fn the_layout_is_its_views_and_the_traveller_does_not_see_its_model() {
     js.layout = Layout::Separate;
     t.journey = Some(js);
     animate(&t, frame..frame + 1, &sep, false, false, &|_, _| {}).unwrap();
+    // Side by side, each view sits under its caption band, GAP pixels from the next.
+    use terrell::output::annotate::{GAP, caption_height};
     let mut x0 = 0;
     for name in ["traveller", "rear", "observer"] {
         let part = image::open(sep.join(format!("frame_{frame:04}_{name}.png")))
             .unwrap()
             .to_rgb8();
+        let y0 = caption_height(part.width());
+        assert_eq!(wide.height(), y0 + part.height());
         for y in 0..part.height() {
             for x in 0..part.width() {
                 assert_eq!(
                     part.get_pixel(x, y),
-                    wide.get_pixel(x0 + x, y),
+                    wide.get_pixel(x0 + x, y0 + y),
                     "{name} ({x}, {y})"
                 );
             }
         }
-        x0 += part.width();
+        x0 += part.width() + GAP;
     }
-    assert_eq!(x0, wide.width());
+    assert_eq!(x0 - GAP, wide.width());
     // The model is one mover; the traveller's view is the same with or without it.
     assert_eq!(t.world.movers.len(), 1);
     let seed = t.shot.settings().seed;
