@@ -51,7 +51,7 @@ impl Display {
     pub fn fixed_for(&self, colors: &[Vec3]) -> Display {
         match self.exposure {
             Exposure::Auto(ev) => Display {
-                exposure: Exposure::Stops((0.18 / log_average(colors)).log2() + ev),
+                exposure: Exposure::Stops(auto_scale(colors).log2() + ev),
                 ..*self
             },
             Exposure::Stops(_) => *self,
@@ -67,7 +67,7 @@ pub fn display(colors: &[Vec3], d: &Display) -> (Vec<Vec3>, Option<(f32, f32)>) 
     }
     let scale = match d.exposure {
         Exposure::Stops(ev) => ev.exp2(),
-        Exposure::Auto(ev) => 0.18 / log_average(colors) * ev.exp2(),
+        Exposure::Auto(ev) => auto_scale(colors) * ev.exp2(),
     };
     let out = colors
         .iter()
@@ -93,6 +93,25 @@ pub fn display(colors: &[Vec3], d: &Display) -> (Vec<Vec3>, Option<(f32, f32)>) 
 /// Non-finite values (which the renderer never produces, but a file might) become black.
 fn sanitize(c: Vec3) -> Vec3 {
     if c.is_finite() { c } else { Vec3::ZERO }
+}
+
+/// The automatic exposure's scale. Most images: the log-average luminance to middle grey
+/// (0.18). A sparse image, under half of its pixels lit (stars on a black sky, each splatted
+/// over up to four pixels): the log-average is the black's and would clip every star into a
+/// white square, so the 99th percentile of the lit pixels goes to 1 instead, and stars stay
+/// points with their brightness order.
+fn auto_scale(colors: &[Vec3]) -> f32 {
+    let mut lit: Vec<f32> = colors
+        .iter()
+        .map(|&c| luminance(sanitize(c)))
+        .filter(|&y| y > 0.0)
+        .collect();
+    if lit.is_empty() || lit.len() * 2 >= colors.len() {
+        return 0.18 / log_average(colors);
+    }
+    lit.sort_by(f32::total_cmp);
+    let p99 = lit[((lit.len() - 1) as f64 * 0.99) as usize];
+    (1.0 / p99).min(f32::MAX)
 }
 
 /// exp(mean ln(δ + Y)) over the image, δ = 1e-6 so that black pixels do not dominate.
@@ -174,6 +193,28 @@ mod tests {
             "{}",
             out[0]
         );
+    }
+
+    #[test]
+    fn auto_exposure_keeps_a_sparse_star_field_from_clipping() {
+        // 1 % of pixels lit, over two decades of brightness (stars of 5 magnitudes).
+        let mut colors = vec![Vec3::ZERO; 10_000];
+        for i in 0..100 {
+            colors[i * 100] = Vec3::splat(1e-3 * 10f32.powf(i as f32 / 50.0));
+        }
+        let d = Display {
+            exposure: Exposure::Auto(0.0),
+            tone_map: ToneMap::Clip,
+        };
+        let (out, _) = display(&colors, &d);
+        let lit: Vec<f32> = (0..100).map(|i| out[i * 100].x).collect();
+        // Only the brightest percent clips; the faintest star is 100× below the clip, not 0.
+        assert!(lit.iter().filter(|&&v| v >= 1.0).count() <= 2, "{lit:?}");
+        assert!((lit[0] / lit[98] - 0.01).abs() < 0.002, "{} {}", lit[0], lit[98]);
+        // The fixed form of the same exposure agrees.
+        let fixed = d.fixed_for(&colors);
+        let (again, _) = display(&colors, &fixed);
+        assert!((again[0].x - out[0].x).abs() < 1e-6 * out[0].x.max(1e-6));
     }
 
     #[test]
