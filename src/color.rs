@@ -25,6 +25,18 @@ pub fn luminance(rgb: glam::Vec3) -> f32 {
     0.212_6 * rgb.x + 0.715_2 * rgb.y + 0.072_2 * rgb.z
 }
 
+/// `colour`'s chromaticity at luminance `y` (the colour-only Doppler mode: the shifted hue
+/// at the unshifted brightness, docs/physics.md §3.7); black where `colour` has no luminance
+/// to scale (its chromaticity is then undefined).
+pub fn at_luminance(colour: glam::Vec3, y: f32) -> glam::Vec3 {
+    let own = luminance(colour);
+    if own > 0.0 && own.is_finite() && y.is_finite() {
+        (colour * (y / own)).clamp(glam::Vec3::splat(-f32::MAX), glam::Vec3::splat(f32::MAX))
+    } else {
+        glam::Vec3::ZERO
+    }
+}
+
 /// Linear sRGB → CIE XYZ (IEC 61966-2-1 matrix, D65 white).
 pub fn linear_srgb_to_xyz(c: glam::DVec3) -> glam::DVec3 {
     glam::DVec3::new(

@@ -162,6 +162,8 @@ pub enum DopplerModel {
     /// Each RGB channel taken as one spectral line (CIE RGB primaries 700, 546.1, 435.8 nm)
     /// shifted to λ/D: what real-time renderers do; emulated for comparison only.
     ThreeLineRgb,
+    /// For teaching: the spectral shift's colour at the unshifted brightness.
+    ColourOnly,
 }
 
 /// The brightness law of the headlight effect.
@@ -582,6 +584,11 @@ impl Words for DopplerModel {
             "three-line-rgb",
             DopplerModel::ThreeLineRgb,
             "each RGB channel one spectral line shifted to λ/D: the real-time shortcut, emulated",
+        ),
+        (
+            "colour-only",
+            DopplerModel::ColourOnly,
+            "for teaching: the spectral shift's colour at the brightness of the unshifted light",
         ),
     ];
 }

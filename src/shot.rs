@@ -92,6 +92,10 @@ pub enum DopplerModel {
     /// Each RGB channel taken as one spectral line (CIE RGB primaries 700, 546.1, 435.8 nm)
     /// shifted to λ/D: what real-time renderers do; emulated for comparison only.
     ThreeLineRgb,
+    /// For teaching: the chromaticity of the spectral shift at the luminance of the unshifted
+    /// (world-frame) light, times D⁴ with the headlight (docs/physics.md §3.7). Not physical:
+    /// it shows the colour change without the brightness change that comes with it.
+    ColourOnly,
 }
 
 /// The brightness law of the headlight effect.

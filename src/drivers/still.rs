@@ -232,6 +232,7 @@ pub fn effects_label(world: &World, shot: &Shot) -> String {
     match (e.doppler, e.doppler_model) {
         (true, DopplerModel::Spectral) => on.push("Doppler (spectral)"),
         (true, DopplerModel::ThreeLineRgb) => on.push("Doppler (three-line RGB)"),
+        (true, DopplerModel::ColourOnly) => on.push("Doppler (colour only)"),
         _ => {}
     }
     if e.light_travel_time && !world.movers.is_empty() {

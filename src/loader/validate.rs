@@ -1073,6 +1073,7 @@ pub(super) fn doppler_model(m: file::DopplerModel) -> DopplerModel {
     match m {
         file::DopplerModel::Spectral => DopplerModel::Spectral,
         file::DopplerModel::ThreeLineRgb => DopplerModel::ThreeLineRgb,
+        file::DopplerModel::ColourOnly => DopplerModel::ColourOnly,
     }
 }
 

@@ -210,7 +210,12 @@ mod tests {
         let lit: Vec<f32> = (0..100).map(|i| out[i * 100].x).collect();
         // Only the brightest percent clips; the faintest star is 100× below the clip, not 0.
         assert!(lit.iter().filter(|&&v| v >= 1.0).count() <= 2, "{lit:?}");
-        assert!((lit[0] / lit[98] - 0.01).abs() < 0.002, "{} {}", lit[0], lit[98]);
+        assert!(
+            (lit[0] / lit[98] - 0.01).abs() < 0.002,
+            "{} {}",
+            lit[0],
+            lit[98]
+        );
         // The fixed form of the same exposure agrees.
         let fixed = d.fixed_for(&colors);
         let (again, _) = display(&colors, &fixed);

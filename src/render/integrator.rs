@@ -50,6 +50,9 @@ pub enum Transfer {
     /// The three-line RGB shortcut (emulation): RGB × the matrix of [`three_line_rgb`], × D⁴
     /// with the headlight.
     ThreeLine { headlight: bool },
+    /// The teaching mode: the chromaticity of the spectral shift (`wavelengths` per sample) at
+    /// the luminance of the unshifted RGB radiance, × D⁴ with the headlight.
+    ColourOnly { wavelengths: u32, headlight: bool },
 }
 
 /// The "three-line RGB" Doppler shortcut of real-time renderers, emulated for comparison:
@@ -135,6 +138,12 @@ impl<'a> Integrator<'a> {
             (false, ..) => Transfer::Unchanged,
             (true, true, ..) if e.doppler_model == DopplerModel::ThreeLineRgb => {
                 Transfer::ThreeLine { headlight: law }
+            }
+            (true, true, ..) if e.doppler_model == DopplerModel::ColourOnly => {
+                Transfer::ColourOnly {
+                    wavelengths: shot.settings().wavelengths,
+                    headlight: law,
+                }
             }
             (true, true, ..) => Transfer::Spectral {
                 wavelengths: shot.settings().wavelengths,
@@ -329,6 +338,20 @@ impl<'a> Integrator<'a> {
                         1.0
                     };
                     (rgb * factor as f32).clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
+                }
+                Transfer::ColourOnly {
+                    wavelengths,
+                    headlight,
+                } => {
+                    // The same sample shaded twice: the shift's hue, the rest's brightness.
+                    let hue = self.spectral(wavelengths, false, doppler, &seen);
+                    let rest = crate::color::luminance(self.radiance(&self.rgb, &seen));
+                    let factor = if headlight {
+                        radiance::bolometric_factor(doppler)
+                    } else {
+                        1.0
+                    };
+                    crate::color::at_luminance(hue, rest * factor as f32)
                 }
             };
             let c = if self.eq_2_6_after_shift {

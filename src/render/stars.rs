@@ -84,6 +84,18 @@ fn irradiance(star: &Star, transfer: Transfer, d: f64, gamma: f64) -> Vec3 {
             }
             Emitter::Rgb(c) => c,
         },
+        // The shifted spectrum's hue at the unshifted flux (× D², the point-source headlight).
+        Transfer::ColourOnly { headlight, .. } => {
+            let k = if headlight { d * d } else { 1.0 };
+            let rest = crate::color::luminance(rgb) * k as f32;
+            match star.flux {
+                Emitter::Blackbody { spectrum, .. } => {
+                    let hue = xyz_to_linear_srgb(xyz_of(|l| spectrum.eval(d * l))).as_vec3();
+                    crate::color::at_luminance(hue, rest)
+                }
+                Emitter::Rgb(c) => crate::color::at_luminance(c, rest),
+            }
+        }
     }
 }
 

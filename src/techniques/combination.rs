@@ -22,6 +22,8 @@ pub enum ColourModel {
     ThreeLine,
     /// No colour shift (the thesis ran without one).
     NoDoppler,
+    /// The spectral shift's colour at the unshifted brightness (the teaching mode).
+    ColourOnly,
 }
 
 /// How the headlight changes brightness.
@@ -37,10 +39,11 @@ pub enum BrightnessLaw {
 }
 
 /// The words of the colour models and brightness laws, as specifications name them.
-const COLOUR_WORDS: [(&str, ColourModel); 3] = [
+const COLOUR_WORDS: [(&str, ColourModel); 4] = [
     ("spectral", ColourModel::Spectral),
     ("three-line", ColourModel::ThreeLine),
     ("no-doppler", ColourModel::NoDoppler),
+    ("colour-only", ColourModel::ColourOnly),
 ];
 const BRIGHTNESS_WORDS: [(&str, BrightnessLaw); 3] = [
     ("radiance-law", BrightnessLaw::RadianceLaw),
@@ -49,7 +52,7 @@ const BRIGHTNESS_WORDS: [(&str, BrightnessLaw); 3] = [
 ];
 
 /// The grammar of a combination, for `--help` and errors.
-pub const COMBINATION_GRAMMAR: &str = "TECHNIQUE[+spectral|+three-line|+no-doppler]\
+pub const COMBINATION_GRAMMAR: &str = "TECHNIQUE[+spectral|+three-line|+no-doppler|+colour-only]\
      [+radiance-law|+eq2.6|+no-headlight]";
 
 impl ColourModel {
@@ -67,6 +70,7 @@ impl ColourModel {
             (false, _) => ColourModel::NoDoppler,
             (true, DopplerModel::Spectral) => ColourModel::Spectral,
             (true, DopplerModel::ThreeLineRgb) => ColourModel::ThreeLine,
+            (true, DopplerModel::ColourOnly) => ColourModel::ColourOnly,
         }
     }
 }
@@ -157,10 +161,11 @@ impl Combination {
         let (c, b) = self.models(shot);
         let mut e = shot.effects();
         e.doppler = c != ColourModel::NoDoppler;
-        if c == ColourModel::ThreeLine {
-            e.doppler_model = DopplerModel::ThreeLineRgb;
-        } else if c == ColourModel::Spectral {
-            e.doppler_model = DopplerModel::Spectral;
+        match c {
+            ColourModel::ThreeLine => e.doppler_model = DopplerModel::ThreeLineRgb,
+            ColourModel::Spectral => e.doppler_model = DopplerModel::Spectral,
+            ColourModel::ColourOnly => e.doppler_model = DopplerModel::ColourOnly,
+            ColourModel::NoDoppler => {}
         }
         e.headlight = b != BrightnessLaw::NoHeadlight;
         if b == BrightnessLaw::Eq26 {

@@ -14,6 +14,7 @@
 //! light and reflectance, which the ground truth shifts as spectra before multiplying.
 
 use crate::camera::Camera;
+use crate::color::{at_luminance, luminance};
 use crate::error::{Error, Result};
 use crate::film::{NO_SURFACE, PixelSum};
 use crate::relativity::{ObserverDir, radiance};
@@ -387,6 +388,13 @@ fn post_process(shot: &Shot, rgb: Vec3, d: f64, u: f32) -> Vec3 {
         (true, DopplerModel::Spectral) => (
             spectral_shift_of_rgb(rgb, d, law, shot.settings().wavelengths, u),
             law,
+        ),
+        (true, DopplerModel::ColourOnly) => (
+            at_luminance(
+                spectral_shift_of_rgb(rgb, d, false, shot.settings().wavelengths, u),
+                luminance(rgb),
+            ),
+            false,
         ),
     };
     let factor = match (e.headlight, e.headlight_model) {

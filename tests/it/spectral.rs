@@ -93,6 +93,41 @@ fn blackbody_sky_is_a_hotter_blackbody_in_every_pixel() {
     assert!(p95 < 0.5 && max < 1.0, "ΔE2000 p95 {p95}, max {max}");
 }
 
+/// The colour-only teaching mode (docs/physics.md §3.7): every pixel of a blackbody sky of
+/// luminance 1 keeps luminance 1 (ahead at β = 0.9 the shift alone would make it 40× darker)
+/// and takes the colour of the blackbody at D·T, computed here from Planck's law.
+#[test]
+fn colour_only_doppler_keeps_the_rest_luminance_and_shows_the_shifted_colour() {
+    let t = 5772.0;
+    let s = common::scene(
+        "[camera]\nposition = [0.0, 0.0, 0.0]\nfov_deg = 120.0\nwidth = 48\nheight = 32\n\
+         [observer]\nbeta = 0.9\ndirection = [0.3, 0.0, -1.0]\n\
+         [effects]\ndoppler = true\ndoppler_model = \"colour-only\"\n\
+         [render]\nspp = 1\n[sky.blackbody]\ntemperature = 5772.0\nluminance = 1.0\n",
+    );
+    let film = common::render(&s);
+    let mut errors = Vec::new();
+    let mut d_max: f64 = 0.0;
+    for y in 0..film.height {
+        for x in 0..film.width {
+            let i = film.index(x, y);
+            let d = film.doppler[i] as f64;
+            d_max = d_max.max(d);
+            let got = rgb_to_xyz(film.color[i]);
+            assert!(
+                (got.y - 1.0).abs() < 1e-4,
+                "pixel ({x}, {y}), D = {d}: Y = {}",
+                got.y
+            );
+            let shifted = xyz_fine(|l| planck_si(l, d * t));
+            errors.push(delta_e(got, shifted / shifted.y, 1.0));
+        }
+    }
+    assert!(d_max > 3.0, "the view reaches D = {d_max}");
+    let (p95, max) = (percentile(errors.clone(), 0.95), percentile(errors, 1.0));
+    assert!(p95 < 0.5 && max < 1.0, "ΔE2000 p95 {p95}, max {max}");
+}
+
 #[test]
 fn the_d_equals_one_ring_keeps_its_colour() {
     // Look along the ring θ′₁ = 2 atan(e^{−η/2}) of the motion: D = 1 there, so the shifted
