@@ -20,6 +20,7 @@ use crate::journey::Journey;
 use crate::shot::Shot;
 use crate::world::World;
 pub use overrides::{Overrides, Speed};
+use std::ops::Range;
 use std::path::Path;
 
 /// serde's type names in TOML errors, in the words of the scene file (`expected u64` says
@@ -27,10 +28,58 @@ use std::path::Path;
 fn plain_words(message: &str) -> String {
     message
         .replace("expected u64", "expected a whole number (without quotes)")
+        .replace("expected f64", "expected a number (without quotes)")
         .replace(
             "expected a boolean",
             "expected true or false (without quotes)",
         )
+}
+
+/// The scene file's text as its format, or where and why not: the message names the full key
+/// path of the value at fault (`camera.position: missing`, `camera.width: invalid type: …`).
+fn parse_scene(source: &str) -> std::result::Result<format::SceneFile, (Range<usize>, String)> {
+    let syntax = |e: toml::de::Error| {
+        let message = plain_words(e.message().trim_end()).replace('\n', "; ");
+        (e.span().unwrap_or(0..0), message)
+    };
+    let document = toml::Deserializer::parse(source).map_err(syntax)?;
+    serde_path_to_error::deserialize(document).map_err(|e| {
+        let path = key_path(e.path());
+        let (span, message) = syntax(e.into_inner());
+        let message = match (path.is_empty(), missing_field(&message)) {
+            (_, Some(field)) if path.is_empty() => format!("{field}: missing (required)"),
+            (_, Some(field)) => format!("{path}.{field}: missing (required)"),
+            (true, None) => message,
+            (false, None) => format!("{path}: {message}"),
+        };
+        (span, message)
+    })
+}
+
+/// A serde path as the scene file's keys: `sphere[0].transform.position`.
+fn key_path(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut text = String::new();
+    for segment in path.iter() {
+        match segment {
+            Segment::Seq { index } => text.push_str(&format!("[{index}]")),
+            // toml's `Spanned` wrappers show as keys of their own; they are not the file's.
+            Segment::Map { key } | Segment::Enum { variant: key } if key.starts_with("$__") => {}
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                if !text.is_empty() {
+                    text.push('.');
+                }
+                text.push_str(key);
+            }
+            Segment::Unknown => {}
+        }
+    }
+    text
+}
+
+/// The field serde names in "missing field `position`".
+fn missing_field(message: &str) -> Option<&str> {
+    message.strip_prefix("missing field `")?.split('`').next()
 }
 
 /// What a scene file describes: the world, the shot it asks for, and its journey, if any.
@@ -79,15 +128,8 @@ impl Loaded {
         overrides: &Overrides,
     ) -> Result<Loaded> {
         check_scene_size(source.len() as u64).map_err(|e| Error::file(Path::new(file), e))?;
-        let mut parsed: format::SceneFile = toml::from_str(source).map_err(|e| {
-            let span = e.span().unwrap_or(0..0);
-            Error::at(
-                file,
-                source,
-                span,
-                plain_words(e.message().trim_end()).replace('\n', "; "),
-            )
-        })?;
+        let mut parsed = parse_scene(source)
+            .map_err(|(span, message)| Error::at(file, source, span, message))?;
         overrides.apply_to(&mut parsed);
         validate::Validator { file, source, dir }.scene(parsed, default_name)
     }

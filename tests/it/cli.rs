@@ -720,3 +720,25 @@ fn the_headlight_without_an_exposure_is_exposed_automatically() {
     let (ok, stderr, _) = run(&ahead, &["--beta", "0.9"]);
     assert!(ok && !stderr.contains("note:"), "{stderr}");
 }
+
+/// Scene-file errors name the full key path of the value at fault and what was expected.
+#[test]
+fn scene_errors_name_the_full_key_path() {
+    fails(
+        "[camera]\nfov_deg = 60.0\n",
+        &[],
+        &["scene.toml:1:1: camera.position: missing (required)"],
+    );
+    fails(
+        "[camera]\nposition = [0.0, 1.0, 5.0]\nwidth = \"640\"\n",
+        &[],
+        &["camera.width: invalid type: string \"640\", expected a whole number (without quotes)"],
+    );
+    fails(
+        &format!(
+            "{GOOD}[[sphere]]\nradius = 1.0\ntransform = {{ position = [0.0, \"a\", 0.0] }}\n"
+        ),
+        &[],
+        &["sphere[1].transform.position[1]: invalid type: string \"a\", expected a number"],
+    );
+}

@@ -518,8 +518,13 @@ fn bad_motions_are_errors() {
             "either keyframes",
         ),
         (
-            "motion = { keyframes = [[0, 0, 0, 0], [1, 2, 0, 0]] }",
-            "less than light",
+            "motion = { keyframes = [[0, 0, 0, 0], [1, 0.5, 0, 0], [2, 2.5, 0, 0]] }",
+            "keyframes[1] and keyframes[2]: the object would travel 2 units in 1 s, 2.000000 \
+             times the speed of light; it must move slower than light",
+        ),
+        (
+            "motion = { keyframes = [[0, 0, 0, 0], [2, 0, 0, 0], [1, 0, 0, 0]] }",
+            "keyframes[1] and keyframes[2]: times must increase, found 2 s then 1 s",
         ),
     ] {
         let e = terrell::Loaded::from_toml(

@@ -167,6 +167,33 @@ impl Validator<'_> {
         if keys.is_empty() {
             return Err(self.err(k.span(), "keyframes must list at least one [t, x, y, z]"));
         }
+        // Which pair is wrong, and how: the times' order, or the speed between them.
+        for (i, w) in keys.windows(2).enumerate() {
+            let (dt, dx) = (w[1].t - w[0].t, (w[1].position - w[0].position).length());
+            let pair = format!("keyframes[{i}] and keyframes[{}]", i + 1);
+            if dt.is_nan() || dt <= 0.0 {
+                return Err(self.err(
+                    k.span(),
+                    format!(
+                        "{pair}: times must increase, found {} s then {} s",
+                        k.get_ref()[i][0].0,
+                        k.get_ref()[i + 1][0].0
+                    ),
+                ));
+            }
+            if dx >= dt {
+                return Err(self.err(
+                    k.span(),
+                    format!(
+                        "{pair}: the object would travel {dx} units in {} s, {:.6} times the \
+                         speed of light; it must move slower than light (space the times further \
+                         apart or the positions closer)",
+                        dt / c,
+                        dx / dt
+                    ),
+                ));
+            }
+        }
         WorldLine::keyframed(&keys).ok_or_else(|| {
             self.err(
                 k.span(),
