@@ -290,7 +290,7 @@ fn many_shots_of_one_world_equal_their_scene_files() {
                     s.set_effects(e);
                     // The loader's default for a file with the headlight and no exposure (the
                     // shot itself keeps the display it is given).
-                    let mut settings = s.settings();
+                    let mut settings = *s.settings();
                     settings.display.exposure = terrell::output::tonemap::Exposure::Auto(0.0);
                     s.set_settings(settings).unwrap();
                 }),
