@@ -198,11 +198,11 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
             .expect("a valid template"),
         )
     };
-    // Frame k's speed, as the summary line shows speeds.
-    let speed_of = |k: u32| {
+    // Frame k's observer, whose speed each frame's line and the sheet's captions show.
+    let observer_at = |k: u32| {
         path.as_ref()
             .and_then(|j| j.shot(&shot, k).ok())
-            .map_or(String::new(), |s| still::speed_label(s.observer()))
+            .map(|s| s.observer())
     };
     let outcomes = journey::animate(
         &world,
@@ -215,7 +215,7 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
             force: args.force,
         },
         &|k, outcome| {
-            let speed = speed_of(k);
+            let speed = observer_at(k).map_or(String::new(), still::speed_label);
             let what = match outcome {
                 FrameOutcome::Rendered(p) => format!("{}", p.display()),
                 FrameOutcome::Skipped(p) => format!("{} (already there)", p.display()),
@@ -246,7 +246,8 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
         eprintln!(
             "{}",
             journey::contact_sheet_of(&dir, range.clone(), n, &suffix, &|k| {
-                format!("frame {k}  {}", speed_of(k))
+                let caption = observer_at(k).map_or(String::new(), still::speed_caption);
+                format!("frame {k}  {caption}")
             })?
             .display()
         );

@@ -51,7 +51,7 @@ impl Gallery {
                 output::write_png(&film, display, &path)?;
                 wrote(&path);
                 written.push(path);
-                let caption = super::still::speed_label(shot.observer());
+                let caption = super::still::speed_caption(shot.observer());
                 tiles.push((caption, output::display_image(&film, display)));
             }
             let path = self.out_dir.join(format!(

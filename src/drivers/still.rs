@@ -216,6 +216,17 @@ pub fn speed_label(observer: crate::relativity::Boost) -> String {
     }
 }
 
+/// The observer's speed as an image's caption shows it: [`speed_label`] with β's trailing
+/// zeros dropped (β = 0.9, not β = 0.900000).
+pub fn speed_caption(observer: crate::relativity::Boost) -> String {
+    if observer.one_minus_beta() >= 5e-7 {
+        let beta = format!("{:.6}", observer.beta());
+        format!("β = {}", beta.trim_end_matches('0').trim_end_matches('.'))
+    } else {
+        speed_label(observer)
+    }
+}
+
 /// The relativistic effects `shot` asks for, as a summary line lists them.
 pub fn effects_label(world: &World, shot: &Shot) -> String {
     use crate::shot::{DopplerModel, HeadlightModel};
@@ -281,4 +292,21 @@ pub fn write(world: &World, shot: &Shot, still: &Still, png: &Path, exr: &Path) 
     }
     metadata.push(("samples_taken".into(), still.samples.to_string()));
     output::write_exr(&still.film, &metadata, exr)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::speed_caption;
+    use crate::relativity::Boost;
+    use glam::DVec3;
+
+    #[test]
+    fn captions_drop_trailing_zeros_and_keep_the_near_c_form() {
+        let at = |beta| speed_caption(Boost::from_beta(DVec3::Z, beta).unwrap());
+        assert_eq!(at(0.0), "β = 0");
+        assert_eq!(at(0.9), "β = 0.9");
+        assert_eq!(at(0.99), "β = 0.99");
+        let near = speed_caption(Boost::from_one_minus_beta(DVec3::Z, 1e-9).unwrap());
+        assert_eq!(near, "γ = 2.2361e4, 1−β = 1.000e-9");
+    }
 }

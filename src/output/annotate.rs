@@ -70,19 +70,18 @@ pub fn sheet(tiles: &[(String, RgbImage)], columns: u32) -> RgbImage {
         BACKGROUND,
     );
     let scale = caption_scale(w);
+    // Every caption at one size: half size where one would not fit its tile at full size.
+    let fits = tiles.iter().all(|(c, _)| text_width(c, scale) + 4 <= w);
+    let fit = if fits { scale } else { 1 };
     for (i, (caption, tile)) in tiles.iter().enumerate() {
         let (x, y) = (
             (i as u32 % columns) * (w + GAP),
             (i as u32 / columns) * (cell_h + GAP),
         );
-        draw_text(
-            &mut out,
-            x + 2,
-            y + 2 + scale,
-            caption,
-            scale,
-            Rgb([255; 3]),
-        );
+        // Drawn into its own band, so that a long caption is clipped at its tile's edge.
+        let mut band = RgbImage::from_pixel(w, caption_height(w), BACKGROUND);
+        draw_text(&mut band, 2, 2 + scale, caption, fit, Rgb([255; 3]));
+        imageops::overlay(&mut out, &band, x as i64, y as i64);
         imageops::overlay(&mut out, tile, x as i64, (y + caption_height(w)) as i64);
     }
     out
@@ -181,6 +180,19 @@ mod tests {
             .filter(|&(x, y)| *s.get_pixel(x, y) == Rgb([255; 3]))
             .count();
         assert!(white > 10, "{white}");
+    }
+
+    #[test]
+    fn a_long_caption_stays_over_its_own_tile() {
+        let tile = RgbImage::from_pixel(40, 10, Rgb([255, 0, 0]));
+        let long = "a caption far wider than its tile".to_owned();
+        let s = sheet(&[(long, tile.clone()), (String::new(), tile)], 2);
+        // Nothing of the first caption reaches the second tile's band.
+        let white = (40 + GAP..s.width())
+            .flat_map(|x| (0..caption_height(40)).map(move |y| (x, y)))
+            .filter(|&(x, y)| *s.get_pixel(x, y) == Rgb([255; 3]))
+            .count();
+        assert_eq!(white, 0);
     }
 
     #[test]

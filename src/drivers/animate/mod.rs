@@ -163,7 +163,7 @@ fn views_frame(
                 .zip(&shots)
                 .zip(&names)
                 .map(|((film, s), name)| {
-                    let caption = format!("{name}  {}", super::still::speed_label(s.observer()));
+                    let caption = format!("{name}  {}", super::still::speed_caption(s.observer()));
                     (caption, output::display_image(film, &display))
                 })
                 .collect();
