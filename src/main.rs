@@ -326,15 +326,19 @@ fn compare(args: &cli::CompareArgs) -> Result<(), Error> {
         .max()
         .unwrap_or(9);
     println!(
-        "{:<width$} {:>8} {}",
+        "{:<width$} {:>8} {:>7} {}",
         "image",
         "time s",
+        "spread",
         Metrics::table_header()
     );
     for e in &report.entries {
+        // The median of the runs, and (max − min)/median over them.
+        let t = &e.timing;
+        let time = format!("{:>8.3} {:>6.0}%", t.seconds, 100.0 * t.spread());
         match e.metrics {
-            None => println!("{:<width$} {:>8.3}", e.label, e.seconds),
-            Some(m) => println!("{:<width$} {:>8.3} {}", e.label, e.seconds, m.table_row()),
+            None => println!("{:<width$} {time}", e.label),
+            Some(m) => println!("{:<width$} {time} {}", e.label, m.table_row()),
         }
     }
     println!(

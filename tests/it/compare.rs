@@ -103,6 +103,21 @@ fn the_noise_floor_falls_as_one_over_root_spp() {
             "reference noise {}",
             r.reference_noise
         );
+        // The reference is timed once; the floor's runs repeat until their median settles,
+        // and the CSV states the spread.
+        use terrell::drivers::compare::timing::{MAX_RUNS, MIN_RUNS};
+        assert_eq!(r.entries[0].timing.runs, 1);
+        let t = r.entries[1].timing;
+        assert!((MIN_RUNS..=MAX_RUNS).contains(&(t.runs as usize)), "{t:?}");
+        assert!(
+            t.seconds_min <= t.seconds && t.seconds <= t.seconds_max,
+            "{t:?}"
+        );
+        let csv = std::fs::read_to_string(dir.path().join("metrics.csv")).unwrap();
+        assert!(
+            csv.starts_with("label,spp,seconds,seconds_min,seconds_max,runs,"),
+            "{csv}"
+        );
         let m = r.entries[1].metrics.unwrap();
         (m.linear_rel_mae, m.linear_rel_rms)
     };

@@ -22,6 +22,7 @@
 
 pub mod budget;
 pub mod plate;
+pub mod timing;
 
 use super::metrics::{self, Metrics};
 use crate::error::{Error, Result};
@@ -33,6 +34,7 @@ use crate::world::World;
 use budget::Budget;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use timing::Timing;
 
 /// One rendered image's result.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -41,8 +43,10 @@ pub struct Entry {
     #[serde(flatten)]
     pub combination: Combination,
     pub spp: u32,
-    /// Wall time of one render, s (a cube's faces and a morph's BVH included).
-    pub seconds: f64,
+    /// Wall time of the render, s (a cube's faces and a morph's BVH included): the median of
+    /// runs repeated until it settles, with their spread (the reference: one run).
+    #[serde(flatten)]
+    pub timing: Timing,
     /// Against the reference (`None` for the reference itself).
     pub metrics: Option<Metrics>,
 }
@@ -145,14 +149,20 @@ pub fn compare(
         .map_err(|e| Error::file(dir, format!("cannot create the folder: {e}")))?;
 
     // Renders: the reference at its sample count, then everything at the shot's.
-    let mut films: Vec<(Combination, u32, Film, f64)> = Vec::new();
+    let mut films: Vec<(Combination, u32, Film, Timing)> = Vec::new();
     for (k, c) in wanted.iter().enumerate() {
         let s = if k == 0 { &reference_shot } else { shot };
         let label = c.label(s);
         progress(&format!("{label} at {} spp", s.settings().spp));
-        let start = Instant::now();
-        let film = c.render(world, s)?;
-        films.push((*c, s.settings().spp, film, start.elapsed().as_secs_f64()));
+        let (film, timing) = if k == 0 {
+            // The reference is not a timing anyone compares: one run.
+            let start = Instant::now();
+            let film = c.render(world, s)?;
+            (film, Timing::of(&[start.elapsed().as_secs_f64()]))
+        } else {
+            timing::timed(|| c.render(world, s))?
+        };
+        films.push((*c, s.settings().spp, film, timing));
     }
     // The noise floor: the reference's combination at the shot's samples.
     let spp = shot.settings().spp;
@@ -160,9 +170,8 @@ pub fn compare(
         "{} at {spp} spp (noise floor)",
         reference.label(shot)
     ));
-    let start = Instant::now();
-    let floor = reference.render(world, shot)?;
-    films.insert(1, (reference, spp, floor, start.elapsed().as_secs_f64()));
+    let (floor, floor_timing) = timing::timed(|| reference.render(world, shot))?;
+    films.insert(1, (reference, spp, floor, floor_timing));
 
     let reference_film = &films[0].2;
     let display = shot.settings().display.fixed_for(&reference_film.color);
@@ -173,7 +182,7 @@ pub fn compare(
     let mut tiles = Vec::new();
     let mut maps: Vec<(String, Vec<f32>)> = Vec::new();
     let k_shrink = w.div_ceil(480).max(1);
-    for (k, (c, n, film, seconds)) in films.iter().enumerate() {
+    for (k, (c, n, film, timing)) in films.iter().enumerate() {
         let s = if k == 0 { &reference_shot } else { shot };
         let label = if k == 1 {
             format!("{}+{n}spp", c.label(s))
@@ -214,7 +223,7 @@ pub fn compare(
             label,
             combination: *c,
             spp: *n,
-            seconds: *seconds,
+            timing: *timing,
             metrics,
         });
     }
@@ -332,10 +341,17 @@ fn write_maps(
 }
 
 fn csv_text(entries: &[Entry]) -> String {
-    let mut s = format!("label,spp,seconds,{}\n", Metrics::csv_header());
+    let mut s = format!(
+        "label,spp,seconds,seconds_min,seconds_max,runs,{}\n",
+        Metrics::csv_header()
+    );
     for e in entries {
         let m = Metrics::csv_fields(e.metrics.as_ref());
-        s += &format!("{},{},{:.4},{m}\n", e.label, e.spp, e.seconds);
+        let t = &e.timing;
+        s += &format!(
+            "{},{},{:.4},{:.4},{:.4},{},{m}\n",
+            e.label, e.spp, t.seconds, t.seconds_min, t.seconds_max, t.runs
+        );
     }
     s
 }
