@@ -404,6 +404,22 @@ pub fn edge_displacement(a: &[u32], b: &[u32], w: u32, h: u32) -> f64 {
     0.5 * (one_way(&ea, &db, na) + one_way(&eb, &da, nb))
 }
 
+/// The relative RMS error a film's own noise predicts: √(Σ variance / Σ ‖colour‖²), the
+/// variance layer being the estimate's (the samples' variance over their number).
+pub fn predicted_noise(film: &Film) -> f64 {
+    let var: f64 = film
+        .variance
+        .iter()
+        .map(|v| v.as_dvec3().element_sum())
+        .sum();
+    let norm: f64 = film
+        .color
+        .iter()
+        .map(|c| c.as_dvec3().length_squared())
+        .sum();
+    (var / norm.max(f64::MIN_POSITIVE)).sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -13,6 +13,8 @@ pub mod metrics;
 pub mod still;
 #[cfg(feature = "lab")]
 pub mod study;
+#[cfg(feature = "lab")]
+pub mod timing;
 
 use crate::shot::Shot;
 use crate::world::World;

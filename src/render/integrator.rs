@@ -104,6 +104,9 @@ pub struct Integrator<'a> {
     object_base: Vec<u32>,
     /// The emulated vertex-morph technique's geometry, seen instead of the exact trace.
     morph: Option<&'a dyn TechniqueGeometry>,
+    /// Whether `morph` holds only the moving objects, seen over the exact static scene
+    /// (nearer wins): a technique's handling of moving objects alone, for the error budget.
+    morph_over_static: bool,
     /// The angle one pixel spans at the image centre (radians), for texture filtering.
     pixel_angle: f64,
     /// The thesis's eq. 2.6 (D²/γ) applied after a colour shift (an emulated combination).
@@ -184,6 +187,7 @@ impl<'a> Integrator<'a> {
                 })
                 .collect(),
             morph: None,
+            morph_over_static: false,
             pixel_angle: 2.0 * camera.tan_half_fov / camera.height.max(1) as f64,
             eq_2_6_after_shift: shifted
                 && e.doppler
@@ -198,6 +202,21 @@ impl<'a> Integrator<'a> {
     pub fn with_morph(world: &'a World, shot: &'a Shot, morph: &'a dyn TechniqueGeometry) -> Self {
         Integrator {
             morph: Some(morph),
+            ..Integrator::new(world, shot)
+        }
+    }
+
+    /// An integrator that traces the static scene exactly and sees the moving objects in
+    /// `movers` (morphed moving objects alone, no static geometry), the nearer of the two
+    /// winning, as the cube map composites its movers.
+    pub fn with_morphed_movers(
+        world: &'a World,
+        shot: &'a Shot,
+        movers: &'a dyn TechniqueGeometry,
+    ) -> Self {
+        Integrator {
+            morph: Some(movers),
+            morph_over_static: true,
             ..Integrator::new(world, shot)
         }
     }
@@ -247,16 +266,20 @@ impl<'a> Integrator<'a> {
     #[inline]
     pub fn trace(&self, dir_world: DVec3) -> Option<SpacetimeHit> {
         if self.movers.is_empty() {
-            let ray = Ray::new(self.origin, dir_world.as_vec3a(), 0.0, f32::INFINITY);
-            let time = |t: f32| self.spacetime().emission_time(self.event, t as f64);
-            return self
-                .world
-                .geometry
-                .closest_hit(ray)
-                .map(|hit| SpacetimeHit::on_static(hit, ray, time(hit.t)));
+            return self.trace_static(dir_world);
         }
         self.spacetime()
             .closest(self.tlas.as_ref(), self.event, dir_world)
+    }
+
+    /// The nearest static surface along world direction `dir_world`.
+    fn trace_static(&self, dir_world: DVec3) -> Option<SpacetimeHit> {
+        let ray = Ray::new(self.origin, dir_world.as_vec3a(), 0.0, f32::INFINITY);
+        let time = |t: f32| self.spacetime().emission_time(self.event, t as f64);
+        self.world
+            .geometry
+            .closest_hit(ray)
+            .map(|hit| SpacetimeHit::on_static(hit, ray, time(hit.t)))
     }
 
     /// The observer-frame direction's world direction and the camera's Doppler factor
@@ -287,6 +310,13 @@ impl<'a> Integrator<'a> {
         let (dir_world, doppler_camera) = self.to_world(dir_obs);
         let hit = match self.morph {
             None => self.trace(dir_world),
+            Some(m) if self.morph_over_static => {
+                let fixed = self.trace_static(dir_world);
+                match (fixed, m.trace(dir_obs.get(), self.movers)) {
+                    (Some(f), Some(m)) => Some(if m.mu < f.mu { m } else { f }),
+                    (f, m) => f.or(m),
+                }
+            }
             Some(m) => m.trace(dir_obs.get(), self.movers),
         };
         self.record(dir_world, doppler_camera, hit, sampler, s, sum);

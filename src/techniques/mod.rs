@@ -61,6 +61,14 @@ pub enum Technique {
         spp: Option<u32>,
         movers: CubeMovers,
     },
+    /// The exact trace of the static scene, with the moving objects drawn by the vertex morph
+    /// (tessellated to `max_edge`, placed as `movers` says) where they are nearer: a
+    /// technique's handling of moving objects alone, on otherwise exact geometry (the error
+    /// budget's movers part, [`Technique::movers_alone`]).
+    MorphedMovers {
+        max_edge: Option<EdgeLimit>,
+        movers: MoverMorph,
+    },
 }
 
 /// The vertex morph's tessellation when none is named: 1° seen from the camera, fine enough
@@ -70,7 +78,8 @@ pub enum Technique {
 pub const DEFAULT_TESSELLATION: EdgeLimit = EdgeLimit::Degrees(1.0);
 
 /// The grammar of a technique, for `--help` and errors.
-pub const TECHNIQUE_GRAMMAR: &str = "ground-truth, vertex-morph[:EDGE|:Ndeg|:untessellated][:thesis] \
+pub const TECHNIQUE_GRAMMAR: &str = "ground-truth[:morphed-movers[:EDGE|:Ndeg][:thesis]], \
+     vertex-morph[:EDGE|:Ndeg|:untessellated][:thesis] \
      or cubemap[:SIZE][:nearest|bilinear|trilinear][:thesis|:in-faces]";
 
 impl Technique {
@@ -81,19 +90,25 @@ impl Technique {
             MoverMorph::LightCone => "",
             MoverMorph::Thesis => "-thesis",
         };
+        let edge = |max_edge: &Option<EdgeLimit>| match max_edge {
+            None => "-untessellated".to_string(),
+            Some(EdgeLimit::World(e)) => format!("-edge-{e}"),
+            Some(EdgeLimit::Degrees(e)) => format!("-{e}deg"),
+        };
         match self {
             Technique::GroundTruth => "ground-truth".into(),
             Technique::VertexMorph {
                 max_edge,
                 movers: m,
-            } => {
-                let edge = match max_edge {
-                    None => "-untessellated".to_string(),
-                    Some(EdgeLimit::World(e)) => format!("-edge-{e}"),
-                    Some(EdgeLimit::Degrees(e)) => format!("-{e}deg"),
-                };
-                format!("vertex-morph{edge}{}", movers(*m))
-            }
+            } => format!("vertex-morph{}{}", edge(max_edge), movers(*m)),
+            Technique::MorphedMovers {
+                max_edge,
+                movers: m,
+            } => format!(
+                "ground-truth-morphed-movers{}{}",
+                edge(max_edge),
+                movers(*m)
+            ),
             Technique::Cubemap {
                 size,
                 filter,
@@ -123,6 +138,19 @@ impl Technique {
         let twice = |what: &str| Err(format!("{s:?} names its {what} twice"));
         match kind {
             "ground-truth" if options.is_empty() => Ok(Technique::GroundTruth),
+            "ground-truth" if options[0] == "morphed-movers" => {
+                let rest = options[1..]
+                    .iter()
+                    .map(|o| format!(":{o}"))
+                    .collect::<String>();
+                match Technique::parse(&format!("vertex-morph{rest}")) {
+                    Ok(Technique::VertexMorph { max_edge, movers }) => {
+                        Ok(Technique::MorphedMovers { max_edge, movers })
+                    }
+                    Ok(_) => unreachable!("a vertex-morph parses as a vertex morph"),
+                    Err(e) => Err(e.replace("vertex-morph", "ground-truth:morphed-movers")),
+                }
+            }
             "vertex-morph" => {
                 let (mut max_edge, mut movers) = (None, None);
                 for o in options {
@@ -204,14 +232,26 @@ impl Technique {
     /// Refuses, before anything renders, a technique that could not be built for this world
     /// and shot: a tessellation beyond [`vertex_morph::MAX_TRIANGLES`] or the memory budget.
     pub fn check(&self, world: &World, shot: &Shot) -> std::result::Result<(), String> {
-        if let Technique::VertexMorph {
-            max_edge: Some(limit),
-            ..
-        } = *self
-        {
+        let (limit, static_geometry) = match *self {
+            Technique::VertexMorph {
+                max_edge: Some(limit),
+                ..
+            } => (Some(limit), true),
+            Technique::MorphedMovers {
+                max_edge: Some(limit),
+                ..
+            } => (Some(limit), false),
+            _ => (None, false),
+        };
+        if let Some(limit) = limit {
             let event = crate::relativity::Event::new(shot.camera_time(), shot.camera().position);
-            let n =
-                vertex_morph::tessellated_triangles(&world.geometry, &world.movers, event, limit);
+            let none = crate::world::GeometryBuilder::default().build();
+            let geometry = if static_geometry {
+                &world.geometry
+            } else {
+                &none
+            };
+            let n = vertex_morph::tessellated_triangles(geometry, &world.movers, event, limit);
             if n > vertex_morph::MAX_TRIANGLES {
                 return Err(format!(
                     "{}: tessellating to {limit} would make more than {} triangles; use a \
@@ -226,6 +266,61 @@ impl Technique {
         Ok(())
     }
 
+    /// The vertex morph of `geometry` and the world's moving objects, rendered: alone (the
+    /// vertex-morph technique), or over the exact static scene when `geometry` is empty
+    /// ([`Technique::MorphedMovers`]).
+    fn morphed(
+        &self,
+        world: &World,
+        shot: &Shot,
+        geometry: &crate::world::Geometry,
+        max_edge: Option<EdgeLimit>,
+        movers: MoverMorph,
+    ) -> Result<Film> {
+        let event = crate::relativity::Event::new(shot.camera_time(), shot.camera().position);
+        let boost = if shot.effects().aberration {
+            shot.observer()
+        } else {
+            crate::relativity::Boost::IDENTITY
+        };
+        let morph = MorphedWorld::new(geometry, &world.movers, event, boost, max_edge, movers)
+            .map_err(|message| Error::Option {
+                option: "--technique",
+                message,
+            })?;
+        let cam = shot.camera();
+        let mut film = Film::new(cam.width, cam.height);
+        let integrator = match self {
+            Technique::MorphedMovers { .. } => Integrator::with_morphed_movers(world, shot, &morph),
+            _ => Integrator::with_morph(world, shot, &morph),
+        };
+        crate::render::render_with(&integrator, &mut film, &|_, _| {});
+        Ok(film)
+    }
+
+    /// This technique's handling of moving objects alone, on otherwise exact geometry: the
+    /// exact static scene with the movers drawn as this technique draws them. `None` where
+    /// the world has no moving objects, where the technique is exact, or where the handling
+    /// cannot be separated (the cube map's `in-faces` movers are resampled with the rest).
+    pub fn movers_alone(&self, world: &World) -> Option<Technique> {
+        if world.movers.is_empty() {
+            return None;
+        }
+        match *self {
+            Technique::VertexMorph { max_edge, movers } => {
+                Some(Technique::MorphedMovers { max_edge, movers })
+            }
+            Technique::Cubemap {
+                movers: CubeMovers::Composited(movers),
+                ..
+            } => Some(Technique::MorphedMovers {
+                max_edge: Some(DEFAULT_TESSELLATION),
+                movers,
+            }),
+            _ => None,
+        }
+    }
+
     /// Renders `shot` of `world` this way; what the technique derives (morphed geometry, a
     /// cube map) it builds and owns for this render.
     pub fn render(&self, world: &World, shot: &Shot) -> Result<Film> {
@@ -237,28 +332,11 @@ impl Technique {
         match *self {
             Technique::GroundTruth => crate::render::render(world, shot, &|_, _| {}),
             Technique::VertexMorph { max_edge, movers } => {
-                let boost = if shot.effects().aberration {
-                    shot.observer()
-                } else {
-                    crate::relativity::Boost::IDENTITY
-                };
-                let morph = MorphedWorld::new(
-                    &world.geometry,
-                    &world.movers,
-                    event,
-                    boost,
-                    max_edge,
-                    movers,
-                )
-                .map_err(technique_error)?;
-                let cam = shot.camera();
-                let mut film = Film::new(cam.width, cam.height);
-                crate::render::render_with(
-                    &Integrator::with_morph(world, shot, &morph),
-                    &mut film,
-                    &|_, _| {},
-                );
-                Ok(film)
+                self.morphed(world, shot, &world.geometry, max_edge, movers)
+            }
+            Technique::MorphedMovers { max_edge, movers } => {
+                let none = crate::world::GeometryBuilder::default().build();
+                self.morphed(world, shot, &none, max_edge, movers)
             }
             Technique::Cubemap {
                 size,

@@ -105,7 +105,7 @@ fn the_noise_floor_falls_as_one_over_root_spp() {
         );
         // The reference is timed once; the floor's runs repeat until their median settles,
         // and the CSV states the spread.
-        use terrell::drivers::compare::timing::{MAX_RUNS, MIN_RUNS};
+        use terrell::drivers::timing::{MAX_RUNS, MIN_RUNS};
         assert_eq!(r.entries[0].timing.runs, 1);
         let t = r.entries[1].timing;
         assert!((MIN_RUNS..=MAX_RUNS).contains(&(t.runs as usize)), "{t:?}");
@@ -149,7 +149,11 @@ fn combinations_parse_label_and_refuse_nonsense() {
         ("cubemap+sepia", "\"sepia\" is neither a colour model"),
         ("cubemap:64:nearest:bilinear", "names its filter twice"),
         ("vertex-morph:1deg:2deg", "names its tessellation twice"),
-        ("raster", "expected ground-truth, vertex-morph"),
+        ("raster", "expected ground-truth[:morphed-movers"),
+        (
+            "ground-truth:morphed-movers:2deg:3deg",
+            "ground-truth:morphed-movers:2deg:3deg\" names its tessellation twice",
+        ),
     ] {
         let e = Combination::parse(bad).unwrap_err();
         assert!(e.contains(expected), "{bad}: {e}");
@@ -189,4 +193,70 @@ fn specifications_are_checked_before_anything_renders() {
         "{stderr}"
     );
     assert!(!dir.path().join("out").exists());
+}
+
+/// A moving object's handling alone: the exact static scene with the movers drawn the
+/// technique's way. Without movers that render is the ground truth, bit for bit; with a
+/// sphere crossing in front of a moving observer, the thesis's placement (relative velocity
+/// alone, docs/physics.md §5.2) errs more than the light cone's; the cube map's movers in its
+/// faces cannot be separated, and say so.
+#[test]
+fn the_movers_part_is_zero_without_movers_and_names_the_thesis_placement() {
+    let s = lit(0.6, "doppler = false\nheadlight = false");
+    let alone = Technique::MorphedMovers {
+        max_edge: Some(terrell::techniques::EdgeLimit::Degrees(1.0)),
+        movers: terrell::techniques::MoverMorph::Thesis,
+    };
+    let exact = Technique::GroundTruth.render(&s.world, &s.shot).unwrap();
+    assert!(alone.render(&s.world, &s.shot).unwrap().color == exact.color);
+    assert_eq!(
+        Technique::parse("vertex-morph")
+            .unwrap()
+            .movers_alone(&s.world),
+        None
+    );
+
+    let crossing = common::scene(
+        "[camera]\nposition = [0, 3, 12]\nlook_at = [0, 2, 0]\nwidth = 64\nheight = 36\n\
+         [observer]\nbeta = 0.6\ndirection = [0, 0, -1]\n\
+         [render]\nspp = 8\nsky_samples = 0\n\
+         [sky.gradient]\nzenith = [0.2, 0.3, 0.8]\nhorizon = [0.8, 0.8, 0.9]\nground = [0.3, 0.3, 0.3]\n\
+         [[sun]]\ndirection = [0.3, 0.8, 0.5]\nirradiance = [2, 2, 2]\n\
+         [[ground]]\nsize = 400\nmaterial = { albedo = [0.8, 0.8, 0.8], pattern = { checker = { size = 2, albedo = [0.1, 0.1, 0.1] } } }\n\
+         [[sphere]]\nradius = 3\ntransform = { position = [0, 3, 2] }\n\
+         material = { albedo = [0.9, 0.2, 0.1] }\nmotion = { beta = 0.9, direction = [1, 0, 0] }\n",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let combos: Vec<Combination> = ["vertex-morph", "vertex-morph:thesis", "cubemap:32:in-faces"]
+        .iter()
+        .map(|c| Combination::parse(c).unwrap())
+        .collect();
+    let r = terrell::drivers::compare::compare(
+        &crossing.world,
+        &crossing.shot,
+        &combos,
+        256,
+        dir.path(),
+        &|_| {},
+    )
+    .unwrap();
+    let (light_cone, thesis, in_faces) = (&r.budgets[0], &r.budgets[1], &r.budgets[2]);
+    let (lc, th) = (light_cone.movers.unwrap(), thesis.movers.unwrap());
+    // Above the floor: the thesis's placement by a clear margin, the light cone's by at most
+    // a tenth of that (its only error is the tessellation's interpolation).
+    let floor = light_cone.noise_floor;
+    assert!(th - floor > 0.01, "thesis {th}, floor {floor}");
+    assert!(
+        (lc - floor).abs() < 0.1 * (th - floor),
+        "light cone {lc}, thesis {th}, floor {floor}"
+    );
+    assert_eq!(
+        (in_faces.movers, in_faces.movers_none),
+        (None, "in the faces")
+    );
+    let csv = std::fs::read_to_string(dir.path().join("budget.csv")).unwrap();
+    assert!(
+        csv.lines().nth(3).unwrap().contains(",in the faces,"),
+        "{csv}"
+    );
 }

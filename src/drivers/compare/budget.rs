@@ -1,6 +1,7 @@
 //! The error budget of each combination: the error of its geometry alone (with exact colour and
 //! brightness), of its colour model alone (on the exact geometry), of its brightness law alone,
-//! and of all together, each as the relative mean absolute error of the linear image against the
+//! of its handling of moving objects alone (the exact static scene with the movers drawn the
+//! technique's way), and of all together, each as the relative mean absolute error of the linear image against the
 //! converged reference, beside the noise floor (the ground truth at the same sample count).
 //! Errors of parts do not add (they can cancel or compound), so the plot shows them side by
 //! side, not stacked.
@@ -10,7 +11,8 @@ use plotters::prelude::*;
 use std::path::Path;
 
 /// One combination's budget; `None` where the part is the exact one (its error is the noise
-/// floor's).
+/// floor's), and for `movers` also where there are none or they cannot be separated
+/// ([`crate::techniques::Technique::movers_alone`]).
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Budget {
     pub combination: String,
@@ -18,33 +20,45 @@ pub struct Budget {
     pub geometry: Option<f64>,
     pub colour: Option<f64>,
     pub brightness: Option<f64>,
+    pub movers: Option<f64>,
+    /// What stands where `movers` is `None`: `exact`, `no movers`, or `in the faces` (the cube
+    /// map's movers rendered into its faces, resampled with the rest: not separable).
+    pub movers_none: &'static str,
     pub all: f64,
 }
 
 impl Budget {
+    /// What a part's table cell or bar says where it has no value.
+    pub fn none_text(&self, part: usize) -> &'static str {
+        if part == 3 { self.movers_none } else { "exact" }
+    }
+
     /// The parts, named, for tables and the plot.
-    pub fn parts(&self) -> [(&'static str, Option<f64>); 4] {
+    pub fn parts(&self) -> [(&'static str, Option<f64>); 5] {
         [
             ("geometry alone", self.geometry),
             ("colour model alone", self.colour),
             ("brightness law alone", self.brightness),
+            ("moving objects alone", self.movers),
             ("all together", Some(self.all)),
         ]
     }
 }
 
-/// The budgets as CSV: `exact` where a part is exact.
+/// The budgets as CSV: `exact` where a part is exact (for `movers`: or not separable).
 pub fn csv(budgets: &[Budget]) -> String {
-    let mut s = String::from("combination,noise_floor,geometry,colour,brightness,all\n");
+    let mut s = String::from("combination,noise_floor,geometry,colour,brightness,movers,all\n");
     let v = |x: Option<f64>| x.map_or("exact".to_string(), |x| format!("{x:.6}"));
     for b in budgets {
         s += &format!(
-            "{},{:.6},{},{},{},{:.6}\n",
+            "{},{:.6},{},{},{},{},{:.6}\n",
             b.combination,
             b.noise_floor,
             v(b.geometry),
             v(b.colour),
             v(b.brightness),
+            b.movers
+                .map_or(b.movers_none.to_string(), |x| format!("{x:.6}")),
             b.all
         );
     }
@@ -52,8 +66,8 @@ pub fn csv(budgets: &[Budget]) -> String {
 }
 
 const SIZE: (u32, u32) = (900, 140);
-const ROW: u32 = 110;
-const COLOURS: [RGBColor; 4] = [BLUE, RED, RGBColor(0, 140, 0), BLACK];
+const ROW: u32 = 130;
+const COLOURS: [RGBColor; 5] = [BLUE, RED, RGBColor(0, 140, 0), RGBColor(200, 120, 0), BLACK];
 
 /// Writes `path` (PNG): per combination a group of horizontal bars, one per part, on a log
 /// axis of the linear relative RMS error, with each group's noise floor as a grey tick.
@@ -136,12 +150,12 @@ where
             )])
             .map_err(e)?;
         for (j, (_, v)) in b.parts().into_iter().enumerate() {
-            let y = top - 0.3 - 0.16 * j as f64;
+            let y = top - 0.26 - 0.14 * j as f64;
             match v {
                 Some(v) if v > 0.0 => {
                     chart
                         .draw_series([Rectangle::new(
-                            [(x0, y), (v.max(x0), y - 0.12)],
+                            [(x0, y), (v.max(x0), y - 0.1)],
                             COLOURS[j].filled(),
                         )])
                         .map_err(e)?;
@@ -149,7 +163,7 @@ where
                 _ => {
                     chart
                         .draw_series([Text::new(
-                            "exact".to_string(),
+                            b.none_text(j).to_string(),
                             (x0 * 1.05, y),
                             ("sans-serif", 11).into_font().color(&COLOURS[j]),
                         )])
@@ -170,16 +184,17 @@ where
         "geometry alone",
         "colour model alone",
         "brightness law alone",
+        "moving objects alone",
         "all together",
         "noise floor",
     ];
     for (j, name) in names.iter().enumerate() {
-        let colour = if j < 4 {
+        let colour = if j < 5 {
             COLOURS[j]
         } else {
             RGBColor(128, 128, 128)
         };
-        let (x, y) = (20 + 170 * j as i32, 16);
+        let (x, y) = (14 + 148 * j as i32, 16);
         lower
             .draw(&Rectangle::new(
                 [(x, y - 6), (x + 14, y + 6)],

@@ -22,19 +22,18 @@
 
 pub mod budget;
 pub mod plate;
-pub mod timing;
 
-use super::metrics::{self, Metrics};
+use super::metrics::{self, Metrics, predicted_noise};
+use super::timing::{self, Timing};
 use crate::error::{Error, Result};
 use crate::output;
 use crate::render::Film;
 use crate::shot::Shot;
-use crate::techniques::{BrightnessLaw, ColourModel, Combination, Technique};
+use crate::techniques::{BrightnessLaw, ColourModel, Combination, CubeMovers, Technique};
 use crate::world::World;
 use budget::Budget;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use timing::Timing;
 
 /// One rendered image's result.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -120,15 +119,25 @@ pub fn compare(
             .then(|| combination(Technique::GroundTruth, (colour, exact_models.1)));
         let brightness_alone = (brightness != exact_models.1)
             .then(|| combination(Technique::GroundTruth, (exact_models.0, brightness)));
-        for x in [Some(full), geometry, colour_alone, brightness_alone]
-            .into_iter()
-            .flatten()
+        let movers_alone = c
+            .technique
+            .movers_alone(world)
+            .map(|t| combination(t, exact_models));
+        for x in [
+            Some(full),
+            geometry,
+            colour_alone,
+            brightness_alone,
+            movers_alone,
+        ]
+        .into_iter()
+        .flatten()
         {
             if !wanted.contains(&x) {
                 wanted.push(x);
             }
         }
-        parts.push((full, geometry, colour_alone, brightness_alone));
+        parts.push((full, geometry, colour_alone, brightness_alone, movers_alone));
     }
     for c in &wanted {
         c.check(world, shot).map_err(|message| Error::Option {
@@ -241,12 +250,21 @@ pub fn compare(
     let floor_rms = entries[1].metrics.map_or(0.0, |m| m.linear_rel_rms);
     let budgets: Vec<Budget> = parts
         .iter()
-        .map(|(full, geometry, colour, brightness)| Budget {
+        .map(|(full, geometry, colour, brightness, movers)| Budget {
             combination: full.label(shot),
             noise_floor,
             geometry: error_of(geometry),
             colour: error_of(colour),
             brightness: error_of(brightness),
+            movers: error_of(movers),
+            movers_none: match full.technique {
+                _ if world.movers.is_empty() => "no movers",
+                Technique::Cubemap {
+                    movers: CubeMovers::InFaces,
+                    ..
+                } => "in the faces",
+                _ => "exact",
+            },
             all: error_of(&Some(*full)).unwrap_or(noise_floor),
         })
         .collect();
@@ -282,22 +300,6 @@ pub fn compare(
 fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<()> {
     let text = serde_json::to_string_pretty(value).map_err(|e| Error::file(path, e.to_string()))?;
     output::write_text(path, &text)
-}
-
-/// The relative RMS error a film's own noise predicts: √(Σ variance / Σ ‖colour‖²), the
-/// variance layer being the estimate's (the samples' variance over their number).
-pub fn predicted_noise(film: &Film) -> f64 {
-    let var: f64 = film
-        .variance
-        .iter()
-        .map(|v| v.as_dvec3().element_sum())
-        .sum();
-    let norm: f64 = film
-        .color
-        .iter()
-        .map(|c| c.as_dvec3().length_squared())
-        .sum();
-    (var / norm.max(f64::MIN_POSITIVE)).sqrt()
 }
 
 /// Float error maps, one channel each, in one EXR.

@@ -1,8 +1,9 @@
 //! `terrell study`: what accuracy costs in time. Each setting of each sweep is rendered (wall
-//! time: the median of repeats), compared with a high-quality reference of the same frame
-//! (the metrics of `terrell compare`), and the trade-off is written out as CSV, plots with the
-//! Pareto front, and a markdown report that names the cheapest setting reaching an error
-//! target.
+//! time: the median of runs repeated until it settles, with their spread), compared with a
+//! converged reference of the same frame (the metrics of `terrell compare`) beside the noise
+//! floor (the ground truth at the same samples), and the trade-off is written out as CSV, plots
+//! with the Pareto front, the error budget of the techniques, and a markdown report that names
+//! the cheapest setting reaching an error target.
 //!
 //! Sweeps: samples per pixel; wavelengths per sample (the spectral path); cube-map face size
 //! and filter; vertex-morph tessellation; BVH build quality (obvhs presets); f32 against f64
@@ -12,15 +13,17 @@
 pub mod pareto;
 pub mod plot;
 
+use crate::drivers::compare;
 use crate::drivers::metrics::{self, Metrics};
+use crate::drivers::timing::{self, Timing};
 use crate::error::{Error, Result};
 use crate::film::Film;
 use crate::loader::Loaded;
 use crate::relativity::Boost;
 use crate::shot::{DopplerModel, Effects, HeadlightModel, RenderSettings, Shot, Visible};
-use crate::techniques::{CubeMovers, EdgeLimit, Filter, MoverMorph, Technique};
+use crate::techniques::{Combination, CubeMovers, EdgeLimit, Filter, MoverMorph, Technique};
 use crate::world::World;
-use pareto::{Candidate, cheapest_below, median, pareto_front};
+use pareto::{Candidate, cheapest_below, pareto_front};
 use plot::{Series, plot};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -33,8 +36,9 @@ pub struct Point {
     pub setting: String,
     /// The swept parameter's value (samples, wavelengths, face size, ...).
     pub value: f64,
-    /// Median wall time of the render, s.
-    pub seconds: f64,
+    /// Wall time of the render: the median of runs repeated until it settles, with its spread.
+    #[serde(flatten)]
+    pub timing: Timing,
     /// Camera rays (pixels × samples) per second.
     pub rays_per_second: f64,
     pub metrics: Metrics,
@@ -44,19 +48,46 @@ pub struct Point {
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct EffectCost {
     pub effect: String,
-    pub seconds: f64,
-    /// Over the previous line (the effects are switched on one after the other).
-    pub added_seconds: f64,
+    #[serde(flatten)]
+    pub timing: Timing,
+    /// Over the previous line (the effects are switched on one after the other), or over the
+    /// render without this part; `None` for the first line, the baseline.
+    pub added_seconds: Option<f64>,
+    /// What the two timings' spreads allow the difference to be off by: half the sum of their
+    /// ranges (max − min). An `added_seconds` smaller than this is not a measured cost.
+    pub added_noise_seconds: f64,
+}
+
+impl EffectCost {
+    fn new(effect: String, with: Timing, without: Option<Timing>) -> Self {
+        let range = |t: &Timing| t.seconds_max - t.seconds_min;
+        EffectCost {
+            effect,
+            timing: with,
+            added_seconds: without.map(|w| with.seconds - w.seconds),
+            added_noise_seconds: without.map_or(0.0, |w| 0.5 * (range(&with) + range(&w))),
+        }
+    }
+
+    /// The added time as the report states it: a signed time, or "within noise".
+    pub fn added_text(&self) -> String {
+        match self.added_seconds {
+            None => "(baseline)".into(),
+            Some(a) if a.abs() <= self.added_noise_seconds => {
+                format!("within noise (±{:.3} s)", self.added_noise_seconds)
+            }
+            Some(a) => format!("{a:+.3} s (±{:.3})", self.added_noise_seconds),
+        }
+    }
 }
 
 /// What a study sweeps, as data: one table for the quick mode and one for the full study.
 #[derive(Clone, Copy, Debug)]
 pub struct Sweeps {
-    /// Timing repeats per point (their median is reported).
-    pub repeats: u32,
     /// Samples per pixel of the reference every point is judged against.
     pub reference_spp: u32,
-    /// Samples per pixel of every point that does not sweep them.
+    /// Samples per pixel of every point that does not sweep them (one of `spp`: that point is
+    /// the noise floor of the others).
     pub base_spp: u32,
     pub spp: &'static [u32],
     /// Cube-map face sizes (each with the nearest and the bilinear filter), and the samples
@@ -73,16 +104,21 @@ pub struct Sweeps {
     pub one_minus_beta_exponents: &'static [f64],
     /// Image sizes of the thesis's time-against-resolution curve.
     pub resolutions: &'static [(u32, u32)],
+    /// The cube map's face size in the two cost curves (the thesis's was 1024²), sampled at
+    /// `cube_spp` per texel.
+    pub cost_cube_size: u32,
     /// Latitude bands of the sphere of the time-against-vertices curve.
     pub sphere_segments: &'static [u32],
+    /// The combinations whose error budget the report gives (`compare`'s grammar), with the
+    /// headlight and the Doppler shift on.
+    pub budget: &'static [&'static str],
 }
 
 /// `terrell study --quick`: about a minute on two cores.
 pub const QUICK: Sweeps = Sweeps {
-    repeats: 1,
-    reference_spp: 16,
-    base_spp: 2,
-    spp: &[1, 2, 4],
+    reference_spp: 256,
+    base_spp: 4,
+    spp: &[1, 2, 4, 8],
     cube_sizes: &[64, 256],
     cube_spp: 1,
     morph_degrees: &[0.0, 8.0, 2.0],
@@ -90,13 +126,20 @@ pub const QUICK: Sweeps = Sweeps {
     wavelengths: &[8, 32],
     one_minus_beta_exponents: &[4.0, 8.0],
     resolutions: &[(160, 120), (320, 240)],
+    cost_cube_size: 128,
     sphere_segments: &[32, 128],
+    budget: &[
+        "vertex-morph",
+        "cubemap:64",
+        "cubemap:256",
+        "vertex-morph:untessellated:thesis+no-doppler+eq2.6",
+        "cubemap:256:thesis+no-doppler+eq2.6",
+    ],
 };
 
 /// `terrell study`.
 pub const FULL: Sweeps = Sweeps {
-    repeats: 3,
-    reference_spp: 128,
+    reference_spp: 1024,
     base_spp: 8,
     spp: &[1, 2, 4, 8, 16, 32],
     cube_sizes: &[128, 256, 512, 1024],
@@ -106,7 +149,16 @@ pub const FULL: Sweeps = Sweeps {
     wavelengths: &[8, 16, 24, 32, 48, 64],
     one_minus_beta_exponents: &[2.0, 4.0, 6.0, 8.0, 10.0],
     resolutions: &[(320, 240), (640, 480), (1024, 768)],
+    cost_cube_size: 1024,
     sphere_segments: &[32, 128, 256, 512],
+    budget: &[
+        "vertex-morph",
+        "cubemap:128",
+        "cubemap:512",
+        "cubemap:1024",
+        "vertex-morph:untessellated:thesis+no-doppler+eq2.6",
+        "cubemap:1024:thesis+no-doppler+eq2.6",
+    ],
 };
 
 /// How thorough a study is: its sweeps and whether they are the quick ones.
@@ -114,18 +166,12 @@ pub const FULL: Sweeps = Sweeps {
 pub struct Plan {
     pub quick: bool,
     pub sweeps: Sweeps,
-    /// Timing repeats per point (their median is reported).
-    pub repeats: u32,
 }
 
 impl Plan {
     pub fn new(quick: bool) -> Self {
         let sweeps = if quick { QUICK } else { FULL };
-        Plan {
-            quick,
-            sweeps,
-            repeats: sweeps.repeats,
-        }
+        Plan { quick, sweeps }
     }
     fn reference_spp(&self) -> u32 {
         self.sweeps.reference_spp
@@ -142,16 +188,9 @@ pub struct Report {
     pub report: PathBuf,
 }
 
-/// Renders with `technique` `repeats` times: the last film and the median time.
-fn timed(world: &World, shot: &Shot, technique: Technique, repeats: u32) -> Result<(Film, f64)> {
-    let mut times = Vec::new();
-    let mut film = None;
-    for _ in 0..repeats.max(1) {
-        let start = Instant::now();
-        film = Some(technique.render(world, shot)?);
-        times.push(start.elapsed().as_secs_f64());
-    }
-    Ok((film.expect("at least one render"), median(&times)))
+/// Renders with `technique` until the median wall time settles: the film and the timing.
+fn timed(world: &World, shot: &Shot, technique: Technique) -> Result<(Film, Timing)> {
+    timing::timed(|| technique.render(world, shot))
 }
 
 /// A reference and the display every comparison against it uses.
@@ -223,31 +262,26 @@ pub fn study(
                setting: String,
                value: f64,
                film: &Film,
-               seconds: f64,
+               timing: Timing,
                spp: u32,
                reference: &Reference| {
         points.push(Point {
             sweep: sweep.into(),
             setting,
             value,
-            seconds,
-            rays_per_second: pixels * spp as f64 / seconds,
+            timing,
+            rays_per_second: pixels * spp as f64 / timing.seconds,
             metrics: reference.compare(film),
         });
     };
     // Samples per pixel.
     for &spp in plan.sweeps.spp {
         progress(&format!("spp {spp}"));
-        let (film, t) = timed(
-            &world,
-            &with_spp(shot, spp)?,
-            Technique::GroundTruth,
-            plan.repeats,
-        )?;
+        let (film, t) = timed(&world, &with_spp(shot, spp)?, Technique::GroundTruth)?;
         add(
             &mut points,
             "spp",
-            format!("{spp} spp"),
+            format!("ground truth, {spp} spp"),
             spp as f64,
             &film,
             t,
@@ -269,11 +303,11 @@ pub fn study(
                 movers: CubeMovers::default(),
             };
             progress(&t.label());
-            let (film, secs) = timed(&world, shot, t, plan.repeats)?;
+            let (film, secs) = timed(&world, shot, t)?;
             add(
                 &mut points,
                 &format!("cubemap-{}", format!("{filter:?}").to_lowercase()),
-                t.label(),
+                format!("{}, {} spp per texel", t.label(), plan.sweeps.cube_spp),
                 size as f64,
                 &film,
                 secs,
@@ -290,7 +324,7 @@ pub fn study(
             movers: MoverMorph::LightCone,
         };
         progress(&t.label());
-        let (film, secs) = timed(&world, shot, t, plan.repeats)?;
+        let (film, secs) = timed(&world, shot, t)?;
         add(
             &mut points,
             "vertex-morph",
@@ -309,11 +343,11 @@ pub fn study(
         let start = Instant::now();
         world = rebuilt(world, params);
         let build = start.elapsed().as_secs_f64();
-        let (film, secs) = timed(&world, shot, Technique::GroundTruth, plan.repeats)?;
+        let (film, secs) = timed(&world, shot, Technique::GroundTruth)?;
         add(
             &mut points,
             "bvh",
-            format!("{name} (build {build:.3} s)"),
+            format!("ground truth, BVH {name} (build {build:.3} s)"),
             build,
             &film,
             secs,
@@ -348,12 +382,7 @@ pub fn study(
         let spectral_ref = Reference::new(&world, &wavelengths(64)?, plan.reference_spp())?;
         for &n in plan.sweeps.wavelengths {
             progress(&format!("{n} wavelengths"));
-            let (film, secs) = timed(
-                &world,
-                &wavelengths(n)?,
-                Technique::GroundTruth,
-                plan.repeats,
-            )?;
+            let (film, secs) = timed(&world, &wavelengths(n)?, Technique::GroundTruth)?;
             add(
                 &mut points,
                 "wavelengths",
@@ -388,7 +417,7 @@ pub fn study(
                 ..*fast.settings()
             },
         )?;
-        let (film, secs) = timed(&world, &f32_rays, Technique::GroundTruth, plan.repeats)?;
+        let (film, secs) = timed(&world, &f32_rays, Technique::GroundTruth)?;
         add(
             &mut points,
             "camera-f32",
@@ -410,9 +439,9 @@ pub fn study(
             movers: MoverMorph::LightCone,
         },
         Technique::Cubemap {
-            size: 512,
+            size: plan.sweeps.cost_cube_size,
             filter: Filter::Bilinear,
-            spp: None,
+            spp: Some(plan.sweeps.cube_spp),
             movers: CubeMovers::default(),
         },
     ] {
@@ -420,13 +449,13 @@ pub fn study(
             progress(&format!("{} at {w}×{h}", t.label()));
             let mut sized = shot.clone();
             sized.set_size(w, h).map_err(study_error)?;
-            let (_, secs) = timed(&world, &sized, t, plan.repeats)?;
+            let (_, secs) = timed(&world, &sized, t)?;
             points.push(Point {
                 sweep: format!("resolution-{}", t.label()),
                 setting: format!("{w}×{h}"),
                 value: (w * h) as f64,
-                seconds: secs,
-                rays_per_second: (w * h * base) as f64 / secs,
+                timing: secs,
+                rays_per_second: (w * h * base) as f64 / secs.seconds,
                 metrics: Metrics::unmeasured(),
             });
         }
@@ -444,32 +473,82 @@ pub fn study(
                 movers: MoverMorph::LightCone,
             },
             Technique::Cubemap {
-                size: 512,
+                size: plan.sweeps.cost_cube_size,
                 filter: Filter::Bilinear,
-                spp: None,
+                spp: Some(plan.sweeps.cube_spp),
                 movers: CubeMovers::default(),
             },
         ] {
             progress(&format!("{} with {vertices} vertices", t.label()));
-            let (_, secs) = timed(&field.world, &field.shot, t, plan.repeats)?;
+            let (_, secs) = timed(&field.world, &field.shot, t)?;
             points.push(Point {
                 sweep: format!("vertices-{}", t.label()),
                 setting: format!("{vertices} vertices"),
                 value: vertices as f64,
-                seconds: secs,
-                rays_per_second: pixels * base as f64 / secs,
+                timing: secs,
+                rays_per_second: pixels * base as f64 / secs.seconds,
                 metrics: Metrics::unmeasured(),
             });
         }
     }
 
     let effects = effect_costs(&world, shot, plan, progress)?;
-    let report = write_outputs(&world, shot, dir, plan, &points, &effects)?;
+    let budget = error_budget(&world, shot, dir, plan, progress)?;
+    let judged = Judged {
+        reference_noise: metrics::predicted_noise(&reference.film),
+        budget,
+    };
+    let report = write_outputs(&world, shot, dir, plan, &points, &effects, &judged)?;
     Ok(Report {
         points,
         effects,
         report,
     })
+}
+
+/// What the report says beside the sweeps: the reference's own noise and the techniques'
+/// error budget.
+struct Judged {
+    /// The relative RMS error the reference's variance layer predicts.
+    reference_noise: f64,
+    budget: compare::Report,
+}
+
+/// The error budget of [`Sweeps::budget`]'s combinations (`terrell compare` into
+/// `dir/budget`), with the headlight and the Doppler shift on, at the base samples against the
+/// study's reference samples.
+fn error_budget(
+    world: &World,
+    shot: &Shot,
+    dir: &Path,
+    plan: Plan,
+    progress: &dyn Fn(&str),
+) -> Result<compare::Report> {
+    let combinations = plan
+        .sweeps
+        .budget
+        .iter()
+        .map(|c| Combination::parse(c).map_err(study_error))
+        .collect::<Result<Vec<_>>>()?;
+    let mut lit = with_spp(shot, plan.base_spp())?;
+    lit.set_effects(Effects {
+        doppler: true,
+        headlight: true,
+        ..shot.effects()
+    });
+    compare::compare(
+        world,
+        &lit,
+        &combinations,
+        plan.reference_spp(),
+        &dir.join("budget"),
+        &|label| progress(&format!("budget: {label}")),
+    )
+}
+
+/// A CSV field: quoted, with quotes doubled.
+fn csv_field(s: &str) -> String {
+    format!("\"{}\"", s.replace('"', "\"\""))
 }
 
 /// A sphere of `segments` latitude bands (2·segments longitude) over a ground, seen like
@@ -574,40 +653,33 @@ fn effect_costs(
     for (name, step) in steps {
         progress(name);
         step(&mut shot).map_err(study_error)?;
-        let (_, secs) = timed(world, &shot, Technique::GroundTruth, plan.repeats)?;
-        let added = out.last().map_or(0.0, |l| secs - l.seconds);
-        out.push(EffectCost {
-            effect: name.into(),
-            seconds: secs,
-            added_seconds: added,
-        });
+        let (_, t) = timed(world, &shot, Technique::GroundTruth)?;
+        out.push(EffectCost::new(
+            name.into(),
+            t,
+            out.last().map(|l| l.timing),
+        ));
     }
-    let without = |part: fn(&mut Visible)| -> Result<f64> {
+    // Parts of the scene, each timed against the render without it.
+    let all = out.last().map(|l| l.timing);
+    let without = |part: fn(&mut Visible)| -> Result<Timing> {
         let mut v = shot.visible();
         part(&mut v);
         let mut s = shot.clone();
         s.set_visible(v);
-        Ok(timed(world, &s, Technique::GroundTruth, plan.repeats)?.1)
+        Ok(timed(world, &s, Technique::GroundTruth)?.1)
     };
-    if !world.stars.is_empty() {
+    if let (false, Some(all)) = (world.stars.is_empty(), all) {
         progress("without the star sky");
-        let without = without(|v| v.stars = false)?;
-        let with = out.last().map_or(0.0, |l| l.seconds);
-        out.push(EffectCost {
-            effect: format!("star sky ({} stars)", world.stars.len()),
-            seconds: with,
-            added_seconds: with - without,
-        });
+        let t = without(|v| v.stars = false)?;
+        let name = format!("star sky ({} stars)", world.stars.len());
+        out.push(EffectCost::new(name, all, Some(t)));
     }
-    if !world.movers.is_empty() {
+    if let (false, Some(all)) = (world.movers.is_empty(), all) {
         progress("without moving objects");
-        let without = without(|v| v.movers = false)?;
-        let with = out.last().map_or(0.0, |l| l.seconds);
-        out.push(EffectCost {
-            effect: format!("moving objects ({} world lines)", world.movers.len()),
-            seconds: with,
-            added_seconds: with - without,
-        });
+        let t = without(|v| v.movers = false)?;
+        let name = format!("moving objects ({} world lines)", world.movers.len());
+        out.push(EffectCost::new(name, all, Some(t)));
     }
     Ok(out)
 }
@@ -617,6 +689,42 @@ fn timing_only(sweep: &str) -> bool {
     sweep.starts_with("resolution") || sweep.starts_with("vertices")
 }
 
+/// Sweeps whose settings trade accuracy for time against the one reference: not the BVH
+/// presets (the same image), nor f32 rays and wavelengths (each against its own reference).
+fn accuracy_sweep(sweep: &str) -> bool {
+    !timing_only(sweep) && !matches!(sweep, "camera-f32" | "wavelengths" | "bvh")
+}
+
+/// The report's error-budget section: the table of `compare`'s budget and its plot.
+fn budget_section(report: &compare::Report) -> String {
+    let mut md = format!(
+        "\n## Error budget of the techniques\n\nWith the headlight and the Doppler shift on: \
+         each part of each combination alone on otherwise exact parts (relative mean absolute \
+         error of the linear image; `exact` where the part is the exact one), against the \
+         ground truth at {} spp (reference {} spp). Made by `terrell compare` in `budget/`.\n\n\
+         ![](budget/budget.png)\n\n",
+        report.spp, report.reference_spp
+    );
+    md += "| combination | noise floor | geometry | colour | brightness | movers | all |\n\
+           |---|---|---|---|---|---|---|\n";
+    for b in &report.budgets {
+        let v = |x: Option<f64>| x.map_or("exact".to_string(), |x| format!("{x:.4}"));
+        let _ = writeln!(
+            md,
+            "| {} | {:.4} | {} | {} | {} | {} | {:.4} |",
+            b.combination,
+            b.noise_floor,
+            v(b.geometry),
+            v(b.colour),
+            v(b.brightness),
+            b.movers
+                .map_or(b.movers_none.to_string(), |x| format!("{x:.4}")),
+            b.all
+        );
+    }
+    md
+}
+
 fn write_outputs(
     world: &World,
     shot: &Shot,
@@ -624,28 +732,46 @@ fn write_outputs(
     plan: Plan,
     points: &[Point],
     effects: &[EffectCost],
+    judged: &Judged,
 ) -> Result<PathBuf> {
     let write = |name: &str, text: String| crate::output::write_text(&dir.join(name), &text);
     let mut csv = format!(
-        "sweep,setting,value,seconds,rays_per_second,{}\n",
+        "sweep,setting,value,seconds,seconds_min,seconds_max,runs,rays_per_second,{}\n",
         Metrics::csv_header()
     );
     for p in points {
+        let t = &p.timing;
         let _ = writeln!(
             csv,
-            "{},{},{},{:.6},{:.0},{}",
+            "{},{},{},{:.6},{:.6},{:.6},{},{:.0},{}",
             p.sweep,
-            p.setting.replace(',', ";"),
+            csv_field(&p.setting),
             p.value,
-            p.seconds,
+            t.seconds,
+            t.seconds_min,
+            t.seconds_max,
+            t.runs,
             p.rays_per_second,
             Metrics::csv_fields(Some(&p.metrics)),
         );
     }
     write("study.csv", csv)?;
-    let mut ecsv = String::from("effect,seconds,added_seconds\n");
+    let mut ecsv = String::from(
+        "effect,seconds,seconds_min,seconds_max,runs,added_seconds,added_noise_seconds\n",
+    );
     for e in effects {
-        let _ = writeln!(ecsv, "{},{:.6},{:.6}", e.effect, e.seconds, e.added_seconds);
+        let t = &e.timing;
+        let _ = writeln!(
+            ecsv,
+            "{},{:.6},{:.6},{:.6},{},{},{:.6}",
+            csv_field(&e.effect),
+            t.seconds,
+            t.seconds_min,
+            t.seconds_max,
+            t.runs,
+            e.added_seconds.map_or(String::new(), |a| format!("{a:.6}")),
+            e.added_noise_seconds
+        );
     }
     write("effects.csv", ecsv)?;
 
@@ -661,10 +787,10 @@ fn write_outputs(
     let image_sweeps: Vec<&String> = sweeps.iter().filter(|s| !timing_only(s)).collect();
     let candidates: Vec<Candidate> = points
         .iter()
-        .filter(|p| !timing_only(&p.sweep) && p.sweep != "camera-f32" && p.sweep != "wavelengths")
+        .filter(|p| accuracy_sweep(&p.sweep))
         .map(|p| Candidate {
             label: p.setting.clone(),
-            seconds: p.seconds,
+            seconds: p.timing.seconds,
             error: p.metrics.flip,
         })
         .collect();
@@ -680,7 +806,7 @@ fn write_outputs(
     let comparable: Vec<Series> = image_sweeps
         .iter()
         .filter(|s| s.as_str() != "camera-f32" && s.as_str() != "wavelengths")
-        .map(|s| series_of(s, &|p| p.seconds, &|p| p.metrics.flip))
+        .map(|s| series_of(s, &|p| p.timing.seconds, &|p| p.metrics.flip))
         .collect();
     plot(
         &dir.join("flip_vs_time"),
@@ -712,7 +838,7 @@ fn write_outputs(
     let resolution: Vec<Series> = sweeps
         .iter()
         .filter(|s| s.starts_with("resolution"))
-        .map(|s| series_of(s, &|p| p.value, &|p| p.seconds))
+        .map(|s| series_of(s, &|p| p.value, &|p| p.timing.seconds))
         .collect();
     plot(
         &dir.join("time_vs_resolution"),
@@ -725,7 +851,7 @@ fn write_outputs(
     let vertices: Vec<Series> = sweeps
         .iter()
         .filter(|s| s.starts_with("vertices"))
-        .map(|s| series_of(s, &|p| p.value, &|p| p.seconds))
+        .map(|s| series_of(s, &|p| p.value, &|p| p.timing.seconds))
         .collect();
     plot(
         &dir.join("time_vs_vertices"),
@@ -743,85 +869,125 @@ fn write_outputs(
     )?;
 
     // The report.
+    let floor = points
+        .iter()
+        .find(|p| p.sweep == "spp" && p.value == plan.base_spp() as f64)
+        .map(|p| p.metrics);
     let mut md = format!(
-        "# Study: {}\n\n{} × {}, reference: the ground truth at {} samples per pixel; points at \
-         {} unless swept; times are medians of {} run(s) on this machine ({} threads).{}\n\n",
+        "# Study: {}\n\n{} × {}. Reference: the ground truth at {} samples per pixel; every \
+         point at {} samples per pixel unless it sweeps them. Times: medians of runs repeated \
+         until the median settles (3 to 9 runs; the tables give the spread), on this machine \
+         ({} threads).{}\n\n",
         world.name,
         shot.camera().width,
         shot.camera().height,
         plan.reference_spp(),
         plan.base_spp(),
-        plan.repeats,
         rayon::current_num_threads(),
         if plan.quick { " Quick mode." } else { "" }
     );
+    if let Some(f) = floor {
+        let converged = judged.reference_noise <= 0.25 * f.linear_rel_rms;
+        let _ = write!(
+            md,
+            "**Noise floor**: the ground truth at {} spp scores FLIP {:.4} and a linear relative \
+             MAE of {:.4} against the reference: an approximation measured at these samples \
+             cannot show less, and one near it is limited by noise, not by its approximation. \
+             The reference's own noise (relative RMS, from its variance layer) is {:.5}, {} a \
+             quarter of the floor's ({:.5}){}.\n\n",
+            plan.base_spp(),
+            f.flip,
+            f.linear_rel_mae,
+            judged.reference_noise,
+            if converged { "below" } else { "above" },
+            0.25 * f.linear_rel_rms,
+            if converged {
+                ": it inflates the floor by at most 3 %"
+            } else {
+                ": not converged, so small errors are overstated"
+            }
+        );
+    }
     md += "![](flip_vs_time.png)\n\n";
+    let accuracy: Vec<&Point> = points.iter().filter(|p| accuracy_sweep(&p.sweep)).collect();
     for (target_name, target, metric) in [
         ("FLIP < 0.05", 0.05, 0usize),
-        ("ΔE2000 p95 < 1", 1.0, 1usize),
+        ("linear relative MAE < 0.05", 0.05, 1),
+        ("ΔE2000 p95 < 1", 1.0, 2),
     ] {
-        let c: Vec<Candidate> = points
+        let value = |m: &Metrics| match metric {
+            0 => m.flip,
+            1 => m.linear_rel_mae,
+            _ => m.de2000_p95,
+        };
+        let c: Vec<Candidate> = accuracy
             .iter()
-            .filter(|p| {
-                !timing_only(&p.sweep) && p.sweep != "camera-f32" && p.sweep != "wavelengths"
-            })
             .map(|p| Candidate {
                 label: p.setting.clone(),
-                seconds: p.seconds,
-                error: if metric == 0 {
-                    p.metrics.flip
-                } else {
-                    p.metrics.de2000_p95
-                },
+                seconds: p.timing.seconds,
+                error: value(&p.metrics),
             })
             .collect();
         md += &match cheapest_below(&c, target) {
             Some(best) => format!(
-                "- Cheapest setting with **{target_name}**: {} ({:.3} s, {} = {:.4}).\n",
-                best.label,
-                best.seconds,
-                if metric == 0 { "FLIP" } else { "ΔE2000 p95" },
-                best.error
+                "- Cheapest setting with **{target_name}**: {} ({:.3} s; {:.4}).\n",
+                best.label, best.seconds, best.error
             ),
             None => format!("- No setting reached {target_name}.\n"),
         };
     }
-    md += "\nPareto front (FLIP against time):\n\n| setting | seconds | FLIP |\n|---|---|---|\n";
+    md += "\n(BVH presets change the time, not the image; f32 rays and wavelengths are judged \
+           against their own references: see their tables.)\n\n\
+           Pareto front (FLIP against time):\n\n| setting | seconds | FLIP |\n|---|---|---|\n";
     for c in &front {
         let _ = writeln!(md, "| {} | {:.3} | {:.4} |", c.label, c.seconds, c.error);
     }
+    let header = |md: &mut String| {
+        let names: Vec<&str> = metrics::COLUMNS.iter().map(|c| c.heading).collect();
+        let _ = writeln!(
+            md,
+            "| setting | seconds | spread | Mrays/s | {} |\n|---|---|---|---|{}",
+            names.join(" | "),
+            "---|".repeat(names.len())
+        );
+    };
     for s in &sweeps {
         let _ = write!(md, "\n## {s}\n\n");
         if !timing_only(s) {
             let _ = writeln!(md, "![]({s}_flip.png)\n");
         }
-        md += "| setting | seconds | Mrays/s | FLIP | PSNR dB | SSIM | ΔE2000 mean | ΔE2000 p95 | object mismatch | edge px |\n|---|---|---|---|---|---|---|---|---|---|\n";
+        header(&mut md);
         for p in points.iter().filter(|p| &p.sweep == s) {
-            let m = &p.metrics;
+            let values: Vec<String> = metrics::COLUMNS
+                .iter()
+                .map(|c| format!("{:.*}", c.decimals, (c.get)(&p.metrics)))
+                .collect();
             let _ = writeln!(
                 md,
-                "| {} | {:.3} | {:.2} | {:.4} | {:.2} | {:.3} | {:.3} | {:.3} | {:.4} | {:.3} |",
+                "| {} | {:.3} | {:.0} % | {:.2} | {} |",
                 p.setting,
-                p.seconds,
+                p.timing.seconds,
+                100.0 * p.timing.spread(),
                 p.rays_per_second / 1e6,
-                m.flip,
-                m.psnr_db,
-                m.ssim,
-                m.de2000_mean,
-                m.de2000_p95,
-                m.object_mismatch,
-                m.edge_displacement_px
+                values.join(" | ")
             );
         }
     }
-    md += "\n![](time_vs_resolution.png)\n\n![](time_vs_vertices.png)\n\n## Cost of each effect\n\n| effect | seconds | added |\n|---|---|---|\n";
+    md += "\n![](time_vs_resolution.png)\n\n![](time_vs_vertices.png)\n\n## Cost of each effect\n\n\
+           Each line switches one more effect on; the parts of the scene are timed against the \
+           render without them. A difference within the spread of the two timings is not a \
+           measured cost.\n\n| effect | seconds | spread | added |\n|---|---|---|---|\n";
     for e in effects {
         let _ = writeln!(
             md,
-            "| {} | {:.3} | {:+.3} |",
-            e.effect, e.seconds, e.added_seconds
+            "| {} | {:.3} | {:.0} % | {} |",
+            e.effect,
+            e.timing.seconds,
+            100.0 * e.timing.spread(),
+            e.added_text()
         );
     }
+    md += &budget_section(&judged.budget);
     write("report.md", md)?;
     Ok(dir.join("report.md"))
 }
@@ -838,7 +1004,42 @@ mod tests {
             let swept = plan.sweeps.spp;
             assert!(swept.iter().all(|&s| s < plan.reference_spp()));
             assert!(plan.base_spp() < plan.reference_spp());
-            assert!(plan.repeats >= 1 && (quick || plan.repeats >= 3));
+            // The points at the base samples have their noise floor among the spp points.
+            assert!(swept.contains(&plan.base_spp()));
+            for c in plan.sweeps.budget {
+                Combination::parse(c).unwrap();
+            }
         }
+    }
+
+    /// An added time inside the two timings' spreads is no measured cost; outside, it is a
+    /// signed time with its uncertainty.
+    #[test]
+    fn an_added_time_within_the_spread_is_not_a_cost() {
+        let t = |median: f64, min: f64, max: f64| Timing {
+            seconds: median,
+            seconds_min: min,
+            seconds_max: max,
+            runs: 3,
+        };
+        let noisy = EffectCost::new(
+            "a".into(),
+            t(0.100, 0.090, 0.120),
+            Some(t(0.107, 0.100, 0.110)),
+        );
+        assert!((noisy.added_seconds.unwrap() + 0.007).abs() < 1e-12);
+        assert!((noisy.added_noise_seconds - 0.020).abs() < 1e-12);
+        assert_eq!(noisy.added_text(), "within noise (±0.020 s)");
+        let real = EffectCost::new(
+            "b".into(),
+            t(0.200, 0.198, 0.202),
+            Some(t(0.100, 0.099, 0.101)),
+        );
+        assert_eq!(real.added_text(), "+0.100 s (±0.003)");
+        let first = EffectCost::new("c".into(), t(1.0, 1.0, 1.0), None);
+        assert_eq!(
+            (first.added_seconds, first.added_text().as_str()),
+            (None, "(baseline)")
+        );
     }
 }

@@ -1,6 +1,5 @@
 //! The study's bookkeeping, kept free of rendering so that it can be tested on synthetic data:
-//! medians of repeated timings, the Pareto front of (time, error), and the cheapest setting
-//! that reaches an error target.
+//! the Pareto front of (time, error), and the cheapest setting that reaches an error target.
 
 /// One measured setting: its wall time (s) and its error (lower is better for both).
 #[derive(Clone, Debug, PartialEq)]
@@ -8,21 +7,6 @@ pub struct Candidate {
     pub label: String,
     pub seconds: f64,
     pub error: f64,
-}
-
-/// The median of `samples` (the mean of the middle two for an even count); NaN when empty.
-pub fn median(samples: &[f64]) -> f64 {
-    if samples.is_empty() {
-        return f64::NAN;
-    }
-    let mut s = samples.to_vec();
-    s.sort_by(f64::total_cmp);
-    let n = s.len();
-    if n % 2 == 1 {
-        s[n / 2]
-    } else {
-        0.5 * (s[n / 2 - 1] + s[n / 2])
-    }
 }
 
 /// The Pareto front: candidates that no other is at least as fast and as accurate as (and
@@ -67,15 +51,6 @@ mod tests {
             seconds,
             error,
         }
-    }
-
-    #[test]
-    fn median_of_odd_even_and_unsorted() {
-        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), 2.5);
-        assert!(median(&[]).is_nan());
-        // One outlier (a noisy machine) does not move it.
-        assert_eq!(median(&[1.0, 1.1, 50.0]), 1.1);
     }
 
     #[test]
