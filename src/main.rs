@@ -342,6 +342,23 @@ fn compare(args: &cli::CompareArgs) -> Result<(), Error> {
         }
     }
     println!(
+        "\nGPU cost per frame, counted by the thesis's shader counts (Table 5.1, GeForce 8), not measured:\n{:<width$} {:>10} {:>10} {:>10} {:>10} {:>7}",
+        "image", "M instr", "M cycles", "vertices", "table KiB", "taps/px"
+    );
+    for e in &report.entries {
+        if let Some(g) = e.gpu {
+            println!(
+                "{:<width$} {:>10.1} {:>10.1} {:>10} {:>10.1} {:>7}",
+                e.label,
+                g.instructions as f64 / 1e6,
+                g.cycles as f64 / 1e6,
+                g.vertices,
+                g.table_bytes as f64 / 1024.0,
+                g.taps_per_pixel
+            );
+        }
+    }
+    println!(
         "reference noise {:.5} (relative RMS from its variance): {}",
         report.reference_noise,
         if report.reference_converged {

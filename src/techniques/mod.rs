@@ -6,9 +6,11 @@
 //! - [`cubemap`]: render a cube map at rest, look every pixel's aberrated direction up in it
 //!   (thesis §7.1/§7.5, eq. 2.4), headlight as a post-process;
 //! - [`combination`]: a technique's geometry with a colour model and a brightness law, so
-//!   that each part's error can be measured alone.
+//!   that each part's error can be measured alone;
+//! - [`cost`]: what each would cost on a GPU, by the thesis's own shader counts.
 
 pub mod combination;
+pub mod cost;
 pub mod cubemap;
 pub mod thesis;
 pub mod vertex_morph;

@@ -29,6 +29,7 @@ use crate::error::{Error, Result};
 use crate::output;
 use crate::render::Film;
 use crate::shot::Shot;
+use crate::techniques::cost::{GpuCost, gpu_cost};
 use crate::techniques::{BrightnessLaw, ColourModel, Combination, CubeMovers, Technique};
 use crate::world::World;
 use budget::Budget;
@@ -48,6 +49,9 @@ pub struct Entry {
     pub timing: Timing,
     /// Against the reference (`None` for the reference itself).
     pub metrics: Option<Metrics>,
+    /// What it would cost on a GPU by the thesis's shader counts (counted, not measured;
+    /// `None` for the ground truth): [`crate::techniques::cost`].
+    pub gpu: Option<GpuCost>,
 }
 
 /// What a comparison measured and wrote.
@@ -213,6 +217,7 @@ pub fn compare(
             let (metrics, error_maps) =
                 metrics::compare(reference_film, &reference_srgb, film, &srgb);
             maps.push((format!("{label}.flip"), error_maps.flip.clone()));
+            maps.push((format!("{label}.hdr_flip"), error_maps.hdr_flip));
             maps.push((format!("{label}.linear"), error_maps.linear));
             tiles.push(plate::Tile {
                 label: label.clone(),
@@ -234,6 +239,7 @@ pub fn compare(
             spp: *n,
             timing: *timing,
             metrics,
+            gpu: gpu_cost(c, world, s),
         });
     }
     let error_of = |c: &Option<Combination>| -> Option<f64> {
@@ -344,14 +350,21 @@ fn write_maps(
 
 fn csv_text(entries: &[Entry]) -> String {
     let mut s = format!(
-        "label,spp,seconds,seconds_min,seconds_max,runs,{}\n",
+        "label,spp,seconds,seconds_min,seconds_max,runs,{},gpu_instructions,gpu_cycles,\
+         gpu_vertices,gpu_table_bytes,gpu_taps_per_pixel\n",
         Metrics::csv_header()
     );
     for e in entries {
         let m = Metrics::csv_fields(e.metrics.as_ref());
         let t = &e.timing;
+        let gpu = e.gpu.map_or(",,,,".to_string(), |g| {
+            format!(
+                "{},{},{},{},{}",
+                g.instructions, g.cycles, g.vertices, g.table_bytes, g.taps_per_pixel
+            )
+        });
         s += &format!(
-            "{},{},{:.4},{:.4},{:.4},{},{m}\n",
+            "{},{},{:.4},{:.4},{:.4},{},{m},{gpu}\n",
             e.label, e.spp, t.seconds, t.seconds_min, t.seconds_max, t.runs
         );
     }

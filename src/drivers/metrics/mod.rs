@@ -6,12 +6,18 @@
 //!   channels, and the relative RMS error √(Σ(a − b)² / Σb²): on the HDR data, before any
 //!   exposure or clipping. The absolute error is the error budget's metric: a few fireflies of
 //!   a bright sky in a metal dominate the squared one;
-//! - FLIP (NVIDIA's perceptual difference, LDR, through `nv-flip`), mean over the image;
+//! - HDR-FLIP on the linear images ([`hdr_flip`]: FLIP over the exposures the reference
+//!   spans), mean over the image: the perceptual metric that no display exposure can hide an
+//!   error from;
+//! - FLIP (NVIDIA's perceptual difference, LDR, through `nv-flip`) on the display images,
+//!   mean over the image;
 //! - PSNR in dB on display values in [0, 1];
 //! - SSIM (8 × 8 windows, the minimum over channels, through `image-compare`);
 //! - CIEDE2000 mean and 95th percentile (`empfindung`), from sRGB through CIELAB (D65);
 //! - the fraction of pixels whose visible object differs, and the mean distance in pixels
 //!   from each object edge of one image to the nearest edge of the other (symmetric).
+
+pub mod hdr_flip;
 
 use crate::render::Film;
 use glam::{DVec3, Vec3};
@@ -23,6 +29,9 @@ pub struct Metrics {
     pub linear_rel_mae: f64,
     /// Relative RMS error of the linear radiance.
     pub linear_rel_rms: f64,
+    /// HDR-FLIP of the linear images, mean.
+    pub hdr_flip: f64,
+    /// LDR FLIP of the display images, mean.
     pub flip: f64,
     pub psnr_db: f64,
     pub ssim: f64,
@@ -40,6 +49,7 @@ impl Metrics {
         Metrics {
             linear_rel_mae: f64::NAN,
             linear_rel_rms: f64::NAN,
+            hdr_flip: f64::NAN,
             flip: f64::NAN,
             psnr_db: f64::NAN,
             ssim: f64::NAN,
@@ -66,9 +76,10 @@ pub struct Column {
 }
 
 /// The metric columns, in order.
-pub const COLUMNS: [Column; 9] = [
+pub const COLUMNS: [Column; 10] = [
     column("linear_rel_mae", "lin rMAE", |m| m.linear_rel_mae, 5, 9, 4),
     column("linear_rel_rms", "lin rRMS", |m| m.linear_rel_rms, 5, 9, 4),
+    column("hdr_flip", "HDR-FLIP", |m| m.hdr_flip, 5, 8, 4),
     column("flip", "FLIP", |m| m.flip, 5, 7, 4),
     column("psnr_db", "PSNR dB", |m| m.psnr_db, 3, 8, 2),
     column("ssim", "SSIM", |m| m.ssim, 5, 6, 3),
@@ -149,6 +160,7 @@ impl Metrics {
 
 /// Per-pixel error images of one comparison.
 pub struct ErrorMaps {
+    pub hdr_flip: Vec<f32>,
     pub flip: Vec<f32>,
     pub de2000: Vec<f32>,
     /// Per pixel, the linear colour error over the reference's mean colour length.
@@ -174,6 +186,7 @@ pub fn compare(
     );
     let flip_map = flip(reference_srgb, test_srgb, w, h);
     let flip = mean(&flip_map);
+    let hdr_flip_map = hdr_flip::hdr_flip(&reference.color, &test.color, w, h);
     let de: Vec<f32> = reference_srgb
         .chunks_exact(3)
         .zip(test_srgb.chunks_exact(3))
@@ -183,6 +196,7 @@ pub fn compare(
     let metrics = Metrics {
         linear_rel_mae: linear_absolute_error(reference, test),
         linear_rel_rms,
+        hdr_flip: mean(&hdr_flip_map),
         flip,
         psnr_db: psnr(reference_srgb, test_srgb),
         ssim: ssim(reference_srgb, test_srgb, w, h),
@@ -194,6 +208,7 @@ pub fn compare(
     (
         metrics,
         ErrorMaps {
+            hdr_flip: hdr_flip_map,
             flip: flip_map,
             de2000: de,
             linear,
