@@ -96,6 +96,11 @@ pub enum DopplerModel {
     /// (world-frame) light, times D⁴ with the headlight (docs/physics.md §3.7). Not physical:
     /// it shows the colour change without the brightness change that comes with it.
     ColourOnly,
+    /// The exact shift of the unshifted RGB radiance, upsampled as an RGB emitter: what a cube
+    /// map can do at best (its faces hold RGB). On a lit surface it is not the ground truth (a
+    /// shifted upsampled product is not the product of shifted spectra); emulated for the
+    /// error budget only, with no word in scene files.
+    SpectralOfRgb,
 }
 
 /// The brightness law of the headlight effect.

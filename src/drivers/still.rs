@@ -244,6 +244,7 @@ pub fn effects_label(world: &World, shot: &Shot) -> String {
         (true, DopplerModel::Spectral) => on.push("Doppler (spectral)"),
         (true, DopplerModel::ThreeLineRgb) => on.push("Doppler (three-line RGB)"),
         (true, DopplerModel::ColourOnly) => on.push("Doppler (colour only)"),
+        (true, DopplerModel::SpectralOfRgb) => on.push("Doppler (spectral, of RGB)"),
         _ => {}
     }
     if e.light_travel_time && !world.movers.is_empty() {

@@ -53,6 +53,9 @@ pub enum Transfer {
     /// The teaching mode: the chromaticity of the spectral shift (`wavelengths` per sample) at
     /// the luminance of the unshifted RGB radiance, × D⁴ with the headlight.
     ColourOnly { wavelengths: u32, headlight: bool },
+    /// The unshifted RGB radiance, upsampled and shifted ([`spectral_shift_of_rgb`], with D⁵
+    /// per wavelength with the headlight): the cube map's colour model on exact geometry.
+    SpectralOfRgb { wavelengths: u32, headlight: bool },
 }
 
 /// The "three-line RGB" Doppler shortcut of real-time renderers, emulated for comparison:
@@ -141,6 +144,12 @@ impl<'a> Integrator<'a> {
             (false, ..) => Transfer::Unchanged,
             (true, true, ..) if e.doppler_model == DopplerModel::ThreeLineRgb => {
                 Transfer::ThreeLine { headlight: law }
+            }
+            (true, true, ..) if e.doppler_model == DopplerModel::SpectralOfRgb => {
+                Transfer::SpectralOfRgb {
+                    wavelengths: shot.settings().wavelengths,
+                    headlight: law,
+                }
             }
             (true, true, ..) if e.doppler_model == DopplerModel::ColourOnly => {
                 Transfer::ColourOnly {
@@ -382,6 +391,15 @@ impl<'a> Integrator<'a> {
                         1.0
                     };
                     crate::color::at_luminance(hue, rest * factor as f32)
+                }
+                Transfer::SpectralOfRgb {
+                    wavelengths,
+                    headlight,
+                } => {
+                    // The same wavelengths as the spectral path and the cube's post-process.
+                    let (u, _) = sampler.get_2d(s, Dimension::Wavelengths as u32);
+                    let rgb = self.radiance(&self.rgb, &seen);
+                    spectral_shift_of_rgb(rgb, doppler, headlight, wavelengths, u)
                 }
             };
             let c = if self.eq_2_6_after_shift {

@@ -96,6 +96,20 @@ fn irradiance(star: &Star, transfer: Transfer, d: f64, gamma: f64) -> Vec3 {
                 Emitter::Rgb(c) => crate::color::at_luminance(c, rest),
             }
         }
+        // The star's RGB flux upsampled and shifted (the cube map's model), × D³ with the
+        // headlight: per wavelength D³ F(Dλ′), whose integral is D³ times the shifted one's.
+        Transfer::SpectralOfRgb {
+            headlight,
+            wavelengths,
+        } => {
+            let k = if headlight {
+                (3.0 * d.ln()).min(700.0).exp()
+            } else {
+                1.0
+            };
+            let shifted = super::integrator::spectral_shift_of_rgb(rgb, d, false, wavelengths, 0.5);
+            (shifted * k as f32).clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
+        }
     }
 }
 

@@ -24,6 +24,10 @@ pub enum ColourModel {
     NoDoppler,
     /// The spectral shift's colour at the unshifted brightness (the teaching mode).
     ColourOnly,
+    /// The exact shift of the unshifted RGB colour, upsampled: the cube map's spectral model
+    /// (its faces hold RGB). On exact geometry it isolates that model's residual on lit
+    /// surfaces; for an RGB-described sky it is exact.
+    SpectralOfRgb,
 }
 
 /// How the headlight changes brightness.
@@ -39,11 +43,12 @@ pub enum BrightnessLaw {
 }
 
 /// The words of the colour models and brightness laws, as specifications name them.
-const COLOUR_WORDS: [(&str, ColourModel); 4] = [
+const COLOUR_WORDS: [(&str, ColourModel); 5] = [
     ("spectral", ColourModel::Spectral),
     ("three-line", ColourModel::ThreeLine),
     ("no-doppler", ColourModel::NoDoppler),
     ("colour-only", ColourModel::ColourOnly),
+    ("spectral-of-rgb", ColourModel::SpectralOfRgb),
 ];
 const BRIGHTNESS_WORDS: [(&str, BrightnessLaw); 3] = [
     ("radiance-law", BrightnessLaw::RadianceLaw),
@@ -52,8 +57,8 @@ const BRIGHTNESS_WORDS: [(&str, BrightnessLaw); 3] = [
 ];
 
 /// The grammar of a combination, for `--help` and errors.
-pub const COMBINATION_GRAMMAR: &str = "TECHNIQUE[+spectral|+three-line|+no-doppler|+colour-only]\
-     [+radiance-law|+eq2.6|+no-headlight]";
+pub const COMBINATION_GRAMMAR: &str = "TECHNIQUE[+spectral|+three-line|+no-doppler|+colour-only\
+     |+spectral-of-rgb][+radiance-law|+eq2.6|+no-headlight]";
 
 impl ColourModel {
     pub fn word(self) -> &'static str {
@@ -71,6 +76,7 @@ impl ColourModel {
             (true, DopplerModel::Spectral) => ColourModel::Spectral,
             (true, DopplerModel::ThreeLineRgb) => ColourModel::ThreeLine,
             (true, DopplerModel::ColourOnly) => ColourModel::ColourOnly,
+            (true, DopplerModel::SpectralOfRgb) => ColourModel::SpectralOfRgb,
         }
     }
 }
@@ -129,7 +135,7 @@ impl Combination {
             } else {
                 return Err(format!(
                     "{s:?}: {word:?} is neither a colour model (spectral, three-line, \
-                     no-doppler) nor a brightness law (radiance-law, eq2.6, no-headlight); \
+                     no-doppler, colour-only, spectral-of-rgb) nor a brightness law (radiance-law, eq2.6, no-headlight); \
                      expected {COMBINATION_GRAMMAR} with TECHNIQUE one of {TECHNIQUE_GRAMMAR}"
                 ));
             }
@@ -165,6 +171,7 @@ impl Combination {
             ColourModel::ThreeLine => e.doppler_model = DopplerModel::ThreeLineRgb,
             ColourModel::Spectral => e.doppler_model = DopplerModel::Spectral,
             ColourModel::ColourOnly => e.doppler_model = DopplerModel::ColourOnly,
+            ColourModel::SpectralOfRgb => e.doppler_model = DopplerModel::SpectralOfRgb,
             ColourModel::NoDoppler => {}
         }
         e.headlight = b != BrightnessLaw::NoHeadlight;

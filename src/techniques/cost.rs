@@ -129,7 +129,7 @@ pub fn gpu_cost(combination: &Combination, world: &World, shot: &Shot) -> Option
     let (colour, _) = combination.models(shot);
     // The colour model's tables and taps per pixel.
     let (colour_bytes, colour_taps) = match colour {
-        ColourModel::Spectral | ColourModel::ColourOnly => (
+        ColourModel::Spectral | ColourModel::ColourOnly | ColourModel::SpectralOfRgb => (
             UPSAMPLING_TABLE_BYTES + CMF_TABLE_BYTES + WHITE_TABLE_BYTES,
             8 + 2 * shot.settings().wavelengths as u64,
         ),

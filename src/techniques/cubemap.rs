@@ -385,7 +385,7 @@ fn post_process(shot: &Shot, rgb: Vec3, d: f64, u: f32) -> Vec3 {
     let (rgb, law_applied) = match (e.doppler, e.doppler_model) {
         (false, _) => (rgb, false),
         (true, DopplerModel::ThreeLineRgb) => (three_line_rgb(rgb, d), false),
-        (true, DopplerModel::Spectral) => (
+        (true, DopplerModel::Spectral | DopplerModel::SpectralOfRgb) => (
             spectral_shift_of_rgb(rgb, d, law, shot.settings().wavelengths, u),
             law,
         ),

@@ -72,6 +72,18 @@ fn a_constant_sky_makes_the_cube_map_exact_in_colour_and_brightness() {
         let scale = b.length().max(1e-30);
         assert!((*a - *b).length() / scale < 1e-5, "{a} vs {b}");
     }
+    // On exact geometry the cube's colour model (the upsampled RGB, shifted) is the ground
+    // truth for an RGB-described sky too.
+    let of_rgb = Combination::parse("ground-truth+spectral-of-rgb")
+        .unwrap()
+        .render(&s.world, &s.shot)
+        .unwrap();
+    for (a, b) in of_rgb.color.iter().zip(&exact.color) {
+        assert!(
+            (*a - *b).length() / b.length().max(1e-30) < 1e-5,
+            "{a} vs {b}"
+        );
+    }
     // And the shortcut is not: the three-line colour differs from the spectral one.
     let shortcut = Combination::parse("cubemap:16:nearest+three-line")
         .unwrap()
@@ -258,5 +270,44 @@ fn the_movers_part_is_zero_without_movers_and_names_the_thesis_placement() {
     assert!(
         csv.lines().nth(3).unwrap().contains(",in the faces,"),
         "{csv}"
+    );
+}
+
+/// On lit surfaces the cube map's colour model is not exact (a shifted upsampled product is
+/// not the product of shifted spectra): the budget reports that residual as the cube's colour
+/// part, measured on exact geometry, above the noise floor; the vertex morph, which shades the
+/// original surfaces spectrally, has none.
+#[test]
+fn the_cube_maps_colour_residual_on_lit_surfaces_is_reported() {
+    // Saturated colours: a green ground under a warm sun (grey surfaces under white light
+    // would hide the residual: a flat reflectance commutes with the shift).
+    let s = common::scene(
+        "[camera]\nposition = [0, 3, 12]\nlook_at = [0, 2, 0]\nwidth = 64\nheight = 36\n\
+         [observer]\nbeta = 0.5\n[effects]\ndoppler = true\nheadlight = true\n\
+         [render]\nspp = 8\nsky_samples = 0\n\
+         [sky.gradient]\nzenith = [0.2, 0.3, 0.8]\nhorizon = [0.8, 0.8, 0.9]\nground = [0.3, 0.3, 0.3]\n\
+         [[sun]]\ndirection = [0.3, 0.8, 0.5]\nirradiance = [3, 2, 0.8]\n\
+         [[ground]]\nsize = 400\nmaterial = { albedo = [0.1, 0.7, 0.15] }\n",
+    );
+    let shot = s.shot.clone();
+    let dir = tempfile::tempdir().unwrap();
+    let combos: Vec<Combination> = ["cubemap:64", "vertex-morph"]
+        .iter()
+        .map(|c| Combination::parse(c).unwrap())
+        .collect();
+    let r = terrell::drivers::compare::compare(&s.world, &shot, &combos, 256, dir.path(), &|_| {})
+        .unwrap();
+    let (cube, morph) = (&r.budgets[0], &r.budgets[1]);
+    let residual = cube.colour.expect("the cube's colour part is measured");
+    assert!(
+        residual > 1.2 * cube.noise_floor,
+        "residual {residual}, floor {}",
+        cube.noise_floor
+    );
+    assert_eq!(morph.colour, None);
+    assert!(
+        r.entries
+            .iter()
+            .any(|e| e.label == "ground-truth+spectral-of-rgb+radiance-law")
     );
 }

@@ -119,6 +119,13 @@ pub fn compare(
         let full = combination(c.technique, (colour, brightness));
         let geometry =
             (c.technique != Technique::GroundTruth).then(|| combination(c.technique, exact_models));
+        // The cube map's spectral model shifts the looked-up RGB (its faces hold no spectra):
+        // on exact geometry that is `spectral-of-rgb`, whose residual on lit surfaces is then
+        // its colour part.
+        let colour = match (c.technique, colour) {
+            (Technique::Cubemap { .. }, ColourModel::Spectral) => ColourModel::SpectralOfRgb,
+            _ => colour,
+        };
         let colour_alone = (colour != exact_models.0)
             .then(|| combination(Technique::GroundTruth, (colour, exact_models.1)));
         let brightness_alone = (brightness != exact_models.1)
