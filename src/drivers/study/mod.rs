@@ -24,7 +24,7 @@ use crate::shot::{DopplerModel, Effects, HeadlightModel, RenderSettings, Shot, V
 use crate::techniques::{Combination, CubeMovers, EdgeLimit, Filter, MoverMorph, Technique};
 use crate::world::World;
 use pareto::{Candidate, cheapest_below, pareto_front};
-use plot::{Series, plot};
+use plot::{Level, Series, plot};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -695,6 +695,13 @@ fn accuracy_sweep(sweep: &str) -> bool {
     !timing_only(sweep) && !matches!(sweep, "camera-f32" | "wavelengths" | "bvh")
 }
 
+/// The noise floor of the points at the base samples: the ground truth at those samples.
+fn noise_floor(points: &[Point], plan: Plan) -> Option<&Point> {
+    points
+        .iter()
+        .find(|p| p.sweep == "spp" && p.value == plan.base_spp() as f64)
+}
+
 /// The report's error-budget section: the table of `compare`'s budget and its plot.
 fn budget_section(report: &compare::Report) -> String {
     let mut md = format!(
@@ -795,6 +802,11 @@ fn write_outputs(
         })
         .collect();
     let front = pareto_front(&candidates);
+    // The noise floor: the ground truth at the base samples.
+    let floor_level = noise_floor(points, plan).map(|p| Level {
+        name: format!("noise floor (ground truth, {} spp)", plan.base_spp()),
+        y: p.metrics.flip,
+    });
     let series_of = |sweep: &str, x: &dyn Fn(&Point) -> f64, y: &dyn Fn(&Point) -> f64| Series {
         name: sweep.to_owned(),
         points: points
@@ -814,6 +826,7 @@ fn write_outputs(
         ("seconds (log)", "FLIP (mean)"),
         &comparable,
         &front,
+        floor_level.as_ref(),
         true,
     )?;
     for s in &image_sweeps {
@@ -832,6 +845,7 @@ fn write_outputs(
             (x_name, "FLIP (mean)"),
             &[series_of(s, &|p| p.value.max(1e-3), &|p| p.metrics.flip)],
             &[],
+            floor_level.as_ref().filter(|_| accuracy_sweep(s)),
             log,
         )?;
     }
@@ -846,6 +860,7 @@ fn write_outputs(
         ("pixels", "seconds"),
         &resolution,
         &[],
+        None,
         false,
     )?;
     let vertices: Vec<Series> = sweeps
@@ -859,6 +874,7 @@ fn write_outputs(
         ("vertices (log)", "seconds"),
         &vertices,
         &[],
+        None,
         true,
     )?;
 
@@ -869,10 +885,7 @@ fn write_outputs(
     )?;
 
     // The report.
-    let floor = points
-        .iter()
-        .find(|p| p.sweep == "spp" && p.value == plan.base_spp() as f64)
-        .map(|p| p.metrics);
+    let floor = noise_floor(points, plan).map(|p| p.metrics);
     let mut md = format!(
         "# Study: {}\n\n{} × {}. Reference: the ground truth at {} samples per pixel; every \
          point at {} samples per pixel unless it sweeps them. Times: medians of runs repeated \

@@ -44,12 +44,36 @@ fn tick(v: &f64) -> String {
     }
 }
 
+/// A tick label on a log axis: only at 1, 2 and 5 times a power of ten, so that the labels of
+/// a short range (where every integer mantissa gets a tick) do not run into each other.
+fn log_tick(v: &f64) -> String {
+    if *v <= 0.0 {
+        return String::new();
+    }
+    let m = v / 10f64.powf(v.log10().floor());
+    if [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .any(|k| (m - k).abs() < 1e-6 * k)
+    {
+        tick(v)
+    } else {
+        String::new()
+    }
+}
+
+/// A horizontal line across a plot, named in its legend (a noise floor).
+pub struct Level {
+    pub name: String,
+    pub y: f64,
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
     (x_label, y_label): (&str, &str),
     series: &[Series],
     front: &[Candidate],
+    level: Option<&Level>,
     log_x: bool,
 ) -> std::result::Result<(), String>
 where
@@ -99,7 +123,7 @@ where
             c.configure_mesh()
                 .x_desc(x_desc.as_str())
                 .y_desc(y_label)
-                .x_label_formatter(&tick)
+                .x_label_formatter(if log_x { &log_tick } else { &tick })
                 .y_label_formatter(&tick)
                 .label_style(("sans-serif", 13))
                 .draw()
@@ -130,6 +154,18 @@ where
                         PathElement::new([(x, y), (x + 16, y)], BLACK.stroke_width(2))
                     });
             }
+            if let Some(l) = level {
+                let grey = RGBColor(110, 110, 110);
+                c.draw_series(DashedLineSeries::new(
+                    [(x0, l.y), (x1, l.y)],
+                    6,
+                    4,
+                    grey.stroke_width(1),
+                ))
+                .map_err(e)?
+                .label(l.name.clone())
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], grey));
+            }
             c.configure_series_labels()
                 .background_style(WHITE.mix(0.8))
                 .border_style(BLACK)
@@ -150,14 +186,15 @@ where
     root.present().map_err(e)
 }
 
-/// Writes `stem.png` and `stem.svg`: `series` as lines with points, and optionally a Pareto
-/// front in black; x on a log scale if `log_x`.
+/// Writes `stem.png` and `stem.svg`: `series` as lines with points, optionally a Pareto
+/// front in black and a dashed `level`; x on a log scale if `log_x`.
 pub fn plot(
     stem: &Path,
     title: &str,
     labels: (&str, &str),
     series: &[Series],
     front: &[Candidate],
+    level: Option<&Level>,
     log_x: bool,
 ) -> Result<()> {
     register_font();
@@ -165,7 +202,7 @@ pub fn plot(
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        draw(root, title, labels, series, front, log_x)
+        draw(root, title, labels, series, front, level, log_x)
             .map_err(|m| Error::file(&svg_path, format!("cannot draw the plot: {m}")))?;
     }
     crate::output::write_text(&svg_path, &svg)?;
@@ -173,7 +210,7 @@ pub fn plot(
     let mut pixels = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut pixels, SIZE).into_drawing_area();
-        draw(root, title, labels, series, front, log_x)
+        draw(root, title, labels, series, front, level, log_x)
             .map_err(|m| Error::file(&png_path, format!("cannot draw the plot: {m}")))?;
     }
     crate::output::write_rgb8(&png_path, &pixels, SIZE.0, SIZE.1)
@@ -181,7 +218,7 @@ pub fn plot(
 
 #[cfg(test)]
 mod tests {
-    use super::tick;
+    use super::{log_tick, tick};
 
     #[test]
     fn ticks_are_short_and_free_of_float_noise() {
@@ -191,5 +228,11 @@ mod tests {
         assert_eq!(tick(&0.0125), "0.0125");
         assert_eq!(tick(&1e-6), "1e-6");
         assert_eq!(tick(&0.0), "0");
+        // On a log axis: 1, 2 and 5 per decade, the rest left blank.
+        let labels: Vec<String> = [0.05, 0.06, 0.07, 0.1, 0.2, 0.3, 0.5]
+            .iter()
+            .map(log_tick)
+            .collect();
+        assert_eq!(labels, ["0.05", "", "", "0.1", "0.2", "", "0.5"]);
     }
 }
