@@ -120,6 +120,16 @@ pub struct AnimateArgs {
     /// is the same as in a full run.
     #[arg(long, value_name = "A..B", value_parser = parse_range)]
     pub frames: Option<std::ops::Range<u32>>,
+    /// Render only this task's share of the frames: I/N (0-based task I of N: one contiguous
+    /// chunk, the same split whatever runs it) or env (a Slurm job array's
+    /// SLURM_ARRAY_TASK_ID/_MIN/_STEP/_COUNT, or a Kubernetes Indexed Job's
+    /// JOB_COMPLETION_INDEX with TERRELL_TASK_COUNT). Leaves the sheet and the video to a run
+    /// without --task.
+    #[arg(long, value_name = "I/N|env", value_parser = terrell::drivers::task::TaskSpec::parse)]
+    pub task: Option<terrell::drivers::task::TaskSpec>,
+    /// Render nothing: say which frames are finished and which are missing (exit code 0).
+    #[arg(long, conflicts_with_all = ["task", "force", "sheet"])]
+    pub status: bool,
     /// Output folder (default: renders/journeys/<scene name>).
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,

@@ -178,6 +178,54 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from("renders/journeys").join(&world.name));
+    if let (true, Some(j)) = (args.status, &path) {
+        let missing = journey::missing_frames(j, &dir, range.clone(), args.exr);
+        println!(
+            "{}: {} of {} frames ({range:?}) finished; missing: {}",
+            dir.display(),
+            range.len() - missing.len(),
+            range.len(),
+            if missing.is_empty() {
+                "none".to_string()
+            } else {
+                journey::runs_text(&missing)
+            }
+        );
+        return Ok(());
+    }
+    let task = match args.task {
+        Some(spec) => Some(
+            spec.resolve(&|name| std::env::var(name).ok())
+                .map_err(|message| Error::Option {
+                    option: "--task",
+                    message,
+                })?,
+        ),
+        None => None,
+    };
+    if let (Some(_), Some(_)) = (task, args.sheet) {
+        return Err(Error::Option {
+            option: "--sheet",
+            message: "a task renders only its share of the frames: make the sheet with a run \
+                      without --task once every task is done"
+                .into(),
+        });
+    }
+    let range = match task {
+        Some(t) => {
+            let share = t.share(range.clone());
+            eprintln!(
+                "task {}/{}: frames {share:?} of {range:?}",
+                t.index, t.count
+            );
+            if share.is_empty() {
+                eprintln!("(more tasks than frames: nothing to render)");
+                return Ok(());
+            }
+            share
+        }
+        None => range,
+    };
     // Checked before any frame is rendered.
     if let Some(n) = args.sheet.filter(|&n| n == 0 || n as usize > range.len()) {
         return Err(Error::Option {
@@ -252,10 +300,13 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
             .display()
         );
     }
-    eprintln!(
-        "{}",
-        journey::encode_video(&dir, &world.name, frames, &suffix)
-    );
+    // Concurrent tasks would race to encode it: the video is a run without --task's job.
+    if task.is_none() {
+        eprintln!(
+            "{}",
+            journey::encode_video(&dir, &world.name, frames, &suffix)
+        );
+    }
     Ok(())
 }
 

@@ -13,6 +13,7 @@ pub mod metrics;
 pub mod still;
 #[cfg(feature = "lab")]
 pub mod study;
+pub mod task;
 #[cfg(feature = "lab")]
 pub mod timing;
 

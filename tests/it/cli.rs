@@ -742,3 +742,101 @@ fn scene_errors_name_the_full_key_path() {
         &["sphere[1].transform.position[1]: invalid type: string \"a\", expected a number"],
     );
 }
+
+/// A job array's tasks split the frames among themselves: each renders one contiguous share,
+/// the shares together are every frame once, bit-identical to one run's; `--status` says
+/// what is missing, and `--task env` reads Slurm's array variables.
+#[test]
+fn animate_tasks_share_the_frames_and_match_one_run() {
+    let (whole, tasks) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let frames = ["--frames", "0..7", "--quiet"];
+    let (ok, stderr) = animate("journey-stars", whole.path(), &frames);
+    assert!(ok, "{stderr}");
+    let (ok, stderr) = animate(
+        "journey-stars",
+        tasks.path(),
+        &[&frames[..], &["--task", "1/3"]].concat(),
+    );
+    assert!(ok, "{stderr}");
+    assert!(stderr.contains("task 1/3: frames 2..4 of 0..7"), "{stderr}");
+    assert!(
+        !stderr.contains(".mp4"),
+        "a task leaves the video alone: {stderr}"
+    );
+    let status = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args([
+            "animate",
+            "journey-stars",
+            "--width",
+            "32",
+            "--height",
+            "18",
+            "--spp",
+            "1",
+        ])
+        .args(["--frames", "0..7", "--status", "-o"])
+        .arg(tasks.path())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&status.stdout);
+    assert!(status.status.success());
+    assert!(
+        stdout.contains("2 of 7 frames (0..7) finished; missing: 0..2, 4..7"),
+        "{stdout}"
+    );
+    // Task 0 as Slurm's `--array=10-30:10` numbers it (id 10), and task 2 given directly.
+    let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args([
+            "animate",
+            "journey-stars",
+            "--width",
+            "32",
+            "--height",
+            "18",
+            "--spp",
+            "1",
+        ])
+        .args(["--frames", "0..7", "--quiet", "--task", "env", "-o"])
+        .arg(tasks.path())
+        .envs([
+            ("SLURM_ARRAY_TASK_ID", "10"),
+            ("SLURM_ARRAY_TASK_MIN", "10"),
+            ("SLURM_ARRAY_TASK_STEP", "10"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("task 0/3: frames 0..2 of 0..7"), "{stderr}");
+    let (ok, stderr) = animate(
+        "journey-stars",
+        tasks.path(),
+        &[&frames[..], &["--task", "2/3"]].concat(),
+    );
+    assert!(ok, "{stderr}");
+    for k in 0..7 {
+        let name = format!("frame_{k:04}.png");
+        let a = std::fs::read(whole.path().join(&name)).unwrap();
+        let b = std::fs::read(tasks.path().join(&name)).unwrap();
+        assert!(a == b, "{name} differs between the tasks and one run");
+    }
+    // The sheet is the whole journey's: a task cannot make it.
+    let (ok, stderr) = animate(
+        "journey-stars",
+        tasks.path(),
+        &["--task", "0/2", "--sheet", "2"],
+    );
+    assert!(
+        !ok && stderr.contains("make the sheet with a run without --task"),
+        "{stderr}"
+    );
+    // A task beyond the count is refused (by the argument parser, before anything runs).
+    let (ok, stderr) = animate("journey-stars", tasks.path(), &["--task", "3/3"]);
+    assert!(!ok);
+    let first = stderr.lines().next().unwrap_or("");
+    assert!(
+        first.contains("task 3/3: the index must be below the count"),
+        "{stderr}"
+    );
+}

@@ -60,13 +60,8 @@ pub fn animate(
     }
     settings::claim(dir, &settings::record(world, base, journey), force)?;
     let mut outcomes = Vec::new();
-    let single = journey.views.len() <= 1
-        && journey
-            .views
-            .first()
-            .is_none_or(|v| *v == views::View::Traveller);
     for k in range {
-        let outcome = if single {
+        let outcome = if traveller_only(journey) {
             single_view_frame(world, base, journey, k, dir, exr, force)?
         } else {
             views_frame(world, base, journey, k, dir, exr, force)?
@@ -75,6 +70,66 @@ pub fn animate(
         outcomes.push(outcome);
     }
     Ok(outcomes)
+}
+
+/// The PNGs frame `k` is written as: `frame_NNNN.png`, or one per view
+/// (`frame_NNNN_<view>.png`) when the journey's views are written separately.
+pub fn frame_pngs(journey: &Journey, dir: &std::path::Path, k: u32) -> Vec<PathBuf> {
+    match journey.layout {
+        views::Layout::Separate if !traveller_only(journey) => view_names(&journey.views)
+            .iter()
+            .map(|n| dir.join(format!("frame_{k:04}_{n}.png")))
+            .collect(),
+        _ => vec![dir.join(format!("frame_{k:04}.png"))],
+    }
+}
+
+/// Whether the journey shows only the traveller's view (one image per frame, no views).
+fn traveller_only(journey: &Journey) -> bool {
+    journey.views.len() <= 1
+        && journey
+            .views
+            .first()
+            .is_none_or(|v| *v == views::View::Traveller)
+}
+
+/// Whether a frame written as `pngs` is finished: every PNG there, and its EXR with `exr`.
+fn is_done(pngs: &[PathBuf], exr: bool) -> bool {
+    pngs.iter()
+        .all(|p| p.exists() && (!exr || p.with_extension("exr").exists()))
+}
+
+/// The frames of `range` not yet finished in `dir` (what a resumed or requeued run renders).
+pub fn missing_frames(
+    journey: &Journey,
+    dir: &std::path::Path,
+    range: Range<u32>,
+    exr: bool,
+) -> Vec<u32> {
+    range
+        .filter(|&k| !is_done(&frame_pngs(journey, dir, k), exr))
+        .collect()
+}
+
+/// Frame numbers as short runs: `0..3, 7, 9..12` (ends exclusive, as `--frames` takes them).
+pub fn runs_text(frames: &[u32]) -> String {
+    let mut runs: Vec<(u32, u32)> = Vec::new();
+    for &k in frames {
+        match runs.last_mut() {
+            Some((_, end)) if *end == k => *end = k + 1,
+            _ => runs.push((k, k + 1)),
+        }
+    }
+    runs.iter()
+        .map(|&(a, b)| {
+            if b == a + 1 {
+                a.to_string()
+            } else {
+                format!("{a}..{b}")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Frame `k` of the traveller's view alone: `frame_NNNN.png` (and `.exr`).
@@ -89,7 +144,7 @@ fn single_view_frame(
 ) -> Result<FrameOutcome> {
     let png = dir.join(format!("frame_{k:04}.png"));
     let exr_path = png.with_extension("exr");
-    if !force && png.exists() && (!exr || exr_path.exists()) {
+    if !force && is_done(std::slice::from_ref(&png), exr) {
         return Ok(FrameOutcome::Skipped(png));
     }
     let shot = journey.shot(base, k)?;
@@ -118,17 +173,8 @@ fn views_frame(
     force: bool,
 ) -> Result<FrameOutcome> {
     let names = view_names(&journey.views);
-    let pngs: Vec<PathBuf> = match journey.layout {
-        views::Layout::SideBySide => vec![dir.join(format!("frame_{k:04}.png"))],
-        views::Layout::Separate => names
-            .iter()
-            .map(|n| dir.join(format!("frame_{k:04}_{n}.png")))
-            .collect(),
-    };
-    let done = pngs
-        .iter()
-        .all(|p| p.exists() && (!exr || p.with_extension("exr").exists()));
-    if !force && done {
+    let pngs = frame_pngs(journey, dir, k);
+    if !force && is_done(&pngs, exr) {
         return Ok(FrameOutcome::Skipped(pngs[0].clone()));
     }
     let shots = journey
@@ -259,11 +305,11 @@ pub fn contact_sheet(
 /// The file suffix of the frames that sheets and videos are made of: none for one image per
 /// frame, `_<first view>` when views are written separately.
 pub fn frame_suffix(journey: &Journey) -> String {
-    let several = journey.views.len() > 1;
-    match (several, journey.layout) {
-        (true, views::Layout::Separate) => format!("_{}", view_names(&journey.views)[0]),
-        _ => String::new(),
-    }
+    let first = frame_pngs(journey, std::path::Path::new(""), 0).swap_remove(0);
+    let name = first
+        .file_stem()
+        .map_or(String::new(), |s| s.to_string_lossy().into_owned());
+    name.strip_prefix("frame_0000").unwrap_or("").to_string()
 }
 
 /// [`contact_sheet`] of the frames `frame_NNNN<suffix>.png`.

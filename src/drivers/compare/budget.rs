@@ -134,8 +134,8 @@ where
         .disable_y_mesh()
         .y_labels(0)
         .x_desc("relative mean absolute error of the linear image (log scale)")
-        .x_labels(12)
-        .x_label_formatter(&|v| format!("{v:.0e}"))
+        .x_labels(30)
+        .x_label_formatter(&super::super::study::plot::log_tick)
         .label_style(("sans-serif", 13))
         .draw()
         .map_err(e)?;

@@ -46,7 +46,7 @@ fn tick(v: &f64) -> String {
 
 /// A tick label on a log axis: only at 1, 2 and 5 times a power of ten, so that the labels of
 /// a short range (where every integer mantissa gets a tick) do not run into each other.
-fn log_tick(v: &f64) -> String {
+pub(crate) fn log_tick(v: &f64) -> String {
     if *v <= 0.0 {
         return String::new();
     }
