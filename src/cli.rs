@@ -32,8 +32,9 @@ pub enum Command {
     /// renders/compare/<scene>/.
     Compare(Box<CompareArgs>),
     /// What accuracy costs in time: sweep samples, wavelengths, cube-map size and filter,
-    /// vertex-morph tessellation, BVH quality and f32 rays against a reference; CSV, plots
-    /// with the Pareto front, the cost of each effect, and a report in renders/study/<scene>/.
+    /// vertex-morph tessellation, BVH quality and f32 rays against a converged reference,
+    /// beside the noise floor; CSV, plots with the Pareto front, the cost of each effect, the
+    /// techniques' error budget, and a report in renders/study/<scene>/.
     Study(Box<StudyArgs>),
     /// Render contact sheets: scenes at several speeds, each image and a 2-column sheet, into
     /// renders/gallery/ (the thesis-like scenes at β = 0, 0.5, 0.9, 0.99 by default).
@@ -44,7 +45,7 @@ pub enum Command {
 pub struct StudyArgs {
     /// A scene file or the name of a built-in scene.
     pub scene: String,
-    /// A minute-long run: fewer points, small references, one timing each.
+    /// A short run (about a minute): fewer points, a small image, a 256-spp reference.
     #[arg(long)]
     pub quick: bool,
     /// Output folder (default: renders/study/<scene name>).

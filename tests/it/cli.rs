@@ -517,13 +517,19 @@ fn a_contact_sheet_of_a_frame_range_uses_the_frames_rendered() {
     assert_eq!(names.len(), 5, "{names:?}");
 }
 
+/// `terrell animate` of the built-in `scene` at 32 × 18, 1 spp.
+fn animate_command(scene: &str) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_terrell"));
+    c.args([
+        "animate", scene, "--width", "32", "--height", "18", "--spp", "1",
+    ]);
+    c
+}
+
 /// `terrell animate` of the built-in `scene` at 32 × 18, 1 spp, into `dir` with `args`:
 /// (exit success, stderr).
 fn animate(scene: &str, dir: &Path, args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
-        .args([
-            "animate", scene, "--width", "32", "--height", "18", "--spp", "1",
-        ])
+    let out = animate_command(scene)
         .args(args)
         .arg("-o")
         .arg(dir)
@@ -763,17 +769,7 @@ fn animate_tasks_share_the_frames_and_match_one_run() {
         !stderr.contains(".mp4"),
         "a task leaves the video alone: {stderr}"
     );
-    let status = Command::new(env!("CARGO_BIN_EXE_terrell"))
-        .args([
-            "animate",
-            "journey-stars",
-            "--width",
-            "32",
-            "--height",
-            "18",
-            "--spp",
-            "1",
-        ])
+    let status = animate_command("journey-stars")
         .args(["--frames", "0..7", "--status", "-o"])
         .arg(tasks.path())
         .output()
@@ -785,17 +781,7 @@ fn animate_tasks_share_the_frames_and_match_one_run() {
         "{stdout}"
     );
     // Task 0 as Slurm's `--array=10-30:10` numbers it (id 10), and task 2 given directly.
-    let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
-        .args([
-            "animate",
-            "journey-stars",
-            "--width",
-            "32",
-            "--height",
-            "18",
-            "--spp",
-            "1",
-        ])
+    let out = animate_command("journey-stars")
         .args(["--frames", "0..7", "--quiet", "--task", "env", "-o"])
         .arg(tasks.path())
         .envs([

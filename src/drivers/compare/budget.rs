@@ -45,22 +45,53 @@ impl Budget {
     }
 }
 
-/// The budgets as CSV: `exact` where a part is exact (for `movers`: or not separable).
+/// The columns of a budget table.
+pub const COLUMNS: [&str; 7] = [
+    "combination",
+    "noise_floor",
+    "geometry",
+    "colour",
+    "brightness",
+    "movers",
+    "all",
+];
+
+impl Budget {
+    /// This budget's cells under [`COLUMNS`], numbers with `decimals`: `exact` where a part
+    /// is exact, and for `movers` what stands in its place.
+    pub fn cells(&self, decimals: usize) -> [String; 7] {
+        let v = |x: f64| format!("{x:.decimals$}");
+        let part = |j: usize, x: Option<f64>| x.map_or(self.none_text(j).to_string(), v);
+        [
+            self.combination.clone(),
+            v(self.noise_floor),
+            part(0, self.geometry),
+            part(1, self.colour),
+            part(2, self.brightness),
+            part(3, self.movers),
+            v(self.all),
+        ]
+    }
+}
+
+/// The budgets as CSV.
 pub fn csv(budgets: &[Budget]) -> String {
-    let mut s = String::from("combination,noise_floor,geometry,colour,brightness,movers,all\n");
-    let v = |x: Option<f64>| x.map_or("exact".to_string(), |x| format!("{x:.6}"));
+    let mut s = COLUMNS.join(",") + "\n";
     for b in budgets {
-        s += &format!(
-            "{},{:.6},{},{},{},{},{:.6}\n",
-            b.combination,
-            b.noise_floor,
-            v(b.geometry),
-            v(b.colour),
-            v(b.brightness),
-            b.movers
-                .map_or(b.movers_none.to_string(), |x| format!("{x:.6}")),
-            b.all
-        );
+        s += &(b.cells(6).join(",") + "\n");
+    }
+    s
+}
+
+/// The budgets as a markdown table.
+pub fn markdown(budgets: &[Budget]) -> String {
+    let mut s = format!(
+        "| {} |\n|{}\n",
+        COLUMNS.join(" | "),
+        "---|".repeat(COLUMNS.len())
+    );
+    for b in budgets {
+        s += &format!("| {} |\n", b.cells(4).join(" | "));
     }
     s
 }

@@ -712,23 +712,7 @@ fn budget_section(report: &compare::Report) -> String {
          ![](budget/budget.png)\n\n",
         report.spp, report.reference_spp
     );
-    md += "| combination | noise floor | geometry | colour | brightness | movers | all |\n\
-           |---|---|---|---|---|---|---|\n";
-    for b in &report.budgets {
-        let v = |x: Option<f64>| x.map_or("exact".to_string(), |x| format!("{x:.4}"));
-        let _ = writeln!(
-            md,
-            "| {} | {:.4} | {} | {} | {} | {} | {:.4} |",
-            b.combination,
-            b.noise_floor,
-            v(b.geometry),
-            v(b.colour),
-            v(b.brightness),
-            b.movers
-                .map_or(b.movers_none.to_string(), |x| format!("{x:.4}")),
-            b.all
-        );
-    }
+    md += &compare::budget::markdown(&report.budgets);
     md
 }
 
