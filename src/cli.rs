@@ -20,6 +20,11 @@ pub enum Command {
     /// Render a scene to PNG (for viewing) and OpenEXR (linear, with depth, Doppler factor D and
     /// world-frame ray direction layers).
     Render(Box<RenderArgs>),
+    /// Merge the tiles of a still (`render --tile` or `--pixel-bounds`, OUT.tile-*.exr) into
+    /// OUT.png and OUT.exr, bit-identical to the render made in one process. Takes the scene
+    /// and the options the tiles were rendered with; refuses tiles of another scene, shot or
+    /// seed, overlaps and missing pixels.
+    Assemble(Box<RenderArgs>),
     /// List the scenes built into the binary.
     Scenes,
     /// Render a journey (the scene's [journey]) as a numbered frame sequence, resumably, and
@@ -233,6 +238,16 @@ pub struct RenderArgs {
     /// Longest path with --shading path.
     #[arg(long, value_name = "N")]
     pub max_bounces: Option<u32>,
+    /// Render only tile I of N (0-based; bands of whole rows) into OUT.tile-X0-X1-Y0-Y1.exr,
+    /// for `terrell assemble`; env reads the task from a Slurm job array or a Kubernetes
+    /// Indexed Job, as `animate --task env` does.
+    #[arg(long, value_name = "I/N|env", value_parser = terrell::drivers::task::TaskSpec::parse,
+          conflicts_with = "pixel_bounds")]
+    pub tile: Option<terrell::drivers::task::TaskSpec>,
+    /// Render only the pixels x0..x1, y0..y1 (half-open, as pbrt-v4's --pixelbounds) into
+    /// OUT.tile-X0-X1-Y0-Y1.exr, for `terrell assemble`.
+    #[arg(long, value_name = "X0,X1,Y0,Y1", value_parser = terrell::drivers::tiles::parse_bounds)]
+    pub pixel_bounds: Option<terrell::render::PixelBounds>,
     #[command(flatten)]
     pub progressive: ProgressiveArgs,
     /// No progress bar.

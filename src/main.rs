@@ -26,6 +26,7 @@ fn main() -> ExitCode {
     }
     let result = match command {
         Command::Render(args) => render(&args),
+        Command::Assemble(args) => assemble(&args),
         Command::Gallery(args) => gallery(&args),
         Command::Compare(args) => compare(&args),
         Command::Study(args) => study(&args),
@@ -96,6 +97,29 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
             .clone()
             .unwrap_or_else(|| PathBuf::from("renders").join(&world.name));
         let p = &args.progressive;
+        if let Some(bounds) = tile_bounds(args, &shot)? {
+            if p.wanted() {
+                return Err(Error::Option {
+                    option: "--tile",
+                    message: "a tile renders in one go: --time-limit, --checkpoint, --adaptive \
+                              and --pass-spp are for whole images"
+                        .into(),
+                });
+            }
+            let path = terrell::drivers::tiles::render_tile(&world, &shot, bounds, &stem, &show)?;
+            bar.finish_and_clear();
+            let cam = shot.camera();
+            eprintln!(
+                "{}: pixels {bounds} (x0,x1,y0,y1) of {}×{}, {} spp; render {:.2} s; \
+                 `terrell assemble` merges the tiles",
+                path.display(),
+                cam.width,
+                cam.height,
+                shot.settings().spp,
+                (start.elapsed() - loaded).as_secs_f64()
+            );
+            return Ok(());
+        }
         let image = if p.wanted() {
             let how = still::Progressive {
                 pass_spp: p.pass_spp,
@@ -138,6 +162,69 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         );
         Ok(())
     })
+}
+
+/// The window `--tile` or `--pixel-bounds` asks for, if any.
+fn tile_bounds(
+    args: &RenderArgs,
+    shot: &terrell::shot::Shot,
+) -> Result<Option<terrell::render::PixelBounds>, Error> {
+    let cam = shot.camera();
+    match (args.tile, args.pixel_bounds) {
+        (_, Some(b)) => Ok(Some(b)),
+        (Some(spec), None) => {
+            let task = spec
+                .resolve(&|name| std::env::var(name).ok())
+                .map_err(|message| Error::Option {
+                    option: "--tile",
+                    message,
+                })?;
+            if task.count > cam.height {
+                return Err(Error::Option {
+                    option: "--tile",
+                    message: format!(
+                        "{} tiles of whole rows for a {}-row image: use at most {} tiles",
+                        task.count, cam.height, cam.height
+                    ),
+                });
+            }
+            Ok(Some(terrell::drivers::tiles::tile_bounds(
+                task,
+                (cam.width, cam.height),
+            )))
+        }
+        (None, None) => Ok(None),
+    }
+}
+
+/// `terrell assemble`: the tiles of OUT into OUT.png and OUT.exr.
+fn assemble(args: &RenderArgs) -> Result<(), Error> {
+    if args.tile.is_some() || args.pixel_bounds.is_some() || args.progressive.wanted() {
+        return Err(Error::Option {
+            option: "assemble",
+            message: "takes the options the tiles were rendered with, but not --tile, \
+                      --pixel-bounds or the progressive options"
+                .into(),
+        });
+    }
+    let Loaded { world, shot, .. } = Loaded::open_with(&args.scene, &overrides(args))?;
+    let stem = args
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("renders").join(&world.name));
+    let image = terrell::drivers::tiles::assemble(&world, &shot, &stem)?;
+    let (png, exr) = still::output_paths(&stem);
+    still::write(&world, &shot, &image, &png, &exr)?;
+    eprintln!(
+        "{} and {}: {}×{}, {} spp{}",
+        png.display(),
+        exr.display(),
+        image.film.width,
+        image.film.height,
+        shot.settings().spp,
+        image.note
+    );
+    Ok(())
 }
 
 /// A rayon pool of `threads` workers (all cores by default).

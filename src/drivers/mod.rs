@@ -14,6 +14,7 @@ pub mod still;
 #[cfg(feature = "lab")]
 pub mod study;
 pub mod task;
+pub mod tiles;
 #[cfg(feature = "lab")]
 pub mod timing;
 

@@ -69,12 +69,75 @@ pub fn render_with(
     film: &mut Film,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) {
+    render_at(integrator, film, (0, 0), progress);
+}
+
+/// The pixels `bounds` of the image of `shot` of `world` (a tile): a film of the window's
+/// size whose every value is the whole image's at that pixel, bit for bit (a pixel's samples
+/// depend only on the scene, the seed and the pixel).
+pub fn render_window(
+    world: &World,
+    shot: &Shot,
+    bounds: PixelBounds,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Film> {
+    let cam = shot.camera();
+    if bounds.x1 > cam.width || bounds.y1 > cam.height || bounds.is_empty() {
+        return Err(Error::Option {
+            option: "--pixel-bounds",
+            message: format!(
+                "{bounds} is not a non-empty window of the {} × {} image",
+                cam.width, cam.height
+            ),
+        });
+    }
+    let (w, h) = (bounds.x1 - bounds.x0, bounds.y1 - bounds.y0);
+    check_memory(w, h)?;
+    let mut film = Film::new(w, h);
+    render_at(
+        &Integrator::new(world, shot),
+        &mut film,
+        (bounds.x0, bounds.y0),
+        progress,
+    );
+    Ok(film)
+}
+
+/// A window of the image's pixels, half-open: columns x0..x1, rows y0..y1 (pbrt-v4's
+/// `--pixelbounds`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelBounds {
+    pub x0: u32,
+    pub x1: u32,
+    pub y0: u32,
+    pub y1: u32,
+}
+
+impl PixelBounds {
+    pub fn is_empty(&self) -> bool {
+        self.x0 >= self.x1 || self.y0 >= self.y1
+    }
+}
+
+impl std::fmt::Display for PixelBounds {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{},{},{},{}", self.x0, self.x1, self.y0, self.y1)
+    }
+}
+
+/// Renders the image's pixels from `origin` on into `film` (the whole image from (0, 0)).
+fn render_at(
+    integrator: &Integrator,
+    film: &mut Film,
+    origin: (u32, u32),
+    progress: &(dyn Fn(usize, usize) + Sync),
+) {
     let shot = integrator.shot();
     let cam = shot.camera();
     let rays = cam.rays();
     let spp = shot.settings().spp;
     let inv_spp = 1.0 / spp as f64;
-    let width = cam.width;
+    let width = film.width;
     let mut bands = film.bands(BAND_ROWS);
     let total = bands.len();
     let done = AtomicUsize::new(0);
@@ -85,7 +148,8 @@ pub fn render_with(
                 let y = band.first_row + dy;
                 for x in x0..(x0 + BLOCK).min(width) {
                     let mut sum = PixelSum::default();
-                    sample_pixel(integrator, &rays, (x, y), 0..spp, &mut sum);
+                    let pixel = (origin.0 + x, origin.1 + y);
+                    sample_pixel(integrator, &rays, pixel, 0..spp, &mut sum);
                     band.store((dy * width + x) as usize, &sum, spp, inv_spp);
                 }
             }
@@ -93,15 +157,19 @@ pub fn render_with(
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
     });
     drop(bands);
-    finish(integrator, film);
+    finish_at(integrator, film, origin);
 }
 
 /// What is added to a film after its pixels are sampled: the stars, point sources splatted
 /// with their exact flux.
 pub fn finish(integrator: &Integrator, film: &mut Film) {
+    finish_at(integrator, film, (0, 0));
+}
+
+fn finish_at(integrator: &Integrator, film: &mut Film, origin: (u32, u32)) {
     let (world, shot) = (integrator.world(), integrator.shot());
     if !world.stars.is_empty() && shot.visible().stars && shot.settings().shading != Shading::None {
-        stars::splat(world, shot, integrator, film);
+        stars::splat(world, shot, integrator, film, origin);
     }
 }
 

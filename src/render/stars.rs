@@ -15,8 +15,16 @@ use crate::world::light::Emitter;
 use crate::world::stars::Star;
 use glam::Vec3;
 
-/// Adds every visible star of the scene to `film.color`.
-pub fn splat(world: &World, shot: &Shot, integrator: &Integrator, film: &mut Film) {
+/// Adds every visible star of the scene to `film.color`, the film holding the image's pixels
+/// from `origin` on (a tile: the stars' splats that fall on its pixels, each pixel's in the
+/// same order as in the whole image, so that tiles assemble to it bit for bit).
+pub fn splat(
+    world: &World,
+    shot: &Shot,
+    integrator: &Integrator,
+    film: &mut Film,
+    origin: (u32, u32),
+) {
     let cam = shot.camera();
     // Side of a pixel on the image plane at unit distance.
     let pixel = 2.0 * cam.tan_half_fov / cam.height as f64;
@@ -52,7 +60,7 @@ pub fn splat(world: &World, shot: &Shot, integrator: &Integrator, film: &mut Fil
         let cos = -(cam.observer_from_camera.transpose() * seen.get()).z;
         let omega = pixel * pixel * cos * cos * cos;
         let radiance = irradiance * (1.0 / omega) as f32;
-        add_bilinear(film, px - 0.5, py - 0.5, radiance);
+        add_bilinear(film, origin, px - 0.5, py - 0.5, radiance);
     }
 }
 
@@ -113,8 +121,9 @@ fn irradiance(star: &Star, transfer: Transfer, d: f64, gamma: f64) -> Vec3 {
     }
 }
 
-/// Adds `value` at film position (x, y) in pixel-centre coordinates, bilinearly.
-fn add_bilinear(film: &mut Film, x: f64, y: f64, value: Vec3) {
+/// Adds `value` at image position (x, y) in pixel-centre coordinates, bilinearly, to the
+/// pixels of `film`, which holds the image's pixels from `origin` on.
+fn add_bilinear(film: &mut Film, origin: (u32, u32), x: f64, y: f64, value: Vec3) {
     let (x0, y0) = (x.floor(), y.floor());
     let (fx, fy) = ((x - x0) as f32, (y - y0) as f32);
     for (dx, dy, wgt) in [
@@ -123,7 +132,10 @@ fn add_bilinear(film: &mut Film, x: f64, y: f64, value: Vec3) {
         (0, 1, (1.0 - fx) * fy),
         (1, 1, fx * fy),
     ] {
-        let (xi, yi) = (x0 as i64 + dx, y0 as i64 + dy);
+        let (xi, yi) = (
+            x0 as i64 + dx - origin.0 as i64,
+            y0 as i64 + dy - origin.1 as i64,
+        );
         if xi >= 0 && yi >= 0 && (xi as u32) < film.width && (yi as u32) < film.height {
             let i = film.index(xi as u32, yi as u32);
             film.color[i] = (film.color[i] + value * wgt).min(Vec3::splat(f32::MAX));

@@ -826,3 +826,108 @@ fn animate_tasks_share_the_frames_and_match_one_run() {
         "{stderr}"
     );
 }
+
+/// `terrell render` of the built-in star sky at 64 × 36, 2 spp, into `out`, with `args`:
+/// (exit success, stderr).
+fn render_stars(out: &Path, args: &[&str]) -> (bool, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args([
+            "render", "stars", "--width", "64", "--height", "36", "--spp", "2", "--quiet",
+        ])
+        .args(args)
+        .arg("-o")
+        .arg(out)
+        .output()
+        .unwrap();
+    (
+        o.status.success(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// A still rendered as tiles by separate processes and assembled is the one-process render,
+/// bit for bit, PNG and EXR (stars splatted across tile edges included); tiles of another
+/// seed, overlapping tiles and missing ones are refused in one line.
+#[test]
+fn tiles_assemble_to_the_one_process_render_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, tiled) = (dir.path().join("whole"), dir.path().join("tiled"));
+    let (ok, stderr) = render_stars(&whole, &[]);
+    assert!(ok, "{stderr}");
+    // Tiles of one row each: every star in view is splatted across a tile's edge (a splat
+    // covers two rows unless it is centred on one).
+    for k in 0..36 {
+        let (ok, stderr) = render_stars(&tiled, &["--tile", &format!("{k}/36")]);
+        assert!(ok, "{stderr}");
+    }
+    assert!(dir.path().join("tiled.tile-0-64-4-5.exr").exists());
+    // (The sky is black but for its stars: there are stars in view to split.)
+    let layers = terrell::output::read_layers(&whole.with_extension("exr")).unwrap();
+    let lit = layers
+        .channel("G")
+        .unwrap()
+        .iter()
+        .filter(|&&g| g > 0.0)
+        .count();
+    assert!(lit > 20, "{lit} pixels with starlight");
+    let assemble = || {
+        let o = Command::new(env!("CARGO_BIN_EXE_terrell"))
+            .args([
+                "assemble", "stars", "--width", "64", "--height", "36", "--spp", "2",
+            ])
+            .arg("-o")
+            .arg(&tiled)
+            .output()
+            .unwrap();
+        (
+            o.status.success(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (ok, stderr) = assemble();
+    assert!(ok, "{stderr}");
+    for ext in ["png", "exr"] {
+        let a = std::fs::read(whole.with_extension(ext)).unwrap();
+        let b = std::fs::read(tiled.with_extension(ext)).unwrap();
+        assert!(
+            a == b,
+            "the assembled {ext} differs from the one-process render"
+        );
+    }
+    // A tile of another seed is refused, in one line.
+    let (ok, stderr) = render_stars(&tiled, &["--pixel-bounds", "0,64,0,12", "--seed", "7"]);
+    assert!(ok, "{stderr}");
+    let (ok, stderr) = assemble();
+    assert!(!ok);
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("tile-0-64-0-12.exr: is a tile of another scene, shot"),
+        "{stderr}"
+    );
+    // Overlapping tiles: the same window, same seed, over the first three bands.
+    let (ok, _) = render_stars(&tiled, &["--pixel-bounds", "0,64,0,12"]);
+    assert!(ok);
+    let (ok, stderr) = assemble();
+    assert!(
+        !ok && stderr.contains("tile-0-64-0-12.exr: overlaps")
+            && stderr.contains("at pixel (0, 0)"),
+        "{stderr}"
+    );
+    std::fs::remove_file(dir.path().join("tiled.tile-0-64-0-12.exr")).unwrap();
+    // A missing tile.
+    std::fs::remove_file(dir.path().join("tiled.tile-0-64-35-36.exr")).unwrap();
+    let (ok, stderr) = assemble();
+    assert!(!ok);
+    assert!(
+        stderr.contains(
+            "the 35 tiles leave 64 of the 64 × 36 pixels uncovered, the first at (0, 35)"
+        ),
+        "{stderr}"
+    );
+    // Tiles render in one go.
+    let (ok, stderr) = render_stars(&tiled, &["--tile", "0/3", "--time-limit", "5"]);
+    assert!(
+        !ok && stderr.contains("a tile renders in one go"),
+        "{stderr}"
+    );
+}
