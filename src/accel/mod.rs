@@ -25,8 +25,13 @@ use obvhs::{
 };
 use std::time::Duration;
 
-/// Whether the wide (AVX2) traversal can run here.
+/// Whether the wide (AVX2) traversal can run here, and is not switched off with
+/// `TERRELL_TRAVERSAL=portable` (to check that machines with and without AVX2 make the same
+/// images: a cluster mixes processors).
 fn wide_available() -> bool {
+    if std::env::var_os("TERRELL_TRAVERSAL").is_some_and(|v| v == "portable") {
+        return false;
+    }
     #[cfg(target_arch = "x86_64")]
     {
         avx2::available()

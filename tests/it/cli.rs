@@ -931,3 +931,44 @@ fn tiles_assemble_to_the_one_process_render_bit_for_bit() {
         "{stderr}"
     );
 }
+
+/// Clusters mix processors: tiles traced with the portable traversal (`TERRELL_TRAVERSAL=
+/// portable`, as on a machine without AVX2) and with the AVX2 one assemble to the same image as
+/// one process, bit for bit, on a scene of triangles.
+#[test]
+fn tiles_from_both_traversals_assemble_identically() {
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, tiled) = (dir.path().join("whole"), dir.path().join("tiled"));
+    let run = |verb: &str, out: &Path, args: &[&str], portable: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_terrell"));
+        c.args([
+            verb, "towers", "--width", "96", "--height", "54", "--spp", "2",
+        ])
+        .args(args)
+        .arg("-o")
+        .arg(out);
+        if portable {
+            c.env("TERRELL_TRAVERSAL", "portable");
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    run("render", &whole, &["--quiet"], false);
+    for k in 0..4 {
+        run(
+            "render",
+            &tiled,
+            &["--quiet", "--tile", &format!("{k}/4")],
+            k % 2 == 1,
+        );
+    }
+    run("assemble", &tiled, &[], false);
+    for ext in ["png", "exr"] {
+        let a = std::fs::read(whole.with_extension(ext)).unwrap();
+        let b = std::fs::read(tiled.with_extension(ext)).unwrap();
+        assert!(
+            a == b,
+            "the {ext} of mixed traversals differs from the one-process render"
+        );
+    }
+}
