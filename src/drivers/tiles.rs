@@ -119,6 +119,8 @@ pub fn assemble(world: &World, shot: &Shot, stem: &Path) -> Result<Still> {
     let (w, h) = (cam.width, cam.height);
     let digest = tile_digest(world, shot);
     let image = format!("{w}x{h}");
+    // The whole film is held at once: checked against the memory budget first.
+    render::check_memory(w, h)?;
     let mut film = Film::new(w, h);
     // Which tile holds each pixel, to name overlaps.
     let mut owner: Vec<Option<usize>> = vec![None; w as usize * h as usize];

@@ -924,6 +924,21 @@ fn tiles_assemble_to_the_one_process_render_bit_for_bit() {
         ),
         "{stderr}"
     );
+    // The assembled film is checked against the memory budget before anything is read.
+    let o = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .args([
+            "assemble", "stars", "--width", "32768", "--height", "32768", "-o",
+        ])
+        .arg(&tiled)
+        .env("TERRELL_MEMORY_BUDGET", "1G")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("a 32768 × 32768 film needs 80.0 GiB"),
+        "{stderr}"
+    );
     // Tiles render in one go.
     let (ok, stderr) = render_stars(&tiled, &["--tile", "0/3", "--time-limit", "5"]);
     assert!(
