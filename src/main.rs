@@ -164,6 +164,15 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     })
 }
 
+/// The task `spec` names, from this process's environment where it says `env`.
+fn resolve_task(
+    spec: terrell::drivers::task::TaskSpec,
+    option: &'static str,
+) -> Result<terrell::drivers::task::Task, Error> {
+    spec.resolve(&|name| std::env::var(name).ok())
+        .map_err(|message| Error::Option { option, message })
+}
+
 /// The window `--tile` or `--pixel-bounds` asks for, if any.
 fn tile_bounds(
     args: &RenderArgs,
@@ -173,12 +182,7 @@ fn tile_bounds(
     match (args.tile, args.pixel_bounds) {
         (_, Some(b)) => Ok(Some(b)),
         (Some(spec), None) => {
-            let task = spec
-                .resolve(&|name| std::env::var(name).ok())
-                .map_err(|message| Error::Option {
-                    option: "--tile",
-                    message,
-                })?;
+            let task = resolve_task(spec, "--tile")?;
             if task.count > cam.height {
                 return Err(Error::Option {
                     option: "--tile",
@@ -280,16 +284,10 @@ fn animate(args: &cli::AnimateArgs) -> Result<(), Error> {
         );
         return Ok(());
     }
-    let task = match args.task {
-        Some(spec) => Some(
-            spec.resolve(&|name| std::env::var(name).ok())
-                .map_err(|message| Error::Option {
-                    option: "--task",
-                    message,
-                })?,
-        ),
-        None => None,
-    };
+    let task = args
+        .task
+        .map(|spec| resolve_task(spec, "--task"))
+        .transpose()?;
     if let (Some(_), Some(_)) = (task, args.sheet) {
         return Err(Error::Option {
             option: "--sheet",
