@@ -24,7 +24,7 @@ pub enum Command {
     /// OUT.png and OUT.exr, bit-identical to the render made in one process. Takes the scene
     /// and the options the tiles were rendered with; refuses tiles of another scene, shot or
     /// seed, overlaps and missing pixels.
-    Assemble(Box<RenderArgs>),
+    Assemble(Box<AssembleArgs>),
     /// List the scenes built into the binary.
     Scenes,
     /// Render a journey (the scene's [journey]) as a numbered frame sequence, resumably, and
@@ -253,6 +253,21 @@ pub struct RenderArgs {
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
+}
+
+/// `terrell assemble`: the render's options, and a report instead of an assembly.
+#[derive(Debug, Args)]
+pub struct AssembleArgs {
+    #[command(flatten)]
+    pub render: RenderArgs,
+    /// Report which tiles are done, in progress (checkpointed) and missing, and assemble
+    /// nothing.
+    #[arg(long)]
+    pub status: bool,
+    /// With --status: the number of tasks the still was split into (`--tile I/N`), to name
+    /// the tasks still to run.
+    #[arg(long, value_name = "N", requires = "status")]
+    pub tiles: Option<u32>,
 }
 
 /// Progressive rendering: any of these renders in passes, so that a still can stop on time,

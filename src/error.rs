@@ -54,6 +54,9 @@ pub enum Error {
         option: &'static str,
         message: String,
     },
+    /// A render was asked to stop (a signal) and left what it had in its checkpoint.
+    #[error("stopped: {0}")]
+    Stopped(String),
 }
 
 /// `text` (a name or value read from a file) with its control characters escaped (`\n`,

@@ -3,10 +3,12 @@
 mod cli;
 
 use clap::Parser;
-use cli::{Cli, Command, RenderArgs};
+use cli::{AssembleArgs, Cli, Command, RenderArgs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, LazyLock};
 use std::time::{Duration, Instant};
 use terrell::drivers::{animate as journey, still};
 use terrell::{Error, Loaded, Overrides};
@@ -40,12 +42,46 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e @ Error::Stopped(_)) => {
+            eprintln!("{e}");
+            // What a shell reports for a process a signal ended: 128 + the signal.
+            ExitCode::from(128 + SIGNAL.load(Ordering::Relaxed).min(127) as u8)
+        }
         Err(e) => {
             // One line whatever a file put into the message.
             eprintln!("error: {}", terrell::error::printable(&e.to_string()));
             ExitCode::FAILURE
         }
     }
+}
+
+/// The signal that stopped a progressive render (0: none).
+static SIGNAL: LazyLock<Arc<AtomicUsize>> = LazyLock::new(|| Arc::new(AtomicUsize::new(0)));
+
+/// A flag that SIGTERM (what a scheduler sends before it kills a task) and SIGINT (Ctrl-C)
+/// set, so that a progressive render stops, writes its checkpoint and exits; a second signal
+/// ends the process at once.
+fn stop_on_signals() -> Result<Arc<AtomicBool>, Error> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [SIGTERM, SIGINT] {
+        let registered = signal_hook::flag::register_conditional_shutdown(
+            signal,
+            128 + signal,
+            Arc::clone(&stop),
+        )
+        .and_then(|_| signal_hook::flag::register(signal, Arc::clone(&stop)))
+        .and_then(|_| {
+            signal_hook::flag::register_usize(signal, Arc::clone(&SIGNAL), signal as usize)
+        });
+        if let Err(e) = registered {
+            return Err(Error::Option {
+                option: "--checkpoint",
+                message: format!("cannot catch signal {signal}: {e}"),
+            });
+        }
+    }
+    Ok(stop)
 }
 
 fn overrides(args: &RenderArgs) -> Overrides {
@@ -97,42 +133,60 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
             .clone()
             .unwrap_or_else(|| PathBuf::from("renders").join(&world.name));
         let p = &args.progressive;
+        let how = still::Progressive {
+            pass_spp: p.pass_spp,
+            time_limit: p.time_limit,
+            checkpoint: None,
+            checkpoint_every: p.checkpoint_every,
+            adaptive: p.adaptive,
+            window: None,
+            stop: if p.wanted() {
+                Some(stop_on_signals()?)
+            } else {
+                None
+            },
+        };
+        let notice = |n: &str| eprintln!("{n}");
+        let samples = |d: u64, t: u64| show(d as usize, t as usize);
         if let Some(bounds) = tile_bounds(args, &shot)? {
-            if p.wanted() {
-                return Err(Error::Option {
-                    option: "--tile",
-                    message: "a tile renders in one go: --time-limit, --checkpoint, --adaptive \
-                              and --pass-spp are for whole images"
-                        .into(),
-                });
-            }
-            let path = terrell::drivers::tiles::render_tile(&world, &shot, bounds, &stem, &show)?;
+            use terrell::drivers::tiles::{self, TileOutcome};
+            let how = still::Progressive {
+                checkpoint: p.checkpoint.as_ref().map(|c| {
+                    c.clone()
+                        .unwrap_or_else(|| tiles::checkpoint_path(&stem, bounds))
+                }),
+                ..how
+            };
+            let how = p.wanted().then_some(&how);
+            let outcome =
+                tiles::render_tile(&world, &shot, bounds, &stem, how, &notice, &samples)?;
             bar.finish_and_clear();
             let cam = shot.camera();
+            let (path, what) = match outcome {
+                TileOutcome::Rendered(path) => {
+                    let secs = (start.elapsed() - loaded).as_secs_f64();
+                    (path, format!("render {secs:.2} s"))
+                }
+                TileOutcome::AlreadyDone(path) => (path, "already rendered, kept".into()),
+            };
             eprintln!(
-                "{}: pixels {bounds} (x0,x1,y0,y1) of {}×{}, {} spp; render {:.2} s; \
+                "{}: pixels {bounds} (x0,x1,y0,y1) of {}×{}, {} spp; {what}; \
                  `terrell assemble` merges the tiles",
                 path.display(),
                 cam.width,
                 cam.height,
                 shot.settings().spp,
-                (start.elapsed() - loaded).as_secs_f64()
             );
             return Ok(());
         }
         let image = if p.wanted() {
             let how = still::Progressive {
-                pass_spp: p.pass_spp,
-                time_limit: p.time_limit,
                 checkpoint: p.checkpoint.as_ref().map(|c| {
                     c.clone().unwrap_or_else(|| still::checkpoint_path(&stem))
                 }),
-                checkpoint_every: p.checkpoint_every,
-                adaptive: p.adaptive,
+                ..how
             };
-            still::render_progressive(&world, &shot, &how, &|n| eprintln!("{n}"), &|d, t| {
-                show(d as usize, t as usize)
-            })?
+            still::render_progressive(&world, &shot, &how, &notice, &samples)?
         } else {
             still::render(&world, &shot, &show)?
         };
@@ -201,13 +255,20 @@ fn tile_bounds(
     }
 }
 
-/// `terrell assemble`: the tiles of OUT into OUT.png and OUT.exr.
-fn assemble(args: &RenderArgs) -> Result<(), Error> {
-    if args.tile.is_some() || args.pixel_bounds.is_some() || args.progressive.wanted() {
+/// `terrell assemble`: the tiles of OUT into OUT.png and OUT.exr, or (`--status`) what is
+/// done and missing.
+fn assemble(a: &AssembleArgs) -> Result<(), Error> {
+    let args = &a.render;
+    let p = &args.progressive;
+    if args.tile.is_some()
+        || args.pixel_bounds.is_some()
+        || p.time_limit.is_some()
+        || p.checkpoint.is_some()
+    {
         return Err(Error::Option {
             option: "assemble",
-            message: "takes the options the tiles were rendered with, but not --tile, \
-                      --pixel-bounds or the progressive options"
+            message: "takes the options the tiles were rendered with (--adaptive among \
+                      them), but not --tile, --pixel-bounds, --time-limit or --checkpoint"
                 .into(),
         });
     }
@@ -216,7 +277,13 @@ fn assemble(args: &RenderArgs) -> Result<(), Error> {
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from("renders").join(&world.name));
-    let image = terrell::drivers::tiles::assemble(&world, &shot, &stem)?;
+    if a.status {
+        let tiles = terrell::drivers::tiles::status(&world, &shot, &stem, p.adaptive, a.tiles)?;
+        let cam = shot.camera();
+        println!("{}", tiles.line(&stem, (cam.width, cam.height)));
+        return Ok(());
+    }
+    let image = terrell::drivers::tiles::assemble(&world, &shot, &stem, p.adaptive)?;
     let (png, exr) = still::output_paths(&stem);
     still::write(&world, &shot, &image, &png, &exr)?;
     eprintln!(

@@ -4,6 +4,9 @@
 # the scene, the seed and the pixel, so the assembled image equals the one-process render bit
 # for bit, whatever the number of tasks and whichever processor each ran on.
 #
+# With --checkpoint (and --checkpoint-every SECONDS), a task stopped by Slurm (SIGTERM, on
+# preemption or requeue) writes its exact sums; the requeued task resumes from them.
+#
 #   job=$(sbatch --parsable --array=0-63 deploy/slurm/still-tiles.sbatch SCENE OUT [options...])
 #   sbatch --dependency=afterok:$job deploy/slurm/assemble.sbatch SCENE OUT [the same options]
 #

@@ -6,14 +6,16 @@ use crate::error::{Error, Result};
 use crate::film::Film;
 use crate::output::{self, checkpoint};
 use crate::render::progressive::{self, Accumulation, Ended, Schedule};
-use crate::render::{self, Integrator};
+use crate::render::{self, Integrator, PixelBounds};
 use crate::shot::Shot;
 use crate::world::World;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 /// How a progressive render proceeds; see [`Progressive::check`] for what is accepted.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Progressive {
     /// Samples added to each pixel per pass.
     pub pass_spp: u32,
@@ -25,6 +27,11 @@ pub struct Progressive {
     pub checkpoint_every: f64,
     /// Stop a pixel once the standard error of its mean is below this fraction of its value.
     pub adaptive: Option<f32>,
+    /// Render only these pixels (a tile); the whole image when `None`.
+    pub window: Option<PixelBounds>,
+    /// Stop when this is set (by a signal): the checkpoint is written and the render returns
+    /// [`Error::Stopped`], saying how far it got.
+    pub stop: Option<Arc<AtomicBool>>,
 }
 
 impl Default for Progressive {
@@ -35,6 +42,8 @@ impl Default for Progressive {
             checkpoint: None,
             checkpoint_every: 30.0,
             adaptive: None,
+            window: None,
+            stop: None,
         }
     }
 }
@@ -110,6 +119,15 @@ pub fn fingerprint(world: &World, shot: &Shot) -> String {
     text
 }
 
+/// [`fingerprint`] of the pixels `window` of the image (a tile's checkpoint), or of the whole.
+pub fn window_fingerprint(world: &World, shot: &Shot, window: Option<PixelBounds>) -> String {
+    let mut text = fingerprint(world, shot);
+    if let Some(w) = window {
+        text.push_str(&format!("window={w};"));
+    }
+    text
+}
+
 /// Renders `shot` in one go; `progress(done, total)` as bands finish.
 pub fn render(
     world: &World,
@@ -128,8 +146,9 @@ pub fn render(
 }
 
 /// Renders `shot` progressively: resumed from its checkpoint if there is one, checkpointed as
-/// it goes, stopped by the time limit or the error target. `notice` hears what a user should
-/// know (a resumed checkpoint); `progress(samples, total)` as passes advance.
+/// it goes, stopped by the time limit, the error target or [`Progressive::stop`]. `notice`
+/// hears what a user should know (a resumed checkpoint); `progress(samples, total)` as passes
+/// advance.
 pub fn render_progressive(
     world: &World,
     shot: &Shot,
@@ -138,8 +157,24 @@ pub fn render_progressive(
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<Still> {
     how.check()?;
-    let fingerprint = fingerprint(world, shot);
-    let (w, h) = (shot.camera().width, shot.camera().height);
+    let cam = shot.camera();
+    let window = how.window.unwrap_or(PixelBounds {
+        x0: 0,
+        x1: cam.width,
+        y0: 0,
+        y1: cam.height,
+    });
+    if window.x1 > cam.width || window.y1 > cam.height || window.is_empty() {
+        return Err(bad(
+            "--pixel-bounds",
+            format!(
+                "{window} is not a non-empty window of the {} × {} image",
+                cam.width, cam.height
+            ),
+        ));
+    }
+    let fingerprint = window_fingerprint(world, shot, how.window);
+    let (w, h) = (window.x1 - window.x0, window.y1 - window.y0);
     let spp = shot.settings().spp;
     let mut acc = match &how.checkpoint {
         Some(p) if p.exists() => {
@@ -163,6 +198,7 @@ pub fn render_progressive(
         time_limit: how.time_limit.map(Duration::from_secs_f64),
         target_error: how.adaptive,
         min_spp: 16.min(spp),
+        stop: how.stop.as_deref(),
     };
     let every = Duration::from_secs_f64(how.checkpoint_every);
     let mut last = Instant::now();
@@ -176,12 +212,30 @@ pub fn render_progressive(
         Ok(())
     };
     let integrator = Integrator::new(world, shot);
-    let ended = progressive::render(&integrator, &mut acc, &schedule, &mut save, progress)?;
+    let origin = (window.x0, window.y0);
+    let ended = progressive::render_window(
+        &integrator,
+        &mut acc,
+        origin,
+        &schedule,
+        &mut save,
+        progress,
+    )?;
     if let Some(p) = &how.checkpoint {
         checkpoint::write(&acc, &fingerprint, p)?;
     }
+    if ended == Ended::Stopped {
+        return Err(Error::Stopped(match &how.checkpoint {
+            Some(p) => format!(
+                "{} holds at least {} of the {spp} samples per pixel; the same command resumes",
+                p.display(),
+                acc.min_samples()
+            ),
+            None => "nothing kept (no --checkpoint)".into(),
+        }));
+    }
     let mut film = acc.film();
-    render::finish(&integrator, &mut film);
+    render::finish_window(&integrator, &mut film, origin);
     let note = match ended {
         Ended::TimeLimit => format!(
             " (time limit: {} reached by every pixel)",
@@ -191,7 +245,7 @@ pub fn render_progressive(
             " (adaptive: {:.1} on average)",
             acc.total_samples() as f64 / (w as f64 * h as f64)
         ),
-        Ended::Complete => String::new(),
+        Ended::Complete | Ended::Stopped => String::new(),
     };
     Ok(Still {
         film,

@@ -157,16 +157,17 @@ fn render_at(
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
     });
     drop(bands);
-    finish_at(integrator, film, origin);
+    finish_window(integrator, film, origin);
 }
 
 /// What is added to a film after its pixels are sampled: the stars, point sources splatted
 /// with their exact flux.
 pub fn finish(integrator: &Integrator, film: &mut Film) {
-    finish_at(integrator, film, (0, 0));
+    finish_window(integrator, film, (0, 0));
 }
 
-fn finish_at(integrator: &Integrator, film: &mut Film, origin: (u32, u32)) {
+/// [`finish`] of a film holding the image's pixels from `origin` on (a tile).
+pub fn finish_window(integrator: &Integrator, film: &mut Film, origin: (u32, u32)) {
     let (world, shot) = (integrator.world(), integrator.shot());
     if !world.stars.is_empty() && shot.visible().stars && shot.settings().shading != Shading::None {
         stars::splat(world, shot, integrator, film, origin);

@@ -13,11 +13,12 @@ use super::{BAND_ROWS, Integrator, sample_pixel};
 pub use crate::film::Accumulation;
 use crate::film::{PixelSum, variance_of_mean};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// When to stop, and how to spend samples.
 #[derive(Clone, Copy, Debug)]
-pub struct Schedule {
+pub struct Schedule<'a> {
     /// Samples per pixel to reach.
     pub spp: u32,
     /// Samples added to each pixel per pass.
@@ -28,6 +29,9 @@ pub struct Schedule {
     pub target_error: Option<f32>,
     /// Samples every pixel takes before adaptive sampling may stop it.
     pub min_spp: u32,
+    /// Stop as soon as this is set (a signal, a viewer moving on): pixels not yet given their
+    /// pass keep their samples so far, so the accumulation stays exact and resumable.
+    pub stop: Option<&'a AtomicBool>,
 }
 
 /// Why a progressive render ended.
@@ -37,9 +41,15 @@ pub enum Ended {
     Complete,
     /// The time limit came first.
     TimeLimit,
+    /// [`Schedule::stop`] was set.
+    Stopped,
 }
 
-impl Schedule {
+impl Schedule<'_> {
+    fn stopped(&self) -> bool {
+        self.stop.is_some_and(|s| s.load(Ordering::Relaxed))
+    }
+
     /// Whether a pixel with `n` samples summing to `sum` still needs samples.
     fn needs_more(&self, sum: &PixelSum, n: u32) -> bool {
         if n >= self.spp {
@@ -67,27 +77,43 @@ pub fn render(
     checkpoint: &mut dyn FnMut(&Accumulation) -> crate::Result<()>,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> crate::Result<Ended> {
+    render_window(integrator, acc, (0, 0), schedule, checkpoint, progress)
+}
+
+/// [`render`] of a window of the image (a tile): `acc` holds the pixels from `origin` on, each
+/// summing exactly the samples it would in the whole image.
+pub fn render_window(
+    integrator: &Integrator,
+    acc: &mut Accumulation,
+    origin: (u32, u32),
+    schedule: &Schedule,
+    checkpoint: &mut dyn FnMut(&Accumulation) -> crate::Result<()>,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> crate::Result<Ended> {
     let cam = integrator.shot().camera();
-    let n = cam.width as usize * cam.height as usize;
-    if acc.width != cam.width
-        || acc.height != cam.height
+    let n = acc.width as usize * acc.height as usize;
+    if origin.0 as u64 + acc.width as u64 > cam.width as u64
+        || origin.1 as u64 + acc.height as u64 > cam.height as u64
         || acc.sums.len() != n
         || acc.samples.len() != n
     {
         return Err(crate::Error::Option {
             option: "--checkpoint",
             message: format!(
-                "the accumulation is {} × {} for a {} × {} image",
-                acc.width, acc.height, cam.width, cam.height
+                "the accumulation is {} × {} at ({}, {}) in a {} × {} image",
+                acc.width, acc.height, origin.0, origin.1, cam.width, cam.height
             ),
         });
     }
     let rays = cam.rays();
-    let width = cam.width;
+    let width = acc.width;
     let start = Instant::now();
-    let most = width as u64 * cam.height as u64 * schedule.spp as u64;
+    let most = n as u64 * schedule.spp as u64;
     let stride = BAND_ROWS as usize * width as usize;
     loop {
+        if schedule.stopped() {
+            return Ok(Ended::Stopped);
+        }
         let active = acc
             .sums
             .iter()
@@ -102,13 +128,13 @@ pub fn render(
             .enumerate()
             .for_each(|(k, (sums, samples))| {
                 for (i, (sum, n)) in sums.iter_mut().zip(samples.iter_mut()).enumerate() {
-                    if !schedule.needs_more(sum, *n) {
+                    if !schedule.needs_more(sum, *n) || schedule.stopped() {
                         continue;
                     }
                     let pixel = k * stride + i;
                     let (x, y) = (
-                        (pixel % width as usize) as u32,
-                        (pixel / width as usize) as u32,
+                        origin.0 + (pixel % width as usize) as u32,
+                        origin.1 + (pixel / width as usize) as u32,
                     );
                     let end = (*n + schedule.pass).min(schedule.spp);
                     sample_pixel(integrator, &rays, (x, y), *n..end, sum);

@@ -939,12 +939,120 @@ fn tiles_assemble_to_the_one_process_render_bit_for_bit() {
         stderr.contains("a 32768 × 32768 film needs 80.0 GiB"),
         "{stderr}"
     );
-    // Tiles render in one go.
+    // Tiles stopped by time would hold different sample counts.
     let (ok, stderr) = render_stars(&tiled, &["--tile", "0/3", "--time-limit", "5"]);
     assert!(
-        !ok && stderr.contains("a tile renders in one go"),
+        !ok && stderr.contains("--time-limit: tiles stopped by time would hold different"),
         "{stderr}"
     );
+}
+
+/// Preemption: SIGTERM (what a scheduler sends before it kills a task) stops a progressive
+/// tile, which writes its checkpoint and exits with 128 + 15 and no tile; the same command
+/// resumes from the checkpoint, a finished tile is not rendered again, `assemble --status`
+/// says what is done, in progress and missing, and the assembly is the one-process render,
+/// bit for bit.
+#[test]
+fn a_terminated_tile_resumes_from_its_checkpoint_to_the_same_bits() {
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, tiled) = (dir.path().join("whole"), dir.path().join("tiled"));
+    // 48 × 28 at 8192 spp in passes of 64: a pass is tens of milliseconds, the tile seconds.
+    let size = [
+        "towers", "--width", "48", "--height", "28", "--spp", "8192", "--quiet",
+    ];
+    let terrell = |verb: &str, out: &Path, args: &[&str]| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_terrell"));
+        c.arg(verb).args(size).args(args).arg("-o").arg(out);
+        c
+    };
+    let progressive = [
+        "--checkpoint",
+        "--checkpoint-every",
+        "0",
+        "--pass-spp",
+        "64",
+    ];
+    let tile = |k: &str| {
+        let mut args = vec!["--tile", k];
+        args.extend(progressive);
+        terrell("render", &tiled, &args)
+    };
+    let status = |extra: &[&str]| {
+        let o = terrell("assemble", &tiled, &[&["--status"], extra].concat())
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).trim().to_owned()
+    };
+    assert_eq!(
+        status(&["--tiles", "2"]),
+        format!(
+            "{}: 0 tiles done, 0.0 % of the 48 × 28 pixels; rows missing: 0..28; tasks to \
+             run: 0..2",
+            tiled.display()
+        )
+    );
+    let checkpoint = dir.path().join("tiled.tile-0-48-0-14.checkpoint.exr");
+    let child = tile("0/2")
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let begun = std::time::Instant::now();
+    while !checkpoint.exists() {
+        assert!(begun.elapsed().as_secs() < 60, "no checkpoint was written");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(143), "{stderr}");
+    assert!(
+        stderr.contains("stopped: ")
+            && stderr.contains("tiled.tile-0-48-0-14.checkpoint.exr holds at least")
+            && stderr.contains("of the 8192 samples per pixel; the same command resumes"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("tiled.tile-0-48-0-14.exr").exists());
+    let line = status(&["--tiles", "2"]);
+    assert!(
+        line.contains("0 tiles done") && line.contains("in progress: 0,48,0,14 at "),
+        "{line}"
+    );
+    // The same command resumes and finishes; once more, it keeps the finished tile.
+    let o = tile("0/2").output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.success() && stderr.contains("resuming from"),
+        "{stderr}"
+    );
+    let o = tile("0/2").output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("already rendered, kept"), "{stderr}");
+    assert_eq!(
+        status(&["--tiles", "2"]),
+        format!(
+            "{}: 1 tile done, 50.0 % of the 48 × 28 pixels; rows missing: 14..28; tasks \
+             to run: 1",
+            tiled.display()
+        )
+    );
+    assert!(tile("1/2").status().unwrap().success());
+    assert!(status(&[]).ends_with("2 tiles done, 100.0 % of the 48 × 28 pixels; missing: none"));
+    // The assembly of progressive tiles is the one-process render in one go.
+    assert!(terrell("render", &whole, &[]).status().unwrap().success());
+    assert!(terrell("assemble", &tiled, &[]).status().unwrap().success());
+    for ext in ["png", "exr"] {
+        let a = std::fs::read(whole.with_extension(ext)).unwrap();
+        let b = std::fs::read(tiled.with_extension(ext)).unwrap();
+        assert!(
+            a == b,
+            "the assembled {ext} differs from the one-process render"
+        );
+    }
 }
 
 /// Clusters mix processors: tiles traced with the portable traversal (`TERRELL_TRAVERSAL=

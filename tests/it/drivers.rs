@@ -22,6 +22,8 @@ fn a_progressive_render_resumed_from_its_checkpoint_equals_one_render() {
         checkpoint: Some(checkpoint.clone()),
         checkpoint_every: 0.0,
         adaptive: None,
+        window: None,
+        stop: None,
     };
     let notices = std::sync::Mutex::new(Vec::new());
     let notice = |n: &str| notices.lock().unwrap().push(n.to_owned());
@@ -30,7 +32,7 @@ fn a_progressive_render_resumed_from_its_checkpoint_equals_one_render() {
     assert_eq!(stopped.spp_reached, Some(5));
     let rest = still::Progressive {
         time_limit: None,
-        ..first
+        ..first.clone()
     };
     let resumed = still::render_progressive(&s.world, &s.shot, &rest, &notice, &|_, _| {}).unwrap();
     assert!(notices.lock().unwrap()[0].starts_with("resuming from"));

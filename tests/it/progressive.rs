@@ -14,13 +14,14 @@ fn lit(spp: u32, extra: &str) -> terrell::Loaded {
     common::lit_scene(40, 30, spp, extra, "")
 }
 
-fn schedule(spp: u32) -> Schedule {
+fn schedule(spp: u32) -> Schedule<'static> {
     Schedule {
         spp,
         pass: 4,
         time_limit: None,
         target_error: None,
         min_spp: 16,
+        stop: None,
     }
 }
 
@@ -37,6 +38,75 @@ fn passes_sum_to_the_one_shot_render_bit_for_bit() {
     let (a, b) = (acc.film(), render(&s));
     assert!(a.color == b.color && a.depth == b.depth && a.variance == b.variance);
     assert!(a.samples.iter().all(|&n| n == 12));
+}
+
+/// A stop (a signal) may land anywhere in a pass: the pixels it reaches keep whole passes, the
+/// accumulation stays exact, and resuming gives the uninterrupted bits whenever it landed.
+#[test]
+fn a_stop_anywhere_leaves_an_accumulation_that_resumes_exactly() {
+    let s = lit(24, "");
+    let whole = render(&s);
+    for delay_ms in [0, 2, 8, 30] {
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        let mut acc = Accumulation::new(40, 30);
+        let one_pass = Schedule {
+            pass: 24,
+            stop: Some(&stop),
+            ..schedule(24)
+        };
+        let ended = std::thread::scope(|scope| {
+            scope.spawn(|| {
+                std::thread::sleep(Duration::from_millis(delay_ms));
+                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            });
+            run(&s, &mut acc, &one_pass)
+        });
+        assert!(matches!(ended, Ended::Stopped | Ended::Complete));
+        assert!(acc.samples.iter().all(|&n| n == 0 || n == 24));
+        assert_eq!(run(&s, &mut acc, &schedule(24)), Ended::Complete);
+        let film = acc.film();
+        assert!(film.color == whole.color && film.variance == whole.variance);
+    }
+}
+
+/// A window of the image (a tile), rendered progressively, holds the whole image's pixels.
+#[test]
+fn a_progressive_window_holds_the_whole_images_pixels() {
+    let s = lit(8, "");
+    let whole = render(&s);
+    let (x0, y0, w, h) = (13, 7, 11, 9);
+    let mut acc = Accumulation::new(w, h);
+    let integrator = Integrator::new(&s.world, &s.shot);
+    let ended = progressive::render_window(
+        &integrator,
+        &mut acc,
+        (x0, y0),
+        &schedule(8),
+        &mut |_| Ok(()),
+        &|_, _| {},
+    );
+    assert_eq!(ended.unwrap(), Ended::Complete);
+    let tile = acc.film();
+    for y in 0..h {
+        for x in 0..w {
+            let (i, j) = (whole.index(x0 + x, y0 + y), tile.index(x, y));
+            assert_eq!(
+                tile.color[j], whole.color[i],
+                "pixel ({x}, {y}) of the tile"
+            );
+        }
+    }
+    // A window that leaves the image is refused.
+    let mut wide = Accumulation::new(41, 2);
+    let e = progressive::render(
+        &integrator,
+        &mut wide,
+        &schedule(8),
+        &mut |_| Ok(()),
+        &|_, _| {},
+    );
+    let e = e.err().unwrap().to_string();
+    assert!(e.contains("41 × 2 at (0, 0) in a 40 × 30 image"), "{e}");
 }
 
 #[test]
