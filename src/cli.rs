@@ -41,6 +41,11 @@ pub enum Command {
     /// beside the noise floor; CSV, plots with the Pareto front, the cost of each effect, the
     /// techniques' error budget, and a report in renders/study/<scene>/.
     Study(Box<StudyArgs>),
+    /// Fly through a scene in a window, every frame the ground truth: WASD/QE to steer and
+    /// thrust, drag to look, +/- or the wheel for the speed (0.9, 0.99, ...), 1-4 to toggle
+    /// the effects, Space for the clock, J to play the journey, P for a full-quality still,
+    /// H for help, Esc to quit. Needs a display (X11).
+    View(Box<ViewArgs>),
     /// Render contact sheets: scenes at several speeds, each image and a 2-column sheet, into
     /// renders/gallery/ (the thesis-like scenes at β = 0, 0.5, 0.9, 0.99 by default).
     Gallery(Box<GalleryArgs>),
@@ -116,6 +121,29 @@ pub struct CompareArgs {
     pub direction: Option<[f64; 3]>,
     #[command(flatten)]
     pub look: LookArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// A scene file or the name of a built-in scene.
+    #[arg(default_value = "default")]
+    pub scene: String,
+    /// Window width in pixels (default: the scene's, at most 960).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Window height in pixels (default: the scene's aspect).
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Samples per pixel the view refines to once it stands still (default: the scene's).
+    #[arg(long)]
+    pub spp: Option<u32>,
+    /// Render moving frames at this fraction of the window's resolution, fixed (default:
+    /// adapt it to hold 30 frames per second).
+    #[arg(long, value_name = "FRACTION")]
+    pub scale: Option<f64>,
+    /// Folder for stills and scene files written from the view (P, O).
+    #[arg(short, long, value_name = "DIR", default_value = "renders")]
+    pub output: PathBuf,
 }
 
 #[derive(Debug, Args)]

@@ -1,6 +1,8 @@
 //! The `terrell` binary: parse the command line, call the library, report errors in one line.
 
 mod cli;
+#[cfg(feature = "view")]
+mod window;
 
 use clap::Parser;
 use cli::{AssembleArgs, Cli, Command, RenderArgs};
@@ -30,6 +32,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render(&args),
         Command::Assemble(args) => assemble(&args),
         Command::Gallery(args) => gallery(&args),
+        Command::View(args) => view(&args),
         Command::Compare(args) => compare(&args),
         Command::Study(args) => study(&args),
         Command::Animate(args) => animate(&args),
@@ -296,6 +299,65 @@ fn assemble(a: &AssembleArgs) -> Result<(), Error> {
         image.note
     );
     Ok(())
+}
+
+/// `terrell view`: the scene in a window.
+#[cfg(feature = "view")]
+fn view(args: &cli::ViewArgs) -> Result<(), Error> {
+    use terrell::drivers::view::{self, Request, Viewer};
+    let overrides = Overrides {
+        spp: args.spp,
+        ..Overrides::default()
+    };
+    let Loaded {
+        world,
+        shot,
+        journey,
+        warnings,
+        ..
+    } = Loaded::open_with(&args.scene, &overrides)?;
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    // The scene's text and folder, for the scene files and stills the view writes.
+    let path = std::path::Path::new(&args.scene);
+    let (source, dir) = match terrell::loader::builtin::source(&args.scene) {
+        Some(text) if !path.exists() => (text.to_string(), PathBuf::from(".")),
+        _ => (
+            std::fs::read_to_string(path).map_err(|e| Error::file(path, e.to_string()))?,
+            path.parent().map_or(PathBuf::from("."), PathBuf::from),
+        ),
+    };
+    let cam = shot.camera();
+    let width = args.width.unwrap_or(cam.width.min(960));
+    let height = args
+        .height
+        .unwrap_or(((width as f64 / cam.aspect()).round() as u32).max(1));
+    let mut viewer = Viewer::new(&world, &shot, journey.as_ref(), (width, height))?;
+    if let Some(scale) = args.scale {
+        viewer.adapt = false;
+        viewer.set_scale(scale);
+    }
+    let mut count = 0;
+    let mut request = |r: Request, v: &Viewer| -> Result<String, Error> {
+        count += 1;
+        let stem = args.output.join(format!("view-{}-{count}", world.name));
+        match r {
+            Request::Still => view::write_still(v, &source, &args.scene, &dir, &stem, &|_, _| {}),
+            _ => view::write_scene_file(v, &source, &args.scene, &dir, &stem)
+                .map(|p| format!("{}: the view as a scene file", p.display())),
+        }
+    };
+    let title = format!("terrell view: {}", world.name);
+    window::run(&mut viewer, &title, &mut request)
+}
+
+#[cfg(not(feature = "view"))]
+fn view(_: &cli::ViewArgs) -> Result<(), Error> {
+    Err(Error::Option {
+        option: "view",
+        message: "this terrell was built without the viewer (feature \"view\")".into(),
+    })
 }
 
 /// A rayon pool of `threads` workers (all cores by default).

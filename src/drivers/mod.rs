@@ -17,6 +17,7 @@ pub mod task;
 pub mod tiles;
 #[cfg(feature = "lab")]
 pub mod timing;
+pub mod view;
 
 use crate::shot::Shot;
 use crate::world::World;

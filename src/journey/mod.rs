@@ -63,13 +63,23 @@ impl Journey {
         self.state(self.frames.saturating_sub(1)).instant.world_time * self.profile.speed_of_light()
     }
 
-    /// The instant of frame `k`: times k·duration/(frames − 1).
-    pub fn state(&self, k: u32) -> FrameState {
-        let time = if self.frames > 1 {
+    /// The time of frame `k`: k·duration/(frames − 1), s (world or proper, as `spacing` says).
+    pub fn time_of(&self, k: u32) -> f64 {
+        if self.frames > 1 {
             self.duration * k as f64 / (self.frames - 1) as f64
         } else {
             0.0
-        };
+        }
+    }
+
+    /// The instant of frame `k`.
+    pub fn state(&self, k: u32) -> FrameState {
+        self.state_at(self.time_of(k))
+    }
+
+    /// The observer at `time` since the start, s (world or proper time, as `spacing` says):
+    /// any instant, not only a frame's (the viewer plays a journey in real time).
+    pub fn state_at(&self, time: f64) -> FrameState {
         let instant = match self.spacing {
             Spacing::WorldTime => self.profile.at_world_time(time),
             Spacing::ProperTime => self.profile.at_proper_time(time),
@@ -86,7 +96,17 @@ impl Journey {
     /// the traveller's position, orientation and velocity at that instant, the camera event's
     /// time, and the seed `base seed + k`, so a frame renders the same alone as in a full run.
     pub fn shot(&self, base: &Shot, k: u32) -> Result<Shot> {
-        let s = self.state(k);
+        let seed = base.settings().seed.wrapping_add(k as u64);
+        self.shot_at(base, self.time_of(k), seed)
+            .map_err(|message| Error::Option {
+                option: "journey",
+                message: format!("frame {k}: {message}"),
+            })
+    }
+
+    /// The shot at `time` since the start (as [`Journey::state_at`]) with `seed`.
+    pub fn shot_at(&self, base: &Shot, time: f64, seed: u64) -> std::result::Result<Shot, String> {
+        let s = self.state_at(time);
         let mut camera = base.camera().clone();
         camera.position = s.position;
         // The view direction is built from directions, not from `position + direction`: far
@@ -112,18 +132,14 @@ impl Journey {
         } else {
             Boost::IDENTITY
         };
-        let bad = |message: String| Error::Option {
-            option: "journey",
-            message: format!("frame {k}: {message}"),
-        };
         let mut shot = base.clone();
-        shot.set_camera(camera)
-            .map_err(bad)?
+        shot.set_camera(camera)?
             // The camera event's time, for moving objects (world time in light-travel units).
-            .set_camera_time(self.start_time + s.instant.world_time * self.profile.speed_of_light())
-            .map_err(bad)?
+            .set_camera_time(
+                self.start_time + s.instant.world_time * self.profile.speed_of_light(),
+            )?
             .set_observer(observer)
-            .set_seed(base.settings().seed.wrapping_add(k as u64));
+            .set_seed(seed);
         Ok(shot)
     }
 

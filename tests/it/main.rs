@@ -24,3 +24,4 @@ mod spectral;
 mod stars;
 mod techniques;
 mod traversal;
+mod view;

@@ -1,0 +1,372 @@
+//! `terrell view`: an interactive window on a scene whose every frame is the ground truth.
+//! While the view changes, frames are rendered at a reduced resolution and one sample per
+//! pixel, the resolution adapting to hold a frame-time target; once nothing changes, samples
+//! accumulate progressively (the same passes as `terrell render --checkpoint`) up to the
+//! scene's count, and then the viewer stops rendering.
+//!
+//! This is the viewer's logic, with no window: input events ([`Input`]) change the
+//! [`Flight`] and the effects, [`Viewer::frame`] renders and composes the picture and its HUD.
+//! The binary's window layer only turns key codes into [`Key`]s and shows the pixels.
+
+pub mod controls;
+pub mod flight;
+mod hud;
+mod scene_file;
+
+pub use controls::{Action, Effect, Key};
+pub use flight::Flight;
+pub use scene_file::{scene_file, write_scene_file, write_still};
+
+use crate::error::{Error, Result};
+use crate::film::Film;
+use crate::journey::Journey;
+use crate::output;
+use crate::render::progressive::{self, Accumulation, Schedule};
+use crate::render::{self, Integrator};
+use crate::shot::Shot;
+use crate::world::World;
+use image::RgbImage;
+use std::time::{Duration, Instant};
+
+/// What the user did, as the window layer reports it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Input {
+    /// A key went down.
+    Press(Key),
+    /// A key is held for this many seconds (steering keys act while held).
+    Hold(Key, f64),
+    /// The mouse moved this many pixels with its button down.
+    Drag(f64, f64),
+    /// The wheel turned this many notches (positive: away from the user).
+    Wheel(f64),
+}
+
+/// What the window layer must do after an input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Request {
+    Quit,
+    /// Write the view as a still (PNG + EXR) and its scene file.
+    Still,
+    /// Write the view as a scene file.
+    SceneFile,
+}
+
+/// The journey as the viewer plays it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Playing {
+    /// Time since the journey's start, s (world or proper, as its spacing says).
+    time: f64,
+    running: bool,
+}
+
+/// Numbers about the last frame, for the HUD and the benchmarks.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameStats {
+    /// Wall time of the last frame's rendering, s.
+    pub seconds: f64,
+    /// Camera rays traced for it.
+    pub rays: u64,
+    /// The size it was rendered at.
+    pub size: (u32, u32),
+    /// Samples per pixel every pixel has (1 while moving).
+    pub spp: u32,
+    /// The range of the Doppler factor D over the pixels.
+    pub doppler: (f32, f32),
+    /// Frames per second, smoothed.
+    pub fps: f64,
+}
+
+/// The interactive viewer of one world.
+pub struct Viewer<'w> {
+    world: &'w World,
+    /// The scene's shot: full size and samples (what a still is).
+    scene: Shot,
+    journey: Option<&'w Journey>,
+    pub flight: Flight,
+    playing: Option<Playing>,
+    /// The window's size, pixels.
+    window: (u32, u32),
+    /// Resolution factor while moving, in (0, 1].
+    scale: f64,
+    /// Adapt `scale` to hold `target` (off: a fixed scale, for benchmarks).
+    pub adapt: bool,
+    pub target: Duration,
+    help: bool,
+    /// The shot the last frame showed, and its accumulation once the view stood still.
+    last: Option<Shot>,
+    acc: Option<Accumulation>,
+    /// Samples added per pass while refining.
+    pass: u32,
+    picture: Option<RgbImage>,
+    pub stats: FrameStats,
+}
+
+impl<'w> Viewer<'w> {
+    /// A viewer of `world` from `scene` (its camera, observer, effects and samples) in a window
+    /// of `window` pixels; `journey` is the scene's, if it has one.
+    pub fn new(
+        world: &'w World,
+        scene: &Shot,
+        journey: Option<&'w Journey>,
+        window: (u32, u32),
+    ) -> Result<Viewer<'w>> {
+        let view = Viewer {
+            world,
+            scene: scene.clone(),
+            journey,
+            flight: Flight::from_shot(scene, world.speed_of_light),
+            playing: None,
+            window,
+            scale: 0.5,
+            adapt: true,
+            target: Duration::from_millis(33),
+            help: false,
+            last: None,
+            acc: None,
+            pass: 1,
+            picture: None,
+            stats: FrameStats::default(),
+        };
+        view.shot_at(window)?;
+        Ok(view)
+    }
+
+    /// The window's size.
+    pub fn window(&self) -> (u32, u32) {
+        self.window
+    }
+
+    /// Sets the resolution factor used while moving (with `adapt` off, it stays).
+    pub fn set_scale(&mut self, scale: f64) {
+        self.scale = scale.clamp(0.05, 1.0);
+    }
+
+    pub fn help_shown(&self) -> bool {
+        self.help
+    }
+
+    /// Applies one input; says what the window layer must do, if anything.
+    pub fn input(&mut self, input: Input) -> Option<Request> {
+        match input {
+            Input::Hold(key, seconds) => {
+                if let Action::Steer(yaw, pitch) = controls::action(key) {
+                    self.flight.steer((yaw * seconds, pitch * seconds));
+                }
+                None
+            }
+            Input::Drag(dx, dy) => {
+                let k = flight::LOOK_PER_PIXEL;
+                self.flight.look_by((-dx * k, -dy * k));
+                None
+            }
+            Input::Wheel(notches) => {
+                self.flight.step_speed(notches.round() as i32);
+                None
+            }
+            Input::Press(key) => self.act(controls::action(key)),
+        }
+    }
+
+    fn act(&mut self, action: Action) -> Option<Request> {
+        let mut effects = self.scene.effects();
+        match action {
+            Action::Steer(..) => {}
+            Action::Speed(steps) => self.flight.step_speed(steps),
+            Action::Pause => match &mut self.playing {
+                Some(p) => p.running = !p.running,
+                None => self.flight.running = !self.flight.running,
+            },
+            Action::Toggle(effect) => {
+                let flag = match effect {
+                    Effect::Aberration => &mut effects.aberration,
+                    Effect::Headlight => &mut effects.headlight,
+                    Effect::Doppler => &mut effects.doppler,
+                    Effect::LightTravelTime => &mut effects.light_travel_time,
+                };
+                *flag = !*flag;
+                self.scene.set_effects(effects);
+            }
+            Action::LookBack => self.flight.look = (std::f64::consts::PI, 0.0),
+            Action::LookAhead => self.flight.look = (0.0, 0.0),
+            Action::Rate(factor) => self.flight.rate *= factor,
+            Action::Journey => {
+                self.playing = match (self.playing, self.journey) {
+                    (None, Some(_)) => Some(Playing {
+                        time: 0.0,
+                        running: true,
+                    }),
+                    _ => None,
+                };
+            }
+            Action::Scrub(seconds) => {
+                if let (Some(p), Some(j)) = (&mut self.playing, self.journey) {
+                    p.time = (p.time + seconds).clamp(0.0, j.duration);
+                }
+            }
+            Action::Still => return Some(Request::Still),
+            Action::SceneFile => return Some(Request::SceneFile),
+            Action::Help => {
+                self.help = !self.help;
+                // Shown at once, even on a converged view.
+                self.picture = None;
+            }
+            Action::Quit => return Some(Request::Quit),
+        }
+        None
+    }
+
+    /// Lets `seconds` of the user's time pass: the flight's clock, or the journey's.
+    pub fn advance(&mut self, seconds: f64) {
+        match (&mut self.playing, self.journey) {
+            (Some(p), Some(j)) if p.running => {
+                p.time = (p.time + seconds).min(j.duration);
+                p.running = p.time < j.duration;
+            }
+            (Some(_), _) => {}
+            (None, _) => self.flight.advance(seconds),
+        }
+    }
+
+    /// The view as a shot of `size`: the journey's traveller while it plays, else the flight.
+    fn shot_at(&self, (width, height): (u32, u32)) -> Result<Shot> {
+        let bad = |message: String| Error::Option {
+            option: "view",
+            message,
+        };
+        let mut base = self.scene.clone();
+        base.set_size(width, height).map_err(bad)?;
+        match (self.playing, self.journey) {
+            (Some(p), Some(j)) => j.shot_at(&base, p.time, base.settings().seed).map_err(bad),
+            _ => self.flight.shot(&base).map_err(bad),
+        }
+    }
+
+    /// The view at the scene's full size and samples: what a still of it renders.
+    pub fn still_shot(&self) -> Result<Shot> {
+        let cam = self.scene.camera();
+        self.shot_at((cam.width, cam.height))
+    }
+
+    /// The world this viewer shows.
+    pub fn world(&self) -> &World {
+        self.world
+    }
+
+    /// Renders the next frame and composes it with the HUD (and help) at the window's size.
+    /// Returns `None` once the view has every sample and nothing changed: there is nothing
+    /// new to show, and the window layer can wait for input.
+    pub fn frame(&mut self) -> Result<Option<&RgbImage>> {
+        let shot = self.shot_at(self.window)?;
+        let start = Instant::now();
+        let still = self.last.as_ref() == Some(&shot);
+        let film = if still {
+            let spp = shot.settings().spp;
+            let acc = self
+                .acc
+                .get_or_insert_with(|| Accumulation::new(self.window.0, self.window.1));
+            if acc.min_samples() >= spp && self.picture.is_some() {
+                return Ok(None);
+            }
+            let reached = (acc.min_samples() + self.pass).min(spp);
+            let schedule = Schedule {
+                spp: reached,
+                pass: self.pass,
+                time_limit: None,
+                target_error: None,
+                min_spp: reached,
+                stop: None,
+            };
+            let integrator = Integrator::new(self.world, &shot);
+            let before = acc.total_samples();
+            progressive::render(&integrator, acc, &schedule, &mut |_| Ok(()), &|_, _| {})?;
+            self.stats.rays = acc.total_samples() - before;
+            let mut film = acc.film();
+            render::finish(&integrator, &mut film);
+            // Passes grow while they fit in half the frame-time target.
+            if start.elapsed() < self.target / 2 {
+                self.pass = (self.pass * 2).min(64);
+            } else if self.pass > 1 {
+                self.pass /= 2;
+            }
+            film
+        } else {
+            self.acc = None;
+            self.pass = 1;
+            let (w, h) = self.moving_size();
+            let mut small = shot.clone();
+            small
+                .set_size(w, h)
+                .and_then(|s| s.set_spp(1))
+                .map_err(|message| Error::Option {
+                    option: "view",
+                    message,
+                })?;
+            let film = render::render(self.world, &small, &|_, _| {})?;
+            self.stats.rays = w as u64 * h as u64;
+            self.adapt_scale(start.elapsed());
+            film
+        };
+        let seconds = start.elapsed().as_secs_f64();
+        self.stats.seconds = seconds;
+        self.stats.size = (film.width, film.height);
+        self.stats.spp = film.samples.iter().copied().min().unwrap_or(0);
+        self.stats.doppler = doppler_range(&film);
+        let fps = 1.0 / seconds.max(1e-6);
+        self.stats.fps = if self.stats.fps > 0.0 {
+            0.8 * self.stats.fps + 0.2 * fps
+        } else {
+            fps
+        };
+        let picture = self.compose(&film, &shot);
+        self.last = Some(shot);
+        Ok(Some(&*self.picture.insert(picture)))
+    }
+
+    /// The size a moving frame renders at.
+    fn moving_size(&self) -> (u32, u32) {
+        let side = |n: u32| ((n as f64 * self.scale).round() as u32).clamp(1, n);
+        (side(self.window.0), side(self.window.1))
+    }
+
+    /// Moves the scale toward the size whose frame takes the target time (rays ∝ scale²).
+    fn adapt_scale(&mut self, took: Duration) {
+        if !self.adapt {
+            return;
+        }
+        let ratio = self.target.as_secs_f64() / took.as_secs_f64().max(1e-4);
+        let next = self.scale * ratio.sqrt().clamp(0.7, 1.3);
+        self.scale = next.clamp(0.1, 1.0);
+    }
+
+    /// The film shown at the window's size (nearest pixel), with the HUD and the help.
+    fn compose(&self, film: &Film, shot: &Shot) -> RgbImage {
+        let small = output::display_image(film, &shot.settings().display);
+        let (w, h) = self.window;
+        let mut picture = if small.dimensions() == (w, h) {
+            small
+        } else {
+            image::imageops::resize(&small, w, h, image::imageops::FilterType::Nearest)
+        };
+        let lines = hud::lines(self, shot);
+        hud::draw(&mut picture, &lines, self.help.then(controls::help_lines));
+        picture
+    }
+
+    /// The journey's clock while it plays: (time, duration), s.
+    pub fn journey_time(&self) -> Option<(f64, f64)> {
+        match (self.playing, self.journey) {
+            (Some(p), Some(j)) => Some((p.time, j.duration)),
+            _ => None,
+        }
+    }
+}
+
+/// The smallest and largest Doppler factor over the film's pixels.
+fn doppler_range(film: &Film) -> (f32, f32) {
+    film.doppler
+        .iter()
+        .filter(|d| d.is_finite() && **d > 0.0)
+        .fold((f32::INFINITY, 0.0f32), |(lo, hi), &d| {
+            (lo.min(d), hi.max(d))
+        })
+}

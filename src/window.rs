@@ -1,0 +1,111 @@
+//! The viewer's window (minifb): key codes into the viewer's [`Key`]s, the mouse and wheel into
+//! [`Input`]s, and the viewer's pictures onto the screen. Everything else is library code
+//! (`terrell::drivers::view`), tested without a display.
+
+use minifb::{Key as K, KeyRepeat, MouseButton, MouseMode, Window, WindowOptions};
+use std::time::{Duration, Instant};
+use terrell::Error;
+use terrell::drivers::view::{Input, Key, Request, Viewer};
+
+/// The viewer's key for a window key, if it has one.
+fn key(k: K) -> Option<Key> {
+    Some(match k {
+        K::W => Key::W,
+        K::A => Key::A,
+        K::S => Key::S,
+        K::D => Key::D,
+        K::Q => Key::Q,
+        K::E => Key::E,
+        K::Equal | K::NumPadPlus => Key::Plus,
+        K::Minus | K::NumPadMinus => Key::Minus,
+        K::Space => Key::Space,
+        K::Key1 => Key::Aberration,
+        K::Key2 => Key::Headlight,
+        K::Key3 => Key::Doppler,
+        K::Key4 => Key::LightTravel,
+        K::B => Key::Back,
+        K::V => Key::Ahead,
+        K::Comma => Key::Slower,
+        K::Period => Key::Faster,
+        K::J => Key::Journey,
+        K::LeftBracket => Key::ScrubBack,
+        K::RightBracket => Key::ScrubForward,
+        K::P => Key::Still,
+        K::O => Key::SceneFile,
+        K::H | K::F1 => Key::Help,
+        K::Escape => Key::Escape,
+        _ => return None,
+    })
+}
+
+/// Opens a window titled `title` and runs `viewer` in it until Esc or the window closes;
+/// `request` does what the viewer asks (write a still or a scene file) and returns the line
+/// to print.
+pub fn run(
+    viewer: &mut Viewer,
+    title: &str,
+    request: &mut dyn FnMut(Request, &Viewer) -> Result<String, Error>,
+) -> Result<(), Error> {
+    let (w, h) = viewer.window();
+    let mut window =
+        Window::new(title, w as usize, h as usize, WindowOptions::default()).map_err(|e| {
+            Error::Option {
+                option: "view",
+                message: format!("cannot open a window ({e}): terrell view needs a display (X11)"),
+            }
+        })?;
+    let mut pixels = vec![0u32; w as usize * h as usize];
+    let mut mouse: Option<(f32, f32)> = None;
+    let mut last = Instant::now();
+    while window.is_open() {
+        let now = Instant::now();
+        let dt = (now - last).as_secs_f64().min(0.25);
+        last = now;
+        for k in window.get_keys_pressed(KeyRepeat::No) {
+            let Some(k) = key(k) else { continue };
+            match viewer.input(Input::Press(k)) {
+                Some(Request::Quit) => return Ok(()),
+                Some(r) => eprintln!("{}", request(r, viewer)?),
+                None => {}
+            }
+        }
+        for k in window.get_keys().into_iter().filter_map(key) {
+            viewer.input(Input::Hold(k, dt));
+        }
+        let pos = window.get_mouse_pos(MouseMode::Pass);
+        match (window.get_mouse_down(MouseButton::Left), pos, mouse) {
+            (true, Some(p), Some(m)) => {
+                viewer.input(Input::Drag((p.0 - m.0) as f64, (p.1 - m.1) as f64));
+                mouse = Some(p);
+            }
+            (true, p, _) => mouse = p,
+            (false, ..) => mouse = None,
+        }
+        if let Some((_, dy)) = window.get_scroll_wheel()
+            && dy != 0.0
+        {
+            viewer.input(Input::Wheel(dy.signum() as f64));
+        }
+        viewer.advance(dt);
+        match viewer.frame()? {
+            Some(picture) => {
+                for (p, rgb) in pixels.iter_mut().zip(picture.pixels()) {
+                    let [r, g, b] = rgb.0;
+                    *p = (r as u32) << 16 | (g as u32) << 8 | b as u32;
+                }
+                window
+                    .update_with_buffer(&pixels, w as usize, h as usize)
+                    .map_err(|e| Error::Option {
+                        option: "view",
+                        message: format!("cannot show the frame: {e}"),
+                    })?;
+            }
+            // Converged and unchanged: only listen, at 60 Hz, using next to no CPU.
+            None => {
+                window.update();
+                std::thread::sleep(Duration::from_millis(16));
+            }
+        }
+    }
+    Ok(())
+}
