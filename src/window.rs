@@ -2,7 +2,9 @@
 //! [`Input`]s, and the viewer's pictures onto the screen. Everything else is library code
 //! (`terrell::drivers::view`), tested without a display.
 
-use minifb::{Key as K, KeyRepeat, MouseButton, MouseMode, Window, WindowOptions};
+use minifb::{InputCallback, Key as K, MouseButton, MouseMode, Window, WindowOptions};
+use std::collections::HashSet;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use terrell::Error;
 use terrell::drivers::view::{Input, Key, Request, Viewer};
@@ -28,6 +30,8 @@ fn key(k: K) -> Option<Key> {
         K::Comma => Key::Slower,
         K::Period => Key::Faster,
         K::J => Key::Journey,
+        K::T => Key::Technique,
+        K::Tab => Key::Split,
         K::LeftBracket => Key::ScrubBack,
         K::RightBracket => Key::ScrubForward,
         K::P => Key::Still,
@@ -36,6 +40,31 @@ fn key(k: K) -> Option<Key> {
         K::Escape => Key::Escape,
         _ => return None,
     })
+}
+
+/// Every key that went down, in order, from the window's event stream: a tap shorter than a
+/// frame (a press and its release between two frames) is not lost, and a held key's repeats
+/// are not presses.
+#[derive(Default)]
+struct Presses {
+    pressed: Vec<K>,
+    down: HashSet<K>,
+}
+
+struct Listener(Arc<Mutex<Presses>>);
+
+impl InputCallback for Listener {
+    fn add_char(&mut self, _: u32) {}
+    fn set_key_state(&mut self, key: K, down: bool) {
+        let Ok(mut p) = self.0.lock() else { return };
+        if down {
+            if p.down.insert(key) {
+                p.pressed.push(key);
+            }
+        } else {
+            p.down.remove(&key);
+        }
+    }
 }
 
 /// Opens a window titled `title` and runs `viewer` in it until Esc or the window closes;
@@ -54,6 +83,8 @@ pub fn run(
                 message: format!("cannot open a window ({e}): terrell view needs a display (X11)"),
             }
         })?;
+    let presses = Arc::new(Mutex::new(Presses::default()));
+    window.set_input_callback(Box::new(Listener(Arc::clone(&presses))));
     let mut pixels = vec![0u32; w as usize * h as usize];
     let mut mouse: Option<(f32, f32)> = None;
     let mut last = Instant::now();
@@ -61,7 +92,11 @@ pub fn run(
         let now = Instant::now();
         let dt = (now - last).as_secs_f64().min(0.25);
         last = now;
-        for k in window.get_keys_pressed(KeyRepeat::No) {
+        let pressed = presses
+            .lock()
+            .map(|mut p| std::mem::take(&mut p.pressed))
+            .unwrap_or_default();
+        for k in pressed {
             let Some(k) = key(k) else { continue };
             match viewer.input(Input::Press(k)) {
                 Some(Request::Quit) => return Ok(()),

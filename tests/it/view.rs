@@ -146,6 +146,34 @@ fn a_still_view_refines_to_the_scenes_samples_and_then_idles() {
     assert_eq!(v.input(Input::Press(Key::Escape)), Some(Request::Quit));
 }
 
+/// T cycles the techniques and Tab splits the screen: ground truth | technique | error map,
+/// each a third of the window, with the mean FLIP; refined once the view stands still.
+#[test]
+fn the_split_screen_shows_three_panels_and_the_flip() {
+    let s = scene(BEACON);
+    let mut v = Viewer::new(&s.world, &s.shot, None, (96, 48)).unwrap();
+    v.input(Input::Press(Key::Technique));
+    assert_eq!(v.technique_label(), "vertex-morph-1deg");
+    v.input(Input::Press(Key::Split));
+    let picture = v.frame().unwrap().unwrap().clone();
+    assert_eq!(picture.dimensions(), (96, 48));
+    let flip = v.flip().unwrap();
+    assert!((0.0..=1.0).contains(&flip), "{flip}");
+    // Standing still: one full-quality frame (the scene's 8 spp at 32 × 48), then nothing.
+    let mut frames = 0;
+    while v.frame().unwrap().is_some() {
+        frames += 1;
+        assert!(frames < 4);
+    }
+    assert_eq!((v.stats.size, v.stats.spp), ((32, 48), 8));
+    v.input(Input::Press(Key::Split));
+    assert_eq!(v.flip(), None);
+    for _ in 0..4 {
+        v.input(Input::Press(Key::Technique));
+    }
+    assert_eq!(v.technique_label(), "ground truth");
+}
+
 /// The scene file a view writes loads back to the view's camera, observer, time and effects,
 /// and the rest of the scene unchanged.
 #[test]
@@ -369,6 +397,20 @@ fn the_window_shows_the_aberrated_beacon_writes_stills_and_quits() {
     let help = shot();
     assert!(text(&help) > text(&fast) + 500, "no help overlay");
     key("h");
+    // Split screen: three panels, each labelled (in yellow) in its own third.
+    key("Tab");
+    settle();
+    let split = shot();
+    for third in 0..3 {
+        let labelled = split
+            .chunks(3)
+            .enumerate()
+            .filter(|(i, p)| (i % w as usize) * 3 / w as usize == third && p == &[255, 255, 160])
+            .count();
+        assert!(labelled > 20, "panel {third} has no label");
+    }
+    key("Tab");
+    settle();
     // P: the still, through the scene file it writes.
     key("p");
     let stem = out.join("view-beacon-1");

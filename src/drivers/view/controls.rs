@@ -24,6 +24,8 @@ pub enum Key {
     Slower,
     Faster,
     Journey,
+    Technique,
+    Split,
     ScrubBack,
     ScrubForward,
     Still,
@@ -49,6 +51,10 @@ pub enum Action {
     Rate(f64),
     /// Play the scene's journey from the start (or stop playing it).
     Journey,
+    /// Show the next emulated technique (ground truth, vertex morph, cube maps).
+    Technique,
+    /// Split screen: ground truth | technique | FLIP error map.
+    Split,
     /// Move the journey's clock by this many seconds.
     Scrub(f64),
     /// Write the view as PNG and EXR at the scene's full quality.
@@ -136,6 +142,18 @@ pub const CONTROLS: &[(Key, Action, &str, &str)] = &[
         "play the journey; scrub 1 s back / forward",
     ),
     (Key::ScrubBack, Action::Scrub(-1.0), "", ""),
+    (
+        Key::Technique,
+        Action::Technique,
+        "T",
+        "next technique: ground truth, vertex morph, cube maps",
+    ),
+    (
+        Key::Split,
+        Action::Split,
+        "Tab",
+        "split: ground truth | technique | FLIP error map",
+    ),
     (Key::ScrubForward, Action::Scrub(1.0), "", ""),
     (
         Key::Still,

@@ -51,10 +51,21 @@ pub(super) fn lines(view: &Viewer, shot: &Shot) -> Vec<String> {
         doppler,
         clock,
         format!("flight pace: c = {:.3e} units/s", f.rate),
-        format!("{}; ground truth", effects_label(view.world, shot)),
+        match view.flip() {
+            Some(flip) => format!(
+                "{}; {}, FLIP {flip:.3}",
+                effects_label(view.world, shot),
+                view.technique_label()
+            ),
+            None => format!(
+                "{}; {}",
+                effects_label(view.world, shot),
+                view.technique_label()
+            ),
+        },
         format!("{} × {}, {refine}", s.size.0, s.size.1),
         format!(
-            "{:.0} fps, {:.2} M rays/s",
+            "{:.1} fps, {:.2} M rays/s",
             s.fps,
             s.rays as f64 / s.seconds.max(1e-9) / 1e6
         ),

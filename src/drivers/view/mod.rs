@@ -12,6 +12,8 @@ pub mod controls;
 pub mod flight;
 mod hud;
 mod scene_file;
+#[cfg(feature = "lab")]
+pub mod split;
 
 pub use controls::{Action, Effect, Key};
 pub use flight::Flight;
@@ -99,6 +101,12 @@ pub struct Viewer<'w> {
     pass: u32,
     picture: Option<RgbImage>,
     pub stats: FrameStats,
+    /// Index into the techniques `T` cycles through (0: the ground truth).
+    technique: usize,
+    /// Split screen: ground truth | technique | error map.
+    split: bool,
+    /// The mean FLIP of the last split-screen frame.
+    flip: Option<f64>,
 }
 
 impl<'w> Viewer<'w> {
@@ -126,6 +134,9 @@ impl<'w> Viewer<'w> {
             pass: 1,
             picture: None,
             stats: FrameStats::default(),
+            technique: 0,
+            split: false,
+            flip: None,
         };
         view.shot_at(window)?;
         Ok(view)
@@ -205,6 +216,18 @@ impl<'w> Viewer<'w> {
             }
             Action::Still => return Some(Request::Still),
             Action::SceneFile => return Some(Request::SceneFile),
+            Action::Technique => {
+                self.technique = (self.technique + 1) % TECHNIQUE_COUNT;
+                self.flip = None;
+                self.picture = None;
+                self.last = None;
+            }
+            Action::Split => {
+                self.split = !self.split && TECHNIQUE_COUNT > 1;
+                self.flip = None;
+                self.picture = None;
+                self.last = None;
+            }
             Action::Help => {
                 self.help = !self.help;
                 // Shown at once, even on a converged view.
@@ -256,6 +279,9 @@ impl<'w> Viewer<'w> {
     /// Returns `None` once the view has every sample and nothing changed: there is nothing
     /// new to show, and the window layer can wait for input.
     pub fn frame(&mut self) -> Result<Option<&RgbImage>> {
+        if self.technique != 0 || self.split {
+            return self.technique_frame();
+        }
         let shot = self.shot_at(self.window)?;
         let start = Instant::now();
         let still = self.last.as_ref() == Some(&shot);
@@ -322,6 +348,77 @@ impl<'w> Viewer<'w> {
         Ok(Some(&*self.picture.insert(picture)))
     }
 
+    /// A frame of an emulated technique, or of the split screen: while moving at the reduced
+    /// size and 1 spp, then once at the full size and samples.
+    #[cfg(feature = "lab")]
+    fn technique_frame(&mut self) -> Result<Option<&RgbImage>> {
+        let panels = if self.split { 3 } else { 1 };
+        let panel = ((self.window.0 / panels).max(1), self.window.1);
+        let shot = self.shot_at(panel)?;
+        let moving = self.last.as_ref() != Some(&shot);
+        if !moving && self.picture.is_some() && self.acc.is_some() {
+            return Ok(None);
+        }
+        let start = Instant::now();
+        let mut small = shot.clone();
+        if moving {
+            let side = |n: u32| ((n as f64 * self.scale).round() as u32).clamp(1, n);
+            small
+                .set_size(side(panel.0), side(panel.1))
+                .and_then(|s| s.set_spp(1))
+                .map_err(|message| Error::Option {
+                    option: "view",
+                    message,
+                })?;
+        }
+        let technique = split::technique(self.technique);
+        let (mut picture, flip) = split::picture(self.world, &small, technique, self.split, panel)?;
+        let cam = small.camera();
+        self.stats.rays = cam.width as u64 * cam.height as u64 * small.settings().spp as u64;
+        self.stats.size = (cam.width, cam.height);
+        self.stats.spp = small.settings().spp;
+        self.stats.seconds = start.elapsed().as_secs_f64();
+        self.stats.fps = 1.0 / self.stats.seconds.max(1e-6);
+        self.flip = flip;
+        if moving {
+            self.adapt_scale(start.elapsed());
+            self.acc = None;
+        } else {
+            // Marks the full-quality frame as shown.
+            self.acc = Some(Accumulation::new(1, 1));
+        }
+        if picture.dimensions() != self.window {
+            let mut full = RgbImage::new(self.window.0, self.window.1);
+            image::imageops::replace(&mut full, &picture, 0, 0);
+            picture = full;
+        }
+        let lines = hud::lines(self, &small);
+        hud::draw(&mut picture, &lines, self.help.then(controls::help_lines));
+        self.last = Some(shot);
+        Ok(Some(&*self.picture.insert(picture)))
+    }
+
+    #[cfg(not(feature = "lab"))]
+    fn technique_frame(&mut self) -> Result<Option<&RgbImage>> {
+        self.technique = 0;
+        self.split = false;
+        self.frame()
+    }
+
+    /// The technique shown, as `terrell compare` names it.
+    pub fn technique_label(&self) -> String {
+        #[cfg(feature = "lab")]
+        if self.technique != 0 {
+            return split::technique(self.technique).label();
+        }
+        "ground truth".into()
+    }
+
+    /// The mean FLIP of the split screen's last frame.
+    pub fn flip(&self) -> Option<f64> {
+        self.flip
+    }
+
     /// The size a moving frame renders at.
     fn moving_size(&self) -> (u32, u32) {
         let side = |n: u32| ((n as f64 * self.scale).round() as u32).clamp(1, n);
@@ -360,6 +457,12 @@ impl<'w> Viewer<'w> {
         }
     }
 }
+
+/// How many techniques `T` cycles through (the ground truth alone without the lab).
+#[cfg(feature = "lab")]
+const TECHNIQUE_COUNT: usize = split::TECHNIQUES.len();
+#[cfg(not(feature = "lab"))]
+const TECHNIQUE_COUNT: usize = 1;
 
 /// The smallest and largest Doppler factor over the film's pixels.
 fn doppler_range(film: &Film) -> (f32, f32) {
