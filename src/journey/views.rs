@@ -105,7 +105,24 @@ impl Journey {
     /// The shot of view `view` of frame `k`: the frame's shot ([`Journey::shot`]) seen from the
     /// view's camera; observers see the traveller's model, the traveller's own views do not.
     pub fn view_shot(&self, base: &Shot, k: u32, view: &View) -> Result<Shot> {
-        let mut shot = self.shot(base, k)?;
+        let seed = base.settings().seed.wrapping_add(k as u64);
+        self.view_shot_at(base, self.time_of(k), seed, view)
+            .map_err(|message| Error::Option {
+                option: "journey.view",
+                message: format!("frame {k}, {} view: {message}", view.name()),
+            })
+    }
+
+    /// [`Journey::view_shot`] at any `time` since the start (s, as the spacing says), with
+    /// `seed`: the viewer plays a journey's views in real time.
+    pub fn view_shot_at(
+        &self,
+        base: &Shot,
+        time: f64,
+        seed: u64,
+        view: &View,
+    ) -> std::result::Result<Shot, String> {
+        let mut shot = self.shot_at(base, time, seed)?;
         let mut camera = shot.camera().clone();
         let mut observer = shot.observer();
         match view {
@@ -132,16 +149,11 @@ impl Journey {
                 observer = Boost::IDENTITY;
             }
         }
-        let bad = |message: String| Error::Option {
-            option: "journey.view",
-            message: format!("frame {k}, {} view: {message}", view.name()),
-        };
         let visible = Visible {
             traveller_model: matches!(view, View::Observer { .. }),
             ..shot.visible()
         };
-        shot.set_camera(camera)
-            .map_err(bad)?
+        shot.set_camera(camera)?
             .set_observer(observer)
             .set_visible(visible);
         Ok(shot)

@@ -442,3 +442,60 @@ fn the_window_shows_the_aberrated_beacon_writes_stills_and_quits() {
     });
     assert_eq!(status.unwrap().code(), Some(0));
 }
+
+/// J plays a journey with several views as the thesis's split screen (traveller ahead, behind,
+/// a static observer watching the model fly past), in real time; Space pauses it (and the
+/// panels refine), [ and ] scrub.
+#[test]
+fn a_journeys_views_play_side_by_side_in_real_time() {
+    let s = terrell::Loaded::open_with(
+        "journey-views",
+        &terrell::Overrides {
+            spp: Some(2),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let j = s.journey.as_ref().unwrap();
+    assert_eq!(j.views.len(), 3);
+    let mut v = Viewer::new(&s.world, &s.shot, Some(j), (96, 32)).unwrap();
+    v.adapt = false;
+    v.set_scale(0.5);
+    v.input(Input::Press(Key::Journey));
+    assert_eq!(v.journey_time(), Some((0.0, j.duration)));
+    v.advance(0.5);
+    let picture = v.frame().unwrap().unwrap().clone();
+    assert_eq!(picture.dimensions(), (96, 32));
+    assert_eq!(
+        (v.stats.size, v.stats.spp),
+        ((16, 16), 1),
+        "a panel, reduced, moving"
+    );
+    // The three panels show different views.
+    let panel = |k: u32| {
+        let mut sum = [0u64; 3];
+        for y in 0..32 {
+            for x in k * 32..(k + 1) * 32 {
+                for c in 0..3 {
+                    sum[c] += picture.get_pixel(x, y).0[c] as u64;
+                }
+            }
+        }
+        sum
+    };
+    assert!(panel(0) != panel(1) && panel(1) != panel(2));
+    v.input(Input::Press(Key::Space));
+    v.advance(1.0);
+    assert_eq!(v.journey_time().unwrap().0, 0.5, "paused");
+    assert!(v.frame().unwrap().is_some());
+    assert_eq!(
+        (v.stats.size, v.stats.spp),
+        ((32, 32), 2),
+        "paused: refined to the scene's samples"
+    );
+    assert!(v.frame().unwrap().is_none());
+    v.input(Input::Press(Key::ScrubForward));
+    assert_eq!(v.journey_time().unwrap().0, 1.5);
+    v.input(Input::Press(Key::Journey));
+    assert_eq!(v.journey_time(), None, "J again leaves the journey");
+}

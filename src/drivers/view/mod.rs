@@ -107,6 +107,8 @@ pub struct Viewer<'w> {
     split: bool,
     /// The mean FLIP of the last split-screen frame.
     flip: Option<f64>,
+    /// Whether the last panel frame (techniques, journey views) had the full samples.
+    refined: bool,
 }
 
 impl<'w> Viewer<'w> {
@@ -137,6 +139,7 @@ impl<'w> Viewer<'w> {
             technique: 0,
             split: false,
             flip: None,
+            refined: false,
         };
         view.shot_at(window)?;
         Ok(view)
@@ -279,6 +282,11 @@ impl<'w> Viewer<'w> {
     /// Returns `None` once the view has every sample and nothing changed: there is nothing
     /// new to show, and the window layer can wait for input.
     pub fn frame(&mut self) -> Result<Option<&RgbImage>> {
+        if let (Some(p), Some(j)) = (self.playing, self.journey)
+            && j.views.len() > 1
+        {
+            return self.journey_frame(j, p.time);
+        }
         if self.technique != 0 || self.split {
             return self.technique_frame();
         }
@@ -356,7 +364,7 @@ impl<'w> Viewer<'w> {
         let panel = ((self.window.0 / panels).max(1), self.window.1);
         let shot = self.shot_at(panel)?;
         let moving = self.last.as_ref() != Some(&shot);
-        if !moving && self.picture.is_some() && self.acc.is_some() {
+        if !moving && self.picture.is_some() && self.refined {
             return Ok(None);
         }
         let start = Instant::now();
@@ -382,11 +390,8 @@ impl<'w> Viewer<'w> {
         self.flip = flip;
         if moving {
             self.adapt_scale(start.elapsed());
-            self.acc = None;
-        } else {
-            // Marks the full-quality frame as shown.
-            self.acc = Some(Accumulation::new(1, 1));
         }
+        self.refined = !moving;
         if picture.dimensions() != self.window {
             let mut full = RgbImage::new(self.window.0, self.window.1);
             image::imageops::replace(&mut full, &picture, 0, 0);
@@ -403,6 +408,75 @@ impl<'w> Viewer<'w> {
         self.technique = 0;
         self.split = false;
         self.frame()
+    }
+
+    /// A frame of a journey with several views (the thesis's split screen: the traveller
+    /// ahead, behind, and a static observer watching its model fly past), side by side: while
+    /// the journey plays at the reduced size and 1 spp, paused once at the full samples.
+    fn journey_frame(&mut self, j: &Journey, time: f64) -> Result<Option<&RgbImage>> {
+        let n = j.views.len() as u32;
+        let panel = ((self.window.0 / n).max(1), self.window.1);
+        let mut base = self.scene.clone();
+        let bad = |message: String| Error::Option {
+            option: "view",
+            message,
+        };
+        base.set_size(panel.0, panel.1).map_err(bad)?;
+        let seed = base.settings().seed;
+        let key = j.shot_at(&base, time, seed).map_err(bad)?;
+        let moving = self.last.as_ref() != Some(&key);
+        if !moving && self.picture.is_some() && self.refined {
+            return Ok(None);
+        }
+        let start = Instant::now();
+        if moving {
+            let side = |n: u32| ((n as f64 * self.scale).round() as u32).clamp(1, n);
+            base.set_size(side(panel.0), side(panel.1))
+                .and_then(|s| s.set_spp(1))
+                .map_err(bad)?;
+        }
+        let mut picture = RgbImage::new(self.window.0, self.window.1);
+        let mut rays = 0;
+        let mut shown = base.clone();
+        for (k, view) in j.views.iter().enumerate() {
+            let shot = j.view_shot_at(&base, time, seed, view).map_err(bad)?;
+            let film = render::render(self.world, &shot, &|_, _| {})?;
+            let img = output::display_image(&film, &shot.settings().display);
+            let img = image::imageops::resize(
+                &img,
+                panel.0,
+                panel.1,
+                image::imageops::FilterType::Nearest,
+            );
+            let x0 = k as u32 * panel.0;
+            image::imageops::replace(&mut picture, &img, x0 as i64, 0);
+            let label = view.name();
+            output::annotate::draw_text(
+                &mut picture,
+                x0 + 4,
+                panel.1.saturating_sub(12),
+                label,
+                1,
+                image::Rgb([255, 255, 160]),
+            );
+            rays += film.width as u64 * film.height as u64 * shot.settings().spp as u64;
+            if k == 0 {
+                shown = shot;
+            }
+        }
+        self.stats.rays = rays;
+        self.stats.size = (base.camera().width, base.camera().height);
+        self.stats.spp = base.settings().spp;
+        self.stats.seconds = start.elapsed().as_secs_f64();
+        self.stats.fps = 1.0 / self.stats.seconds.max(1e-6);
+        if moving {
+            self.adapt_scale(start.elapsed());
+        }
+        self.refined = !moving;
+        let lines = hud::lines(self, &shown);
+        hud::draw(&mut picture, &lines, self.help.then(controls::help_lines));
+        self.last = Some(key);
+        Ok(Some(&*self.picture.insert(picture)))
     }
 
     /// The technique shown, as `terrell compare` names it.
