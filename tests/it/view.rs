@@ -476,8 +476,8 @@ fn a_journeys_views_play_side_by_side_in_real_time() {
         let mut sum = [0u64; 3];
         for y in 0..32 {
             for x in k * 32..(k + 1) * 32 {
-                for c in 0..3 {
-                    sum[c] += picture.get_pixel(x, y).0[c] as u64;
+                for (total, value) in sum.iter_mut().zip(picture.get_pixel(x, y).0) {
+                    *total += value as u64;
                 }
             }
         }
