@@ -144,6 +144,10 @@ pub struct ViewArgs {
     /// Folder for stills and scene files written from the view (P, O).
     #[arg(short, long, value_name = "DIR", default_value = "renders")]
     pub output: PathBuf,
+    /// Log, for each key press, when the first frame showing it was on screen (microseconds
+    /// since the Unix epoch), to measure input-to-display latency (benches/view-latency).
+    #[arg(long, value_name = "FILE")]
+    pub latency_log: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

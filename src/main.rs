@@ -349,7 +349,12 @@ fn view(args: &cli::ViewArgs) -> Result<(), Error> {
         }
     };
     let title = format!("terrell view: {}", world.name);
-    window::run(&mut viewer, &title, &mut request)
+    window::run(
+        &mut viewer,
+        &title,
+        args.latency_log.as_deref(),
+        &mut request,
+    )
 }
 
 #[cfg(not(feature = "view"))]

@@ -73,8 +73,25 @@ impl InputCallback for Listener {
 pub fn run(
     viewer: &mut Viewer,
     title: &str,
+    latency_log: Option<&std::path::Path>,
     request: &mut dyn FnMut(Request, &Viewer) -> Result<String, Error>,
 ) -> Result<(), Error> {
+    // With a latency log: each key press's frame, as "KEY SHOWN_US READ_US" (microseconds
+    // since the Unix epoch when the frame that first reflects it was on screen, and when the
+    // viewer read the press), for a driver that knows when it sent the key
+    // (benches/view-latency).
+    let mut log = match latency_log {
+        Some(path) => {
+            Some(std::fs::File::create(path).map_err(|e| Error::file(path, e.to_string()))?)
+        }
+        None => None,
+    };
+    let mut waiting: Vec<(Key, u128)> = Vec::new();
+    let unix_us = || {
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_micros())
+    };
     let (w, h) = viewer.window();
     let mut window =
         Window::new(title, w as usize, h as usize, WindowOptions::default()).map_err(|e| {
@@ -83,6 +100,8 @@ pub fn run(
                 message: format!("cannot open a window ({e}): terrell view needs a display (X11)"),
             }
         })?;
+    // No frame-rate cap: a frame is shown as soon as it is rendered.
+    window.set_target_fps(0);
     let presses = Arc::new(Mutex::new(Presses::default()));
     window.set_input_callback(Box::new(Listener(Arc::clone(&presses))));
     let mut pixels = vec![0u32; w as usize * h as usize];
@@ -98,6 +117,7 @@ pub fn run(
             .unwrap_or_default();
         for k in pressed {
             let Some(k) = key(k) else { continue };
+            waiting.push((k, unix_us()));
             match viewer.input(Input::Press(k)) {
                 Some(Request::Quit) => return Ok(()),
                 Some(r) => eprintln!("{}", request(r, viewer)?),
@@ -134,9 +154,17 @@ pub fn run(
                         option: "view",
                         message: format!("cannot show the frame: {e}"),
                     })?;
+                if let Some(log) = &mut log {
+                    use std::io::Write;
+                    let now = unix_us();
+                    for (k, read) in waiting.drain(..) {
+                        let _ = writeln!(log, "{k:?} {now} {read}");
+                    }
+                }
             }
             // Converged and unchanged: only listen, at 60 Hz, using next to no CPU.
             None => {
+                waiting.clear();
                 window.update();
                 std::thread::sleep(Duration::from_millis(16));
             }

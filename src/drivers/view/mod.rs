@@ -316,8 +316,9 @@ impl<'w> Viewer<'w> {
             self.stats.rays = acc.total_samples() - before;
             let mut film = acc.film();
             render::finish(&integrator, &mut film);
-            // Passes grow while they fit in half the frame-time target.
-            if start.elapsed() < self.target / 2 {
+            // Passes grow while they fit in a quarter of the frame-time target: a key pressed
+            // while the view refines waits at most that long to be read.
+            if start.elapsed() < self.target / 4 {
                 self.pass = (self.pass * 2).min(64);
             } else if self.pass > 1 {
                 self.pass /= 2;
