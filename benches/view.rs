@@ -1,5 +1,5 @@
 //! The viewer's frame loop, headless: `Viewer::frame` on the default scene (its sun, with
-//! shadows) with the headlight on, flying (every frame a new shot, so every frame is a
+//! shadows) with the headlight on, the speed changing every frame (so every frame is a
 //! moving one at 1 spp), with the resolution adaptation off. What a frame costs here is what
 //! `terrell view` shows per frame, but for presenting it (measured separately in
 //! BENCHMARKS.md). Also the spectral Doppler path at a lower resolution.
@@ -17,7 +17,7 @@ fn main() {
 
 static SCENE: LazyLock<Loaded> = LazyLock::new(|| Loaded::open("default").unwrap());
 
-fn flying(bencher: Bencher, size: (u32, u32), doppler: bool) {
+fn moving(bencher: Bencher, size: (u32, u32), doppler: bool) {
     let s = &*SCENE;
     let mut v = Viewer::new(&s.world, &s.shot, None, size).unwrap();
     v.adapt = false;
@@ -26,20 +26,33 @@ fn flying(bencher: Bencher, size: (u32, u32), doppler: bool) {
     if doppler {
         v.input(Input::Press(Key::Doppler));
     }
-    v.flight.running = true;
+    let mut faster = true;
     bencher.bench_local(|| {
-        // A 30 fps frame's worth of flight: the shot changes, as it does while flying.
-        v.advance(1.0 / 30.0);
+        // Every frame a new speed (0.6c and 0.7c in turn), so every frame is a moving one,
+        // at one place (flying would change what is in view from sample to sample).
+        v.input(Input::Press(if faster { Key::Plus } else { Key::Minus }));
+        faster = !faster;
         v.frame().unwrap().is_some()
     });
 }
 
 #[divan::bench(args = [(480, 270), (960, 540)], sample_count = 30)]
-fn frame_flying_headlight(bencher: Bencher, size: (u32, u32)) {
-    flying(bencher, size, false);
+fn frame_moving_headlight(bencher: Bencher, size: (u32, u32)) {
+    moving(bencher, size, false);
 }
 
 #[divan::bench(args = [(320, 180), (480, 270)], sample_count = 30)]
-fn frame_flying_spectral_doppler(bencher: Bencher, size: (u32, u32)) {
-    flying(bencher, size, true);
+fn frame_moving_spectral_doppler(bencher: Bencher, size: (u32, u32)) {
+    moving(bencher, size, true);
+}
+
+/// The render alone, for the frame loop's overhead: `render::render` of the same moving shot.
+#[divan::bench(args = [(480, 270)], sample_count = 30)]
+fn render_alone_headlight(bencher: Bencher, size: (u32, u32)) {
+    let s = &*SCENE;
+    let mut v = Viewer::new(&s.world, &s.shot, None, size).unwrap();
+    v.input(Input::Press(Key::Headlight));
+    let mut shot = v.still_shot().unwrap();
+    shot.set_size(size.0, size.1).unwrap().set_spp(1).unwrap();
+    bencher.bench_local(|| terrell::render::render(&s.world, &shot, &|_, _| {}).unwrap());
 }

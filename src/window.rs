@@ -4,10 +4,11 @@
 
 use minifb::{InputCallback, Key as K, MouseButton, MouseMode, Window, WindowOptions};
 use std::collections::HashSet;
-use std::sync::{Arc, Mutex};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, mpsc};
 use std::time::{Duration, Instant};
 use terrell::Error;
-use terrell::drivers::view::{Input, Key, Request, Viewer};
+use terrell::drivers::view::{self, Input, Key, Pass, Request, Viewer};
 
 /// The viewer's key for a window key, if it has one.
 fn key(k: K) -> Option<Key> {
@@ -86,7 +87,6 @@ pub fn run(
         }
         None => None,
     };
-    let mut waiting: Vec<(Key, u128)> = Vec::new();
     let unix_us = || {
         std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
@@ -106,47 +106,87 @@ pub fn run(
     window.set_input_callback(Box::new(Listener(Arc::clone(&presses))));
     let mut pixels = vec![0u32; w as usize * h as usize];
     let mut mouse: Option<(f32, f32)> = None;
-    let mut last = Instant::now();
-    while window.is_open() {
-        let now = Instant::now();
-        let dt = (now - last).as_secs_f64().min(0.25);
-        last = now;
-        let pressed = presses
-            .lock()
-            .map(|mut p| std::mem::take(&mut p.pressed))
-            .unwrap_or_default();
-        for k in pressed {
-            let Some(k) = key(k) else { continue };
-            waiting.push((k, unix_us()));
-            match viewer.input(Input::Press(k)) {
-                Some(Request::Quit) => return Ok(()),
-                Some(r) => eprintln!("{}", request(r, viewer)?),
-                None => {}
+    // Passes render on a worker thread, so that input is read every couple of milliseconds
+    // while a frame renders, and a refinement pass is stopped as soon as the view changes.
+    let world = viewer.world();
+    std::thread::scope(|scope| {
+        let (jobs, job_queue) = mpsc::channel::<(Pass, Arc<AtomicBool>)>();
+        let (results, done) = mpsc::channel();
+        scope.spawn(move || {
+            for (pass, stop) in job_queue {
+                if results.send(view::run(world, pass, &stop)).is_err() {
+                    break;
+                }
             }
-        }
-        for k in window.get_keys().into_iter().filter_map(key) {
-            viewer.input(Input::Hold(k, dt));
-        }
-        let pos = window.get_mouse_pos(MouseMode::Pass);
-        match (window.get_mouse_down(MouseButton::Left), pos, mouse) {
-            (true, Some(p), Some(m)) => {
-                viewer.input(Input::Drag((p.0 - m.0) as f64, (p.1 - m.1) as f64));
-                mouse = Some(p);
+        });
+        // The job in flight: its stop flag, whether it is a moving frame, and the presses it
+        // is the first to show.
+        let mut in_flight: Option<(Arc<AtomicBool>, bool)> = None;
+        let (mut unplanned, mut planned) = (Vec::new(), Vec::new());
+        let mut last = Instant::now();
+        while window.is_open() {
+            let now = Instant::now();
+            let dt = (now - last).as_secs_f64().min(0.25);
+            last = now;
+            let mut changed = false;
+            let pressed = presses
+                .lock()
+                .map(|mut p| std::mem::take(&mut p.pressed))
+                .unwrap_or_default();
+            for k in pressed {
+                let Some(k) = key(k) else { continue };
+                unplanned.push((k, unix_us()));
+                changed = true;
+                match viewer.input(Input::Press(k)) {
+                    Some(Request::Quit) => return Ok(()),
+                    Some(r) => eprintln!("{}", request(r, viewer)?),
+                    None => {}
+                }
             }
-            (true, p, _) => mouse = p,
-            (false, ..) => mouse = None,
-        }
-        if let Some((_, dy)) = window.get_scroll_wheel()
-            && dy != 0.0
-        {
-            viewer.input(Input::Wheel(dy.signum() as f64));
-        }
-        viewer.advance(dt);
-        match viewer.frame()? {
-            Some(picture) => {
-                for (p, rgb) in pixels.iter_mut().zip(picture.pixels()) {
-                    let [r, g, b] = rgb.0;
-                    *p = (r as u32) << 16 | (g as u32) << 8 | b as u32;
+            for k in window.get_keys().into_iter().filter_map(key) {
+                viewer.input(Input::Hold(k, dt));
+                changed = true;
+            }
+            let pos = window.get_mouse_pos(MouseMode::Pass);
+            match (window.get_mouse_down(MouseButton::Left), pos, mouse) {
+                (true, Some(p), Some(m)) => {
+                    viewer.input(Input::Drag((p.0 - m.0) as f64, (p.1 - m.1) as f64));
+                    changed |= p != m;
+                    mouse = Some(p);
+                }
+                (true, p, _) => mouse = p,
+                (false, ..) => mouse = None,
+            }
+            if let Some((_, dy)) = window.get_scroll_wheel()
+                && dy != 0.0
+            {
+                viewer.input(Input::Wheel(dy.signum() as f64));
+                changed = true;
+            }
+            viewer.advance(dt);
+            // The user changed the view: a refinement pass of the old one is of no use.
+            if let (true, Some((stop, false))) = (changed, &in_flight) {
+                stop.store(true, Ordering::Relaxed);
+            }
+            let mut picture_ready = false;
+            if let Ok(rendered) = done.try_recv() {
+                in_flight = None;
+                // (A pass finished after the user switched to panels is not shown.)
+                if !viewer.panels() {
+                    picture_ready = viewer.show(rendered?).is_some();
+                }
+            }
+            if viewer.panels() && in_flight.is_none() {
+                // Techniques and journey views render in place (their panels are not passes).
+                picture_ready = viewer.frame()?.is_some();
+                planned.append(&mut unplanned);
+            }
+            if picture_ready {
+                if let Some(picture) = viewer.picture() {
+                    for (p, rgb) in pixels.iter_mut().zip(picture.pixels()) {
+                        let [r, g, b] = rgb.0;
+                        *p = (r as u32) << 16 | (g as u32) << 8 | b as u32;
+                    }
                 }
                 window
                     .update_with_buffer(&pixels, w as usize, h as usize)
@@ -157,18 +197,40 @@ pub fn run(
                 if let Some(log) = &mut log {
                     use std::io::Write;
                     let now = unix_us();
-                    for (k, read) in waiting.drain(..) {
+                    for (k, read) in planned.drain(..) {
                         let _ = writeln!(log, "{k:?} {now} {read}");
                     }
                 }
-            }
-            // Converged and unchanged: only listen, at 60 Hz, using next to no CPU.
-            None => {
-                waiting.clear();
+            } else {
                 window.update();
-                std::thread::sleep(Duration::from_millis(16));
             }
+            let mut idle = false;
+            if in_flight.is_none() && !viewer.panels() {
+                match viewer.plan()? {
+                    Some(pass) => {
+                        let stop = Arc::new(AtomicBool::new(false));
+                        in_flight = Some((Arc::clone(&stop), pass.moving()));
+                        planned.append(&mut unplanned);
+                        if jobs.send((pass, stop)).is_err() {
+                            return Err(Error::Option {
+                                option: "view",
+                                message: "the render thread stopped".into(),
+                            });
+                        }
+                    }
+                    // Converged and unchanged: only listen, using next to no CPU.
+                    None => {
+                        idle = true;
+                        unplanned.clear();
+                        planned.clear();
+                    }
+                }
+            }
+            if viewer.panels() && !picture_ready {
+                idle = true;
+            }
+            std::thread::sleep(Duration::from_millis(if idle { 16 } else { 2 }));
         }
-    }
-    Ok(())
+        Ok(())
+    })
 }

@@ -28,6 +28,7 @@ use crate::render::{self, Integrator};
 use crate::shot::Shot;
 use crate::world::World;
 use image::RgbImage;
+use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 /// What the user did, as the window layer reports it.
@@ -143,6 +144,11 @@ impl<'w> Viewer<'w> {
         };
         view.shot_at(window)?;
         Ok(view)
+    }
+
+    /// The last picture composed.
+    pub fn picture(&self) -> Option<&RgbImage> {
+        self.picture.as_ref()
     }
 
     /// The window's size.
@@ -274,7 +280,7 @@ impl<'w> Viewer<'w> {
     }
 
     /// The world this viewer shows.
-    pub fn world(&self) -> &World {
+    pub fn world(&self) -> &'w World {
         self.world
     }
 
@@ -290,71 +296,106 @@ impl<'w> Viewer<'w> {
         if self.technique != 0 || self.split {
             return self.technique_frame();
         }
-        let shot = self.shot_at(self.window)?;
-        let start = Instant::now();
-        let still = self.last.as_ref() == Some(&shot);
-        let film = if still {
-            let spp = shot.settings().spp;
+        match self.plan()? {
+            Some(pass) => {
+                let rendered = run(self.world, pass, &AtomicBool::new(false))?;
+                Ok(self.show(rendered))
+            }
+            None => Ok(None),
+        }
+    }
+
+    /// Whether frames are panels (techniques, a journey's views), which [`Viewer::frame`]
+    /// renders in place; otherwise the window layer may render [`Viewer::plan`]'s passes on
+    /// another thread ([`run`]) and keep reading input meanwhile.
+    pub fn panels(&self) -> bool {
+        let journey_views =
+            self.playing.is_some() && self.journey.is_some_and(|j| j.views.len() > 1);
+        journey_views || self.technique != 0 || self.split
+    }
+
+    /// The next ground-truth frame's work: a moving frame (reduced size, 1 spp) if the view
+    /// changed since the last frame shown, else the next refinement pass; `None` once the view
+    /// has all its samples.
+    pub fn plan(&mut self) -> Result<Option<Pass>> {
+        let key = self.shot_at(self.window)?;
+        if self.last.as_ref() == Some(&key) {
+            let spp = key.settings().spp;
             let acc = self
                 .acc
-                .get_or_insert_with(|| Accumulation::new(self.window.0, self.window.1));
+                .take()
+                .unwrap_or_else(|| Accumulation::new(self.window.0, self.window.1));
             if acc.min_samples() >= spp && self.picture.is_some() {
+                self.acc = Some(acc);
                 return Ok(None);
             }
             let reached = (acc.min_samples() + self.pass).min(spp);
-            let schedule = Schedule {
+            return Ok(Some(Pass {
+                shot: key.clone(),
+                key,
+                acc,
                 spp: reached,
                 pass: self.pass,
-                time_limit: None,
-                target_error: None,
-                min_spp: reached,
-                stop: None,
-            };
-            let integrator = Integrator::new(self.world, &shot);
-            let before = acc.total_samples();
-            progressive::render(&integrator, acc, &schedule, &mut |_| Ok(()), &|_, _| {})?;
-            self.stats.rays = acc.total_samples() - before;
-            let mut film = acc.film();
-            render::finish(&integrator, &mut film);
+                moving: false,
+            }));
+        }
+        self.acc = None;
+        self.pass = 1;
+        let (w, h) = self.moving_size();
+        let mut small = key.clone();
+        small
+            .set_size(w, h)
+            .and_then(|s| s.set_spp(1))
+            .map_err(|message| Error::Option {
+                option: "view",
+                message,
+            })?;
+        Ok(Some(Pass {
+            shot: small,
+            key,
+            acc: Accumulation::new(0, 0),
+            spp: 1,
+            pass: 1,
+            moving: true,
+        }))
+    }
+
+    /// Takes a pass [`run`] rendered: keeps its samples, adapts the sizes, composes the picture
+    /// with the HUD. A pass that was stopped (the user changed the view) is dropped: `None`.
+    pub fn show(&mut self, r: Rendered) -> Option<&RgbImage> {
+        if r.stopped {
+            return None;
+        }
+        let took = Duration::from_secs_f64(r.seconds);
+        if r.pass.moving {
+            self.adapt_scale(took);
+        } else {
             // Passes grow while they fit in a quarter of the frame-time target: a key pressed
             // while the view refines waits at most that long to be read.
-            if start.elapsed() < self.target / 4 {
+            if took < self.target / 4 {
                 self.pass = (self.pass * 2).min(64);
             } else if self.pass > 1 {
                 self.pass /= 2;
             }
-            film
-        } else {
-            self.acc = None;
-            self.pass = 1;
-            let (w, h) = self.moving_size();
-            let mut small = shot.clone();
-            small
-                .set_size(w, h)
-                .and_then(|s| s.set_spp(1))
-                .map_err(|message| Error::Option {
-                    option: "view",
-                    message,
-                })?;
-            let film = render::render(self.world, &small, &|_, _| {})?;
-            self.stats.rays = w as u64 * h as u64;
-            self.adapt_scale(start.elapsed());
-            film
-        };
-        let seconds = start.elapsed().as_secs_f64();
-        self.stats.seconds = seconds;
+        }
+        let film = &r.film;
+        self.stats.rays = r.rays;
+        self.stats.seconds = r.seconds;
         self.stats.size = (film.width, film.height);
         self.stats.spp = film.samples.iter().copied().min().unwrap_or(0);
-        self.stats.doppler = doppler_range(&film);
-        let fps = 1.0 / seconds.max(1e-6);
+        self.stats.doppler = doppler_range(film);
+        let fps = 1.0 / r.seconds.max(1e-6);
         self.stats.fps = if self.stats.fps > 0.0 {
             0.8 * self.stats.fps + 0.2 * fps
         } else {
             fps
         };
-        let picture = self.compose(&film, &shot);
-        self.last = Some(shot);
-        Ok(Some(&*self.picture.insert(picture)))
+        let picture = self.compose(film, &r.pass.key);
+        if !r.pass.moving {
+            self.acc = Some(r.pass.acc);
+        }
+        self.last = Some(r.pass.key);
+        Some(&*self.picture.insert(picture))
     }
 
     /// A frame of an emulated technique, or of the split screen: while moving at the reduced
@@ -531,6 +572,80 @@ impl<'w> Viewer<'w> {
             _ => None,
         }
     }
+}
+
+/// One ground-truth frame's work, planned by [`Viewer::plan`]: a shot and the accumulation
+/// its samples go into. Everything in it is owned, so it can be rendered on another thread.
+pub struct Pass {
+    /// What is rendered (the window's shot, reduced while moving).
+    shot: Shot,
+    /// The window's shot it stands for.
+    key: Shot,
+    acc: Accumulation,
+    /// Samples per pixel to reach, and per pass.
+    spp: u32,
+    pass: u32,
+    moving: bool,
+}
+
+impl Pass {
+    /// A moving frame (which the user's input does not stop), or a refinement pass (which it
+    /// does, so the next frame starts at once).
+    pub fn moving(&self) -> bool {
+        self.moving
+    }
+}
+
+/// A rendered [`Pass`], for [`Viewer::show`].
+pub struct Rendered {
+    pass: Pass,
+    film: Film,
+    rays: u64,
+    seconds: f64,
+    stopped: bool,
+}
+
+/// Renders `pass` of `world`: a moving frame in one go (the renderer's coherent blocks), a
+/// refinement pass progressively, which `stop` ends early (between pixels; the result is
+/// then dropped).
+pub fn run(world: &World, mut pass: Pass, stop: &AtomicBool) -> Result<Rendered> {
+    let start = Instant::now();
+    if pass.moving {
+        let film = render::render(world, &pass.shot, &|_, _| {})?;
+        return Ok(Rendered {
+            rays: film.width as u64 * film.height as u64,
+            seconds: start.elapsed().as_secs_f64(),
+            stopped: false,
+            pass,
+            film,
+        });
+    }
+    let schedule = Schedule {
+        spp: pass.spp,
+        pass: pass.pass,
+        time_limit: None,
+        target_error: None,
+        min_spp: pass.spp,
+        stop: Some(stop),
+    };
+    let integrator = Integrator::new(world, &pass.shot);
+    let before = pass.acc.total_samples();
+    let ended = progressive::render(
+        &integrator,
+        &mut pass.acc,
+        &schedule,
+        &mut |_| Ok(()),
+        &|_, _| {},
+    )?;
+    let mut film = pass.acc.film();
+    render::finish(&integrator, &mut film);
+    Ok(Rendered {
+        rays: pass.acc.total_samples() - before,
+        seconds: start.elapsed().as_secs_f64(),
+        stopped: ended == progressive::Ended::Stopped,
+        pass,
+        film,
+    })
 }
 
 /// How many techniques `T` cycles through (the ground truth alone without the lab).
