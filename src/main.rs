@@ -335,6 +335,14 @@ fn view(args: &cli::ViewArgs) -> Result<(), Error> {
         .unwrap_or(((width as f64 / cam.aspect()).round() as u32).max(1));
     let mut viewer = Viewer::new(&world, &shot, journey.as_ref(), (width, height))?;
     if let Some(scale) = args.scale {
+        if !(scale > 0.0 && scale <= 1.0) {
+            return Err(Error::Option {
+                option: "--scale",
+                message: format!(
+                    "must be a fraction in (0, 1] of the window's side, found {scale}"
+                ),
+            });
+        }
         viewer.adapt = false;
         viewer.set_scale(scale);
     }

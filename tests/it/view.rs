@@ -221,6 +221,72 @@ fn without_a_display_the_viewer_says_so_in_one_line() {
     );
 }
 
+/// Bad viewer options are refused in one line, before any window opens.
+#[test]
+fn bad_viewer_options_are_refused_in_one_line() {
+    for (args, message) in [
+        (
+            &["--scale", "nan"][..],
+            "--scale: must be a fraction in (0, 1] of the window's side, found NaN",
+        ),
+        (
+            &["--scale", "1.5"][..],
+            "--scale: must be a fraction in (0, 1]",
+        ),
+        (
+            &["--width", "0"][..],
+            "view: the image width must be between 1 and 32768, found 0",
+        ),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_terrell"))
+            .args(["view", "default"])
+            .args(args)
+            .env_remove("DISPLAY")
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+    }
+}
+
+/// Moving objects move with the world clock: the same view of `passing` at two world times
+/// differs where the objects were, and the clock's flight leaves the observer in place at rest.
+#[test]
+fn moving_objects_move_with_the_viewers_clock() {
+    let s = terrell::Loaded::open_with(
+        "passing",
+        &terrell::Overrides {
+            spp: Some(1),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(!s.world.movers.is_empty());
+    let mut v = Viewer::new(&s.world, &s.shot, None, (64, 36)).unwrap();
+    v.adapt = false;
+    v.set_scale(1.0);
+    v.flight.speed = 0;
+    let before = v.frame().unwrap().unwrap().clone();
+    let place = v.flight.position;
+    v.flight.running = true;
+    v.advance(1.0);
+    assert_eq!(v.flight.position, place, "at rest the observer stays");
+    assert!(v.flight.world_time > s.shot.camera_time());
+    let after = v.frame().unwrap().unwrap().clone();
+    let changed = before
+        .pixels()
+        .zip(after.pixels())
+        .skip(64 * 12)
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        changed > 20,
+        "only {changed} pixels changed as the objects moved"
+    );
+}
+
 /// A process killed when this goes out of scope.
 struct Killed(std::process::Child);
 impl Drop for Killed {

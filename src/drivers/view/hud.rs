@@ -34,9 +34,9 @@ pub(super) fn lines(view: &Viewer, shot: &Shot) -> Vec<String> {
     let clock = match view.journey_time() {
         Some((t, d)) => format!("journey {t:.2} of {d:.2} s (Space: pause, [ ]: scrub)"),
         None => format!(
-            "t = {:.3} s  τ = {:.3} s  {}",
-            f.world_time / c,
-            f.proper_time / c,
+            "t = {}  τ = {}  {}",
+            seconds(f.world_time / c),
+            seconds(f.proper_time / c),
             if f.running { "flying" } else { "clock stopped" }
         ),
     };
@@ -71,6 +71,20 @@ pub(super) fn lines(view: &Viewer, shot: &Shot) -> Vec<String> {
         ),
         "H: help  Esc: quit".into(),
     ]
+}
+
+/// A time in seconds as people read it: 12.345 s, or 40.0 ns in a scene of physical c.
+fn seconds(t: f64) -> String {
+    let a = t.abs();
+    if a == 0.0 || a >= 0.1 {
+        format!("{t:.3} s")
+    } else if a >= 1e-4 {
+        format!("{:.3} ms", t * 1e3)
+    } else if a >= 1e-7 {
+        format!("{:.3} µs", t * 1e6)
+    } else {
+        format!("{:.3} ns", t * 1e9)
+    }
 }
 
 /// Darkens the box (x0, y0, w, h) of `img` to a quarter, for text on top.
