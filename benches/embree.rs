@@ -4,10 +4,19 @@
 //!
 //! ```sh
 //! cargo bench --features embree --bench embree
+//! TERRELL_BENCH_SCENE=my-mesh.toml cargo bench --features embree --bench embree   # your mesh
+//! TERRELL_EMBREE_CHECK=only cargo bench --features embree --bench embree          # check only
 //! ```
 //!
-//! The renderer never links Embree; only this benchmark does, through the few C functions
-//! below (embree3/rtcore.h, 3.13).
+//! Before timing anything it checks, per ray, that both return the same answer: for camera
+//! rays, the same triangle at the same distance (1e-4 relative) or both a miss; for shadow
+//! rays, the same occlusion; on at least 99.9 % of the rays (a ray grazing a shared edge may
+//! take either triangle). It checks the timed scene and, with `TERRELL_SHARED`, the Stanford
+//! bunny, and prints both libraries' build times. `.ci/run` runs the check.
+//!
+//! Embree's settings are fixed: `RTC_BUILD_QUALITY_HIGH`, one thread, single-ray calls
+//! (`rtcIntersect1`, `rtcOccluded1`). The renderer never links Embree; only this benchmark
+//! does, through the few C functions below (embree3/rtcore.h, 3.13).
 
 #[path = "scenes.rs"]
 mod scenes;
@@ -19,7 +28,73 @@ use std::sync::LazyLock;
 use terrell::Loaded;
 
 fn main() {
+    check();
+    if std::env::var("TERRELL_EMBREE_CHECK").is_ok_and(|v| v == "only") {
+        return;
+    }
     divan::main();
+}
+
+/// The fraction of rays on which Embree and terrell must agree.
+const AGREEMENT: f64 = 0.999;
+
+/// Checks every scene (the timed one, and the bunny with `TERRELL_SHARED`) ray by ray, and
+/// prints the agreement and the build times; panics below [`AGREEMENT`].
+fn check() {
+    let mut scenes = vec![(scene_name(), &*SCENE)];
+    let bunny = std::env::var("TERRELL_SHARED").ok().map(|_| {
+        let s = Loaded::open("scenes/bunny.toml").expect("scenes/bunny.toml");
+        let e = Embree::new(&s);
+        (s, e)
+    });
+    if let Some(b) = &bunny {
+        scenes.push(("bunny (scenes/bunny.toml)".into(), b));
+    }
+    for (name, (s, e)) in scenes {
+        let accel = &s.world.geometry.accel;
+        let start = std::time::Instant::now();
+        let rebuilt = terrell::accel::Accel::build(&accel.triangles());
+        let terrell_build = start.elapsed().as_secs_f64();
+        drop(rebuilt);
+        let mut line = format!(
+            "{name}: {} triangles; build: Embree {:.3} s, terrell {:.3} s",
+            accel.len(),
+            e.build_seconds,
+            terrell_build
+        );
+        for kind in ["primary", "shadow"] {
+            let rs = rays_of(s, kind);
+            let agree = rs
+                .iter()
+                .filter(|r| {
+                    if kind == "primary" {
+                        match (e.closest(r), accel.closest_hit(**r)) {
+                            (None, None) => true,
+                            (Some((t, prim)), Some(h)) => {
+                                prim == h.slot && (t - h.t).abs() <= 1e-4 * t.abs().max(1e-6)
+                            }
+                            _ => false,
+                        }
+                    } else {
+                        e.occluded(r) == accel.occluded(**r)
+                    }
+                })
+                .count();
+            let fraction = agree as f64 / rs.len().max(1) as f64;
+            line.push_str(&format!(
+                "; {kind}: {agree} of {} rays agree ({:.3} %)",
+                rs.len(),
+                100.0 * fraction
+            ));
+            assert!(
+                fraction >= AGREEMENT,
+                "{name}, {kind} rays: Embree and terrell agree on only {:.3} % (need {:.1} %)",
+                100.0 * fraction,
+                100.0 * AGREEMENT
+            );
+        }
+        println!("{line}");
+    }
 }
 
 #[repr(C, align(16))]
@@ -106,9 +181,11 @@ fn context() -> RtcContext {
     }
 }
 
-/// An Embree scene of the same triangles as a terrell world.
+/// An Embree scene of the same triangles as a terrell world (in the BVH's slot order, so
+/// Embree's primitive id is terrell's slot).
 struct Embree {
     scene: *mut c_void,
+    build_seconds: f64,
 }
 unsafe impl Send for Embree {}
 unsafe impl Sync for Embree {}
@@ -116,6 +193,7 @@ unsafe impl Sync for Embree {}
 impl Embree {
     fn new(s: &Loaded) -> Self {
         let tris = s.world.geometry.accel.triangles();
+        let start = std::time::Instant::now();
         unsafe {
             let device = rtcNewDevice(c"threads=1".as_ptr());
             let scene = rtcNewScene(device);
@@ -135,11 +213,15 @@ impl Embree {
             rtcAttachGeometry(scene, geometry);
             rtcReleaseGeometry(geometry);
             rtcCommitScene(scene);
-            Embree { scene }
+            Embree {
+                scene,
+                build_seconds: start.elapsed().as_secs_f64(),
+            }
         }
     }
 
-    fn closest(&self, r: &Ray) -> f32 {
+    /// The closest hit's distance and primitive.
+    fn closest(&self, r: &Ray) -> Option<(f32, u32)> {
         let mut rh = RtcRayHit {
             ray: rtc_ray(r),
             hit: RtcHit {
@@ -149,11 +231,7 @@ impl Embree {
             },
         };
         unsafe { rtcIntersect1(self.scene, &mut context(), &mut rh) };
-        if rh.hit.geom_id == INVALID {
-            f32::INFINITY
-        } else {
-            rh.ray.tfar
-        }
+        (rh.hit.geom_id != INVALID).then_some((rh.ray.tfar, rh.hit.prim_id))
     }
 
     fn occluded(&self, r: &Ray) -> bool {
@@ -165,15 +243,30 @@ impl Embree {
 
 use scenes::MILLION;
 
+/// The timed scene: `TERRELL_BENCH_SCENE` (a scene file) or the million-triangle one.
+fn scene_name() -> String {
+    std::env::var("TERRELL_BENCH_SCENE").unwrap_or_else(|_| "the million-triangle scene".into())
+}
+
 static SCENE: LazyLock<(Loaded, Embree)> = LazyLock::new(|| {
-    let s = Loaded::from_toml(MILLION, "million", "million", std::path::Path::new(".")).unwrap();
+    let s = match std::env::var("TERRELL_BENCH_SCENE") {
+        Ok(path) => Loaded::open(&path).unwrap_or_else(|e| panic!("TERRELL_BENCH_SCENE: {e}")),
+        Err(_) => {
+            Loaded::from_toml(MILLION, "million", "million", std::path::Path::new(".")).unwrap()
+        }
+    };
     let e = Embree::new(&s);
     (s, e)
 });
 
-/// Camera rays (primary) and, from each camera-ray hit, a ray toward the sun (shadow).
+/// Camera rays (primary) and, from each camera-ray hit, a ray toward the sun (shadow), of the
+/// timed scene.
 fn rays(kind: &str) -> Vec<Ray> {
-    let (s, _) = &*SCENE;
+    rays_of(&SCENE.0, kind)
+}
+
+/// [`rays`] of the scene `s`: 256 × 256 camera rays through its camera.
+fn rays_of(s: &Loaded, kind: &str) -> Vec<Ray> {
     let mut c = s.shot.camera().clone();
     c.width = 256;
     c.height = 256;
@@ -204,29 +297,11 @@ fn rays(kind: &str) -> Vec<Ray> {
 
 #[divan::bench(args = ["primary", "shadow"])]
 fn embree(bencher: Bencher, kind: &str) {
-    let (s, e) = &*SCENE;
+    let (_, e) = &*SCENE;
     let rs = rays(kind);
-    // Same rays, same triangles: the two must agree (up to rays grazing an edge).
-    let (a, b) = rs.iter().fold((0i64, 0i64), |(a, b), r| {
-        if kind == "primary" {
-            (
-                a + e.closest(r).is_finite() as i64,
-                b + s.world.geometry.accel.closest_hit(*r).is_some() as i64,
-            )
-        } else {
-            (
-                a + e.occluded(r) as i64,
-                b + s.world.geometry.accel.occluded(*r) as i64,
-            )
-        }
-    });
-    assert!(
-        (a - b).abs() <= 1 + rs.len() as i64 / 1000,
-        "Embree {a} hits, obvhs {b}"
-    );
     count_hits(bencher, &rs, |r| {
         if kind == "primary" {
-            e.closest(r).is_finite()
+            e.closest(r).is_some()
         } else {
             e.occluded(r)
         }
