@@ -296,6 +296,18 @@ impl Drop for Killed {
     }
 }
 
+/// A server stopped with SIGTERM when this goes out of scope, so that it removes its socket
+/// and lock.
+struct Stopped(std::process::Child);
+impl Drop for Stopped {
+    fn drop(&mut self) {
+        let _ = Command::new("kill")
+            .args(["-TERM", &self.0.id().to_string()])
+            .status();
+        let _ = self.0.wait();
+    }
+}
+
 fn run(program: &str, args: &[&str], display: &str) -> String {
     let o = Command::new(program)
         .args(args)
@@ -364,15 +376,30 @@ fn beacon(rgb: &[u8], width: usize) -> (f64, f64) {
 #[test]
 #[ignore]
 fn the_window_shows_the_aberrated_beacon_writes_stills_and_quits() {
-    let display = format!(":{}", 90 + std::process::id() % 100);
-    let socket = format!("/tmp/.X11-unix/X{}", &display[1..]);
-    let _xvfb = Killed(
-        Command::new("Xvfb")
-            .args([&display, "-screen", "0", "800x600x24", "-nolisten", "tcp"])
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .expect("Xvfb (apt-get install -y xvfb xdotool ffmpeg)"),
-    );
+    // Xvfb picks a free display itself and says which (-displayfd): a fixed number could meet
+    // the lock of a server that another run left behind.
+    let mut xvfb = Command::new("Xvfb")
+        .args([
+            "-displayfd",
+            "1",
+            "-screen",
+            "0",
+            "800x600x24",
+            "-nolisten",
+            "tcp",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("Xvfb (apt-get install -y xvfb xdotool ffmpeg)");
+    let mut number = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(xvfb.stdout.take().unwrap()),
+        &mut number,
+    )
+    .unwrap();
+    let display = format!(":{}", number.trim());
+    let _xvfb = Stopped(xvfb);
     let wait = |what: &str, done: &mut dyn FnMut() -> bool| {
         let start = std::time::Instant::now();
         while !done() {
@@ -383,7 +410,6 @@ fn the_window_shows_the_aberrated_beacon_writes_stills_and_quits() {
             std::thread::sleep(std::time::Duration::from_millis(50));
         }
     };
-    wait("Xvfb", &mut || Path::new(&socket).exists());
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("beacon.toml");
     std::fs::write(&file, beacon_scene()).unwrap();

@@ -11,25 +11,27 @@
 pub mod controls;
 pub mod flight;
 mod hud;
+mod panels;
+mod pass;
 mod scene_file;
 #[cfg(feature = "lab")]
 pub mod split;
 
 pub use controls::{Action, Effect, Key};
 pub use flight::Flight;
+pub use pass::{Pass, Rendered, run};
 pub use scene_file::{scene_file, write_scene_file, write_still};
 
 use crate::error::{Error, Result};
 use crate::film::Film;
 use crate::journey::Journey;
 use crate::output;
-use crate::render::progressive::{self, Accumulation, Schedule};
-use crate::render::{self, Integrator};
+use crate::render::progressive::Accumulation;
 use crate::shot::Shot;
 use crate::world::World;
 use image::RgbImage;
 use std::sync::atomic::AtomicBool;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// What the user did, as the window layer reports it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -341,15 +343,7 @@ impl<'w> Viewer<'w> {
         }
         self.acc = None;
         self.pass = 1;
-        let (w, h) = self.moving_size();
-        let mut small = key.clone();
-        small
-            .set_size(w, h)
-            .and_then(|s| s.set_spp(1))
-            .map_err(|message| Error::Option {
-                option: "view",
-                message,
-            })?;
+        let small = self.reduced(&key)?;
         Ok(Some(Pass {
             shot: small,
             key,
@@ -398,129 +392,6 @@ impl<'w> Viewer<'w> {
         Some(&*self.picture.insert(picture))
     }
 
-    /// A frame of an emulated technique, or of the split screen: while moving at the reduced
-    /// size and 1 spp, then once at the full size and samples.
-    #[cfg(feature = "lab")]
-    fn technique_frame(&mut self) -> Result<Option<&RgbImage>> {
-        let panels = if self.split { 3 } else { 1 };
-        let panel = ((self.window.0 / panels).max(1), self.window.1);
-        let shot = self.shot_at(panel)?;
-        let moving = self.last.as_ref() != Some(&shot);
-        if !moving && self.picture.is_some() && self.refined {
-            return Ok(None);
-        }
-        let start = Instant::now();
-        let mut small = shot.clone();
-        if moving {
-            let side = |n: u32| ((n as f64 * self.scale).round() as u32).clamp(1, n);
-            small
-                .set_size(side(panel.0), side(panel.1))
-                .and_then(|s| s.set_spp(1))
-                .map_err(|message| Error::Option {
-                    option: "view",
-                    message,
-                })?;
-        }
-        let technique = split::technique(self.technique);
-        let (mut picture, flip) = split::picture(self.world, &small, technique, self.split, panel)?;
-        let cam = small.camera();
-        self.stats.rays = cam.width as u64 * cam.height as u64 * small.settings().spp as u64;
-        self.stats.size = (cam.width, cam.height);
-        self.stats.spp = small.settings().spp;
-        self.stats.seconds = start.elapsed().as_secs_f64();
-        self.stats.fps = 1.0 / self.stats.seconds.max(1e-6);
-        self.flip = flip;
-        if moving {
-            self.adapt_scale(start.elapsed());
-        }
-        self.refined = !moving;
-        if picture.dimensions() != self.window {
-            let mut full = RgbImage::new(self.window.0, self.window.1);
-            image::imageops::replace(&mut full, &picture, 0, 0);
-            picture = full;
-        }
-        let lines = hud::lines(self, &small);
-        hud::draw(&mut picture, &lines, self.help.then(controls::help_lines));
-        self.last = Some(shot);
-        Ok(Some(&*self.picture.insert(picture)))
-    }
-
-    #[cfg(not(feature = "lab"))]
-    fn technique_frame(&mut self) -> Result<Option<&RgbImage>> {
-        self.technique = 0;
-        self.split = false;
-        self.frame()
-    }
-
-    /// A frame of a journey with several views (the thesis's split screen: the traveller
-    /// ahead, behind, and a static observer watching its model fly past), side by side: while
-    /// the journey plays at the reduced size and 1 spp, paused once at the full samples.
-    fn journey_frame(&mut self, j: &Journey, time: f64) -> Result<Option<&RgbImage>> {
-        let n = j.views.len() as u32;
-        let panel = ((self.window.0 / n).max(1), self.window.1);
-        let mut base = self.scene.clone();
-        let bad = |message: String| Error::Option {
-            option: "view",
-            message,
-        };
-        base.set_size(panel.0, panel.1).map_err(bad)?;
-        let seed = base.settings().seed;
-        let key = j.shot_at(&base, time, seed).map_err(bad)?;
-        let moving = self.last.as_ref() != Some(&key);
-        if !moving && self.picture.is_some() && self.refined {
-            return Ok(None);
-        }
-        let start = Instant::now();
-        if moving {
-            let side = |n: u32| ((n as f64 * self.scale).round() as u32).clamp(1, n);
-            base.set_size(side(panel.0), side(panel.1))
-                .and_then(|s| s.set_spp(1))
-                .map_err(bad)?;
-        }
-        let mut picture = RgbImage::new(self.window.0, self.window.1);
-        let mut rays = 0;
-        let mut shown = base.clone();
-        for (k, view) in j.views.iter().enumerate() {
-            let shot = j.view_shot_at(&base, time, seed, view).map_err(bad)?;
-            let film = render::render(self.world, &shot, &|_, _| {})?;
-            let img = output::display_image(&film, &shot.settings().display);
-            let img = image::imageops::resize(
-                &img,
-                panel.0,
-                panel.1,
-                image::imageops::FilterType::Nearest,
-            );
-            let x0 = k as u32 * panel.0;
-            image::imageops::replace(&mut picture, &img, x0 as i64, 0);
-            let label = view.name();
-            output::annotate::draw_text(
-                &mut picture,
-                x0 + 4,
-                panel.1.saturating_sub(12),
-                label,
-                1,
-                image::Rgb([255, 255, 160]),
-            );
-            rays += film.width as u64 * film.height as u64 * shot.settings().spp as u64;
-            if k == 0 {
-                shown = shot;
-            }
-        }
-        self.stats.rays = rays;
-        self.stats.size = (base.camera().width, base.camera().height);
-        self.stats.spp = base.settings().spp;
-        self.stats.seconds = start.elapsed().as_secs_f64();
-        self.stats.fps = 1.0 / self.stats.seconds.max(1e-6);
-        if moving {
-            self.adapt_scale(start.elapsed());
-        }
-        self.refined = !moving;
-        let lines = hud::lines(self, &shown);
-        hud::draw(&mut picture, &lines, self.help.then(controls::help_lines));
-        self.last = Some(key);
-        Ok(Some(&*self.picture.insert(picture)))
-    }
-
     /// The technique shown, as `terrell compare` names it.
     pub fn technique_label(&self) -> String {
         #[cfg(feature = "lab")]
@@ -535,10 +406,19 @@ impl<'w> Viewer<'w> {
         self.flip
     }
 
-    /// The size a moving frame renders at.
-    fn moving_size(&self) -> (u32, u32) {
+    /// `shot` as a moving frame renders it: its size times the scale, at 1 spp.
+    fn reduced(&self, shot: &Shot) -> Result<Shot> {
         let side = |n: u32| ((n as f64 * self.scale).round() as u32).clamp(1, n);
-        (side(self.window.0), side(self.window.1))
+        let cam = shot.camera();
+        let mut small = shot.clone();
+        small
+            .set_size(side(cam.width), side(cam.height))
+            .and_then(|s| s.set_spp(1))
+            .map_err(|message| Error::Option {
+                option: "view",
+                message,
+            })?;
+        Ok(small)
     }
 
     /// Moves the scale toward the size whose frame takes the target time (rays ∝ scale²).
@@ -572,80 +452,6 @@ impl<'w> Viewer<'w> {
             _ => None,
         }
     }
-}
-
-/// One ground-truth frame's work, planned by [`Viewer::plan`]: a shot and the accumulation
-/// its samples go into. Everything in it is owned, so it can be rendered on another thread.
-pub struct Pass {
-    /// What is rendered (the window's shot, reduced while moving).
-    shot: Shot,
-    /// The window's shot it stands for.
-    key: Shot,
-    acc: Accumulation,
-    /// Samples per pixel to reach, and per pass.
-    spp: u32,
-    pass: u32,
-    moving: bool,
-}
-
-impl Pass {
-    /// A moving frame (which the user's input does not stop), or a refinement pass (which it
-    /// does, so the next frame starts at once).
-    pub fn moving(&self) -> bool {
-        self.moving
-    }
-}
-
-/// A rendered [`Pass`], for [`Viewer::show`].
-pub struct Rendered {
-    pass: Pass,
-    film: Film,
-    rays: u64,
-    seconds: f64,
-    stopped: bool,
-}
-
-/// Renders `pass` of `world`: a moving frame in one go (the renderer's coherent blocks), a
-/// refinement pass progressively, which `stop` ends early (between pixels; the result is
-/// then dropped).
-pub fn run(world: &World, mut pass: Pass, stop: &AtomicBool) -> Result<Rendered> {
-    let start = Instant::now();
-    if pass.moving {
-        let film = render::render(world, &pass.shot, &|_, _| {})?;
-        return Ok(Rendered {
-            rays: film.width as u64 * film.height as u64,
-            seconds: start.elapsed().as_secs_f64(),
-            stopped: false,
-            pass,
-            film,
-        });
-    }
-    let schedule = Schedule {
-        spp: pass.spp,
-        pass: pass.pass,
-        time_limit: None,
-        target_error: None,
-        min_spp: pass.spp,
-        stop: Some(stop),
-    };
-    let integrator = Integrator::new(world, &pass.shot);
-    let before = pass.acc.total_samples();
-    let ended = progressive::render(
-        &integrator,
-        &mut pass.acc,
-        &schedule,
-        &mut |_| Ok(()),
-        &|_, _| {},
-    )?;
-    let mut film = pass.acc.film();
-    render::finish(&integrator, &mut film);
-    Ok(Rendered {
-        rays: pass.acc.total_samples() - before,
-        seconds: start.elapsed().as_secs_f64(),
-        stopped: ended == progressive::Ended::Stopped,
-        pass,
-        film,
-    })
 }
 
 /// How many techniques `T` cycles through (the ground truth alone without the lab).

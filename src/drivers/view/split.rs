@@ -10,7 +10,7 @@ use crate::render;
 use crate::shot::Shot;
 use crate::techniques::Technique;
 use crate::world::World;
-use image::{Rgb, RgbImage, imageops};
+use image::{RgbImage, imageops};
 
 /// The techniques `T` cycles through, as `terrell compare` names them.
 pub const TECHNIQUES: [&str; 5] = [
@@ -60,14 +60,8 @@ pub fn picture(
     for (k, (img, label)) in [truth, emulated, map].iter().zip(labels).enumerate() {
         let x0 = k as u32 * panel.0;
         imageops::replace(&mut out, &up(img), x0 as i64, 0);
-        draw_text(
-            &mut out,
-            x0 + 4,
-            panel.1.saturating_sub(12),
-            &label,
-            1,
-            Rgb([255, 255, 160]),
-        );
+        let y = panel.1.saturating_sub(12);
+        draw_text(&mut out, x0 + 4, y, &label, 1, super::panels::LABEL);
     }
     Ok((out, Some(mean)))
 }
