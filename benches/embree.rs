@@ -11,13 +11,17 @@
 //! Before timing anything it checks, per ray, that both return the same answer: for camera
 //! rays, the same triangle at the same distance (1e-4 relative) or both a miss; for shadow
 //! rays, the same occlusion; on at least 99.9 % of the rays (a ray grazing a shared edge may
-//! take either triangle). It checks the timed scene and, with `TERRELL_SHARED`, the Stanford
-//! bunny, and prints both libraries' build times. `.ci/run` runs the check.
+//! take either triangle). It checks the timed scene, a scan-like rock of 887,679 triangles
+//! (`scan.rs`: marching tetrahedra of a noisy sphere, dense and irregular, slivers included)
+//! and, with `TERRELL_SHARED`, the Stanford bunny, and prints both libraries' build times.
+//! `.ci/run` runs the check.
 //!
 //! Embree's settings are fixed: `RTC_BUILD_QUALITY_HIGH`, one thread, single-ray calls
 //! (`rtcIntersect1`, `rtcOccluded1`). The renderer never links Embree; only this benchmark
 //! does, through the few C functions below (embree3/rtcore.h, 3.13).
 
+#[path = "scan.rs"]
+mod scan;
 #[path = "scenes.rs"]
 mod scenes;
 use divan::{Bencher, black_box, counter::ItemsCount};
@@ -50,6 +54,13 @@ fn check() {
     if let Some(b) = &bunny {
         scenes.push(("bunny (scenes/bunny.toml)".into(), b));
     }
+    let rock = scan::scene(&std::env::temp_dir(), 224);
+    let rock = (Embree::new(&rock), rock);
+    let rock = (rock.1, rock.0);
+    scenes.push((
+        "a scan-like rock (marching tetrahedra of a noisy sphere)".into(),
+        &rock,
+    ));
     for (name, (s, e)) in scenes {
         let accel = &s.world.geometry.accel;
         let start = std::time::Instant::now();
