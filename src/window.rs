@@ -138,14 +138,20 @@ pub fn run(
                 unplanned.push((k, unix_us()));
                 changed = true;
                 match viewer.input(Input::Press(k)) {
-                    Some(Request::Quit) => return Ok(()),
+                    Some(Request::Quit) => {
+                        // (A refinement pass in flight ends at once; the scope waits for it.)
+                        if let Some((stop, _)) = &in_flight {
+                            stop.store(true, Ordering::Relaxed);
+                        }
+                        return Ok(());
+                    }
                     Some(r) => eprintln!("{}", request(r, viewer)?),
                     None => {}
                 }
             }
             for k in window.get_keys().into_iter().filter_map(key) {
                 viewer.input(Input::Hold(k, dt));
-                changed = true;
+                changed |= matches!(view::controls::action(k), view::Action::Steer(..));
             }
             let pos = window.get_mouse_pos(MouseMode::Pass);
             match (window.get_mouse_down(MouseButton::Left), pos, mouse) {
