@@ -4,6 +4,9 @@
 //! irregular: triangles of every size and aspect, slivers included, in no useful order.
 //! Included with `#[path = "scan.rs"] mod scan;`.
 
+#[path = "../tests/it/common/glb.rs"]
+mod glb;
+
 /// Hash of a lattice point to [0, 1).
 fn hash(x: i32, y: i32, z: i32) -> f32 {
     let mut h = (x as u32).wrapping_mul(0x8da6_b343)
@@ -174,22 +177,7 @@ pub fn glb(tris: &[[[f32; 3]; 3]]) -> Vec<u8> {
         bin.len(),
         bin.len() - positions
     );
-    let mut json = json.into_bytes();
-    while json.len() % 4 != 0 {
-        json.push(b' ');
-    }
-    let total = 12 + 8 + json.len() + 8 + bin.len();
-    let mut out = Vec::new();
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
-    out
+    glb::glb(&json, &bin)
 }
 
 /// A scene of the rock on an `n`³ grid, written into `dir` (the GLB beside it).

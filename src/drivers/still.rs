@@ -164,15 +164,7 @@ pub fn render_progressive(
         y0: 0,
         y1: cam.height,
     });
-    if window.x1 > cam.width || window.y1 > cam.height || window.is_empty() {
-        return Err(bad(
-            "--pixel-bounds",
-            format!(
-                "{window} is not a non-empty window of the {} × {} image",
-                cam.width, cam.height
-            ),
-        ));
-    }
+    window.check_within(cam.width, cam.height)?;
     let fingerprint = window_fingerprint(world, shot, how.window);
     let (w, h) = (window.x1 - window.x0, window.y1 - window.y0);
     let spp = shot.settings().spp;

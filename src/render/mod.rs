@@ -82,15 +82,7 @@ pub fn render_window(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Film> {
     let cam = shot.camera();
-    if bounds.x1 > cam.width || bounds.y1 > cam.height || bounds.is_empty() {
-        return Err(Error::Option {
-            option: "--pixel-bounds",
-            message: format!(
-                "{bounds} is not a non-empty window of the {} × {} image",
-                cam.width, cam.height
-            ),
-        });
-    }
+    bounds.check_within(cam.width, cam.height)?;
     let (w, h) = (bounds.x1 - bounds.x0, bounds.y1 - bounds.y0);
     check_memory(w, h)?;
     let mut film = Film::new(w, h);
@@ -116,6 +108,19 @@ pub struct PixelBounds {
 impl PixelBounds {
     pub fn is_empty(&self) -> bool {
         self.x0 >= self.x1 || self.y0 >= self.y1
+    }
+
+    /// Refuses a window that is empty or leaves a `width` × `height` image.
+    pub fn check_within(&self, width: u32, height: u32) -> Result<()> {
+        if self.x1 > width || self.y1 > height || self.is_empty() {
+            return Err(Error::Option {
+                option: "--pixel-bounds",
+                message: format!(
+                    "{self} is not a non-empty window of the {width} × {height} image"
+                ),
+            });
+        }
+        Ok(())
     }
 }
 

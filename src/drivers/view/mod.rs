@@ -163,10 +163,6 @@ impl<'w> Viewer<'w> {
         self.scale = scale.clamp(0.05, 1.0);
     }
 
-    pub fn help_shown(&self) -> bool {
-        self.help
-    }
-
     /// Applies one input; says what the window layer must do, if anything.
     pub fn input(&mut self, input: Input) -> Option<Request> {
         match input {
