@@ -282,9 +282,67 @@ pub struct RenderArgs {
     pub pixel_bounds: Option<terrell::render::PixelBounds>,
     #[command(flatten)]
     pub progressive: ProgressiveArgs,
+    #[command(flatten)]
+    pub spectral: SpectralArgs,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
+}
+
+/// Spectral images out: bands of observed spectral radiance in the EXR, per-pixel spectra.
+#[derive(Args, Debug, Clone, Default)]
+pub struct SpectralArgs {
+    /// Add N bands of observed spectral radiance to the EXR (S0.<λ>nm channels of the spectral
+    /// OpenEXR layout, W·m⁻²·sr⁻¹·nm⁻¹) and its luminance in cd/m²; renders spectrally.
+    #[arg(long, value_name = "N")]
+    pub spectral_bins: Option<u32>,
+    /// The bands' range, nm (default 360,830).
+    #[arg(long, value_name = "LO,HI", value_parser = parse_nm_range, requires = "spectral_bins")]
+    pub spectral_range: Option<(f64, f64)>,
+    /// Write the observed spectrum of pixel X,Y to OUT.spectrum.csv and plot it
+    /// (OUT.spectrum.png) beside the closed form where the pixel sees a given spectrum alone;
+    /// repeatable. Without --spectral-bins, 94 bands of 5 nm.
+    #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
+    pub spectrum_at: Vec<(u32, u32)>,
+}
+
+impl SpectralArgs {
+    /// The bands asked for, if any.
+    pub fn bands(&self) -> Result<Option<terrell::render::SpectralBands>, terrell::Error> {
+        let count = match (self.spectral_bins, self.spectrum_at.is_empty()) {
+            (Some(n), _) => n,
+            (None, false) => 94,
+            (None, true) => return Ok(None),
+        };
+        let (lo, hi) = self.spectral_range.unwrap_or((360.0, 830.0));
+        terrell::render::SpectralBands::new(lo, hi, count)
+            .map(Some)
+            .map_err(|message| terrell::Error::Option {
+                option: "--spectral-bins",
+                message,
+            })
+    }
+}
+
+fn parse_nm_range(s: &str) -> Result<(f64, f64), String> {
+    let parts: Vec<f64> = s
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("expected two numbers like 380,780, found {s:?}"))?;
+    match parts[..] {
+        [lo, hi] if lo.is_finite() && hi.is_finite() => Ok((lo, hi)),
+        _ => Err(format!("expected two numbers like 380,780, found {s:?}")),
+    }
+}
+
+fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("expected a pixel's column and row like 120,64, found {s:?}");
+    let (x, y) = s.split_once(',').ok_or_else(bad)?;
+    Ok((
+        x.trim().parse().map_err(|_| bad())?,
+        y.trim().parse().map_err(|_| bad())?,
+    ))
 }
 
 /// `terrell assemble`: the render's options, and a report instead of an assembly.

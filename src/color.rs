@@ -26,7 +26,7 @@ pub fn luminance(rgb: glam::Vec3) -> f32 {
 }
 
 /// `colour`'s chromaticity at luminance `y` (the colour-only Doppler mode: the shifted hue
-/// at the unshifted brightness, docs/physics.md §3.7); black where `colour` has no luminance
+/// at the unshifted brightness, docs/physics.md §3.8); black where `colour` has no luminance
 /// to scale (its chromaticity is then undefined).
 pub fn at_luminance(colour: glam::Vec3, y: f32) -> glam::Vec3 {
     let own = luminance(colour);

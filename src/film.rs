@@ -233,3 +233,60 @@ impl Accumulation {
         self.samples.iter().map(|&n| n as u64).sum()
     }
 }
+
+/// Bands of camera-frame wavelength for spectral images: `count` equal bands over
+/// [`lo_nm`, `hi_nm`), within the visible range the packets sample (360–830 nm).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpectralBands {
+    pub lo_nm: f64,
+    pub hi_nm: f64,
+    pub count: u32,
+}
+
+impl SpectralBands {
+    /// Bands within 360–830 nm, at least one and at most 470 (1 nm each).
+    pub fn new(lo_nm: f64, hi_nm: f64, count: u32) -> Result<SpectralBands, String> {
+        let (min, max) = (
+            crate::spectrum::LAMBDA_MIN as f64,
+            crate::spectrum::LAMBDA_MAX as f64,
+        );
+        if !(lo_nm >= min && hi_nm <= max && lo_nm < hi_nm) {
+            return Err(format!(
+                "the bands' range {lo_nm}–{hi_nm} nm must be an interval within {min}–{max} nm"
+            ));
+        }
+        if count == 0 || count > 470 {
+            return Err(format!("{count} bands: give 1 to 470"));
+        }
+        Ok(SpectralBands {
+            lo_nm,
+            hi_nm,
+            count,
+        })
+    }
+
+    /// Each band's width, nm.
+    pub fn width(&self) -> f64 {
+        (self.hi_nm - self.lo_nm) / self.count as f64
+    }
+
+    /// The centre of band `b`, nm.
+    pub fn center(&self, b: u32) -> f64 {
+        self.lo_nm + (b as f64 + 0.5) * self.width()
+    }
+
+    /// The band holding `lambda_nm`, if any.
+    #[inline]
+    pub fn index(&self, lambda_nm: f64) -> Option<usize> {
+        let x = (lambda_nm - self.lo_nm) / self.width();
+        (x >= 0.0 && x < self.count as f64).then_some(x as usize)
+    }
+}
+
+/// The observed spectral radiance of every pixel in bands: band `b` of pixel `i` at
+/// `values[i · count + b]`, the mean over the band (per nm) and over the pixel's samples.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpectralFilm {
+    pub bands: SpectralBands,
+    pub values: Vec<f32>,
+}

@@ -200,6 +200,9 @@ pub struct RenderFile {
     pub sky_samples: Option<Spanned<u64>>,
     /// Camera-frame wavelengths per sample on the spectral (Doppler) path (default 32, 8..64).
     pub wavelengths: Option<Spanned<u64>>,
+    /// Render spectrally even at rest or without the Doppler shift (default false; a scene
+    /// that gives spectra is rendered spectrally anyway).
+    pub spectral: Option<bool>,
 }
 
 /// Exposure as a number of stops or the word `auto`.
@@ -242,6 +245,8 @@ pub enum SkyFile {
         luminance: Option<Spanned<Num>>,
         scale: Option<Spanned<Num>>,
     },
+    /// A uniform sky of a given spectrum (spectral radiance).
+    Spectrum(Spanned<SpectrumFile>),
     /// An equirectangular map (`.exr` or Radiance `.hdr`).
     Map {
         path: Spanned<PathBuf>,
@@ -347,21 +352,75 @@ pub struct StarFile {
 pub struct SunFile {
     /// Direction *toward* the sun, world frame.
     pub direction: Spanned<Vec3>,
-    /// Irradiance on a surface facing the sun, linear RGB.
-    pub irradiance: Spanned<Vec3>,
+    /// Irradiance on a surface facing the sun, linear RGB (or give `spectrum`).
+    pub irradiance: Option<Spanned<Vec3>>,
     /// Make it a blackbody of this temperature (the Sun: 5772 K) with the irradiance's luminance.
     pub temperature: Option<Spanned<Num>>,
+    /// Its spectral irradiance (W·m⁻²·nm⁻¹; `luminance` in lx).
+    pub spectrum: Option<Spanned<SpectrumFile>>,
 }
 
 /// `[[point_light]]`: an isotropic point light.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PointLightFile {
-    pub position: Vec3,
-    /// Radiant intensity (per steradian), linear RGB.
-    pub intensity: Spanned<Vec3>,
+    pub position: Spanned<Vec3>,
+    /// Radiant intensity (per steradian), linear RGB (or give `spectrum`).
+    pub intensity: Option<Spanned<Vec3>>,
     /// Make it a blackbody of this temperature with the intensity's luminance.
     pub temperature: Option<Spanned<Num>>,
+    /// Its spectral intensity (W·sr⁻¹·nm⁻¹; `luminance` in cd).
+    pub spectrum: Option<Spanned<SpectrumFile>>,
+}
+
+/// A spectrum as a physicist gives it: Gaussian `lines`, a `table` from a CSV file, or both
+/// summed. Values are absolute — a table's in W·m⁻²·sr⁻¹·nm⁻¹ (per nm; per steradian for a
+/// point light, per m² for the sun), a line's `radiance` integrated over the line — times
+/// `scale`; or, with `luminance`, scaled to that many cd/m² (cd, lx). A reflectance is a
+/// table of fractions in [0, 1], without a scale.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpectrumFile {
+    #[serde(default)]
+    pub lines: Vec<Spanned<LineFile>>,
+    /// A CSV file: wavelength in nm, value (after `#` comments and a header line).
+    pub table: Option<Spanned<PathBuf>>,
+    /// The table's column by header name (needed when the file has several value columns).
+    pub column: Option<Spanned<String>>,
+    /// A table written in the scene file, `[[nm, value], ...]` (exclusive with `table`).
+    pub samples: Option<Spanned<Vec<[Num; 2]>>>,
+    /// What the table gives outside its range: `"zero"` (default) or `"clamp"` (end values).
+    pub outside: Option<Outside>,
+    pub scale: Option<Spanned<Num>>,
+    pub luminance: Option<Spanned<Num>>,
+}
+
+/// One Gaussian emission line.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LineFile {
+    /// Centre wavelength, nm, in the emitter's rest frame.
+    pub line_nm: Spanned<Num>,
+    /// Full width at half maximum, nm.
+    pub width_nm: Spanned<Num>,
+    /// The line's integrated radiance (default 1): W·m⁻²·sr⁻¹, or relative with `luminance`.
+    pub radiance: Option<Spanned<Num>>,
+}
+
+/// `outside` of a tabulated spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Outside {
+    Zero,
+    Clamp,
+}
+
+/// Spectra for a material: its base reflectance and its emission.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpectraFile {
+    pub albedo: Option<Spanned<SpectrumFile>>,
+    pub emission: Option<Spanned<SpectrumFile>>,
 }
 
 /// Placement of an object: translate · rotate (yaw, pitch, roll in degrees) · uniform scale.
@@ -389,6 +448,10 @@ pub struct MaterialFile {
     pub metallic: Option<Spanned<Num>>,
     /// Emitted radiance, linear RGB (default black).
     pub emission: Option<Spanned<Vec3>>,
+    /// The base reflectance as a spectrum (in place of `albedo` on the spectral path).
+    pub albedo_spectrum: Option<Spanned<SpectrumFile>>,
+    /// The emitted spectral radiance (in place of `emission`).
+    pub emission_spectrum: Option<Spanned<SpectrumFile>>,
 }
 
 /// A procedural texture in the object's texture coordinates (scene units for the ground).
@@ -496,6 +559,9 @@ pub struct GltfFile {
     pub transform: TransformFile,
     /// How the model moves (default: at rest in the world frame).
     pub motion: Option<Spanned<MotionFile>>,
+    /// Spectra for the file's materials, by material name.
+    #[serde(default)]
+    pub spectra: std::collections::BTreeMap<String, MaterialSpectraFile>,
 }
 
 /// `render.tone_map`: the PNG's tone curve.

@@ -151,6 +151,28 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         };
         let notice = |n: &str| eprintln!("{n}");
         let samples = |d: u64, t: u64| show(d as usize, t as usize);
+        let bands = args.spectral.bands()?;
+        let cam = shot.camera();
+        if let Some((x, y)) = args
+            .spectral
+            .spectrum_at
+            .iter()
+            .find(|(x, y)| *x >= cam.width || *y >= cam.height)
+        {
+            return Err(Error::Option {
+                option: "--spectrum-at",
+                message: format!(
+                    "pixel {x},{y} is outside the {} × {} image",
+                    cam.width, cam.height
+                ),
+            });
+        }
+        if let (Some(_), true) = (bands, args.tile.is_some() || args.pixel_bounds.is_some()) {
+            return Err(Error::Option {
+                option: "--spectral-bins",
+                message: "spectral images are not rendered in tiles".into(),
+            });
+        }
         if let Some(bounds) = tile_bounds(args, &shot)? {
             use terrell::drivers::tiles::{self, TileOutcome};
             let how = still::Progressive {
@@ -182,7 +204,17 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
             );
             return Ok(());
         }
-        let image = if p.wanted() {
+        if let (Some(_), true) = (bands, p.wanted()) {
+            return Err(Error::Option {
+                option: "--spectral-bins",
+                message: "spectral images are rendered in one go: leave out the progressive \
+                          options (--time-limit, --checkpoint, --adaptive)"
+                    .into(),
+            });
+        }
+        let image = if let Some(bands) = bands {
+            still::render_spectral(&world, &shot, bands, &show)?
+        } else if p.wanted() {
             let how = still::Progressive {
                 checkpoint: p.checkpoint.as_ref().map(|c| {
                     c.clone().unwrap_or_else(|| still::checkpoint_path(&stem))
@@ -197,6 +229,13 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         let rendered = start.elapsed() - loaded;
         let (png, exr) = still::output_paths(&stem);
         still::write(&world, &shot, &image, &png, &exr)?;
+        if let (false, Some(spectral)) = (args.spectral.spectrum_at.is_empty(), &image.spectral) {
+            let pixels = &args.spectral.spectrum_at;
+            let stem = png.with_extension("spectrum");
+            // OUT.spectrum.csv and OUT.spectrum.png
+            let csv = terrell::drivers::spectra::write(&world, &shot, &image, spectral, pixels, &stem)?;
+            eprintln!("{}: the observed spectrum of {} pixels", csv.display(), pixels.len());
+        }
         let film = &image.film;
         eprintln!(
             "{} and {}: {}×{}, {} spp{}, {} ({}), {} triangles{}; scene {:.2} s, render {:.2} s ({:.2} M camera rays/s)",

@@ -93,7 +93,7 @@ pub enum DopplerModel {
     /// shifted to λ/D: what real-time renderers do; emulated for comparison only.
     ThreeLineRgb,
     /// For teaching: the chromaticity of the spectral shift at the luminance of the unshifted
-    /// (world-frame) light, times D⁴ with the headlight (docs/physics.md §3.7). Not physical:
+    /// (world-frame) light, times D⁴ with the headlight (docs/physics.md §3.8). Not physical:
     /// it shows the colour change without the brightness change that comes with it.
     ColourOnly,
     /// The exact shift of the unshifted RGB radiance, upsampled as an RGB emitter: what a cube
@@ -167,6 +167,10 @@ pub struct RenderSettings {
     pub wavelengths: u32,
     /// Generate and aberrate camera rays in f32 instead of f64 (an emulation for the study).
     pub camera_f32: bool,
+    /// Render spectrally even where RGB would do (at rest, or without the Doppler shift):
+    /// asked for by `render.spectral` and by spectral images out. A scene that gives spectra
+    /// (tables, lines) is rendered spectrally anyway.
+    pub spectral: bool,
 }
 
 impl Default for RenderSettings {
@@ -182,6 +186,7 @@ impl Default for RenderSettings {
             filter: PixelFilter::Box,
             wavelengths: 32,
             camera_f32: false,
+            spectral: false,
         }
     }
 }

@@ -10,6 +10,7 @@ pub mod compare;
 pub mod gallery;
 #[cfg(feature = "lab")]
 pub mod metrics;
+pub mod spectra;
 pub mod still;
 #[cfg(feature = "lab")]
 pub mod study;

@@ -61,6 +61,8 @@ pub struct Still {
     pub spp_reached: Option<u32>,
     /// A note for the summary line (why a progressive render ended), or empty.
     pub note: String,
+    /// The observed spectrum in bands, when asked for ([`render_spectral`]).
+    pub spectral: Option<crate::film::SpectralFilm>,
 }
 
 fn bad(option: &'static str, message: impl Into<String>) -> Error {
@@ -135,14 +137,31 @@ pub fn render(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Still> {
     let film = render::render(world, shot, progress)?;
+    Ok(in_one_go(film, shot, None))
+}
+
+/// A still rendered in one go: every pixel has the shot's samples.
+fn in_one_go(film: Film, shot: &Shot, spectral: Option<crate::film::SpectralFilm>) -> Still {
     let samples = film.width as u64 * film.height as u64 * shot.settings().spp as u64;
-    Ok(Still {
+    Still {
         film,
         samples,
         samples_this_run: samples,
         spp_reached: None,
         note: String::new(),
-    })
+        spectral,
+    }
+}
+
+/// Renders `shot` in one go, spectrally, with the observed spectrum in `bands` beside it.
+pub fn render_spectral(
+    world: &World,
+    shot: &Shot,
+    bands: crate::film::SpectralBands,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Still> {
+    let (film, spectral) = render::render_spectral(world, shot, bands, progress)?;
+    Ok(in_one_go(film, shot, Some(spectral)))
 }
 
 /// Renders `shot` progressively: resumed from its checkpoint if there is one, checkpointed as
@@ -245,6 +264,7 @@ pub fn render_progressive(
         samples_this_run: acc.total_samples() - before,
         spp_reached: (ended == Ended::TimeLimit).then(|| acc.min_samples()),
         note,
+        spectral: None,
     })
 }
 
@@ -338,7 +358,10 @@ pub fn write(world: &World, shot: &Shot, still: &Still, png: &Path, exr: &Path) 
         metadata.push(("spp_requested".into(), shot.settings().spp.to_string()));
     }
     metadata.push(("samples_taken".into(), still.samples.to_string()));
-    output::write_exr(&still.film, &metadata, exr)
+    match &still.spectral {
+        Some(s) => output::write_spectral_exr(&still.film, s, &metadata, exr),
+        None => output::write_exr(&still.film, &metadata, exr),
+    }
 }
 
 #[cfg(test)]

@@ -281,6 +281,7 @@ pub fn assemble(world: &World, shot: &Shot, stem: &Path, adaptive: Option<f32>) 
         samples_this_run: 0,
         spp_reached: None,
         note: format!(" (assembled from {} tiles)", tiles.len()),
+        spectral: None,
     })
 }
 

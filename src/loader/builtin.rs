@@ -38,6 +38,7 @@ pub const SCENES: &[(&str, &str)] = &[
         "journey-stars",
         include_str!("../../scenes/journey-stars.toml"),
     ),
+    ("lamps", include_str!("../../scenes/lamps.toml")),
 ];
 
 /// The source of the embedded scene called `name`.

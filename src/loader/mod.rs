@@ -131,7 +131,13 @@ impl Loaded {
         let mut parsed = parse_scene(source)
             .map_err(|(span, message)| Error::at(file, source, span, message))?;
         overrides.apply_to(&mut parsed);
-        validate::Validator { file, source, dir }.scene(parsed, default_name)
+        validate::Validator {
+            file,
+            source,
+            dir,
+            spectra: Default::default(),
+        }
+        .scene(parsed, default_name)
     }
 
     /// Loads `name_or_path`: an embedded scene by name (see [`builtin`]), else a file.

@@ -26,11 +26,17 @@ use toml::Spanned;
 use crate::shot::limits::{self, *};
 
 mod motion;
+mod spectra;
+
+pub(super) use spectra::Given;
+use spectra::Role;
 
 pub(super) struct Validator<'a> {
     pub file: &'a str,
     pub source: &'a str,
     pub dir: &'a Path,
+    /// The spectra the file gives, as they are met.
+    pub spectra: Given,
 }
 
 fn v3(a: &[Num; 3]) -> Vec3 {
@@ -157,6 +163,8 @@ impl Validator<'_> {
             }),
         };
         let (geometry, movers, warnings) = self.world(&f, speed_of_light, journey.as_ref())?;
+        let wavelengths_at = f.render.wavelengths.as_ref().map_or(0..0, |w| w.span());
+        self.check_packet_room(settings.wavelengths, wavelengths_at)?;
         if let (Some(k), false) = (
             f.journey
                 .as_ref()
@@ -188,6 +196,7 @@ impl Validator<'_> {
                 sky,
                 stars,
                 speed_of_light,
+                spectra: self.spectra.take(),
             },
             shot,
             journey,
@@ -535,17 +544,34 @@ impl Validator<'_> {
         )
     }
 
-    /// An emitter: RGB, or a blackbody with the RGB's luminance.
+    /// An emitter: RGB, a blackbody with the RGB's luminance, or a given spectrum. `key`
+    /// names the RGB key, for the error when neither it nor `spectrum` is given at `at`.
     fn emitter(
         &self,
-        rgb: &Spanned<[Num; 3]>,
+        (rgb, key): (&Option<Spanned<[Num; 3]>>, &str),
         temperature: &Option<Spanned<Num>>,
+        spectrum: (&Option<Spanned<file::SpectrumFile>>, Role),
+        at: Range<usize>,
     ) -> Result<Emitter> {
-        let rgb = self.radiance(rgb)?;
-        Ok(match temperature {
-            None => Emitter::Rgb(rgb),
-            Some(t) => Emitter::blackbody(self.temperature(t)?, rgb),
-        })
+        match (rgb, temperature, spectrum.0) {
+            (Some(rgb), None, None) => Ok(Emitter::Rgb(self.radiance(rgb)?)),
+            (Some(rgb), Some(t), None) => Ok(Emitter::blackbody(
+                self.temperature(t)?,
+                self.radiance(rgb)?,
+            )),
+            (None, _, Some(s)) => {
+                if let Some(t) = temperature {
+                    return Err(self.err(t.span(), "give either temperature or spectrum, not both"));
+                }
+                let (id, rgb) = self.spectrum(s, spectrum.1)?;
+                Ok(Emitter::Spectrum { id, rgb })
+            }
+            (Some(rgb), _, Some(_)) => Err(self.err(
+                rgb.span(),
+                format!("give either {key} or spectrum, not both"),
+            )),
+            (None, _, None) => Err(self.err(at, format!("give {key} or spectrum"))),
+        }
     }
 
     fn settings(&self, r: &file::RenderFile) -> Result<RenderSettings> {
@@ -599,6 +625,7 @@ impl Validator<'_> {
                 "render.wavelengths",
             )?,
             camera_f32: default.camera_f32,
+            spectral: r.spectral.unwrap_or(default.spectral),
         })
     }
 
@@ -637,7 +664,7 @@ impl Validator<'_> {
                     }
                     (None, Some(s)) => {
                         let k = self.num_in(s, |x| x >= 0.0, "scale must not be negative")?;
-                        Sky::Blackbody(Emitter::physical_blackbody(t, k))
+                        Sky::Spectral(Emitter::physical_blackbody(t, k))
                     }
                     (l, None) => {
                         let y = match l {
@@ -646,9 +673,13 @@ impl Validator<'_> {
                                 self.num_in(l, |x| x >= 0.0, "luminance must not be negative")?
                             }
                         };
-                        Sky::Blackbody(Emitter::blackbody(t, Vec3::splat(y as f32)))
+                        Sky::Spectral(Emitter::blackbody(t, Vec3::splat(y as f32)))
                     }
                 }
+            }
+            SkyFile::Spectrum(s) => {
+                let (id, rgb) = self.spectrum(s, Role::Radiance)?;
+                Sky::Spectral(Emitter::Spectrum { id, rgb })
             }
             SkyFile::Map {
                 path,
@@ -740,13 +771,23 @@ impl Validator<'_> {
             })?;
             lights.push(Light::Sun {
                 to_light,
-                irradiance: self.emitter(&s.irradiance, &s.temperature)?,
+                irradiance: self.emitter(
+                    (&s.irradiance, "irradiance"),
+                    &s.temperature,
+                    (&s.spectrum, Role::Irradiance),
+                    s.direction.span(),
+                )?,
             });
         }
         for p in &f.point_light {
             lights.push(Light::Point {
-                position: v3(&p.position),
-                intensity: self.emitter(&p.intensity, &p.temperature)?,
+                position: v3(p.position.get_ref()),
+                intensity: self.emitter(
+                    (&p.intensity, "intensity"),
+                    &p.temperature,
+                    (&p.spectrum, Role::Intensity),
+                    p.position.span(),
+                )?,
             });
         }
         Ok(lights)
@@ -838,8 +879,53 @@ impl Validator<'_> {
                 None => Vec3::ZERO,
                 Some(e) => self.radiance(e)?,
             },
+            spectra: self.material_spectra(
+                (&m.albedo_spectrum, m.albedo.as_ref().map(|a| a.span())),
+                (&m.emission_spectrum, m.emission.as_ref().map(|e| e.span())),
+            )?,
             ..defaults
         })
+    }
+
+    /// A material's spectra; each excludes its RGB key (whose span is given when present).
+    fn material_spectra(
+        &self,
+        albedo: (&Option<Spanned<file::SpectrumFile>>, Option<Range<usize>>),
+        emission: (&Option<Spanned<file::SpectrumFile>>, Option<Range<usize>>),
+    ) -> Result<crate::world::material::MaterialSpectra> {
+        let mut out = crate::world::material::MaterialSpectra::default();
+        for ((spectrum, rgb), role, key) in [
+            (albedo, Role::Reflectance, "albedo"),
+            (emission, Role::Radiance, "emission"),
+        ] {
+            let Some(s) = spectrum else { continue };
+            if let Some(span) = rgb {
+                return Err(self.err(
+                    span,
+                    format!("give either {key} or {key}_spectrum, not both"),
+                ));
+            }
+            let (id, _) = self.spectrum(s, role)?;
+            match role {
+                Role::Reflectance => out.albedo = Some(id),
+                _ => out.emission = Some(id),
+            }
+        }
+        Ok(out)
+    }
+
+    /// The spectra a `[[gltf]]` entry gives its materials, by name.
+    fn gltf_spectra(
+        &self,
+        g: &file::GltfFile,
+    ) -> Result<std::collections::HashMap<String, crate::world::material::MaterialSpectra>> {
+        g.spectra
+            .iter()
+            .map(|(name, m)| {
+                let spectra = self.material_spectra((&m.albedo, None), (&m.emission, None))?;
+                Ok((name.clone(), spectra))
+            })
+            .collect()
     }
 
     /// Adds one built-in object with a material already built.
@@ -1047,7 +1133,8 @@ impl Validator<'_> {
             let name = path.display().to_string();
             let w = w.get(self.motion(&o.motion, &o.transform, &ctx)?, &name);
             let object = w.add_object(name);
-            let found = super::gltf::load_into(w, &path, to_world, object)
+            let spectra = self.gltf_spectra(o)?;
+            let found = super::gltf::load_into(w, &path, (to_world, object), &spectra)
                 .map_err(|e| self.err(o.path.span(), format!("glTF {}: {e}", path.display())))?;
             warnings.extend(
                 found

@@ -9,23 +9,53 @@
 //! - `albedo.R/G/B`: mean base colour of the surfaces seen;
 //! - `N.X/Y/Z`: mean shading normal, in the seen surface's own rest frame.
 //!
+//! - with spectral bands ([`write_spectral_exr`]): `S0.<λ>nm` per band, the observed spectral
+//!   radiance (the band's mean per nm), named by the band's centre with a decimal comma as the
+//!   spectral OpenEXR layout has it (Fichet, Pacanowski & Wilkie, JCGT 10(3), 2021: the
+//!   `spectralLayoutVersion` and `emissiveUnits` attributes), and `luminance` in cd/m²,
+//!   K_m ∫ L′ ȳ dλ′ of the colour.
+//!
 //! The scene's parameters go into the header as `terrell.*` text attributes.
 
 use super::write_atomically;
 use crate::error::{Error, Result};
 use crate::film::Film;
-use crate::film::NO_OBJECT;
+use crate::film::{NO_OBJECT, SpectralFilm};
 use exr::prelude::*;
 use std::path::Path;
 
 /// Writes the film and its layers to `path`, atomically, with `metadata` in the header.
 pub fn write_exr(film: &Film, metadata: &[(String, String)], path: &Path) -> Result<()> {
+    write_layers(film, None, metadata, path)
+}
+
+/// [`write_exr`] with the film's spectral bands and its luminance.
+pub fn write_spectral_exr(
+    film: &Film,
+    spectral: &SpectralFilm,
+    metadata: &[(String, String)],
+    path: &Path,
+) -> Result<()> {
+    write_layers(film, Some(spectral), metadata, path)
+}
+
+/// The channel name of a band centred at `lambda_nm`: `S0.552,500000nm`.
+pub fn band_channel(lambda_nm: f64) -> String {
+    format!("S0.{}nm", format!("{lambda_nm:.6}").replace('.', ","))
+}
+
+fn write_layers(
+    film: &Film,
+    spectral: Option<&SpectralFilm>,
+    metadata: &[(String, String)],
+    path: &Path,
+) -> Result<()> {
     let size = (film.width as usize, film.height as usize);
     let channel = |name: &str, values: Vec<f32>| AnyChannel::new(name, FlatSamples::F32(values));
     let rgb = |k: usize| film.color.iter().map(|c| c[k]).collect::<Vec<f32>>();
     let pick = |v: &[glam::Vec3], k: usize| v.iter().map(|d| d[k]).collect::<Vec<f32>>();
     let dir = |k: usize| pick(&film.direction, k);
-    let channels = AnyChannels::sort(SmallVec::from_vec(vec![
+    let mut list = vec![
         channel("R", rgb(0)),
         channel("G", rgb(1)),
         channel("B", rgb(2)),
@@ -53,8 +83,42 @@ pub fn write_exr(film: &Film, metadata: &[(String, String)], path: &Path) -> Res
         channel("variance.G", pick(&film.variance, 1)),
         channel("variance.B", pick(&film.variance, 2)),
         channel("spp", film.samples.iter().map(|&n| n as f32).collect()),
-    ]));
+    ];
+    let mut standard: Vec<(&str, String)> = Vec::new();
+    if let Some(s) = spectral {
+        let count = s.bands.count as usize;
+        for b in 0..count {
+            let values = s.values.iter().skip(b).step_by(count).copied().collect();
+            list.push(channel(&band_channel(s.bands.center(b as u32)), values));
+        }
+        // Y of linear sRGB (docs/physics.md §3.5), normalised by ∫ȳ: K_m ∫ȳ · Y is cd/m².
+        let k = crate::spectrum::LUMINOUS_EFFICACY * crate::spectrum::CIE_Y_INTEGRAL;
+        let luminance = film
+            .color
+            .iter()
+            .map(|c| ((0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z) as f64 * k) as f32)
+            .collect();
+        list.push(channel("luminance", luminance));
+        standard.push(("spectralLayoutVersion", "1.0".into()));
+        standard.push(("emissiveUnits", "W.m^-2.sr^-1".into()));
+        standard.push((
+            "terrell.bands",
+            format!(
+                "{} bands of {} nm over {}-{} nm; each the mean spectral radiance per nm over                  the band, W.m^-2.sr^-1.nm^-1 for emitters given as spectra (RGB emitters are                  relative); luminance in cd/m2",
+                s.bands.count,
+                s.bands.width(),
+                s.bands.lo_nm,
+                s.bands.hi_nm
+            ),
+        ));
+    }
+    let channels = AnyChannels::sort(SmallVec::from_vec(list));
     let mut attributes = LayerAttributes::named("terrell");
+    for (key, value) in standard {
+        if let (Some(k), Some(v)) = (Text::new_or_none(key), Text::new_or_none(value)) {
+            attributes.other.insert(k, AttributeValue::Text(v));
+        }
+    }
     for (key, value) in metadata {
         let latin1: String = value
             .chars()

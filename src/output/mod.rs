@@ -8,7 +8,7 @@ pub(crate) mod exr;
 mod png;
 pub mod tonemap;
 
-pub use self::exr::{ExrLayers, read_layers, write_exr};
+pub use self::exr::{ExrLayers, band_channel, read_layers, write_exr, write_spectral_exr};
 pub use self::png::{FALSE_COLOUR_TITLE, display_image, to_srgb8, write_png, write_rgb8};
 
 use crate::error::{Error, Result};

@@ -15,7 +15,7 @@ use crate::relativity::{Boost, Event, ObserverDir, WorldDir, radiance};
 use crate::sampling::balance;
 use crate::shot::{DopplerModel, HeadlightModel, Shading, Shot};
 use crate::spacetime::{Frame, Mover, Own, Spacetime, SpacetimeHit, Tlas, offset_origin};
-use crate::spectrum::{self, Wavelengths};
+use crate::spectrum::{self, Line, Sampled, Spectrum, Wavelengths};
 use crate::world::World;
 use crate::world::geometry::TriangleAttributes;
 use crate::world::material::SurfacePoint;
@@ -45,8 +45,14 @@ pub enum Transfer {
     /// RGB × D²/γ: the thesis's eq. 2.6, kept only to emulate it (docs/physics.md §1.5: wrong).
     ThesisEq26,
     /// The spectral path with `wavelengths` per sample: L′(λ′) = D⁵ L(Dλ′) with the headlight,
-    /// or L(Dλ′) — the colour shift alone — without it (docs/physics.md §2, §3.1).
-    Spectral { wavelengths: u32, headlight: bool },
+    /// or L(Dλ′) — the colour shift alone — without it (docs/physics.md §2, §3.1). Without
+    /// `shift` (the Doppler shift off, or at rest, for a scene that gives spectra), the
+    /// spectrum is unshifted: L′(λ′) = D⁴ L(λ′) with the headlight, else L(λ′).
+    Spectral {
+        wavelengths: u32,
+        headlight: bool,
+        shift: bool,
+    },
     /// The three-line RGB shortcut (emulation): RGB × the matrix of [`three_line_rgb`], × D⁴
     /// with the headlight.
     ThreeLine { headlight: bool },
@@ -114,6 +120,8 @@ pub struct Integrator<'a> {
     pixel_angle: f64,
     /// The thesis's eq. 2.6 (D²/γ) applied after a colour shift (an emulated combination).
     eq_2_6_after_shift: bool,
+    /// The scene's emission lines, each given a wavelength of every spectral packet.
+    lines: Vec<Line>,
 }
 
 mod path;
@@ -140,7 +148,15 @@ impl<'a> Integrator<'a> {
         // With the colour shift, the radiance law's headlight goes with it (D⁵ per wavelength);
         // the thesis's eq. 2.6 is a factor applied after the shift (`eq_2_6_after_shift`).
         let law = e.headlight && e.headlight_model == HeadlightModel::Radiance;
+        // Given spectra (tables, lines) cannot be stood for by RGB, even at rest.
+        let spectral = world.has_given_spectra() || shot.settings().spectral;
+        let unshifted = |headlight| Transfer::Spectral {
+            wavelengths: shot.settings().wavelengths,
+            headlight,
+            shift: false,
+        };
         let transfer = match (shifted, e.doppler, e.headlight, e.headlight_model) {
+            (false, ..) if spectral => unshifted(false),
             (false, ..) => Transfer::Unchanged,
             (true, true, ..) if e.doppler_model == DopplerModel::ThreeLineRgb => {
                 Transfer::ThreeLine { headlight: law }
@@ -160,9 +176,12 @@ impl<'a> Integrator<'a> {
             (true, true, ..) => Transfer::Spectral {
                 wavelengths: shot.settings().wavelengths,
                 headlight: law,
+                shift: true,
             },
+            (true, false, true, HeadlightModel::Radiance) if spectral => unshifted(true),
             (true, false, true, HeadlightModel::Radiance) => Transfer::Bolometric,
             (true, false, true, HeadlightModel::ThesisEq26) => Transfer::ThesisEq26,
+            (true, false, false, _) if spectral => unshifted(false),
             (true, false, false, _) => Transfer::Unchanged,
         };
         let camera = shot.camera();
@@ -202,6 +221,14 @@ impl<'a> Integrator<'a> {
                 && e.doppler
                 && e.headlight
                 && e.headlight_model == HeadlightModel::ThesisEq26,
+            lines: {
+                // Each line takes a wavelength of the packet; the loader keeps them within it.
+                let room = crate::spectrum::MAX_WAVELENGTHS
+                    .saturating_sub(shot.settings().wavelengths as usize);
+                let mut lines = world.emission_lines();
+                lines.truncate(room);
+                lines
+            },
         }
     }
 
@@ -315,6 +342,20 @@ impl<'a> Integrator<'a> {
     /// to `sum`.
     #[inline]
     pub fn sample(&self, dir_obs: ObserverDir, sampler: &PixelSampler, s: u32, sum: &mut PixelSum) {
+        self.sample_into(dir_obs, sampler, s, sum, None);
+    }
+
+    /// [`Integrator::sample`], adding the sample's observed spectrum to `bands` too (on the
+    /// spectral path).
+    #[inline]
+    pub fn sample_into(
+        &self,
+        dir_obs: ObserverDir,
+        sampler: &PixelSampler,
+        s: u32,
+        sum: &mut PixelSum,
+        bands: Option<&mut BandSum>,
+    ) {
         // Observer frame → world frame (f64), and the Doppler factor of the light received.
         let (dir_world, doppler_camera) = self.to_world(dir_obs);
         let hit = match self.morph {
@@ -328,19 +369,20 @@ impl<'a> Integrator<'a> {
             }
             Some(m) => m.trace(dir_obs.get(), self.movers),
         };
-        self.record(dir_world, doppler_camera, hit, sampler, s, sum);
+        self.record((dir_world, doppler_camera), hit, sampler, s, sum, bands);
     }
 
     /// Shades what camera sample `s` saw — `hit` along world direction `dir_world`, with the
-    /// camera's Doppler factor `doppler_camera` — and adds it to `sum`.
+    /// camera's Doppler factor `doppler_camera` — and adds it to `sum` (and its spectrum to
+    /// `bands`, if given).
     pub fn record(
         &self,
-        dir_world: DVec3,
-        doppler_camera: f64,
+        (dir_world, doppler_camera): (DVec3, f64),
         hit: Option<SpacetimeHit>,
         sampler: &PixelSampler,
         s: u32,
         sum: &mut PixelSum,
+        bands: Option<&mut BandSum>,
     ) {
         // ν_camera/ν_emitter: the camera's factor over the moving emitter's (docs/physics.md §5.1).
         let doppler = match hit {
@@ -368,7 +410,20 @@ impl<'a> Integrator<'a> {
                 Transfer::Spectral {
                     wavelengths,
                     headlight,
-                } => self.spectral(wavelengths, headlight, doppler, &seen),
+                    shift,
+                } => {
+                    let (camera, l) = self.spectral(wavelengths, headlight, shift, doppler, &seen);
+                    let rgb = camera_rgb(&l, &camera);
+                    if let Some(b) = bands {
+                        // The same firefly clamp as the colour's.
+                        let k = match self.shot.settings().clamp {
+                            Some(max) if rgb.max_element() > max => max / rgb.max_element(),
+                            _ => 1.0,
+                        };
+                        b.add(&camera, &l, k);
+                    }
+                    rgb
+                }
                 Transfer::ThreeLine { headlight } => {
                     let rgb = three_line_rgb(self.radiance(&self.rgb, &seen), doppler);
                     let factor = if headlight {
@@ -383,7 +438,8 @@ impl<'a> Integrator<'a> {
                     headlight,
                 } => {
                     // The same sample shaded twice: the shift's hue, the rest's brightness.
-                    let hue = self.spectral(wavelengths, false, doppler, &seen);
+                    let (camera, l) = self.spectral(wavelengths, false, true, doppler, &seen);
+                    let hue = camera_rgb(&l, &camera);
                     let rest = crate::color::luminance(self.radiance(&self.rgb, &seen));
                     let factor = if headlight {
                         radiance::bolometric_factor(doppler)
@@ -442,27 +498,95 @@ impl<'a> Integrator<'a> {
 
     /// The camera-frame spectrum of one sample, integrated to linear sRGB: a packet of
     /// camera-frame wavelengths λ′, source radiance at λ = D·λ′, times D⁵ (docs/physics.md §3.1).
-    fn spectral(&self, n: u32, headlight: bool, doppler: f64, seen: &Seen) -> Vec3 {
-        let (u, _) = seen.sampler.get_2d(seen.s, Dimension::Wavelengths as u32);
-        let (camera, radiometry) = spectral_packet(n, u, doppler, headlight);
-        camera_rgb(&self.radiance(&radiometry, seen), &camera)
+    /// Without `shift`, the spectrum is seen unshifted (×D⁴ with the headlight).
+    fn spectral(
+        &self,
+        n: u32,
+        headlight: bool,
+        shift: bool,
+        doppler: f64,
+        seen: &Seen,
+    ) -> (Wavelengths, Sampled) {
+        let (u, u_lines) = seen.sampler.get_2d(seen.s, Dimension::Wavelengths as u32);
+        let scene = SpectralScene {
+            wavelengths: n,
+            lines: &self.lines,
+            spectra: &self.world.spectra,
+        };
+        let (camera, radiometry) = spectral_packet(&scene, (u, u_lines), doppler, headlight, shift);
+        let l = self.radiance(&radiometry, seen);
+        (camera, l)
     }
 }
 
-/// The camera-frame wavelengths of one sample (`n` of them, stratified by `u`) and the
-/// radiometry at their source-frame wavelengths λ = D·λ′, with D⁵ for the headlight.
-pub fn spectral_packet(n: u32, u: f32, doppler: f64, headlight: bool) -> (Wavelengths, Spectral) {
-    let camera = Wavelengths::uniform(n as usize, u);
+/// What a spectral packet needs of the scene: the grid's size, the emission lines that get
+/// wavelengths of their own, and the given spectra that emitters and materials refer to.
+#[derive(Clone, Copy)]
+pub struct SpectralScene<'a> {
+    pub wavelengths: u32,
+    pub lines: &'a [Line],
+    pub spectra: &'a [Spectrum],
+}
+
+impl SpectralScene<'static> {
+    /// A grid of `n` wavelengths for a scene of RGB and blackbodies alone.
+    pub fn plain(n: u32) -> Self {
+        SpectralScene {
+            wavelengths: n,
+            lines: &[],
+            spectra: &[],
+        }
+    }
+}
+
+/// The camera-frame wavelengths of one sample (the grid stratified by `u.0`, each line's
+/// wavelength drawn with `u.1`) and the radiometry at their source-frame wavelengths
+/// λ = D·λ′, with D⁵ for the headlight; without `shift`, at λ = λ′ with D⁴.
+pub fn spectral_packet<'a>(
+    scene: &SpectralScene<'a>,
+    u: (f32, f32),
+    doppler: f64,
+    headlight: bool,
+    shift: bool,
+) -> (Wavelengths, Spectral<'a>) {
+    let factor = if shift { doppler } else { 1.0 };
+    let n = scene.wavelengths as usize;
+    let camera = Wavelengths::with_lines(n, u.0, scene.lines, u.1, factor);
     // Source wavelengths far beyond any spectrum's support are clamped to stay finite.
-    let source = camera.scaled(doppler.clamp(1e-30, 1e30) as f32);
-    // D⁵ in f64 through ln D, so that it stays finite for every speed (docs/physics.md §3.5);
-    // applied to the emitters before their spectra are narrowed to f32 (see `Spectral`).
-    let d5 = if headlight {
-        (5.0 * doppler.ln()).min(700.0).exp()
+    let source = camera.scaled(factor.clamp(1e-30, 1e30) as f32);
+    // D⁵ (or D⁴ unshifted) in f64 through ln D, so that it stays finite for every speed
+    // (docs/physics.md §3.5); applied to the emitters before their spectra are narrowed to f32
+    // (see `Spectral`).
+    let power = if shift { 5.0 } else { 4.0 };
+    let scale = if headlight {
+        (power * doppler.ln()).min(700.0).exp()
     } else {
         1.0
     };
-    (camera, Spectral::new(source, d5, headlight))
+    (
+        camera,
+        Spectral::new(source, scale, headlight, scene.spectra).shifting(shift),
+    )
+}
+
+/// The observed spectrum of a pixel's samples, summed into bands of camera-frame wavelength
+/// (for spectral images): Σ w_j L′(λ′_j) over the wavelengths in each band, an estimate of
+/// ∫_band L′ dλ′ (docs/physics.md §3.7).
+pub struct BandSum<'s> {
+    pub bands: crate::film::SpectralBands,
+    pub sum: &'s mut [f64],
+}
+
+impl BandSum<'_> {
+    /// Adds one sample's packet, scaled by `k`.
+    #[inline]
+    pub fn add(&mut self, camera: &Wavelengths, l: &Sampled, k: f32) {
+        for j in 0..camera.len() {
+            if let Some(b) = self.bands.index(camera.get(j) as f64) {
+                self.sum[b] += (camera.weight(j) * l.get(j) * k) as f64;
+            }
+        }
+    }
 }
 
 /// A camera-frame spectrum integrated to linear sRGB, kept finite.
@@ -478,7 +602,8 @@ fn camera_rgb(l: &crate::spectrum::Sampled, camera: &Wavelengths) -> Vec3 {
 /// ground truth does (the shifted product of upsampled spectra is not the upsampling of the
 /// RGB product): the residual is the colour model's own error.
 pub fn spectral_shift_of_rgb(rgb: Vec3, doppler: f64, headlight: bool, n: u32, u: f32) -> Vec3 {
-    let (camera, radiometry) = spectral_packet(n, u, doppler, headlight);
+    let (camera, radiometry) =
+        spectral_packet(&SpectralScene::plain(n), (u, 0.0), doppler, headlight, true);
     camera_rgb(&radiometry.emission(rgb), &camera)
 }
 
@@ -504,7 +629,7 @@ impl<'a> Integrator<'a> {
         let v = self.vertex(h, self.event, seen.dir_world, seen.spread * h.mu as f32);
         seen.aov.set((v.point.base, v.n.into()));
         let refl = Reflectances::new(r, &v.point);
-        let mut radiance = r.emission(v.point.emission) + self.lights(r, &v, &refl);
+        let mut radiance = emitted(r, &v.point) + self.lights(r, &v, &refl);
         let k = self.shot.settings().sky_samples;
         if k == 0 {
             return radiance;
@@ -768,6 +893,15 @@ impl Vertex<'_> {
     }
 }
 
+/// What a surface point emits: its given spectrum, or its RGB emission.
+#[inline]
+pub(super) fn emitted<R: Radiometry>(r: &R, p: &SurfacePoint) -> R::C {
+    match p.spectra.emission {
+        Some(id) => r.spectrum(id, p.emission),
+        None => r.emission(p.emission),
+    }
+}
+
 /// A shading point's two reflectance colours in the render's colour type, so that the BSDF's
 /// [`Lobes`] become a colour with two multiplies: base·w_base + F0·w_tint + w_grey.
 pub(super) struct Reflectances<C> {
@@ -783,7 +917,10 @@ impl<C: Colour> Reflectances<C> {
             r.reflectance(p.f0)
         };
         Reflectances {
-            base: r.reflectance(p.base),
+            base: match p.spectra.albedo {
+                Some(id) => r.reflectance_spectrum(id, p.base),
+                None => r.reflectance(p.base),
+            },
             tint,
         }
     }

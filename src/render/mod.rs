@@ -10,7 +10,7 @@ mod stars;
 
 use crate::error::{Error, Result};
 use crate::film::{BYTES_PER_PIXEL, PixelSum};
-pub use crate::film::{Film, NO_OBJECT, NO_SURFACE};
+pub use crate::film::{Film, NO_OBJECT, NO_SURFACE, SpectralBands, SpectralFilm};
 use crate::shot::{Shading, Shot};
 use crate::world::World;
 pub use integrator::{CameraMap, Integrator, TechniqueGeometry};
@@ -165,6 +165,90 @@ fn render_at(
     finish_window(integrator, film, origin);
 }
 
+/// Renders `shot` of `world` spectrally (whatever its effects call for) with the observed
+/// spectral radiance of every pixel in `bands` beside the film: each band the mean over its
+/// wavelengths, per nm, of the same samples that make the colour (docs/physics.md §3.7). The
+/// stars, splatted after tracing, are in the colour only.
+pub fn render_spectral(
+    world: &World,
+    shot: &Shot,
+    bands: SpectralBands,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<(Film, SpectralFilm)> {
+    let cam = shot.camera();
+    check_memory(cam.width, cam.height)?;
+    let pixels = cam.width as u64 * cam.height as u64;
+    crate::memory::check(
+        &format!(
+            "{} spectral bands of a {} × {} image",
+            bands.count, cam.width, cam.height
+        ),
+        pixels * bands.count as u64 * 4,
+    )
+    .map_err(|message| Error::Option {
+        option: "--spectral-bins",
+        message: format!("{message}; ask for fewer bands or a smaller image"),
+    })?;
+    let mut shot = shot.clone();
+    let settings = crate::shot::RenderSettings {
+        spectral: true,
+        ..*shot.settings()
+    };
+    shot.set_settings(settings)
+        .map_err(|message| Error::Option {
+            option: "--spectral-bins",
+            message,
+        })?;
+    let integrator = Integrator::new(world, &shot);
+    let mut film = Film::new(cam.width, cam.height);
+    let count = bands.count as usize;
+    let mut values = vec![0f32; pixels as usize * count];
+    let spp = shot.settings().spp;
+    let inv_spp = 1.0 / spp as f64;
+    let inv = inv_spp / bands.width();
+    let rays = cam.rays();
+    let width = film.width;
+    let mut film_bands = film.bands(BAND_ROWS);
+    let total = film_bands.len();
+    let done = AtomicUsize::new(0);
+    let chunk = (BAND_ROWS * width) as usize * count;
+    film_bands
+        .par_iter_mut()
+        .zip(values.par_chunks_mut(chunk))
+        .for_each(|(band, out)| {
+            let rows = (band.color.len() / width as usize) as u32;
+            let mut scratch = vec![0f64; count];
+            for dy in 0..rows {
+                let y = band.first_row + dy;
+                for x in 0..width {
+                    let mut sum = PixelSum::default();
+                    scratch.iter_mut().for_each(|v| *v = 0.0);
+                    let mut sink = integrator::BandSum {
+                        bands,
+                        sum: &mut scratch,
+                    };
+                    sample_pixel_into(
+                        &integrator,
+                        &rays,
+                        (x, y),
+                        0..spp,
+                        &mut sum,
+                        Some(&mut sink),
+                    );
+                    let i = (dy * width + x) as usize;
+                    band.store(i, &sum, spp, inv_spp);
+                    for (o, v) in out[i * count..(i + 1) * count].iter_mut().zip(&scratch) {
+                        *o = ((v * inv) as f32).min(f32::MAX);
+                    }
+                }
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+        });
+    drop(film_bands);
+    finish_window(&integrator, &mut film, (0, 0));
+    Ok((film, SpectralFilm { bands, values }))
+}
+
 /// What is added to a film after its pixels are sampled: the stars, point sources splatted
 /// with their exact flux.
 pub fn finish(integrator: &Integrator, film: &mut Film) {
@@ -187,9 +271,22 @@ pub fn finish_window(integrator: &Integrator, film: &mut Film, origin: (u32, u32
 pub(crate) fn sample_pixel(
     integrator: &Integrator,
     rays: &crate::camera::PinholeRays,
+    pixel: (u32, u32),
+    samples: std::ops::Range<u32>,
+    sum: &mut PixelSum,
+) {
+    sample_pixel_into(integrator, rays, pixel, samples, sum, None);
+}
+
+/// [`sample_pixel`], adding the samples' spectra to `bands` too, if given.
+#[inline]
+fn sample_pixel_into(
+    integrator: &Integrator,
+    rays: &crate::camera::PinholeRays,
     (x, y): (u32, u32),
     samples: std::ops::Range<u32>,
     sum: &mut PixelSum,
+    mut bands: Option<&mut integrator::BandSum>,
 ) {
     let settings = integrator.shot().settings();
     let width = integrator.shot().camera().width;
@@ -199,7 +296,7 @@ pub(crate) fn sample_pixel(
         let (jx, jy) = sampler.pixel(s);
         let (jx, jy) = (filter.position(jx), filter.position(jy));
         let dir = rays.direction(x as f64 + jx, y as f64 + jy);
-        integrator.sample(dir, &sampler, s, sum);
+        integrator.sample_into(dir, &sampler, s, sum, bands.as_deref_mut());
     }
 }
 

@@ -5,7 +5,7 @@
 
 use crate::spectrum::blackbody::Blackbody;
 use crate::spectrum::upsample::{Illuminant, Reflectance, white_in, white_table};
-use crate::spectrum::{Sampled, Wavelengths};
+use crate::spectrum::{Sampled, Spectrum, SpectrumId, Wavelengths};
 use crate::world::light::Emitter;
 use glam::Vec3;
 use std::ops::{Add, AddAssign, Mul};
@@ -44,6 +44,10 @@ pub trait Radiometry: Clone {
     fn grey(&self, v: f32) -> Self::C;
     /// A blackbody emitter, whose linear sRGB at rest is `rgb`.
     fn blackbody(&self, b: &Blackbody, rgb: Vec3) -> Self::C;
+    /// An emitter given as one of the world's spectra, whose linear sRGB at rest is `rgb`.
+    fn spectrum(&self, id: SpectrumId, rgb: Vec3) -> Self::C;
+    /// A reflectance given as one of the world's spectra, whose colour at rest is `rgb`.
+    fn reflectance_spectrum(&self, id: SpectrumId, rgb: Vec3) -> Self::C;
     /// The radiometry for light that reaches a *moving* surface from a source at rest in the
     /// world, whose light the surface receives with frequency ratio `d` = ν_surface/ν_world,
     /// and a brightness factor for the caller to apply (docs/physics.md §5.3): spectra are evaluated
@@ -58,6 +62,7 @@ pub trait Radiometry: Clone {
         match e {
             Emitter::Rgb(rgb) => self.emission(*rgb),
             Emitter::Blackbody { spectrum, rgb } => self.blackbody(spectrum, *rgb),
+            Emitter::Spectrum { id, rgb } => self.spectrum(*id, *rgb),
         }
     }
 }
@@ -106,6 +111,14 @@ impl Radiometry for Rgb {
     fn blackbody(&self, _: &Blackbody, rgb: Vec3) -> Vec3 {
         rgb
     }
+    #[inline]
+    fn spectrum(&self, _: SpectrumId, rgb: Vec3) -> Vec3 {
+        rgb
+    }
+    #[inline]
+    fn reflectance_spectrum(&self, _: SpectrumId, rgb: Vec3) -> Vec3 {
+        rgb
+    }
     fn incoming(&self, d: f64, law: Incoming) -> (Self, f32) {
         let factor = if self.headlight {
             d.powi(law.spectral_power() - 1).min(f32::MAX as f64) as f32
@@ -127,17 +140,22 @@ impl Radiometry for Rgb {
 /// but D⁵ times it (1e16) it can. Radiance is linear in the emitters, so this equals scaling
 /// the result. `headlight` says whether brightness changes between frames are applied (for
 /// light reaching moving surfaces, see [`Radiometry::incoming`]).
+///
+/// `spectra` are the world's given spectra, which emitters and materials refer to by id.
 #[derive(Clone)]
-pub struct Spectral {
+pub struct Spectral<'a> {
     source: Wavelengths,
     /// The sRGB white W(λ) at those wavelengths, times `scale`, shared by every RGB emitter.
     white: Sampled,
     scale: f64,
     headlight: bool,
+    spectra: &'a [Spectrum],
+    /// Whether light reaching moving surfaces is shifted (off for the unshifted spectral path).
+    shift: bool,
 }
 
-impl Spectral {
-    pub fn new(source: Wavelengths, scale: f64, headlight: bool) -> Self {
+impl<'a> Spectral<'a> {
+    pub fn new(source: Wavelengths, scale: f64, headlight: bool, spectra: &'a [Spectrum]) -> Self {
         let table = white_table();
         let white = Sampled::from_fn(&source, |l| {
             (white_in(table, l) as f64 * scale).min(f32::MAX as f64) as f32
@@ -147,11 +165,20 @@ impl Spectral {
             white,
             scale,
             headlight,
+            spectra,
+            shift: true,
         }
+    }
+
+    /// The same, with the frequency change of light reaching moving surfaces applied or not
+    /// (the Doppler shift off: only the headlight's bolometric d² or d⁴ remains).
+    pub fn shifting(mut self, shift: bool) -> Self {
+        self.shift = shift;
+        self
     }
 }
 
-impl Radiometry for Spectral {
+impl Radiometry for Spectral<'_> {
     type C = Sampled;
     #[inline]
     fn reflectance(&self, rgb: Vec3) -> Sampled {
@@ -176,10 +203,31 @@ impl Radiometry for Spectral {
             (b.eval(l as f64) * self.scale).min(f32::MAX as f64) as f32
         })
     }
+    #[inline]
+    fn spectrum(&self, id: SpectrumId, _: Vec3) -> Sampled {
+        let s = &self.spectra[id.0 as usize];
+        Sampled::from_fn(&self.source, |l| {
+            (s.eval(l as f64) * self.scale).min(f32::MAX as f64) as f32
+        })
+    }
+    #[inline]
+    fn reflectance_spectrum(&self, id: SpectrumId, _: Vec3) -> Sampled {
+        let s = &self.spectra[id.0 as usize];
+        Sampled::from_fn(&self.source, |l| s.eval(l as f64) as f32)
+    }
     fn incoming(&self, d: f64, law: Incoming) -> (Self, f32) {
         // Wavelengths far beyond any spectrum's support are clamped to stay finite; the power
         // of d goes through logarithms so that it cannot overflow (as for D⁵ at the camera).
         let d = d.clamp(1e-30, 1e30);
+        if !self.shift {
+            let power = law.spectral_power() - 1;
+            let factor = if self.headlight {
+                (power as f64 * d.ln()).min(700.0).exp()
+            } else {
+                1.0
+            };
+            return (self.clone(), factor.min(f32::MAX as f64) as f32);
+        }
         let scale = if self.headlight {
             (law.spectral_power() as f64 * d.ln() + self.scale.ln())
                 .min(700.0)
@@ -188,6 +236,9 @@ impl Radiometry for Spectral {
             self.scale
         };
         let source = self.source.scaled(d as f32);
-        (Spectral::new(source, scale, self.headlight), 1.0)
+        (
+            Spectral::new(source, scale, self.headlight, self.spectra).shifting(true),
+            1.0,
+        )
     }
 }

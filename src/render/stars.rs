@@ -78,6 +78,12 @@ fn irradiance(star: &Star, transfer: Transfer, d: f64, gamma: f64) -> Vec3 {
             let k = if headlight { d * d } else { 1.0 };
             super::integrator::three_line_rgb(rgb, d) * k as f32
         }
+        // The unshifted spectral path: the point source's bolometric D² with the headlight.
+        Transfer::Spectral {
+            headlight,
+            shift: false,
+            ..
+        } => rgb * if headlight { (d * d) as f32 } else { 1.0 },
         Transfer::Spectral { headlight, .. } => match star.flux {
             Emitter::Blackbody { spectrum, .. } => {
                 let k = if headlight {
@@ -90,7 +96,7 @@ fn irradiance(star: &Star, transfer: Transfer, d: f64, gamma: f64) -> Vec3 {
                     .as_vec3()
                     .clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
             }
-            Emitter::Rgb(c) => c,
+            Emitter::Rgb(c) | Emitter::Spectrum { rgb: c, .. } => c,
         },
         // The shifted spectrum's hue at the unshifted flux (× D², the point-source headlight).
         Transfer::ColourOnly { headlight, .. } => {
@@ -101,7 +107,9 @@ fn irradiance(star: &Star, transfer: Transfer, d: f64, gamma: f64) -> Vec3 {
                     let hue = xyz_to_linear_srgb(xyz_of(|l| spectrum.eval(d * l))).as_vec3();
                     crate::color::at_luminance(hue, rest)
                 }
-                Emitter::Rgb(c) => crate::color::at_luminance(c, rest),
+                Emitter::Rgb(c) | Emitter::Spectrum { rgb: c, .. } => {
+                    crate::color::at_luminance(c, rest)
+                }
             }
         }
         // The star's RGB flux upsampled and shifted (the cube map's model), × D³ with the

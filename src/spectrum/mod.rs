@@ -5,14 +5,20 @@
 //! ([`Sampled`] holds one value per wavelength), multiplied by D⁵, and integrated against the
 //! CIE 1931 colour-matching functions at λ′ ([`xyz`]). Sources are defined at every wavelength:
 //! RGB colours are upsampled to smooth Jakob–Hanika spectra ([`upsample`]), emitters may be
-//! blackbodies ([`blackbody`]).
+//! blackbodies ([`blackbody`]), and the scene may give spectra as a physicist does
+//! ([`Spectrum`]): tables ([`table`]) and emission lines ([`line`]), in absolute units.
 
 pub mod blackbody;
 pub mod cie;
 pub mod d65;
+mod given;
+pub mod line;
 mod packet;
+pub mod table;
 pub mod upsample;
 
+pub use given::{LUMINOUS_EFFICACY, Spectrum, SpectrumId, distinct_lines};
+pub use line::Line;
 pub use packet::{LAMBDA_MAX, LAMBDA_MIN, MAX_WAVELENGTHS, Sampled, Wavelengths};
 
 use cie::{CIE_1931_XYZ, CIE_LAMBDA_MIN};
@@ -39,9 +45,16 @@ pub fn cmf(lambda: f32) -> Vec3 {
 /// midpoint rule of docs/physics.md §3.6, whose bias the random offset turns into zero-mean noise.
 /// The sum runs in f32 (a packet's terms are of one scale); `factor`, which can be huge (D⁵
 /// up to e^700), is applied in f64.
+/// With line wavelengths, each term has its own weight ([`Wavelengths::weight`]).
 #[inline]
 pub fn xyz(values: &Sampled, camera: &Wavelengths, factor: f64) -> DVec3 {
     let mut sum = Vec3::ZERO;
+    if camera.has_lines() {
+        for j in 0..camera.len() {
+            sum += cmf(camera.get(j)) * (values.get(j) * camera.weight(j));
+        }
+        return sum.as_dvec3() * (factor / CIE_Y_INTEGRAL);
+    }
     for j in 0..camera.len() {
         sum += cmf(camera.get(j)) * values.get(j);
     }

@@ -11,10 +11,17 @@ pub const MAX_WAVELENGTHS: usize = 64;
 /// Camera-frame wavelengths of one sample: a uniform grid over [360, 830] nm with one random
 /// offset, λ′_j = 360 + (j + u)·Δ, Δ = 470/n (docs/physics.md §3.6: 32 of them give worst-case
 /// p95 ΔE2000 ≈ 0.22 with no other noise). All samples of a packet shift by the same D.
+///
+/// A packet may also carry one wavelength per emission line of the scene after the grid
+/// ([`Wavelengths::with_lines`]); then every wavelength has its own weight (nm) instead of Δ.
 #[derive(Clone, Copy, Debug)]
 pub struct Wavelengths {
     lambda: [f32; MAX_WAVELENGTHS],
     n: u32,
+    /// How many of the `n` are the grid's (the rest are line wavelengths).
+    grid: u32,
+    /// Per-wavelength weights, used only when the packet has line wavelengths.
+    weight: [f32; MAX_WAVELENGTHS],
 }
 
 impl Wavelengths {
@@ -29,6 +36,76 @@ impl Wavelengths {
         Wavelengths {
             lambda,
             n: n as u32,
+            grid: n as u32,
+            weight: [0.0; MAX_WAVELENGTHS],
+        }
+    }
+
+    /// The grid of [`Wavelengths::uniform`] (`n`, `u`) and after it one wavelength per line
+    /// of `lines` (source-frame profiles, seen with Doppler factor `doppler`, so at λ′ = λ/D),
+    /// drawn from the line's profile at a golden-ratio sequence started at `u_lines`. The
+    /// wavelengths are combined by the maximum heuristic over the grid (density n/470 per nm
+    /// on 360–830 nm) and the lines (D·g(D·λ′) each): a wavelength counts, with weight 1/p,
+    /// only where its own technique's density p is the largest. The sum Σ w_j f(λ′_j) is then
+    /// an unbiased estimate of ∫ f dλ′ over 360–830 nm for any f, and a line narrower than the
+    /// grid's spacing is seen through its own wavelength alone, without the rare grid hits
+    /// the balance heuristic would add as noise (docs/physics.md §3.7). The caller keeps `n + lines.len()` ≤ [`MAX_WAVELENGTHS`].
+    pub fn with_lines(n: usize, u: f32, lines: &[super::Line], u_lines: f32, doppler: f64) -> Self {
+        let mut w = Wavelengths::uniform(n, u);
+        if lines.is_empty() {
+            return w;
+        }
+        debug_assert!(n + lines.len() <= MAX_WAVELENGTHS);
+        const GOLDEN: f64 = 0.618_033_988_749_894_9;
+        let d = doppler.clamp(1e-30, 1e30);
+        for (k, line) in lines.iter().enumerate() {
+            let uk = (u_lines as f64 + k as f64 * GOLDEN).fract();
+            // Keep u inside (0, 1): the profile's quantile is infinite at the ends.
+            let uk = uk.clamp(1e-12, 1.0 - 1e-12);
+            w.lambda[n + k] = (line.sample(uk) / d) as f32;
+        }
+        w.n = (n + lines.len()) as u32;
+        let inside = |l: f64| (LAMBDA_MIN as f64..=LAMBDA_MAX as f64).contains(&l);
+        let grid_density = n as f64 / (LAMBDA_MAX - LAMBDA_MIN) as f64;
+        for j in 0..w.len() {
+            let l = w.lambda[j] as f64;
+            let grid = if inside(l) { grid_density } else { 0.0 };
+            let density = |k: usize| d * lines[k].pdf(d * l);
+            let weight = if j < n {
+                // A grid wavelength counts where no line's density exceeds the grid's.
+                let lines_max = (0..lines.len()).map(density).fold(0.0, f64::max);
+                if lines_max <= grid { 1.0 / grid } else { 0.0 }
+            } else {
+                // A line's own wavelength counts where its density is the largest.
+                let own = density(j - n);
+                let others = (0..lines.len())
+                    .filter(|&k| k != j - n)
+                    .map(density)
+                    .fold(0.0, f64::max);
+                if own > grid && own >= others {
+                    1.0 / own
+                } else {
+                    0.0
+                }
+            };
+            w.weight[j] = weight as f32;
+        }
+        w
+    }
+
+    /// Whether the packet carries line wavelengths (and so per-wavelength weights).
+    #[inline]
+    pub fn has_lines(&self) -> bool {
+        self.n > self.grid
+    }
+
+    /// The weight of wavelength `j` in Σ w_j f(λ′_j) ≈ ∫ f dλ′, nm: Δλ on a plain grid.
+    #[inline]
+    pub fn weight(&self, j: usize) -> f32 {
+        if self.has_lines() {
+            self.weight[j]
+        } else {
+            self.spacing()
         }
     }
 
@@ -57,7 +134,7 @@ impl Wavelengths {
     /// Grid spacing Δλ of the camera-frame packet, nm.
     #[inline]
     pub fn spacing(&self) -> f32 {
-        (LAMBDA_MAX - LAMBDA_MIN) / self.n as f32
+        (LAMBDA_MAX - LAMBDA_MIN) / self.grid as f32
     }
     /// The wavelengths in use.
     pub fn as_slice(&self) -> &[f32] {
@@ -185,5 +262,43 @@ mod tests {
         assert!(w.as_slice().iter().all(|&l| (360.0..830.0).contains(&l)));
         let s = w.scaled(2.0);
         assert!((s.get(3) - 2.0 * w.get(3)).abs() < 1e-4);
+    }
+}
+
+#[cfg(test)]
+mod lines_tests {
+    use super::*;
+    use crate::spectrum::Line;
+
+    /// The estimate Σ w_j f(λ′_j) of ∫ f over many packets, for f a narrow line that a wider
+    /// one overlaps (both given wavelengths), at D = 1 and D = 1.3.
+    #[test]
+    fn overlapping_lines_are_estimated_without_bias() {
+        let narrow = Line {
+            center_nm: 550.0,
+            fwhm_nm: 0.05,
+            power: 1.0,
+        };
+        let wide = Line {
+            center_nm: 550.0,
+            fwhm_nm: 0.5,
+            power: 1.0,
+        };
+        for d in [1.0, 1.3] {
+            let n = 20_000;
+            let mut sum = 0.0;
+            for i in 0..n {
+                let u = (i as f64 + 0.5) / n as f64;
+                let v = (i as f64 * 0.754_877_666).fract();
+                let w = Wavelengths::with_lines(32, v as f32, &[narrow, wide], u as f32, d);
+                for j in 0..w.len() {
+                    // The observed line: D·g(D·λ′) has unit area in λ′.
+                    let l = w.get(j) as f64;
+                    sum += w.weight(j) as f64 * d * narrow.eval(d * l);
+                }
+            }
+            let mean = sum / n as f64;
+            assert!((mean - 1.0).abs() < 2e-3, "D {d}: {mean}");
+        }
     }
 }

@@ -318,7 +318,7 @@ impl Cubemap {
                             .filter(|h| (h.mu as f32) < t.depth)
                             .map(|h| {
                                 let mut sum = PixelSum::default();
-                                integ.record(d, dop, Some(h), &sampler, s, &mut sum);
+                                integ.record((d, dop), Some(h), &sampler, s, &mut sum, None);
                                 (h, sum)
                             }),
                         _ => None,

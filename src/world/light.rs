@@ -1,14 +1,17 @@
 //! Lights of the static scene, in the world frame.
 
+use crate::spectrum::SpectrumId;
 use crate::spectrum::blackbody::Blackbody;
 use glam::Vec3;
 
 /// What an emitter emits: linear sRGB (upsampled to a spectrum when the Doppler shift needs
-/// one), or a blackbody spectrum together with its sRGB colour at rest.
+/// one), a blackbody spectrum, or one of the world's given spectra (`World::spectra`), each
+/// with its sRGB colour at rest.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Emitter {
     Rgb(Vec3),
     Blackbody { spectrum: Blackbody, rgb: Vec3 },
+    Spectrum { id: SpectrumId, rgb: Vec3 },
 }
 
 impl Emitter {
@@ -38,7 +41,7 @@ impl Emitter {
     pub fn rgb(&self) -> Vec3 {
         match self {
             Emitter::Rgb(c) => *c,
-            Emitter::Blackbody { rgb, .. } => *rgb,
+            Emitter::Blackbody { rgb, .. } | Emitter::Spectrum { rgb, .. } => *rgb,
         }
     }
 }

@@ -6,6 +6,7 @@
 //! they feed is `render::bsdf`.
 
 pub use super::texture::{Encoding, Filter, Texture, TextureRef, UvTransform, Wrap};
+use crate::spectrum::SpectrumId;
 use glam::{Vec2, Vec3, Vec4};
 
 /// How the base colour varies over a surface.
@@ -140,6 +141,19 @@ pub struct Material {
     /// Emitted radiance (linear RGB, strength included), times `emission_texture` if any.
     pub emission: Vec3,
     pub emission_texture: Option<TextureRef>,
+    /// Spectra given in the scene file for this material, in place of its RGB colours on the
+    /// spectral path.
+    pub spectra: MaterialSpectra,
+}
+
+/// A material's colours given as spectra (`World::spectra`): the base (diffuse) reflectance
+/// and the emitted radiance. On the spectral path they replace the base colour (factor and
+/// texture) and the emission (factor and texture); the RGB path uses their colours at rest.
+/// A metal's F0 keeps the RGB colour.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MaterialSpectra {
+    pub albedo: Option<SpectrumId>,
+    pub emission: Option<SpectrumId>,
 }
 
 impl Default for Material {
@@ -157,6 +171,7 @@ impl Default for Material {
             occlusion: None,
             emission: Vec3::ZERO,
             emission_texture: None,
+            spectra: MaterialSpectra::default(),
         }
     }
 }
@@ -176,6 +191,7 @@ pub struct SurfacePoint {
     pub emission: Vec3,
     /// The normal map's tangent-space normal (scaled, not normalised), if the material has one.
     pub normal_ts: Option<Vec3>,
+    pub spectra: MaterialSpectra,
 }
 
 impl Material {
@@ -288,6 +304,7 @@ impl Material {
             occlusion,
             emission: self.emission_at(uv, lod, textures),
             normal_ts,
+            spectra: self.spectra,
         }
     }
 }

@@ -56,9 +56,23 @@ pub struct World {
     pub stars: Vec<stars::Star>,
     /// In scene units per second.
     pub speed_of_light: f64,
+    /// The spectra the scene gives (tables, lines), referred to by emitters and materials.
+    pub spectra: Vec<crate::spectrum::Spectrum>,
 }
 
 impl World {
+    /// The emission lines of every given spectrum, each once (the spectral path gives each
+    /// its own wavelength, docs/physics.md §3.7).
+    pub fn emission_lines(&self) -> Vec<crate::spectrum::Line> {
+        crate::spectrum::distinct_lines(&self.spectra)
+    }
+
+    /// Whether the scene gives any spectrum beyond RGB and blackbodies: then it is rendered
+    /// spectrally even at rest, since an RGB product cannot stand for a product of spectra.
+    pub fn has_given_spectra(&self) -> bool {
+        !self.spectra.is_empty()
+    }
+
     /// Triangles of the static world and of every moving object.
     pub fn triangle_count(&self) -> usize {
         self.geometry.accel.len()

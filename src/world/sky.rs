@@ -35,9 +35,10 @@ pub enum Sky {
         rotation: f32,
         intensity: f32,
     },
-    /// A uniform blackbody, e.g. a star's photosphere or (at 2.725 K) the cosmic microwave
-    /// background, which only a large Doppler factor makes visible (docs/physics.md §3.3).
-    Blackbody(Emitter),
+    /// A uniform spectrum: a blackbody, e.g. a star's photosphere or (at 2.725 K) the cosmic
+    /// microwave background, which only a large Doppler factor makes visible (docs/physics.md
+    /// §3.3), or a given spectrum.
+    Spectral(Emitter),
 }
 
 impl Sky {
@@ -79,7 +80,7 @@ impl Sky {
                 rotation,
                 intensity,
             } => map.lookup(dir, *rotation) * *intensity,
-            Sky::Blackbody(e) => e.rgb(),
+            Sky::Spectral(e) => e.rgb(),
         }
     }
 
@@ -87,7 +88,7 @@ impl Sky {
     #[inline]
     pub fn emitter(&self, dir: Vec3) -> Emitter {
         match self {
-            Sky::Blackbody(e) => *e,
+            Sky::Spectral(e) => *e,
             _ => Emitter::Rgb(self.radiance(dir)),
         }
     }

@@ -1095,3 +1095,43 @@ fn tiles_from_both_traversals_assemble_identically() {
         );
     }
 }
+
+#[test]
+fn spectral_options_out_of_range_are_one_line() {
+    fails(
+        GOOD,
+        &["--spectrum-at", "9999,0"],
+        &["--spectrum-at: pixel 9999,0 is outside the"],
+    );
+    fails(
+        GOOD,
+        &["--spectral-bins", "0"],
+        &["--spectral-bins: 0 bands: give 1 to 470"],
+    );
+    fails(
+        GOOD,
+        &["--spectral-bins", "10", "--spectral-range", "300,700"],
+        &["the bands' range 300–700 nm must be an interval within 360–830 nm"],
+    );
+    fails(
+        GOOD,
+        &["--spectral-bins", "10", "--time-limit", "5"],
+        &["spectral images are rendered in one go"],
+    );
+}
+
+#[test]
+fn a_pixels_spectrum_is_written_as_csv_and_a_plot() {
+    let (ok, stderr, files) = run(GOOD, &["--spectrum-at", "1,1", "--spectral-bins", "47"]);
+    assert!(ok, "{stderr}");
+    assert_eq!(
+        files,
+        [
+            "image.exr",
+            "image.png",
+            "image.spectrum.csv",
+            "image.spectrum.png",
+            "image.spectrum.svg"
+        ]
+    );
+}

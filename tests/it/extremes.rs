@@ -47,7 +47,11 @@ fn every_built_in_scene_at_extreme_speeds_is_finite() {
                 .iter()
                 .map(|c| c.max_element())
                 .fold(0.0f32, f32::max);
-            assert!(max > 0.0, "{name} at {speed:?}: image flushed to black");
+            // Given spectra may leave the visible altogether (lines, a table that ends): black
+            // is then the answer, as the lamps scene's lines all are beyond 360–830 nm here.
+            if !s.world.has_given_spectra() {
+                assert!(max > 0.0, "{name} at {speed:?}: image flushed to black");
+            }
             let png = output::to_srgb8(&film, &s.shot.settings().display);
             assert_eq!(png.len(), 48 * 27 * 3);
         }

@@ -20,6 +20,7 @@ mod relativity;
 mod render;
 mod shared_assets;
 mod sizes;
+mod spectra;
 mod spectral;
 mod stars;
 mod techniques;

@@ -93,7 +93,7 @@ fn blackbody_sky_is_a_hotter_blackbody_in_every_pixel() {
     assert!(p95 < 0.5 && max < 1.0, "ΔE2000 p95 {p95}, max {max}");
 }
 
-/// The colour-only teaching mode (docs/physics.md §3.7): every pixel of a blackbody sky of
+/// The colour-only teaching mode (docs/physics.md §3.8): every pixel of a blackbody sky of
 /// luminance 1 keeps luminance 1 (ahead at β = 0.9 the shift alone would make it 40× darker)
 /// and takes the colour of the blackbody at D·T, computed here from Planck's law.
 #[test]

@@ -224,7 +224,12 @@ impl<'w> Viewer<'w> {
             Action::Still => return Some(Request::Still),
             Action::SceneFile => return Some(Request::SceneFile),
             Action::Technique => {
-                self.technique = (self.technique + 1) % TECHNIQUE_COUNT;
+                // Cycles (written without `%`: without the lab there is one technique).
+                self.technique = if self.technique + 1 < TECHNIQUE_COUNT {
+                    self.technique + 1
+                } else {
+                    0
+                };
                 self.flip = None;
                 self.picture = None;
                 self.last = None;

@@ -10,8 +10,8 @@
 
 use crate::world::geometry::{GeometryBuilder, MeshData};
 use crate::world::material::{
-    Albedo, AlphaMode, Encoding, Filter, Material, Specular, Texture, TextureRef, UvTransform,
-    Workflow, Wrap,
+    Albedo, AlphaMode, Encoding, Filter, Material, MaterialSpectra, Specular, Texture, TextureRef,
+    UvTransform, Workflow, Wrap,
 };
 use glam::{Affine3A, Mat4, Vec2, Vec3, Vec4};
 use std::collections::HashMap;
@@ -33,15 +33,16 @@ pub const SUPPORTED_EXTENSIONS: [&str; 5] = [
 ];
 
 /// Loads every triangle primitive of the file's default scene into `world`, placed with
-/// `world_from_file`, as object `object`. Returns warnings about what was skipped.
+/// `world_from_file`, as object `object`; materials named in `spectra` take those spectra.
+/// Returns warnings about what was skipped.
 pub fn load_into(
     world: &mut GeometryBuilder,
     path: &Path,
-    world_from_file: Affine3A,
-    object: u32,
+    (world_from_file, object): (Affine3A, u32),
+    spectra: &HashMap<String, MaterialSpectra>,
 ) -> Result<Vec<String>, String> {
     let mut warnings = precheck(path)?;
-    warnings.extend(load_checked(world, path, world_from_file, object)?);
+    warnings.extend(load_checked(world, path, world_from_file, object, spectra)?);
     Ok(warnings)
 }
 
@@ -50,6 +51,7 @@ fn load_checked(
     path: &Path,
     world_from_file: Affine3A,
     object: u32,
+    spectra: &HashMap<String, MaterialSpectra>,
 ) -> Result<Vec<String>, String> {
     // The gltf crate can still panic on malformed data we do not pre-check; only its own
     // calls are guarded (here and in `read_mesh`), so a panic in terrell's code is never hidden.
@@ -62,6 +64,7 @@ fn load_checked(
         images: &images,
         materials: HashMap::new(),
         textures: HashMap::new(),
+        spectra,
         object,
         warnings: Vec::new(),
         triangles: 0,
@@ -75,6 +78,12 @@ fn load_checked(
     }
     if loader.triangles == 0 {
         return Err("the file's scene contains no triangles".into());
+    }
+    let names: std::collections::HashSet<&str> = doc.materials().filter_map(|m| m.name()).collect();
+    for name in spectra.keys().filter(|n| !names.contains(n.as_str())) {
+        loader.warnings.push(format!(
+            "no material is named {name:?}, so its spectra are not used"
+        ));
     }
     Ok(loader.warnings)
 }
@@ -211,6 +220,8 @@ struct Loader<'a> {
     materials: HashMap<Option<usize>, u32>,
     /// (image index, encoding, sampler) → world texture index.
     textures: HashMap<(usize, Encoding, [Wrap; 2], Filter), u32>,
+    /// Spectra the scene file gives materials by name.
+    spectra: &'a HashMap<String, MaterialSpectra>,
     object: u32,
     warnings: Vec<String>,
     triangles: usize,
@@ -380,6 +391,10 @@ impl Loader<'_> {
             occlusion,
             emission: Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0),
             emission_texture: self.optional(m.emissive_texture(), Encoding::Srgb)?,
+            spectra: m
+                .name()
+                .and_then(|name| self.spectra.get(name).copied())
+                .unwrap_or_default(),
         };
         let id = self.world.add_material(material);
         self.materials.insert(m.index(), id);

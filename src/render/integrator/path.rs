@@ -51,7 +51,7 @@ impl<'a> Integrator<'a> {
             }
             let u = |p: u32| seen.sampler.get_2d_bounce(seen.s, p, bounce);
             let refl = Reflectances::new(&r, &v.point);
-            radiance += throughput * (r.emission(v.point.emission) + self.lights(&r, &v, &refl));
+            radiance += throughput * (super::emitted(&r, &v.point) + self.lights(&r, &v, &refl));
             if let Some(nee) = self.env_sample(&r, &v, &refl, u(pair::ENVIRONMENT)) {
                 radiance += throughput * nee;
             }
