@@ -16,9 +16,10 @@ pub fn to_srgb8(film: &Film, d: &Display) -> Vec<u8> {
 }
 
 fn encode(shown: &[glam::Vec3]) -> Vec<u8> {
+    use rayon::prelude::*;
     shown
-        .iter()
-        .flat_map(|c| c.to_array())
+        .par_iter()
+        .flat_map_iter(|c| c.to_array())
         .map(|l| (linear_to_srgb(l) * 255.0 + 0.5) as u8)
         .collect()
 }

@@ -5,6 +5,11 @@
 
 use crate::color::luminance;
 use glam::Vec3;
+use rayon::prelude::*;
+
+/// Pixels per chunk of a sum over the image: fixed, so that the sum's rounding, and with it
+/// the automatic exposure, is the same whatever the thread count.
+const SUM_CHUNK: usize = 4096;
 
 /// How bright the image is made before the tone curve.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,8 +74,9 @@ pub fn display(colors: &[Vec3], d: &Display) -> (Vec<Vec3>, Option<(f32, f32)>) 
         Exposure::Stops(ev) => ev.exp2(),
         Exposure::Auto(ev) => auto_scale(colors) * ev.exp2(),
     };
+    // Per pixel and in parallel: the viewer shows every frame through this.
     let out = colors
-        .iter()
+        .par_iter()
         .map(|&c| {
             // In f64, so that exposing the brightest f32 values cannot overflow.
             let c = sanitize(c).as_dvec3() * scale as f64;
@@ -101,14 +107,12 @@ fn sanitize(c: Vec3) -> Vec3 {
 /// white square, so the 99th percentile of the lit pixels goes to 1 instead, and stars stay
 /// points with their brightness order.
 fn auto_scale(colors: &[Vec3]) -> f32 {
-    let mut lit: Vec<f32> = colors
-        .iter()
-        .map(|&c| luminance(sanitize(c)))
-        .filter(|&y| y > 0.0)
-        .collect();
-    if lit.is_empty() || lit.len() * 2 >= colors.len() {
+    let lit_y = |c: &Vec3| Some(luminance(sanitize(*c))).filter(|&y| y > 0.0);
+    let lit_count = colors.par_iter().filter_map(lit_y).count();
+    if lit_count == 0 || lit_count * 2 >= colors.len() {
         return 0.18 / log_average(colors);
     }
+    let mut lit: Vec<f32> = colors.par_iter().filter_map(lit_y).collect();
     lit.sort_by(f32::total_cmp);
     let p99 = lit[((lit.len() - 1) as f64 * 0.99) as usize];
     (1.0 / p99).min(f32::MAX)
@@ -117,10 +121,12 @@ fn auto_scale(colors: &[Vec3]) -> f32 {
 /// exp(mean ln(δ + Y)) over the image, δ = 1e-6 so that black pixels do not dominate.
 fn log_average(colors: &[Vec3]) -> f32 {
     let n = colors.len().max(1) as f64;
-    let sum: f64 = colors
-        .iter()
-        .map(|&c| (1e-6 + luminance(sanitize(c)).max(0.0) as f64).ln())
-        .sum();
+    let ln_y = |c: &Vec3| (1e-6 + luminance(sanitize(*c)).max(0.0) as f64).ln();
+    let chunk_sums: Vec<f64> = colors
+        .par_chunks(SUM_CHUNK)
+        .map(|chunk| chunk.iter().map(ln_y).sum::<f64>())
+        .collect();
+    let sum: f64 = chunk_sums.iter().sum();
     ((sum / n).exp() as f32).max(1e-30)
 }
 

@@ -635,11 +635,18 @@ impl<'a> Integrator<'a> {
             return radiance;
         }
         let mut sky = R::C::ZERO;
+        // The map's sample pair is drawn only where there is a map to sample (a pure function
+        // of the sample, so skipping it changes nothing else).
+        let light_samples_map = self.env_map(&v).is_some();
         for j in 0..k {
             let u = seen.sampler.get_2d(seen.s, Dimension::SkyLight as u32 + j);
             let pair =
                 Dimension::SkyLight as u32 + *crate::shot::limits::SKY_SAMPLES.end() as u32 + j;
-            let e = seen.sampler.get_2d(seen.s, pair);
+            let e = if light_samples_map {
+                seen.sampler.get_2d(seen.s, pair)
+            } else {
+                (0.0, 0.0)
+            };
             sky += self.sky_light(r, &v, &refl, u, e);
         }
         // Occlusion maps darken indirect light only (glTF 2.0 §3.9.3).

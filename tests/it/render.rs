@@ -353,3 +353,26 @@ fn identical_renders_give_identical_exr_files() {
         .collect();
     assert!(files[0] == files[1] && files[1] == files[2]);
 }
+
+/// A film reused for the next frame (as the viewer does while moving) holds that frame's
+/// render bit for bit: every layer overwritten, the stars splatted once.
+#[test]
+fn a_reused_film_holds_the_next_render_bit_for_bit() {
+    for name in ["default", "stars", "passing"] {
+        let s = terrell::Loaded::open(name).unwrap();
+        let mut first = s.shot.clone();
+        first.set_size(96, 54).unwrap().set_spp(2).unwrap();
+        let mut second = first.clone();
+        second
+            .set_seed(first.settings().seed + 1)
+            .set_spp(1)
+            .unwrap();
+        let mut film = terrell::render(&s.world, &first, &|_, _| {}).unwrap();
+        terrell::render_into(&s.world, &second, &mut film, &|_, _| {}).unwrap();
+        let fresh = terrell::render(&s.world, &second, &|_, _| {}).unwrap();
+        assert!(
+            film == fresh,
+            "{name}: the reused film differs from a fresh render"
+        );
+    }
+}

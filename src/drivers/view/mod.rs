@@ -103,6 +103,10 @@ pub struct Viewer<'w> {
     /// Samples added per pass while refining.
     pass: u32,
     picture: Option<RgbImage>,
+    /// The last moving frame's film, lent to the next one: a frame then writes into memory
+    /// it already has (11 MB at 480 × 270, whose first touch cost as much as a fifth of the
+    /// frame) rather than a new film.
+    spare: Option<Film>,
     pub stats: FrameStats,
     /// Index into the techniques `T` cycles through (0: the ground truth).
     technique: usize,
@@ -138,6 +142,7 @@ impl<'w> Viewer<'w> {
             acc: None,
             pass: 1,
             picture: None,
+            spare: None,
             stats: FrameStats::default(),
             technique: 0,
             split: false,
@@ -340,6 +345,7 @@ impl<'w> Viewer<'w> {
                 spp: reached,
                 pass: self.pass,
                 moving: false,
+                spare: None,
             }));
         }
         self.acc = None;
@@ -352,6 +358,7 @@ impl<'w> Viewer<'w> {
             spp: 1,
             pass: 1,
             moving: true,
+            spare: self.spare.take(),
         }))
     }
 
@@ -386,7 +393,9 @@ impl<'w> Viewer<'w> {
             fps
         };
         let picture = self.compose(film, &r.pass.key);
-        if !r.pass.moving {
+        if r.pass.moving {
+            self.spare = Some(r.film);
+        } else {
             self.acc = Some(r.pass.acc);
         }
         self.last = Some(r.pass.key);

@@ -24,6 +24,8 @@ pub struct Pass {
     pub(super) spp: u32,
     pub(super) pass: u32,
     pub(super) moving: bool,
+    /// A film to render a moving frame into, if it has the frame's size.
+    pub(super) spare: Option<Film>,
 }
 
 impl Pass {
@@ -49,7 +51,14 @@ pub struct Rendered {
 pub fn run(world: &World, mut pass: Pass, stop: &AtomicBool) -> Result<Rendered> {
     let start = Instant::now();
     if pass.moving {
-        let film = render::render(world, &pass.shot, &|_, _| {})?;
+        let cam = pass.shot.camera();
+        let film = match pass.spare.take() {
+            Some(mut film) if (film.width, film.height) == (cam.width, cam.height) => {
+                render::render_into(world, &pass.shot, &mut film, &|_, _| {})?;
+                film
+            }
+            _ => render::render(world, &pass.shot, &|_, _| {})?,
+        };
         return Ok(Rendered {
             rays: film.width as u64 * film.height as u64,
             seconds: start.elapsed().as_secs_f64(),
