@@ -8,13 +8,14 @@
 //! TERRELL_EMBREE_CHECK=only cargo bench --features embree --bench embree          # check only
 //! ```
 //!
-//! Before timing anything it checks, per ray, that both return the same answer: for camera
-//! rays, the same triangle at the same distance (1e-4 relative) or both a miss; for shadow
-//! rays, the same occlusion; on at least 99.9 % of the rays (a ray grazing a shared edge may
-//! take either triangle). It checks the timed scene, a scan-like rock of 887,679 triangles
-//! (`scan.rs`: marching tetrahedra of a noisy sphere, dense and irregular, slivers included)
-//! and, with `TERRELL_SHARED`, the Stanford bunny, and prints both libraries' build times.
-//! `.ci/run` runs the check.
+//! It times three meshes in one run: the million-triangle scene, the Stanford bunny (with
+//! `TERRELL_SHARED`) and a scan-like rock of 887,679 triangles (`scan.rs`: marching
+//! tetrahedra of a noisy sphere, dense and irregular, slivers included), and your scene file
+//! too with `TERRELL_BENCH_SCENE`. Before timing anything it checks, per ray, that both return
+//! the same answer on every scene: for camera rays, the same triangle at the same distance
+//! (1e-4 relative) or both a miss; for shadow rays, the same occlusion; on at least 99.9 % of
+//! the rays (a ray grazing a shared edge may take either triangle); and it prints both
+//! libraries' build times. `.ci/run` runs the check.
 //!
 //! Embree's settings are fixed: `RTC_BUILD_QUALITY_HIGH`, one thread, single-ray calls
 //! (`rtcIntersect1`, `rtcOccluded1`). The renderer never links Embree; only this benchmark
@@ -42,39 +43,26 @@ fn main() {
 /// The fraction of rays on which Embree and terrell must agree.
 const AGREEMENT: f64 = 0.999;
 
-/// Checks every scene (the timed one, and the bunny with `TERRELL_SHARED`) ray by ray, and
-/// prints the agreement and the build times; panics below [`AGREEMENT`].
+/// Checks every scene ray by ray, and prints the agreement and the build times; panics below
+/// [`AGREEMENT`].
 fn check() {
-    let mut scenes = vec![(scene_name(), &*SCENE)];
-    let bunny = std::env::var("TERRELL_SHARED").ok().map(|_| {
-        let s = Loaded::open("scenes/bunny.toml").expect("scenes/bunny.toml");
-        let e = Embree::new(&s);
-        (s, e)
-    });
-    if let Some(b) = &bunny {
-        scenes.push(("bunny (scenes/bunny.toml)".into(), b));
-    }
-    let rock = scan::scene(&std::env::temp_dir(), 224);
-    let rock = (Embree::new(&rock), rock);
-    let rock = (rock.1, rock.0);
-    scenes.push((
-        "a scan-like rock (marching tetrahedra of a noisy sphere)".into(),
-        &rock,
-    ));
-    for (name, (s, e)) in scenes {
-        let accel = &s.world.geometry.accel;
+    for t in SCENES.iter() {
+        let accel = &t.scene.world.geometry.accel;
         let start = std::time::Instant::now();
         let rebuilt = terrell::accel::Accel::build(&accel.triangles());
         let terrell_build = start.elapsed().as_secs_f64();
         drop(rebuilt);
         let mut line = format!(
-            "{name}: {} triangles; build: Embree {:.3} s, terrell {:.3} s",
+            "{} ({}): {} triangles; build: Embree {:.3} s, terrell {:.3} s",
+            t.label,
+            t.about,
             accel.len(),
-            e.build_seconds,
+            t.embree.build_seconds,
             terrell_build
         );
         for kind in ["primary", "shadow"] {
-            let rs = rays_of(s, kind);
+            let rs = rays_of(&t.scene, kind);
+            let e = &t.embree;
             let agree = rs
                 .iter()
                 .filter(|r| {
@@ -99,7 +87,8 @@ fn check() {
             ));
             assert!(
                 fraction >= AGREEMENT,
-                "{name}, {kind} rays: Embree and terrell agree on only {:.3} % (need {:.1} %)",
+                "{}, {kind} rays: Embree and terrell agree on only {:.3} % (need {:.1} %)",
+                t.label,
                 100.0 * fraction,
                 100.0 * AGREEMENT
             );
@@ -254,26 +243,68 @@ impl Embree {
 
 use scenes::MILLION;
 
-/// The timed scene: `TERRELL_BENCH_SCENE` (a scene file) or the million-triangle one.
-fn scene_name() -> String {
-    std::env::var("TERRELL_BENCH_SCENE").unwrap_or_else(|_| "the million-triangle scene".into())
+/// One timed scene: its short label (the benchmarks' argument), what it is, and both
+/// libraries' acceleration structures of its triangles.
+struct Timed {
+    label: String,
+    about: String,
+    scene: Loaded,
+    embree: Embree,
 }
 
-static SCENE: LazyLock<(Loaded, Embree)> = LazyLock::new(|| {
-    let s = match std::env::var("TERRELL_BENCH_SCENE") {
-        Ok(path) => Loaded::open(&path).unwrap_or_else(|e| panic!("TERRELL_BENCH_SCENE: {e}")),
-        Err(_) => {
-            Loaded::from_toml(MILLION, "million", "million", std::path::Path::new(".")).unwrap()
-        }
-    };
-    let e = Embree::new(&s);
-    (s, e)
+/// The timed scenes, all in one run: the million-triangle scene, the Stanford bunny (with
+/// `TERRELL_SHARED`), the scan-like rock, and `TERRELL_BENCH_SCENE` (a scene file) if set.
+static SCENES: LazyLock<Vec<Timed>> = LazyLock::new(|| {
+    let mut scenes = vec![(
+        "million".to_string(),
+        "sphere, towers and ground".to_string(),
+        Loaded::from_toml(MILLION, "million", "million", std::path::Path::new(".")).unwrap(),
+    )];
+    if std::env::var("TERRELL_SHARED").is_ok() {
+        let bunny = Loaded::open("scenes/bunny.toml").expect("scenes/bunny.toml");
+        scenes.push(("bunny".into(), "scenes/bunny.toml".into(), bunny));
+    }
+    scenes.push((
+        "rock".into(),
+        "scan-like: marching tetrahedra of a noisy sphere".into(),
+        scan::scene(&std::env::temp_dir(), 224),
+    ));
+    if let Ok(path) = std::env::var("TERRELL_BENCH_SCENE") {
+        let s = Loaded::open(&path).unwrap_or_else(|e| panic!("TERRELL_BENCH_SCENE: {e}"));
+        let stem = std::path::Path::new(&path)
+            .file_stem()
+            .map(|s| s.to_string_lossy());
+        scenes.push((stem.unwrap_or_default().into_owned(), path, s));
+    }
+    scenes
+        .into_iter()
+        .map(|(label, about, scene)| Timed {
+            embree: Embree::new(&scene),
+            label,
+            about,
+            scene,
+        })
+        .collect()
 });
 
-/// Camera rays (primary) and, from each camera-ray hit, a ray toward the sun (shadow), of the
-/// timed scene.
-fn rays(kind: &str) -> Vec<Ray> {
-    rays_of(&SCENE.0, kind)
+/// The benchmarks' arguments: "SCENE primary" and "SCENE shadow" for every timed scene.
+fn cases() -> Vec<&'static str> {
+    SCENES
+        .iter()
+        .flat_map(|t| ["primary", "shadow"].map(|k| format!("{} {k}", t.label)))
+        .map(|c| &*Box::leak(c.into_boxed_str()))
+        .collect()
+}
+
+/// The scene and the rays (camera rays, or from each camera-ray hit a ray toward the sun) of
+/// a case, and whether they are camera rays.
+fn case(c: &str) -> (&'static Timed, Vec<Ray>, bool) {
+    let (label, kind) = c.rsplit_once(' ').expect("SCENE KIND");
+    let t = SCENES
+        .iter()
+        .find(|t| t.label == label)
+        .expect("a timed scene");
+    (t, rays_of(&t.scene, kind), kind == "primary")
 }
 
 /// [`rays`] of the scene `s`: 256 × 256 camera rays through its camera.
@@ -306,12 +337,12 @@ fn rays_of(s: &Loaded, kind: &str) -> Vec<Ray> {
         .collect()
 }
 
-#[divan::bench(args = ["primary", "shadow"])]
-fn embree(bencher: Bencher, kind: &str) {
-    let (_, e) = &*SCENE;
-    let rs = rays(kind);
+#[divan::bench(args = cases())]
+fn embree(bencher: Bencher, c: &str) {
+    let (t, rs, primary) = case(c);
+    let e = &t.embree;
     count_hits(bencher, &rs, |r| {
-        if kind == "primary" {
+        if primary {
             e.closest(r).is_some()
         } else {
             e.occluded(r)
@@ -327,12 +358,12 @@ fn count_hits(bencher: Bencher, rs: &[Ray], hit: impl Fn(&Ray) -> bool) {
 }
 
 /// terrell's traversal (the wide AVX2 one where the processor has it).
-#[divan::bench(args = ["primary", "shadow"])]
-fn terrell_obvhs(bencher: Bencher, kind: &str) {
-    let (s, _) = &*SCENE;
-    let accel = &s.world.geometry.accel;
-    count_hits(bencher, &rays(kind), |r| {
-        if kind == "primary" {
+#[divan::bench(args = cases())]
+fn terrell_obvhs(bencher: Bencher, c: &str) {
+    let (t, rs, primary) = case(c);
+    let accel = &t.scene.world.geometry.accel;
+    count_hits(bencher, &rs, |r| {
+        if primary {
             accel.closest_hit(*r).is_some()
         } else {
             accel.occluded(*r)
@@ -341,12 +372,12 @@ fn terrell_obvhs(bencher: Bencher, kind: &str) {
 }
 
 /// obvhs' own portable (SSE2) traversal on the same rays, for the wide traversal's gain.
-#[divan::bench(args = ["primary", "shadow"])]
-fn obvhs_portable(bencher: Bencher, kind: &str) {
-    let (s, _) = &*SCENE;
-    let accel = &s.world.geometry.accel;
-    count_hits(bencher, &rays(kind), |r| {
-        if kind == "primary" {
+#[divan::bench(args = cases())]
+fn obvhs_portable(bencher: Bencher, c: &str) {
+    let (t, rs, primary) = case(c);
+    let accel = &t.scene.world.geometry.accel;
+    count_hits(bencher, &rs, |r| {
+        if primary {
             accel.closest_hit_portable(*r).is_some()
         } else {
             accel.occluded_portable(*r)
