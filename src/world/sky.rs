@@ -393,8 +393,7 @@ mod tests {
                 }
             })
             .collect();
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("sky.hdr");
+        let path = std::env::temp_dir().join(format!("terrell-sky-{}.hdr", std::process::id()));
         // The encoder takes the f32 texels as native-endian bytes.
         let raw: Vec<u8> = texels.iter().flat_map(|x| x.to_ne_bytes()).collect();
         let mut bytes = Vec::new();
@@ -403,6 +402,7 @@ mod tests {
             .unwrap();
         std::fs::write(&path, bytes).unwrap();
         let map = EnvMap::load(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
         let zenith = map.lookup(Vec3::Y, 0.0);
         assert!(
             (zenith - Vec3::new(50.0, 40.0, 30.0)).abs().max_element() < 1.0,

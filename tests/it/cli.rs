@@ -21,7 +21,7 @@ radius = 1.0
 /// Runs `terrell render` on `scene_text` (written to a temporary scene file) with `args`, in a
 /// temporary folder; returns (exit success, stderr, files left in the output folder).
 fn run(scene_text: &str, args: &[&str]) -> (bool, String, Vec<String>) {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let scene = dir.path().join("scene.toml");
     std::fs::write(&scene, scene_text).unwrap();
     let out_dir = dir.path().join("out");
@@ -158,7 +158,7 @@ fn missing_gltf_file() {
 
 #[test]
 fn truncated_or_corrupt_gltf() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let shared = std::env::var("TERRELL_SHARED").ok();
     // A real GLB cut in half when the shared assets are at hand, else a made-up header.
     let bytes = match shared.map(|s| std::fs::read(Path::new(&s).join("assets/gltf/Box/Box.glb"))) {
@@ -281,7 +281,7 @@ fn negative_light_and_bad_vectors() {
 /// and says so when it is not.
 #[test]
 fn animate_encodes_a_video_with_ffmpeg() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
         .args([
             "animate",
@@ -351,7 +351,7 @@ fn negative_speeds_get_the_range_message() {
 fn an_unknown_scene_name_lists_the_built_in_ones() {
     let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
         .args(["render", "towerz", "--quiet"])
-        .current_dir(tempfile::tempdir().unwrap().path())
+        .current_dir(crate::common::tempdir::tempdir().unwrap().path())
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -369,7 +369,7 @@ fn an_unknown_scene_name_lists_the_built_in_ones() {
 /// `chromaticities` attribute says the primaries are sRGB's with the D65 white.
 #[test]
 fn exr_headers_are_true_after_time_limits_and_resumes() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     std::fs::write(dir.path().join("scene.toml"), GOOD).unwrap();
     let render = |extra: &[&str]| {
         let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
@@ -429,7 +429,7 @@ fn exr_headers_are_true_after_time_limits_and_resumes() {
 /// `--betas`.
 #[test]
 fn gallery_speeds_are_checked_before_any_image_is_written() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
         .args([
             "gallery", "--betas", "0,1", "--scenes", "towers", "--width", "16", "--height", "9",
@@ -480,7 +480,7 @@ fn a_motion_without_a_direction_is_told_to_give_one() {
 /// picked from the whole journey and failed on a frame it had not rendered).
 #[test]
 fn a_contact_sheet_of_a_frame_range_uses_the_frames_rendered() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_terrell"))
         .args([
             "animate",
@@ -545,7 +545,7 @@ fn animate(scene: &str, dir: &Path, args: &[&str]) -> (bool, String) {
 /// refused in one line that names what changed, and `--force` clears them and starts again.
 #[test]
 fn animate_refuses_to_resume_frames_of_other_settings() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let (ok, stderr) = animate("journey-stars", dir.path(), &["--frames", "0..2"]);
     assert!(ok, "{stderr}");
     // Each frame's line gives its speed.
@@ -586,7 +586,7 @@ fn animate_refuses_to_resume_frames_of_other_settings() {
 /// A sheet count of 0 or beyond the range is refused before anything is rendered.
 #[test]
 fn animate_validates_the_sheet_count_first() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     for n in ["0", "6"] {
         let (ok, stderr) = animate(
             "journey-stars",
@@ -614,7 +614,7 @@ fn animate_encodes_the_video_again_only_when_frames_changed() {
     {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let (ok, stderr) = animate("journey-towers", dir.path(), &["--quiet"]);
     assert!(ok, "{stderr}");
     let video = dir.path().join("journey-towers.mp4");
@@ -642,7 +642,7 @@ fn animate_encodes_the_video_again_only_when_frames_changed() {
 #[test]
 fn a_false_colour_png_has_its_colour_bar() {
     use terrell::output::annotate::colour_bar_height;
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let scene = dir.path().join("s.toml");
     std::fs::write(&scene, GOOD).unwrap();
     let out = dir.path().join("fc");
@@ -676,7 +676,7 @@ fn a_false_colour_png_has_its_colour_bar() {
 #[test]
 fn gallery_sheets_are_captioned_with_the_speed() {
     use terrell::output::annotate::{GAP, caption_height};
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
         .args(["gallery", "--scenes", "towers", "--betas", "0,0.9"])
         .args(["--width", "32", "--height", "18", "--spp", "1", "--out"])
@@ -754,7 +754,10 @@ fn scene_errors_name_the_full_key_path() {
 /// what is missing, and `--task env` reads Slurm's array variables.
 #[test]
 fn animate_tasks_share_the_frames_and_match_one_run() {
-    let (whole, tasks) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let (whole, tasks) = (
+        crate::common::tempdir::tempdir().unwrap(),
+        crate::common::tempdir::tempdir().unwrap(),
+    );
     let frames = ["--frames", "0..7", "--quiet"];
     let (ok, stderr) = animate("journey-stars", whole.path(), &frames);
     assert!(ok, "{stderr}");
@@ -850,7 +853,7 @@ fn render_stars(out: &Path, args: &[&str]) -> (bool, String) {
 /// seed, overlapping tiles and missing ones are refused in one line.
 #[test]
 fn tiles_assemble_to_the_one_process_render_bit_for_bit() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let (whole, tiled) = (dir.path().join("whole"), dir.path().join("tiled"));
     let (ok, stderr) = render_stars(&whole, &[]);
     assert!(ok, "{stderr}");
@@ -954,7 +957,7 @@ fn tiles_assemble_to_the_one_process_render_bit_for_bit() {
 /// bit for bit.
 #[test]
 fn a_terminated_tile_resumes_from_its_checkpoint_to_the_same_bits() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let (whole, tiled) = (dir.path().join("whole"), dir.path().join("tiled"));
     // 48 × 28 at 8192 spp in passes of 64: a pass is tens of milliseconds, the tile seconds.
     let size = [
@@ -1060,7 +1063,7 @@ fn a_terminated_tile_resumes_from_its_checkpoint_to_the_same_bits() {
 /// one process, bit for bit, on a scene of triangles.
 #[test]
 fn tiles_from_both_traversals_assemble_identically() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let (whole, tiled) = (dir.path().join("whole"), dir.path().join("tiled"));
     let run = |verb: &str, out: &Path, args: &[&str], portable: bool| {
         let mut c = Command::new(env!("CARGO_BIN_EXE_terrell"));

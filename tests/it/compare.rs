@@ -104,7 +104,7 @@ fn the_noise_floor_falls_as_one_over_root_spp() {
          [[ground]]\nsize = 400\nmaterial = { albedo = [0.8, 0.8, 0.8], pattern = { checker = { size = 2, albedo = [0.1, 0.1, 0.1] } } }\n\
          [[lattice_tower]]\nheight = 8\ntransform = { position = [-3, 0, -4] }\n",
     );
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let floor = |spp: u32| {
         let mut shot = s.shot.clone();
         shot.set_spp(spp).unwrap();
@@ -176,7 +176,7 @@ fn combinations_parse_label_and_refuse_nonsense() {
 /// code 1, nothing written.
 #[test]
 fn specifications_are_checked_before_anything_renders() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_terrell"))
         .args([
             "compare",
@@ -238,7 +238,7 @@ fn the_movers_part_is_zero_without_movers_and_names_the_thesis_placement() {
          [[sphere]]\nradius = 3\ntransform = { position = [0, 3, 2] }\n\
          material = { albedo = [0.9, 0.2, 0.1] }\nmotion = { beta = 0.9, direction = [1, 0, 0] }\n",
     );
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let combos: Vec<Combination> = ["vertex-morph", "vertex-morph:thesis", "cubemap:32:in-faces"]
         .iter()
         .map(|c| Combination::parse(c).unwrap())
@@ -290,7 +290,7 @@ fn the_cube_maps_colour_residual_on_lit_surfaces_is_reported() {
          [[ground]]\nsize = 400\nmaterial = { albedo = [0.1, 0.7, 0.15] }\n",
     );
     let shot = s.shot.clone();
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let combos: Vec<Combination> = ["cubemap:64", "vertex-morph"]
         .iter()
         .map(|c| Combination::parse(c).unwrap())

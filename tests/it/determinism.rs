@@ -62,7 +62,7 @@ fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
 
 /// `args` gives the same files on 1, 2 and 7 threads.
 fn same_on_every_thread_count(args: &[&str], flag: bool) {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let reference = outputs(dir.path(), args, THREADS[0], flag);
     for &t in &THREADS[1..] {
         let other = outputs(dir.path(), args, t, flag);

@@ -14,7 +14,7 @@ fn a_progressive_render_resumed_from_its_checkpoint_equals_one_render() {
         .sphere(1.0, 24, [0.0, 1.0, 0.0], None)
         .load();
     let whole = still::render(&s.world, &s.shot, &|_, _| {}).unwrap();
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let checkpoint = dir.path().join("c.exr");
     let first = still::Progressive {
         pass_spp: 5,
@@ -53,7 +53,7 @@ fn a_progressive_render_resumed_from_its_checkpoint_equals_one_render() {
 
 #[test]
 fn video_encoding_says_what_it_did() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     for k in 0..2 {
         image::RgbImage::from_pixel(16, 8, image::Rgb([k * 100, 50, 200]))
             .save(dir.path().join(format!("frame_{k:04}.png")))

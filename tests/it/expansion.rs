@@ -61,7 +61,7 @@ fn refused_quickly(dir: &std::path::Path, name: &str, expected: &[&str]) {
 /// them would never end; counting them (each node once) is immediate.
 #[test]
 fn a_node_listed_twice_under_its_parent_at_every_level() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let bytes = hierarchy_glb(&fanned_nodes(40, 2));
     assert!(bytes.len() < 4096);
     std::fs::write(dir.path().join("dag.glb"), bytes).unwrap();
@@ -93,7 +93,7 @@ fn a_node_listed_twice_under_its_parent_at_every_level() {
 /// A chain of 10⁵ nodes, each the only child of the one before.
 #[test]
 fn a_hierarchy_100000_levels_deep() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     std::fs::write(
         dir.path().join("deep.glb"),
         hierarchy_glb(&fanned_nodes(100_000, 1)),
@@ -111,7 +111,7 @@ fn a_hierarchy_100000_levels_deep() {
 /// 0.5 GiB budget a 1 GiB address space leaves.
 #[test]
 fn ten_million_objects_get_the_budget_message() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     std::fs::write(
         dir.path().join("many.glb"),
         hierarchy_glb(&fanned_nodes(8, 10)),
@@ -131,7 +131,7 @@ fn ten_million_objects_get_the_budget_message() {
 /// A scene file with 10,000 small objects renders within the same limits.
 #[test]
 fn ten_thousand_small_objects_render() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let mut scene =
         format!("{CAMERA}[[sun]]\ndirection = [0.3, 1.0, 0.5]\nirradiance = [3.0, 3.0, 3.0]\n");
     for i in 0..10_000 {
@@ -198,7 +198,7 @@ fn textured_glb(images: &str, views: &str, bin_extra: &[u8]) -> Vec<u8> {
 /// 16 bytes a pixel costs decoded, as texels and as mips, beyond the 512 MiB budget).
 #[test]
 fn images_are_measured_from_their_headers_wherever_they_are() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let huge = png_claiming(65535, 65535);
     std::fs::write(dir.path().join("huge.png"), &huge).unwrap();
     std::fs::write(

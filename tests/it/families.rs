@@ -17,7 +17,7 @@ fn sky_scene(sky: &str) -> String {
 
 #[test]
 fn toml_nesting_bombs() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let n = 100_000;
     let arrays = format!("{CAMERA}x = {}{}\n", "[".repeat(n), "]".repeat(n));
     refused(
@@ -41,7 +41,7 @@ fn toml_nesting_bombs() {
 
 #[test]
 fn a_toml_size_bomb() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     // 48 MB of one array of small numbers: a few hundred bytes each once parsed.
     let numbers = "0,".repeat(24_000_000);
     let scene = format!("{CAMERA}[render]\nx = [{numbers}]\n");
@@ -72,7 +72,7 @@ fn tiled_exr(path: &Path, value: impl Fn(usize, usize) -> f32 + Sync) {
 
 #[test]
 fn exr_skies_truncated_inside_a_tile() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let path = dir.path().join("sky.exr");
     tiled_exr(&path, |x, y| (x + y) as f32 * 0.01);
     let bytes = std::fs::read(&path).unwrap();
@@ -86,7 +86,7 @@ fn exr_skies_truncated_inside_a_tile() {
 
 #[test]
 fn exr_skies_with_nan_or_infinite_texels() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     for (name, bad, shown) in [
         ("nan.exr", f32::NAN, "[NaN, NaN, NaN]"),
         ("inf.exr", f32::INFINITY, "[inf, inf, inf]"),
@@ -108,7 +108,7 @@ fn exr_skies_with_nan_or_infinite_texels() {
 #[test]
 fn exr_skies_without_colour_channels_or_of_integer_type() {
     use exr::prelude::*;
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let depth = AnyChannel::new("Z", FlatSamples::F32(vec![1.0; 8 * 4]));
     let layer = Layer::new(
         (8, 4),
@@ -161,7 +161,7 @@ fn checkpoint(dir: &Path) -> Vec<u8> {
 
 #[test]
 fn checkpoints_of_another_scene_or_version_truncated_or_corrupted() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let good = checkpoint(dir.path());
     let resume = "--checkpoint c.exr";
     // Another scene.
@@ -228,7 +228,7 @@ fn catalogue_scene(dir: &Path, name: &str, feature: &str) -> String {
 
 #[test]
 fn geojson_with_nan_infinities_wrong_types_and_huge_strings() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let star = |mag: &str, ra: &str| {
         format!(
             r#"{{ "type": "Feature", "properties": {{ "mag": {mag} }},
@@ -310,7 +310,7 @@ fn triangle_with(node: &str, attributes: &[(&str, &str, &[f32])]) -> Vec<u8> {
 
 #[test]
 fn nan_and_infinities_in_normals_uvs_tangents_and_node_matrices() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let (nan, inf) = (f32::NAN, f32::INFINITY);
     let node = r#"{ "mesh": 0 }"#;
     let normals: &[f32] = &[0.0, 0.0, 1.0, 0.0, nan, 1.0, 0.0, 0.0, 1.0];
@@ -353,7 +353,7 @@ fn nan_and_infinities_in_normals_uvs_tangents_and_node_matrices() {
 
 #[test]
 fn corrupt_textures_inside_a_glb() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     // A PNG signature and header chunk start, then garbage.
     let mut png = b"\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR".to_vec();
     png.extend((0..200u32).map(|i| (i * 37 % 251) as u8));

@@ -162,7 +162,7 @@ proptest! {
 }
 
 fn load_mutated(name: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let path = dir.path().join(name);
     std::fs::write(&path, bytes).unwrap();
     let text = format!(
@@ -187,7 +187,7 @@ fn load_mutated(name: &str, bytes: &[u8]) -> Result<(), TestCaseError> {
 /// A small valid OpenEXR image (4 × 2 RGBA f32), as bytes.
 fn small_exr() -> Vec<u8> {
     use exr::prelude::*;
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let path = dir.path().join("s.exr");
     write_rgba_file(&path, 4, 2, |x, y| (x as f32, y as f32, 0.5f32, 1.0f32)).unwrap();
     std::fs::read(path).unwrap()
@@ -203,7 +203,7 @@ fn small_hdr() -> Vec<u8> {
 /// A real checkpoint of a 6 × 4 image, and the fingerprint it was written with.
 fn small_checkpoint() -> Vec<u8> {
     use terrell::render::progressive::Accumulation;
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let path = dir.path().join("c.exr");
     let mut acc = Accumulation::new(6, 4);
     acc.samples.iter_mut().for_each(|n| *n = 3);
@@ -218,7 +218,7 @@ const CATALOGUE: &str = r#"{"type":"FeatureCollection","features":[
 /// Loads a scene whose `table` names `file` (written from `bytes`); a refusal must be one
 /// line, and an accepted scene must render finite values.
 fn load_with_file(file: &str, bytes: &[u8], table: &str) -> Result<(), TestCaseError> {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     std::fs::write(dir.path().join(file), bytes).unwrap();
     let text = format!("[camera]\nposition = [0.0, 0.0, 0.0]\nwidth = 8\nheight = 8\n{table}\n");
     match Loaded::from_toml(&text, "fuzz.toml", "fuzz", dir.path()) {
@@ -259,7 +259,7 @@ proptest! {
     /// A checkpoint, mutated: read back or refused, never a panic or an oversized allocation.
     #[test]
     fn mutated_checkpoints(edits in proptest::collection::vec(edit(), 1..5)) {
-        let dir = tempfile::tempdir().unwrap();
+        let dir = crate::common::tempdir::tempdir().unwrap();
         let path = dir.path().join("c.exr");
         std::fs::write(&path, apply(small_checkpoint(), &edits)).unwrap();
         match terrell::output::checkpoint::read(&path, "fuzz", (6, 4)) {

@@ -74,7 +74,7 @@ fn gltf_json() -> String {
 
 #[test]
 fn node_hierarchy_and_both_primitive_kinds_are_placed_in_the_world() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let path = dir.path().join("two.gltf");
     std::fs::write(&path, gltf_json()).unwrap();
     let scene = common::scene(&format!(
@@ -173,7 +173,7 @@ fn checker_ground(
 /// and white. Up close both agree.
 #[test]
 fn mipmaps_keep_distant_textures_from_aliasing() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let render_ground = |sampler: &str| {
         let path = checker_ground(dir.path(), sampler, "", false, 1.0);
         let s = common::scene(&format!(
@@ -230,7 +230,7 @@ fn mipmaps_keep_distant_textures_from_aliasing() {
 /// the surface). A single-sided surface seen from below is culled; a double-sided one is not.
 #[test]
 fn alpha_modes_and_back_face_culling() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     // (fraction of pixels that saw no surface, mean luminance).
     let look = |material: &str, alpha: bool, factor_alpha: f32, below: bool| {
         let path = checker_ground(dir.path(), "{}", material, alpha, factor_alpha);

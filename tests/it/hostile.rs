@@ -11,7 +11,7 @@ use terrell::Loaded;
 
 /// Writes `bytes` as `name` in a temporary folder and loads a scene that places it.
 fn load_model(name: &str, bytes: &[u8]) -> Result<Loaded, String> {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let path = dir.path().join(name);
     std::fs::write(&path, bytes).unwrap();
     load_scene_with(
@@ -143,7 +143,7 @@ fn node_cycles() {
 
 #[test]
 fn gltf_uris_may_not_leave_the_model_folder() {
-    let outer = tempfile::tempdir().unwrap();
+    let outer = crate::common::tempdir::tempdir().unwrap();
     let model_dir = outer.path().join("model");
     std::fs::create_dir(&model_dir).unwrap();
     std::fs::write(outer.path().join("secret.bin"), vec![0u8; 36]).unwrap();
@@ -344,7 +344,7 @@ fn textured_model(dir: &Path, image_bytes: &[u8]) -> PathBuf {
 
 #[test]
 fn texture_that_fails_to_decode() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     // A PNG signature followed by garbage.
     let mut bytes = b"\x89PNG\r\n\x1a\n".to_vec();
     bytes.extend((0..200u32).map(|i| (i * 37 % 251) as u8));

@@ -53,7 +53,7 @@ fn render_view(s: &Loaded, j: &Journey, k: u32, view: &View, seed: u64, movers: 
 
 #[test]
 fn a_frame_alone_equals_the_frame_of_a_full_run_and_runs_resume() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let (full, part) = (dir.path().join("full"), dir.path().join("part"));
     let s = small("journey-towers");
     let out = animate(&s, 0..6, &full, true, false, &|_, _| {}).unwrap();
@@ -125,7 +125,7 @@ fn frames_follow_hyperbolic_motion() {
 
 #[test]
 fn scenes_without_a_journey_and_bad_ranges_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let s = small("default");
     let e = animate(&s, 0..2, dir.path(), false, false, &|_, _| {})
         .unwrap_err()
@@ -152,7 +152,7 @@ fn scenes_without_a_journey_and_bad_ranges_are_refused() {
 #[test]
 fn the_layout_is_its_views_and_the_traveller_does_not_see_its_model() {
     use terrell::journey::views::Layout;
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let s = small("journey-views");
     let frame = 10;
     animate(&s, frame..frame + 1, dir.path(), false, false, &|_, _| {}).unwrap();

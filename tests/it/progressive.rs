@@ -121,7 +121,7 @@ fn a_checkpoint_resumes_to_the_uninterrupted_bits() {
     };
     assert_eq!(run(&s, &mut acc, &stopped), Ended::TimeLimit);
     assert_eq!(acc.min_samples(), 4);
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let path = dir.path().join("c.exr");
     checkpoint::write(&acc, fingerprint, &path).unwrap();
     let mut resumed = checkpoint::read(&path, fingerprint, (40, 30)).unwrap();
@@ -149,7 +149,7 @@ fn a_checkpoint_resumes_to_the_uninterrupted_bits() {
 /// was never interrupted.
 #[test]
 fn a_killed_render_resumes_bit_identically() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let exe = env!("CARGO_BIN_EXE_terrell");
     let args = |out: &std::path::Path| {
         let mut c = std::process::Command::new(exe);

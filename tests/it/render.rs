@@ -218,7 +218,7 @@ fn extreme_speed_renders_finite_images() {
 fn exr_carries_layers_and_parameters() {
     let s = scene(&format!("{SMALL_WORLD}\n[observer]\nbeta = 0.5\n"));
     let film = render(&s);
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let path = dir.path().join("out.exr");
     terrell::output::write_exr(&film, &terrell::drivers::metadata(&s.world, &s.shot), &path)
         .unwrap();
@@ -341,7 +341,7 @@ fn identical_renders_give_identical_exr_files() {
     );
     let film = render(&s);
     let metadata = terrell::drivers::metadata(&s.world, &s.shot);
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let files: Vec<Vec<u8>> = (0..3)
         .map(|k| {
             let path = dir.path().join(format!("{k}.exr"));

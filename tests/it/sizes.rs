@@ -65,7 +65,7 @@ pub(crate) const CAMERA: &str = "[camera]\nposition = [0.0, 0.5, 3.0]\nwidth = 1
 /// elements (25.8 GB once expanded), in a GLB under 1 KB.
 #[test]
 fn a_sparse_accessor_claiming_two_to_the_31_elements() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let json = r#"{ "asset": { "version": "2.0" }, "scene": 0, "scenes": [ { "nodes": [0] } ],
   "nodes": [ { "mesh": 0 } ],
   "meshes": [ { "primitives": [ { "attributes": { "POSITION": 0 } } ] } ],
@@ -97,7 +97,7 @@ fn a_sparse_accessor_claiming_two_to_the_31_elements() {
 /// Sparse entries that do not fit their views, or outnumber the accessor.
 #[test]
 fn sparse_accessors_that_do_not_fit_their_views() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let sparse = |count: u64, sparse_count: u64, values_len: u64| {
         format!(
             r#"{{ "asset": {{ "version": "2.0" }}, "scene": 0, "scenes": [ {{ "nodes": [0] }} ],
@@ -146,7 +146,7 @@ fn sparse_accessors_that_do_not_fit_their_views() {
 /// A buffer view reaching past its buffer, and an accessor past its view.
 #[test]
 fn views_past_their_buffers_and_accessors_past_their_views() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let past_buffer = triangle_json(3, None, ONE_NODE, 44).replace(
         r#""byteOffset": 0, "byteLength": 36"#,
         r#""byteOffset": 40, "byteLength": 36"#,
@@ -189,7 +189,7 @@ fn set_data_window(bytes: &mut [u8], window: [i32; 4]) {
 /// The second abort: an OpenEXR sky whose header claims a 60000 × 30000 data window.
 #[test]
 fn an_exr_sky_claiming_a_60000_by_30000_data_window() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let path = dir.path().join("sky.exr");
     small_exr(&path);
     let mut bytes = std::fs::read(&path).unwrap();
@@ -211,7 +211,7 @@ fn an_exr_sky_claiming_a_60000_by_30000_data_window() {
 /// Inverted and negative data windows are refused by the header reader, not allocated.
 #[test]
 fn exr_skies_with_inverted_or_negative_windows() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let path = dir.path().join("sky.exr");
     for window in [
         [0, 0, -5, 1],
@@ -233,7 +233,7 @@ fn exr_skies_with_inverted_or_negative_windows() {
 /// A Radiance HDR sky whose header claims 60000 × 30000 texels.
 #[test]
 fn an_hdr_sky_claiming_a_60000_by_30000_image() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let header = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 30000 +X 60000\n";
     let mut bytes = header.to_vec();
     bytes.extend([128u8, 128, 128, 128].repeat(8));
@@ -248,7 +248,7 @@ fn an_hdr_sky_claiming_a_60000_by_30000_image() {
 /// A checkpoint whose data window is not the image's is refused before it is read.
 #[test]
 fn a_checkpoint_of_another_size_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let scene = "[camera]\nposition = [0.0, 0.5, 3.0]\nwidth = 16\nheight = 8\n[render]\nspp = 2\n[[sphere]]\nradius = 1.0\n";
     std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
     let bin = env!("CARGO_BIN_EXE_terrell");
@@ -296,7 +296,7 @@ fn a_checkpoint_of_another_size_is_refused() {
 fn an_unreadable_memory_budget_is_refused() {
     let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
         .args(["render", "--quiet", "--width", "8", "--height", "8", "-o"])
-        .arg(tempfile::tempdir().unwrap().path().join("x"))
+        .arg(crate::common::tempdir::tempdir().unwrap().path().join("x"))
         .env("TERRELL_MEMORY_BUDGET", "lots")
         .output()
         .unwrap();

@@ -218,7 +218,7 @@ fn a_spectral_exr_has_the_spectral_layout_and_luminance() {
     let still =
         terrell::drivers::still::render_spectral(&scene.world, &scene.shot, bands, &|_, _| {})
             .unwrap();
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let (png, exr) = (dir.path().join("s.png"), dir.path().join("s.exr"));
     terrell::drivers::still::write(&scene.world, &scene.shot, &still, &png, &exr).unwrap();
     let image = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
@@ -350,7 +350,7 @@ fn the_colorchecker_under_cie_a_at_rest_matches_colorimetry() {
 
 #[test]
 fn bad_spectrum_tables_get_one_line_with_their_place() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let write = |name: &str, text: &str| {
         let p = dir.path().join(name);
         std::fs::write(&p, text).unwrap();
@@ -430,7 +430,7 @@ fn a_gltf_material_takes_its_spectrum_by_name() {
             r#""buffers":"#,
             r#""materials": [ { "name": "Lamp", "pbrMetallicRoughness": { "baseColorFactor": [0, 0, 0, 1] } } ], "buffers":"#,
         );
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     std::fs::write(dir.path().join("lamp.glb"), glb(&json, &good_bin())).unwrap();
     let toml = "[camera]\nposition = [0.25, 0.25, 2]\nlook_at = [0.25, 0.25, 0]\nfov_deg = 2\nwidth = 4\nheight = 4\n\
                 [render]\nspp = 1024\nsky_samples = 0\n\

@@ -410,7 +410,7 @@ fn the_window_shows_the_aberrated_beacon_writes_stills_and_quits() {
             std::thread::sleep(std::time::Duration::from_millis(50));
         }
     };
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir::tempdir().unwrap();
     let file = dir.path().join("beacon.toml");
     std::fs::write(&file, beacon_scene()).unwrap();
     let out = dir.path().join("out");

@@ -3,6 +3,7 @@
 
 pub mod builder;
 pub mod glb;
+pub mod tempdir;
 
 use std::path::{Path, PathBuf};
 use terrell::{Film, Loaded};
