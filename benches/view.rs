@@ -46,27 +46,29 @@ fn frame_moving_spectral_doppler(bencher: Bencher, size: (u32, u32)) {
     moving(bencher, size, true);
 }
 
-/// The render alone, for the frame loop's overhead: `render::render` of the same moving shot.
-#[divan::bench(args = [(480, 270)], sample_count = 30)]
-fn render_alone_headlight(bencher: Bencher, size: (u32, u32)) {
+/// The viewer's shot with the headlight on, as one moving frame of `size` renders it.
+fn moving_shot(size: (u32, u32)) -> terrell::Shot {
     let s = &*SCENE;
     let mut v = Viewer::new(&s.world, &s.shot, None, size).unwrap();
     v.input(Input::Press(Key::Headlight));
     let mut shot = v.still_shot().unwrap();
     shot.set_size(size.0, size.1).unwrap().set_spp(1).unwrap();
-    bencher.bench_local(|| terrell::render::render(&s.world, &shot, &|_, _| {}).unwrap());
+    shot
+}
+
+/// The render alone, for the frame loop's overhead: `render::render` of the same moving shot.
+#[divan::bench(args = [(480, 270)], sample_count = 30)]
+fn render_alone_headlight(bencher: Bencher, size: (u32, u32)) {
+    let shot = moving_shot(size);
+    bencher.bench_local(|| terrell::render::render(&SCENE.world, &shot, &|_, _| {}).unwrap());
 }
 
 /// What the frame adds to the render: the film tone-mapped and encoded for the window
 /// (`output::display_image`), at the frame's size.
 #[divan::bench(args = [(480, 270)], sample_count = 30)]
 fn display_alone(bencher: Bencher, size: (u32, u32)) {
-    let s = &*SCENE;
-    let mut v = Viewer::new(&s.world, &s.shot, None, size).unwrap();
-    v.input(Input::Press(Key::Headlight));
-    let mut shot = v.still_shot().unwrap();
-    shot.set_size(size.0, size.1).unwrap().set_spp(1).unwrap();
-    let film = terrell::render::render(&s.world, &shot, &|_, _| {}).unwrap();
+    let shot = moving_shot(size);
+    let film = terrell::render::render(&SCENE.world, &shot, &|_, _| {}).unwrap();
     let display = shot.settings().display;
     bencher.bench_local(|| terrell::output::display_image(&film, &display));
 }
