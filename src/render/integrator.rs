@@ -412,17 +412,13 @@ impl<'a> Integrator<'a> {
                     headlight,
                     shift,
                 } => {
-                    let (camera, l) = self.spectral(wavelengths, headlight, shift, doppler, &seen);
-                    let rgb = camera_rgb(&l, &camera);
-                    if let Some(b) = bands {
-                        // The same firefly clamp as the colour's.
-                        let k = match self.shot.settings().clamp {
-                            Some(max) if rgb.max_element() > max => max / rgb.max_element(),
-                            _ => 1.0,
-                        };
-                        b.add(&camera, &l, k);
+                    let spectral = (wavelengths, headlight, shift, doppler);
+                    match self.packet_slots(wavelengths) {
+                        8 => self.spectral_rgb::<8>(spectral, &seen, bands),
+                        16 => self.spectral_rgb::<16>(spectral, &seen, bands),
+                        32 => self.spectral_rgb::<32>(spectral, &seen, bands),
+                        _ => self.spectral_rgb::<64>(spectral, &seen, bands),
                     }
-                    rgb
                 }
                 Transfer::ThreeLine { headlight } => {
                     let rgb = three_line_rgb(self.radiance(&self.rgb, &seen), doppler);
@@ -438,8 +434,13 @@ impl<'a> Integrator<'a> {
                     headlight,
                 } => {
                     // The same sample shaded twice: the shift's hue, the rest's brightness.
-                    let (camera, l) = self.spectral(wavelengths, false, true, doppler, &seen);
-                    let hue = camera_rgb(&l, &camera);
+                    let spectral = (wavelengths, false, true, doppler);
+                    let hue = match self.packet_slots(wavelengths) {
+                        8 => self.spectral_rgb::<8>(spectral, &seen, None),
+                        16 => self.spectral_rgb::<16>(spectral, &seen, None),
+                        32 => self.spectral_rgb::<32>(spectral, &seen, None),
+                        _ => self.spectral_rgb::<64>(spectral, &seen, None),
+                    };
                     let rest = crate::color::luminance(self.radiance(&self.rgb, &seen));
                     let factor = if headlight {
                         radiance::bolometric_factor(doppler)
@@ -499,14 +500,14 @@ impl<'a> Integrator<'a> {
     /// The camera-frame spectrum of one sample, integrated to linear sRGB: a packet of
     /// camera-frame wavelengths λ′, source radiance at λ = D·λ′, times D⁵ (docs/physics.md §3.1).
     /// Without `shift`, the spectrum is seen unshifted (×D⁴ with the headlight).
-    fn spectral(
+    fn spectral<const N: usize>(
         &self,
         n: u32,
         headlight: bool,
         shift: bool,
         doppler: f64,
         seen: &Seen,
-    ) -> (Wavelengths, Sampled) {
+    ) -> (Wavelengths<N>, Sampled<N>) {
         let (u, u_lines) = seen.sampler.get_2d(seen.s, Dimension::Wavelengths as u32);
         let scene = SpectralScene {
             wavelengths: n,
@@ -516,6 +517,38 @@ impl<'a> Integrator<'a> {
         let (camera, radiometry) = spectral_packet(&scene, (u, u_lines), doppler, headlight, shift);
         let l = self.radiance(&radiometry, seen);
         (camera, l)
+    }
+
+    /// The smallest packet of 8, 16, 32 or 64 slots that holds `n` grid wavelengths and the
+    /// scene's line wavelengths (see [`Wavelengths`]: the packet is copied whole).
+    fn packet_slots(&self, n: u32) -> usize {
+        match n as usize + self.lines.len() {
+            0..=8 => 8,
+            9..=16 => 16,
+            17..=32 => 32,
+            _ => 64,
+        }
+    }
+
+    /// One spectral camera sample in an `N`-slot packet (`spectral` = wavelengths, headlight,
+    /// shift, D): its colour, and its spectrum added to `bands` (with the colour's firefly
+    /// clamp), if given.
+    fn spectral_rgb<const N: usize>(
+        &self,
+        (n, headlight, shift, doppler): (u32, bool, bool, f64),
+        seen: &Seen,
+        bands: Option<&mut BandSum>,
+    ) -> Vec3 {
+        let (camera, l) = self.spectral::<N>(n, headlight, shift, doppler, seen);
+        let rgb = camera_rgb(&l, &camera);
+        if let Some(b) = bands {
+            let k = match self.shot.settings().clamp {
+                Some(max) if rgb.max_element() > max => max / rgb.max_element(),
+                _ => 1.0,
+            };
+            b.add(&camera, &l, k);
+        }
+        rgb
     }
 }
 
@@ -542,13 +575,13 @@ impl SpectralScene<'static> {
 /// The camera-frame wavelengths of one sample (the grid stratified by `u.0`, each line's
 /// wavelength drawn with `u.1`) and the radiometry at their source-frame wavelengths
 /// λ = D·λ′, with D⁵ for the headlight; without `shift`, at λ = λ′ with D⁴.
-pub fn spectral_packet<'a>(
+pub fn spectral_packet<'a, const N: usize>(
     scene: &SpectralScene<'a>,
     u: (f32, f32),
     doppler: f64,
     headlight: bool,
     shift: bool,
-) -> (Wavelengths, Spectral<'a>) {
+) -> (Wavelengths<N>, Spectral<'a, N>) {
     let factor = if shift { doppler } else { 1.0 };
     let n = scene.wavelengths as usize;
     let camera = Wavelengths::with_lines(n, u.0, scene.lines, u.1, factor);
@@ -580,7 +613,7 @@ pub struct BandSum<'s> {
 impl BandSum<'_> {
     /// Adds one sample's packet, scaled by `k`.
     #[inline]
-    pub fn add(&mut self, camera: &Wavelengths, l: &Sampled, k: f32) {
+    pub fn add<const N: usize>(&mut self, camera: &Wavelengths<N>, l: &Sampled<N>, k: f32) {
         for j in 0..camera.len() {
             if let Some(b) = self.bands.index(camera.get(j) as f64) {
                 self.sum[b] += (camera.weight(j) * l.get(j) * k) as f64;
@@ -590,7 +623,7 @@ impl BandSum<'_> {
 }
 
 /// A camera-frame spectrum integrated to linear sRGB, kept finite.
-fn camera_rgb(l: &crate::spectrum::Sampled, camera: &Wavelengths) -> Vec3 {
+fn camera_rgb<const N: usize>(l: &Sampled<N>, camera: &Wavelengths<N>) -> Vec3 {
     let rgb = spectrum::xyz_to_linear_srgb(spectrum::xyz(l, camera, 1.0));
     rgb.as_vec3()
         .clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
@@ -603,7 +636,7 @@ fn camera_rgb(l: &crate::spectrum::Sampled, camera: &Wavelengths) -> Vec3 {
 /// RGB product): the residual is the colour model's own error.
 pub fn spectral_shift_of_rgb(rgb: Vec3, doppler: f64, headlight: bool, n: u32, u: f32) -> Vec3 {
     let (camera, radiometry) =
-        spectral_packet(&SpectralScene::plain(n), (u, 0.0), doppler, headlight, true);
+        spectral_packet::<64>(&SpectralScene::plain(n), (u, 0.0), doppler, headlight, true);
     camera_rgb(&radiometry.emission(rgb), &camera)
 }
 
@@ -993,4 +1026,47 @@ struct Seen<'s> {
     sampler: &'s PixelSampler,
     s: u32,
     aov: std::cell::Cell<(Vec3, Vec3)>,
+}
+
+#[cfg(test)]
+mod packet_tests {
+    use super::*;
+    use crate::render::radiometry::Radiometry;
+
+    /// A sample's colour does not depend on the packet's slots: 12 wavelengths and a line in a
+    /// 16-slot packet give the 64-slot packet's numbers bit for bit (emission, reflectance,
+    /// blackbody, the shift to a moving surface, and the XYZ integral).
+    #[test]
+    fn the_packet_size_changes_no_number() {
+        let line = Line {
+            center_nm: 589.0,
+            fwhm_nm: 1.0,
+            power: 3.0,
+        };
+        let scene = SpectralScene {
+            wavelengths: 12,
+            lines: &[line],
+            spectra: &[],
+        };
+        let b = crate::spectrum::blackbody::Blackbody::with_luminance(4000.0, 2.0);
+        let rgb = Vec3::new(0.8, 0.3, 0.1);
+        for (u, d) in [((0.3, 0.7), 1.4), ((0.9, 0.1), 0.6)] {
+            let (c16, r16) = spectral_packet::<16>(&scene, u, d, true, true);
+            let (c64, r64) = spectral_packet::<64>(&scene, u, d, true, true);
+            assert_eq!(c16.as_slice(), c64.as_slice());
+            let (m16, k16) = r16.incoming(1.2, crate::render::radiometry::Incoming::Radiance);
+            let (m64, k64) = r64.incoming(1.2, crate::render::radiometry::Incoming::Radiance);
+            assert_eq!(k16, k64);
+            let l16 = r16.emission(rgb) * r16.reflectance(rgb)
+                + r16.blackbody(&b, rgb)
+                + m16.emission(rgb);
+            let l64 = r64.emission(rgb) * r64.reflectance(rgb)
+                + r64.blackbody(&b, rgb)
+                + m64.emission(rgb);
+            for j in 0..c16.len() {
+                assert_eq!(l16.get(j).to_bits(), l64.get(j).to_bits(), "slot {j}");
+            }
+            assert_eq!(camera_rgb(&l16, &c16), camera_rgb(&l64, &c64));
+        }
+    }
 }

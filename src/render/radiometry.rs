@@ -5,7 +5,7 @@
 
 use crate::spectrum::blackbody::Blackbody;
 use crate::spectrum::upsample::{Illuminant, Reflectance, white_in, white_table};
-use crate::spectrum::{Sampled, Spectrum, SpectrumId, Wavelengths};
+use crate::spectrum::{MAX_WAVELENGTHS, Sampled, Spectrum, SpectrumId, Wavelengths};
 use crate::world::light::Emitter;
 use glam::Vec3;
 use std::ops::{Add, AddAssign, Mul};
@@ -26,8 +26,8 @@ impl Colour for Vec3 {
     }
 }
 
-impl Colour for Sampled {
-    const ZERO: Self = Sampled::ZERO;
+impl<const N: usize> Colour for Sampled<N> {
+    const ZERO: Self = Sampled::<N>::ZERO;
     fn max_value(&self) -> f32 {
         self.largest()
     }
@@ -143,10 +143,10 @@ impl Radiometry for Rgb {
 ///
 /// `spectra` are the world's given spectra, which emitters and materials refer to by id.
 #[derive(Clone)]
-pub struct Spectral<'a> {
-    source: Wavelengths,
+pub struct Spectral<'a, const N: usize = MAX_WAVELENGTHS> {
+    source: Wavelengths<N>,
     /// The sRGB white W(λ) at those wavelengths, times `scale`, shared by every RGB emitter.
-    white: Sampled,
+    white: Sampled<N>,
     scale: f64,
     headlight: bool,
     spectra: &'a [Spectrum],
@@ -154,8 +154,13 @@ pub struct Spectral<'a> {
     shift: bool,
 }
 
-impl<'a> Spectral<'a> {
-    pub fn new(source: Wavelengths, scale: f64, headlight: bool, spectra: &'a [Spectrum]) -> Self {
+impl<'a, const N: usize> Spectral<'a, N> {
+    pub fn new(
+        source: Wavelengths<N>,
+        scale: f64,
+        headlight: bool,
+        spectra: &'a [Spectrum],
+    ) -> Self {
         let table = white_table();
         let white = Sampled::from_fn(&source, |l| {
             (white_in(table, l) as f64 * scale).min(f32::MAX as f64) as f32
@@ -178,40 +183,40 @@ impl<'a> Spectral<'a> {
     }
 }
 
-impl Radiometry for Spectral<'_> {
-    type C = Sampled;
+impl<const N: usize> Radiometry for Spectral<'_, N> {
+    type C = Sampled<N>;
     #[inline]
-    fn reflectance(&self, rgb: Vec3) -> Sampled {
+    fn reflectance(&self, rgb: Vec3) -> Sampled<N> {
         let r = Reflectance::from_rgb(rgb);
         Sampled::from_fn(&self.source, |l| r.eval(l))
     }
     #[inline]
-    fn emission(&self, rgb: Vec3) -> Sampled {
+    fn emission(&self, rgb: Vec3) -> Sampled<N> {
         if rgb == Vec3::ZERO {
-            return Sampled::ZERO;
+            return Sampled::<N>::ZERO;
         }
         let e = Illuminant::from_rgb(rgb);
         Sampled::from_fn_with(&self.source, &self.white, |l, w| e.eval_with_white(l, w))
     }
     #[inline]
-    fn grey(&self, v: f32) -> Sampled {
+    fn grey(&self, v: f32) -> Sampled<N> {
         Sampled::splat(v)
     }
     #[inline]
-    fn blackbody(&self, b: &Blackbody, _: Vec3) -> Sampled {
+    fn blackbody(&self, b: &Blackbody, _: Vec3) -> Sampled<N> {
         Sampled::from_fn(&self.source, |l| {
             (b.eval(l as f64) * self.scale).min(f32::MAX as f64) as f32
         })
     }
     #[inline]
-    fn spectrum(&self, id: SpectrumId, _: Vec3) -> Sampled {
+    fn spectrum(&self, id: SpectrumId, _: Vec3) -> Sampled<N> {
         let s = &self.spectra[id.0 as usize];
         Sampled::from_fn(&self.source, |l| {
             (s.eval(l as f64) * self.scale).min(f32::MAX as f64) as f32
         })
     }
     #[inline]
-    fn reflectance_spectrum(&self, id: SpectrumId, _: Vec3) -> Sampled {
+    fn reflectance_spectrum(&self, id: SpectrumId, _: Vec3) -> Sampled<N> {
         let s = &self.spectra[id.0 as usize];
         Sampled::from_fn(&self.source, |l| s.eval(l as f64) as f32)
     }

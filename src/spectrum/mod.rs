@@ -47,7 +47,7 @@ pub fn cmf(lambda: f32) -> Vec3 {
 /// up to e^700), is applied in f64.
 /// With line wavelengths, each term has its own weight ([`Wavelengths::weight`]).
 #[inline]
-pub fn xyz(values: &Sampled, camera: &Wavelengths, factor: f64) -> DVec3 {
+pub fn xyz<const N: usize>(values: &Sampled<N>, camera: &Wavelengths<N>, factor: f64) -> DVec3 {
     let mut sum = Vec3::ZERO;
     if camera.has_lines() {
         for j in 0..camera.len() {
@@ -87,7 +87,7 @@ mod tests {
 
     #[test]
     fn equal_energy_spectrum_is_white_of_unit_luminance() {
-        let w = Wavelengths::uniform(32, 0.37);
+        let w: Wavelengths = Wavelengths::uniform(32, 0.37);
         let xyz = xyz(&Sampled::splat(1.0), &w, 1.0);
         assert!((xyz.y - 1.0).abs() < 1e-3, "{xyz}");
         // Illuminant E has x = y = 1/3.

@@ -14,22 +14,26 @@ pub const MAX_WAVELENGTHS: usize = 64;
 ///
 /// A packet may also carry one wavelength per emission line of the scene after the grid
 /// ([`Wavelengths::with_lines`]); then every wavelength has its own weight (nm) instead of Δ.
+///
+/// The packet holds up to `N` wavelengths (`N` slots): the renderer picks the smallest of 8,
+/// 16, 32 and 64 that holds a sample's, because spectra are copied and combined whole, and 64
+/// slots for 8 wavelengths made the copies most of a spectral sample's cost.
 #[derive(Clone, Copy, Debug)]
-pub struct Wavelengths {
-    lambda: [f32; MAX_WAVELENGTHS],
+pub struct Wavelengths<const N: usize = MAX_WAVELENGTHS> {
+    lambda: [f32; N],
     n: u32,
     /// How many of the `n` are the grid's (the rest are line wavelengths).
     grid: u32,
     /// Per-wavelength weights, used only when the packet has line wavelengths.
-    weight: [f32; MAX_WAVELENGTHS],
+    weight: [f32; N],
 }
 
-impl Wavelengths {
-    /// `n` (1..=64) wavelengths offset by `u` ∈ [0, 1) of a grid cell.
+impl<const N: usize> Wavelengths<N> {
+    /// `n` (1..=N) wavelengths offset by `u` ∈ [0, 1) of a grid cell.
     pub fn uniform(n: usize, u: f32) -> Self {
-        debug_assert!((1..=MAX_WAVELENGTHS).contains(&n));
+        debug_assert!((1..=N).contains(&n));
         let spacing = (LAMBDA_MAX - LAMBDA_MIN) / n as f32;
-        let mut lambda = [0.0; MAX_WAVELENGTHS];
+        let mut lambda = [0.0; N];
         for (j, l) in lambda.iter_mut().take(n).enumerate() {
             *l = LAMBDA_MIN + (j as f32 + u) * spacing;
         }
@@ -37,7 +41,7 @@ impl Wavelengths {
             lambda,
             n: n as u32,
             grid: n as u32,
-            weight: [0.0; MAX_WAVELENGTHS],
+            weight: [0.0; N],
         }
     }
 
@@ -49,13 +53,13 @@ impl Wavelengths {
     /// only where its own technique's density p is the largest. The sum Σ w_j f(λ′_j) is then
     /// an unbiased estimate of ∫ f dλ′ over 360–830 nm for any f, and a line narrower than the
     /// grid's spacing is seen through its own wavelength alone, without the rare grid hits
-    /// the balance heuristic would add as noise (docs/physics.md §3.7). The caller keeps `n + lines.len()` ≤ [`MAX_WAVELENGTHS`].
+    /// the balance heuristic would add as noise (docs/physics.md §3.7). The caller keeps `n + lines.len()` ≤ `N`.
     pub fn with_lines(n: usize, u: f32, lines: &[super::Line], u_lines: f32, doppler: f64) -> Self {
         let mut w = Wavelengths::uniform(n, u);
         if lines.is_empty() {
             return w;
         }
-        debug_assert!(n + lines.len() <= MAX_WAVELENGTHS);
+        debug_assert!(n + lines.len() <= N);
         const GOLDEN: f64 = 0.618_033_988_749_894_9;
         let d = doppler.clamp(1e-30, 1e30);
         for (k, line) in lines.iter().enumerate() {
@@ -143,31 +147,31 @@ impl Wavelengths {
 }
 
 /// A spectral quantity sampled at a packet's wavelengths (radiance per nm, reflectance, ...).
-/// Arithmetic runs over the first `n` slots only: the packet's length, or all 64 for
+/// Arithmetic runs over the first `n` slots only: the packet's length, or all `N` for
 /// constants ([`Sampled::splat`]), so that combining the two keeps the packet's length.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sampled {
-    v: [f32; MAX_WAVELENGTHS],
+pub struct Sampled<const N: usize = MAX_WAVELENGTHS> {
+    v: [f32; N],
     n: u32,
 }
 
-impl Sampled {
-    pub const ZERO: Sampled = Sampled {
-        v: [0.0; MAX_WAVELENGTHS],
-        n: MAX_WAVELENGTHS as u32,
+impl<const N: usize> Sampled<N> {
+    pub const ZERO: Self = Sampled {
+        v: [0.0; N],
+        n: N as u32,
     };
 
     /// The same value at every wavelength.
     pub fn splat(v: f32) -> Self {
         Sampled {
-            v: [v; MAX_WAVELENGTHS],
-            n: MAX_WAVELENGTHS as u32,
+            v: [v; N],
+            n: N as u32,
         }
     }
     /// Evaluates `f` at each wavelength of `w`.
     #[inline]
-    pub fn from_fn(w: &Wavelengths, mut f: impl FnMut(f32) -> f32) -> Self {
-        let mut v = [0.0; MAX_WAVELENGTHS];
+    pub fn from_fn(w: &Wavelengths<N>, mut f: impl FnMut(f32) -> f32) -> Self {
+        let mut v = [0.0; N];
         for (x, &l) in v.iter_mut().zip(w.as_slice()) {
             *x = f(l);
         }
@@ -175,8 +179,12 @@ impl Sampled {
     }
     /// `f(λ_j, a_j)` for the wavelengths of `w` and the values of `a`.
     #[inline]
-    pub fn from_fn_with(w: &Wavelengths, a: &Sampled, mut f: impl FnMut(f32, f32) -> f32) -> Self {
-        let mut v = [0.0; MAX_WAVELENGTHS];
+    pub fn from_fn_with(
+        w: &Wavelengths<N>,
+        a: &Sampled<N>,
+        mut f: impl FnMut(f32, f32) -> f32,
+    ) -> Self {
+        let mut v = [0.0; N];
         for ((x, &l), &y) in v.iter_mut().zip(w.as_slice()).zip(&a.v) {
             *x = f(l, y);
         }
@@ -192,7 +200,7 @@ impl Sampled {
     }
 }
 
-impl Sampled {
+impl<const N: usize> Sampled<N> {
     /// The largest value of the packet.
     pub fn largest(&self) -> f32 {
         self.v[..self.n as usize]
@@ -202,17 +210,17 @@ impl Sampled {
     }
 }
 
-impl Add for Sampled {
-    type Output = Sampled;
+impl<const N: usize> Add for Sampled<N> {
+    type Output = Self;
     #[inline]
-    fn add(mut self, o: Sampled) -> Sampled {
+    fn add(mut self, o: Self) -> Self {
         self += o;
         self
     }
 }
-impl AddAssign for Sampled {
+impl<const N: usize> AddAssign for Sampled<N> {
     #[inline]
-    fn add_assign(&mut self, o: Sampled) {
+    fn add_assign(&mut self, o: Self) {
         let n = self.len().min(o.len());
         for (a, b) in self.v[..n].iter_mut().zip(&o.v[..n]) {
             *a += b;
@@ -220,10 +228,10 @@ impl AddAssign for Sampled {
         self.n = n as u32;
     }
 }
-impl Mul for Sampled {
-    type Output = Sampled;
+impl<const N: usize> Mul for Sampled<N> {
+    type Output = Self;
     #[inline]
-    fn mul(mut self, o: Sampled) -> Sampled {
+    fn mul(mut self, o: Self) -> Self {
         let n = self.len().min(o.len());
         for (a, b) in self.v[..n].iter_mut().zip(&o.v[..n]) {
             *a *= b;
@@ -232,7 +240,7 @@ impl Mul for Sampled {
         self
     }
 }
-impl MulAssign<f32> for Sampled {
+impl<const N: usize> MulAssign<f32> for Sampled<N> {
     #[inline]
     fn mul_assign(&mut self, s: f32) {
         let n = self.len();
@@ -241,10 +249,10 @@ impl MulAssign<f32> for Sampled {
         }
     }
 }
-impl Mul<f32> for Sampled {
-    type Output = Sampled;
+impl<const N: usize> Mul<f32> for Sampled<N> {
+    type Output = Self;
     #[inline]
-    fn mul(mut self, s: f32) -> Sampled {
+    fn mul(mut self, s: f32) -> Self {
         self *= s;
         self
     }
@@ -256,7 +264,7 @@ mod tests {
 
     #[test]
     fn grid_covers_the_visible_range() {
-        let w = Wavelengths::uniform(32, 0.5);
+        let w: Wavelengths = Wavelengths::uniform(32, 0.5);
         assert_eq!(w.len(), 32);
         assert!((w.get(0) - (360.0 + 0.5 * 470.0 / 32.0)).abs() < 1e-4);
         assert!(w.as_slice().iter().all(|&l| (360.0..830.0).contains(&l)));
@@ -290,7 +298,8 @@ mod lines_tests {
             for i in 0..n {
                 let u = (i as f64 + 0.5) / n as f64;
                 let v = (i as f64 * 0.754_877_666).fract();
-                let w = Wavelengths::with_lines(32, v as f32, &[narrow, wide], u as f32, d);
+                let w: Wavelengths =
+                    Wavelengths::with_lines(32, v as f32, &[narrow, wide], u as f32, d);
                 for j in 0..w.len() {
                     // The observed line: D·g(D·λ′) has unit area in λ′.
                     let l = w.get(j) as f64;

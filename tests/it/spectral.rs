@@ -177,7 +177,7 @@ fn thirty_two_wavelengths_match_a_fine_reference() {
             let reference = xyz_of(|l| d.powi(5) * b.eval(d * l));
             for _ in 0..50 {
                 u = (u + 0.618_034) % 1.0;
-                let camera = Wavelengths::uniform(32, u);
+                let camera: Wavelengths = Wavelengths::uniform(32, u);
                 let source = camera.scaled(d as f32);
                 let values = Sampled::from_fn(&source, |l| b.eval(l as f64) as f32);
                 let estimate = xyz(&values, &camera, d.powi(5));
