@@ -801,7 +801,7 @@ impl<'a> Integrator<'a> {
                         rl.emitter(&inc.emitter) * factor
                     }
                 };
-                radiance += refl.eval(r, v.bsdf.eval(v.wo, wi)) * e * (inc.attenuation * cos);
+                radiance += refl.eval(v.bsdf.eval(v.wo, wi)) * e * (inc.attenuation * cos);
             }
         }
         radiance
@@ -829,7 +829,7 @@ impl<'a> Integrator<'a> {
             let mis = env.map_or(1.0, |(m, rot)| balance(pdf, m.pdf(wi.into(), rot)));
             let weight = mis * v.n.dot(wi) / pdf;
             if weight > 0.0 && weight.is_finite() {
-                sky += refl.eval(r, v.bsdf.eval(v.wo, wi)) * self.sky_along(r, v, wi) * weight;
+                sky += refl.eval(v.bsdf.eval(v.wo, wi)) * self.sky_along(r, v, wi) * weight;
             }
         }
         if let Some(nee) = self.env_sample(r, v, refl, e) {
@@ -864,7 +864,7 @@ impl<'a> Integrator<'a> {
             return Some(R::C::ZERO);
         }
         let weight = balance(pdf, v.bsdf.pdf(v.wo, wi)) * cos / pdf;
-        Some(refl.eval(r, v.bsdf.eval(v.wo, wi)) * self.sky_along(r, v, wi) * weight)
+        Some(refl.eval(v.bsdf.eval(v.wo, wi)) * self.sky_along(r, v, wi) * weight)
     }
 
     /// Sky radiance arriving at `v` along its local direction `wi`, zero if blocked: for a
@@ -966,8 +966,8 @@ impl<C: Colour> Reflectances<C> {
     }
 
     #[inline]
-    fn eval<R: Radiometry<C = C>>(&self, r: &R, l: Lobes) -> C {
-        self.base * l.base + self.tint * l.tint + r.grey(l.grey)
+    fn eval(&self, l: Lobes) -> C {
+        C::weighted_sum(&self.base, l.base, &self.tint, l.tint, l.grey)
     }
 }
 

@@ -17,6 +17,8 @@ pub trait Colour:
     const ZERO: Self;
     /// The largest component (Russian roulette's survival probability).
     fn max_value(&self) -> f32;
+    /// a·ka + b·kb + grey, in that order of operations (in one pass for spectra).
+    fn weighted_sum(a: &Self, ka: f32, b: &Self, kb: f32, grey: f32) -> Self;
 }
 
 impl Colour for Vec3 {
@@ -24,12 +26,20 @@ impl Colour for Vec3 {
     fn max_value(&self) -> f32 {
         self.max_element()
     }
+    #[inline]
+    fn weighted_sum(a: &Self, ka: f32, b: &Self, kb: f32, grey: f32) -> Self {
+        *a * ka + *b * kb + Vec3::splat(grey)
+    }
 }
 
 impl<const N: usize> Colour for Sampled<N> {
     const ZERO: Self = Sampled::<N>::ZERO;
     fn max_value(&self) -> f32 {
         self.largest()
+    }
+    #[inline]
+    fn weighted_sum(a: &Self, ka: f32, b: &Self, kb: f32, grey: f32) -> Self {
+        Sampled::weighted_sum(a, ka, b, kb, grey)
     }
 }
 

@@ -201,6 +201,18 @@ impl<const N: usize> Sampled<N> {
 }
 
 impl<const N: usize> Sampled<N> {
+    /// a·ka + b·kb + grey per wavelength, in one pass (the same operations, in the same order,
+    /// as the three packet operations it replaces), over the shorter packet.
+    #[inline]
+    pub fn weighted_sum(a: &Self, ka: f32, b: &Self, kb: f32, grey: f32) -> Self {
+        let n = a.len().min(b.len());
+        let mut v = [0.0; N];
+        for ((x, &p), &q) in v[..n].iter_mut().zip(&a.v[..n]).zip(&b.v[..n]) {
+            *x = p * ka + q * kb + grey;
+        }
+        Sampled { v, n: n as u32 }
+    }
+
     /// The largest value of the packet.
     pub fn largest(&self) -> f32 {
         self.v[..self.n as usize]

@@ -58,6 +58,37 @@ fn white_exact(lambda_nm: f64) -> f64 {
     scale * d65_extended(lambda_nm)
 }
 
+/// Entries of the per-thread memo of [`cached_fetch`] (a power of two).
+const MEMO: usize = 64;
+
+/// The table's coefficients for `rgb`, remembered per thread for the last colours asked for:
+/// a light's or a material's colour is upsampled at every spectral sample, and the table's
+/// trilinear fetch was 5 % of a spectral render. A pure function's memo: the result is the
+/// fetch's, bit for bit, whatever is remembered.
+fn cached_fetch(rgb: [f32; 3]) -> [f32; 3] {
+    use std::cell::RefCell;
+    type Entry = ([u32; 3], [f32; 3]);
+    // No colour has these bits: the inputs are clamped to [0, 1].
+    const EMPTY: Entry = ([u32::MAX; 3], [0.0; 3]);
+    thread_local! {
+        static SEEN: RefCell<[Entry; MEMO]> = const { RefCell::new([EMPTY; MEMO]) };
+    }
+    let key = rgb.map(f32::to_bits);
+    let hash = key[0].wrapping_mul(0x9e37_79b1)
+        ^ key[1].wrapping_mul(0x85eb_ca77)
+        ^ key[2].wrapping_mul(0xc2b2_ae3d);
+    let slot = (hash >> (32 - MEMO.trailing_zeros())) as usize;
+    SEEN.with(|seen| {
+        let mut seen = seen.borrow_mut();
+        if seen[slot].0 == key {
+            return seen[slot].1;
+        }
+        let c = table().fetch(rgb);
+        seen[slot] = (key, c);
+        c
+    })
+}
+
 /// A smooth reflectance spectrum in [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Reflectance([f32; 3]);
@@ -79,7 +110,7 @@ impl Reflectance {
             };
             return Reflectance([0.0, 0.0, x]);
         }
-        Reflectance(table().fetch(rgb.to_array()))
+        Reflectance(cached_fetch(rgb.to_array()))
     }
     /// S(λ) for any wavelength in nm (constant beyond the fitted 360–830 nm).
     #[inline]
@@ -165,6 +196,23 @@ mod tests {
     use super::*;
     use crate::spectrum::blackbody::xyz_of;
     use crate::spectrum::xyz_to_linear_srgb;
+
+    /// The memo returns the table's fetch bit for bit, for colours that collide in it, that
+    /// repeat, and that are asked for again after being evicted.
+    #[test]
+    fn the_memo_is_the_fetch() {
+        let colours: Vec<[f32; 3]> = (0..500)
+            .map(|i| {
+                let f = |k: u32| ((i * 7919 + k * 104_729) % 1000) as f32 / 999.0;
+                [f(1), f(2), f(3)]
+            })
+            .collect();
+        for _ in 0..3 {
+            for &c in &colours {
+                assert_eq!(cached_fetch(c), table().fetch(c), "{c:?}");
+            }
+        }
+    }
 
     #[test]
     fn greys_are_flat_spectra() {

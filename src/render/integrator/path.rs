@@ -69,7 +69,7 @@ impl<'a> Integrator<'a> {
             if v.n_geo.dot(wi) <= 0.0 || pdf.is_nan() || pdf <= 0.0 {
                 break;
             }
-            throughput = throughput * refl.eval(&r, v.bsdf.eval(v.wo, wi)) * (cos / pdf);
+            throughput = throughput * refl.eval(v.bsdf.eval(v.wo, wi)) * (cos / pdf);
             let env_pdf = self.env_map(&v).map(|(m, rot)| m.pdf(wi.into(), rot));
             // Leaving a moving object: its light came from the world direction `wi_world`,
             // received with ν_object/ν_world = `ratio`.
