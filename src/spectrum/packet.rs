@@ -147,8 +147,9 @@ impl<const N: usize> Wavelengths<N> {
 }
 
 /// A spectral quantity sampled at a packet's wavelengths (radiance per nm, reflectance, ...).
-/// Arithmetic runs over the first `n` slots only: the packet's length, or all `N` for
-/// constants ([`Sampled::splat`]), so that combining the two keeps the packet's length.
+/// Its length `n` is the packet's, or `N` for constants ([`Sampled::splat`]), so that
+/// combining the two keeps the packet's length; arithmetic runs over all `N` slots (it
+/// vectorises), and slots past the length are never read.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sampled<const N: usize = MAX_WAVELENGTHS> {
     v: [f32; N],
@@ -194,10 +195,6 @@ impl<const N: usize> Sampled<N> {
     pub fn get(&self, j: usize) -> f32 {
         self.v[j]
     }
-    #[inline]
-    fn len(&self) -> usize {
-        self.n as usize
-    }
 }
 
 impl<const N: usize> Sampled<N> {
@@ -205,12 +202,11 @@ impl<const N: usize> Sampled<N> {
     /// as the three packet operations it replaces), over the shorter packet.
     #[inline]
     pub fn weighted_sum(a: &Self, ka: f32, b: &Self, kb: f32, grey: f32) -> Self {
-        let n = a.len().min(b.len());
         let mut v = [0.0; N];
-        for ((x, &p), &q) in v[..n].iter_mut().zip(&a.v[..n]).zip(&b.v[..n]) {
+        for ((x, &p), &q) in v.iter_mut().zip(&a.v).zip(&b.v) {
             *x = p * ka + q * kb + grey;
         }
-        Sampled { v, n: n as u32 }
+        Sampled { v, n: a.n.min(b.n) }
     }
 
     /// The largest value of the packet.
@@ -233,30 +229,28 @@ impl<const N: usize> Add for Sampled<N> {
 impl<const N: usize> AddAssign for Sampled<N> {
     #[inline]
     fn add_assign(&mut self, o: Self) {
-        let n = self.len().min(o.len());
-        for (a, b) in self.v[..n].iter_mut().zip(&o.v[..n]) {
+        // Over all N slots, which vectorises: those past the length are never read.
+        for (a, b) in self.v.iter_mut().zip(&o.v) {
             *a += b;
         }
-        self.n = n as u32;
+        self.n = self.n.min(o.n);
     }
 }
 impl<const N: usize> Mul for Sampled<N> {
     type Output = Self;
     #[inline]
     fn mul(mut self, o: Self) -> Self {
-        let n = self.len().min(o.len());
-        for (a, b) in self.v[..n].iter_mut().zip(&o.v[..n]) {
+        for (a, b) in self.v.iter_mut().zip(&o.v) {
             *a *= b;
         }
-        self.n = n as u32;
+        self.n = self.n.min(o.n);
         self
     }
 }
 impl<const N: usize> MulAssign<f32> for Sampled<N> {
     #[inline]
     fn mul_assign(&mut self, s: f32) {
-        let n = self.len();
-        for a in self.v[..n].iter_mut() {
+        for a in self.v.iter_mut() {
             *a *= s;
         }
     }
