@@ -411,15 +411,7 @@ impl<'a> Integrator<'a> {
                     wavelengths,
                     headlight,
                     shift,
-                } => {
-                    let spectral = (wavelengths, headlight, shift, doppler);
-                    match self.packet_slots(wavelengths) {
-                        8 => self.spectral_rgb::<8>(spectral, &seen, bands),
-                        16 => self.spectral_rgb::<16>(spectral, &seen, bands),
-                        32 => self.spectral_rgb::<32>(spectral, &seen, bands),
-                        _ => self.spectral_rgb::<64>(spectral, &seen, bands),
-                    }
-                }
+                } => self.spectral_sample((wavelengths, headlight, shift, doppler), &seen, bands),
                 Transfer::ThreeLine { headlight } => {
                     let rgb = three_line_rgb(self.radiance(&self.rgb, &seen), doppler);
                     let factor = if headlight {
@@ -434,13 +426,8 @@ impl<'a> Integrator<'a> {
                     headlight,
                 } => {
                     // The same sample shaded twice: the shift's hue, the rest's brightness.
-                    let spectral = (wavelengths, false, true, doppler);
-                    let hue = match self.packet_slots(wavelengths) {
-                        8 => self.spectral_rgb::<8>(spectral, &seen, None),
-                        16 => self.spectral_rgb::<16>(spectral, &seen, None),
-                        32 => self.spectral_rgb::<32>(spectral, &seen, None),
-                        _ => self.spectral_rgb::<64>(spectral, &seen, None),
-                    };
+                    let hue =
+                        self.spectral_sample((wavelengths, false, true, doppler), &seen, None);
                     let rest = crate::color::luminance(self.radiance(&self.rgb, &seen));
                     let factor = if headlight {
                         radiance::bolometric_factor(doppler)
@@ -519,14 +506,20 @@ impl<'a> Integrator<'a> {
         (camera, l)
     }
 
-    /// The smallest packet of 8, 16, 32 or 64 slots that holds `n` grid wavelengths and the
-    /// scene's line wavelengths (see [`Wavelengths`]: the packet is copied whole).
-    fn packet_slots(&self, n: u32) -> usize {
-        match n as usize + self.lines.len() {
-            0..=8 => 8,
-            9..=16 => 16,
-            17..=32 => 32,
-            _ => 64,
+    /// [`Integrator::spectral_rgb`] in the smallest packet of 8, 16, 32 or 64 slots that holds
+    /// the `spectral.0` grid wavelengths and the scene's line wavelengths (see
+    /// [`Wavelengths`]: the packet is copied whole).
+    fn spectral_sample(
+        &self,
+        spectral: (u32, bool, bool, f64),
+        seen: &Seen,
+        bands: Option<&mut BandSum>,
+    ) -> Vec3 {
+        match spectral.0 as usize + self.lines.len() {
+            0..=8 => self.spectral_rgb::<8>(spectral, seen, bands),
+            9..=16 => self.spectral_rgb::<16>(spectral, seen, bands),
+            17..=32 => self.spectral_rgb::<32>(spectral, seen, bands),
+            _ => self.spectral_rgb::<64>(spectral, seen, bands),
         }
     }
 
