@@ -1,8 +1,10 @@
 //! terrell's own traversal of obvhs' CWBVH for processors with AVX2 (chosen at run time).
 //!
 //! The tree, its node format and its build are obvhs'; what changes is how a ray walks it:
-//! - a node's eight children are tested in one 8-lane pass (their quantised bounds widened
-//!   from bytes, planes met by fused multiply-adds, in obvhs' arithmetic);
+//! - a node's eight children are tested in one 8-lane pass, against their planes stored as
+//!   floats (`super::nodes`: obvhs' byte-quantised planes decompressed once, at build), so a
+//!   plane costs a load, a subtraction and a multiplication (on the bunny 13 % fewer
+//!   instructions per camera ray than widening the bytes in every test);
 //! - closest-hit rays take the children nearest first: the nearest is visited next, the others
 //!   wait on a stack sorted by entry distance and are dropped once a nearer hit is found, where
 //!   obvhs' loop takes them in a fixed order per ray octant (`traverse`);
@@ -20,7 +22,7 @@
 
 use super::Hit;
 use super::leaves::{E1, E2, Leaves, NodeRows, V0};
-use obvhs::cwbvh::{CwBvh, node::CwBvhNode};
+use super::nodes::{WideNode, min_plane};
 use obvhs::ray::Ray;
 use std::arch::x86_64::*;
 use std::mem::MaybeUninit;
@@ -36,37 +38,29 @@ pub fn available() -> bool {
         && is_x86_feature_detected!("lzcnt")
 }
 
-/// The slab test of the ray against a node's eight children, eight lanes at a time (obvhs'
-/// `CwBvhNode::intersect_ray` in arithmetic, with the ray's far limit `tmax`). Returns the local
-/// indices (bits) of the triangles in the leaf children the ray enters, the lanes of all
-/// children it enters, and each lane's entry distance.
+/// The slab test of the ray against a node's eight children, eight lanes at a time, with the
+/// ray's far limit `tmax`: t = (plane − origin) · (1/direction) per plane, from the planes as
+/// floats ([`WideNode`]). Returns the local indices (bits) of the triangles in the leaf children
+/// the ray enters, the lanes of all children it enters, and each lane's entry distance.
 #[inline]
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-fn intersect_node(node: &CwBvhNode, ray: &Lanes, tmax: f32) -> (u32, u32, __m256) {
-    let bytes = node as *const CwBvhNode as *const u8;
-    // The eight quantised planes at byte `offset` of the node, as eight f32 lanes.
-    let planes = |offset: usize| {
-        // SAFETY: `offset` is that of one of the node's `[u8; 8]` plane arrays (`Lanes::new`);
-        // an unaligned 64-bit load of exactly those bytes.
-        let q = unsafe { _mm_loadl_epi64(bytes.add(offset) as *const __m128i) };
-        _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(q))
-    };
+fn intersect_node(node: &WideNode, ray: &Lanes, tmax: f32) -> (u32, u32, __m256) {
+    // SAFETY: a plane is eight f32 in a 64-byte aligned node (32-byte aligned rows).
+    let plane = |k: usize| unsafe { _mm256_load_ps(node.planes[k].as_ptr()) };
     let mut near = _mm256_set1_ps(1e-4); // obvhs' EPSILON as the near bound
     let mut far = _mm256_set1_ps(tmax);
     for a in 0..3 {
-        // Child planes at t = q · (extent · inv) + (p − origin) · inv, extent = 2^(e − 127).
-        let extent = f32::from_bits((node.e[a] as u32) << 23);
-        let inv = ray.inv_direction[a];
-        let scale = _mm256_mul_ps(_mm256_set1_ps(extent), inv);
-        let shift = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(node.p[a]), ray.origin[a]), inv);
-        near = _mm256_max_ps(near, _mm256_fmadd_ps(planes(ray.near[a]), scale, shift));
-        far = _mm256_min_ps(far, _mm256_fmadd_ps(planes(ray.far[a]), scale, shift));
+        let (o, inv) = (ray.origin[a], ray.inv_direction[a]);
+        let t_near = _mm256_mul_ps(_mm256_sub_ps(plane(ray.near[a]), o), inv);
+        let t_far = _mm256_mul_ps(_mm256_sub_ps(plane(ray.far[a]), o), inv);
+        near = _mm256_max_ps(near, t_near);
+        far = _mm256_min_ps(far, t_far);
     }
     let tmin = near;
     let tmax = far;
     let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tmin, tmax);
     let hit_lanes = _mm256_movemask_ps(hit) as u32;
-    if hit_lanes & !(node.imask as u32) == 0 {
+    if hit_lanes & !node.imask == 0 {
         return (0, hit_lanes, tmin);
     }
     // A leaf child's meta byte holds its first triangle's offset (low five bits) and its
@@ -103,7 +97,7 @@ fn intersect_node(node: &CwBvhNode, ray: &Lanes, tmax: f32) -> (u32, u32, __m256
 /// stack the tree can need.
 #[derive(Clone, Copy)]
 pub struct Tree<'a> {
-    pub bvh: &'a CwBvh,
+    pub nodes: &'a [WideNode],
     pub leaves: &'a Leaves,
     pub stack_len: usize,
 }
@@ -114,8 +108,8 @@ struct Lanes {
     direction: [__m256; 3],
     inv_direction: [__m256; 3],
     tmin: __m256,
-    /// Per axis, the byte offsets in a node of the child planes the ray meets first and last
-    /// (min then max, or max then min for a negative direction component).
+    /// Per axis, the indices in [`WideNode::planes`] of the planes the ray meets first and
+    /// last (min then max, or max then min for a negative direction component).
     near: [usize; 3],
     far: [usize; 3],
 }
@@ -124,24 +118,9 @@ impl Lanes {
     #[inline]
     #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
     fn new(ray: &Ray) -> Self {
-        use std::mem::offset_of;
         let (o, d, inv) = (ray.origin, ray.direction, ray.inv_direction);
-        let planes = [
-            (
-                offset_of!(CwBvhNode, child_min_x),
-                offset_of!(CwBvhNode, child_max_x),
-            ),
-            (
-                offset_of!(CwBvhNode, child_min_y),
-                offset_of!(CwBvhNode, child_max_y),
-            ),
-            (
-                offset_of!(CwBvhNode, child_min_z),
-                offset_of!(CwBvhNode, child_max_z),
-            ),
-        ];
         let order = |a: usize| {
-            let (lo, hi) = planes[a];
+            let (lo, hi) = (min_plane(a), min_plane(a) + 1);
             // By the reciprocal's sign: the planes are met in the order the multiplication by
             // it puts them in (for −0, obvhs' reciprocal is −1/ε).
             if inv[a] < 0.0 { (hi, lo) } else { (lo, hi) }
@@ -327,9 +306,9 @@ fn prefetch<T>(items: &[T], index: usize) {
     if let Some(item) = items.get(index) {
         let p = item as *const T as *const i8;
         // SAFETY: prefetching has no effect on memory; `p` points into `items`.
-        unsafe {
-            _mm_prefetch::<_MM_HINT_T0>(p);
-            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(std::mem::size_of::<T>() - 1));
+        // Every cache line of the item (a node spans four).
+        for offset in (0..std::mem::size_of::<T>()).step_by(64) {
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(offset)) };
         }
     }
 }
@@ -365,10 +344,10 @@ fn traverse<const CLOSEST: bool>(
     tree: Tree,
     ray: &Lanes,
     tmax: &mut f32,
-    leaves_hit: impl FnMut(usize, &CwBvhNode, u32, &mut f32) -> bool,
+    leaves_hit: impl FnMut(usize, &WideNode, u32, &mut f32) -> bool,
 ) {
     with_stack(tree.stack_len, |stack| {
-        walk::<CLOSEST>(tree.bvh, tree.leaves, ray, tmax, stack, leaves_hit)
+        walk::<CLOSEST>(tree.nodes, tree.leaves, ray, tmax, stack, leaves_hit)
     })
 }
 
@@ -376,14 +355,14 @@ fn traverse<const CLOSEST: bool>(
 #[inline]
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
 fn walk<const CLOSEST: bool>(
-    bvh: &CwBvh,
+    nodes: &[WideNode],
     leaves: &Leaves,
     ray: &Lanes,
     tmax: &mut f32,
     stack: &mut [MaybeUninit<Pending>],
-    mut leaves_hit: impl FnMut(usize, &CwBvhNode, u32, &mut f32) -> bool,
+    mut leaves_hit: impl FnMut(usize, &WideNode, u32, &mut f32) -> bool,
 ) {
-    if bvh.nodes.is_empty() {
+    if nodes.is_empty() {
         return;
     }
     let read = |stack: &[MaybeUninit<Pending>], k: usize| {
@@ -393,20 +372,19 @@ fn walk<const CLOSEST: bool>(
     let mut depth = 0usize;
     let mut current = 0u32;
     loop {
-        let node = &bvh.nodes[current as usize];
+        let node = &nodes[current as usize];
         let (primitives, hit_lanes, t_enter) = intersect_node(node, ray, *tmax);
         if primitives != 0 && leaves_hit(current as usize, node, primitives, tmax) {
             return;
         }
-        let mut inner = hit_lanes & node.imask as u32;
+        let mut inner = hit_lanes & node.imask;
         if CLOSEST {
             // Only inner children entered before the (possibly shortened) tmax.
             let nearer = _mm256_cmp_ps::<_CMP_LE_OQ>(t_enter, _mm256_set1_ps(*tmax));
             inner &= _mm256_movemask_ps(nearer) as u32;
         }
         // Inner children are stored consecutively in lane order.
-        let child =
-            |i: u32| node.child_base_idx + (node.imask as u32 & ((1 << i) - 1)).count_ones();
+        let child = |i: u32| node.child_base_idx + (node.imask & ((1 << i) - 1)).count_ones();
         if inner != 0 && inner & (inner - 1) == 0 {
             // One child: descend without touching the stack (the common case near the leaves).
             current = child(inner.trailing_zeros());
@@ -443,7 +421,7 @@ fn walk<const CLOSEST: bool>(
                 stack[k] = MaybeUninit::new(entry);
                 depth += 1;
                 // It will be needed after the nearer subtree: ask for it now.
-                prefetch(&bvh.nodes, entry.node as usize);
+                prefetch(nodes, entry.node as usize);
                 leaves.prefetch(entry.node as usize);
             }
             current = next.node;

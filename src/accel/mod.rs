@@ -9,11 +9,13 @@
 //! Two traversals give the same hits: `avx2` (terrell's own walk of the tree, nearest child
 //! first, eight triangles per test from `leaves`, chosen at run time where the processor has
 //! AVX2) and obvhs' portable one (`*_portable`, everywhere else, and the benchmarks' baseline).
-//! The wide one keeps a second copy of the triangles, packed per node (36 bytes a triangle).
+//! The wide one keeps a second copy of the triangles, packed per node (36 bytes a triangle),
+//! and of the nodes, with their planes as floats (256 bytes a node).
 
 #[cfg(target_arch = "x86_64")]
-mod avx2;
+pub mod avx2;
 mod leaves;
+mod nodes;
 
 use glam::{Vec2, Vec3A};
 use obvhs::{
@@ -93,6 +95,8 @@ pub struct Accel {
     triangles: Vec<RtTriangle>,
     /// The same triangles regrouped by node for the wide traversal (empty without it).
     leaves: leaves::Leaves,
+    /// The nodes with their child boxes as floats for the wide traversal (empty without it).
+    nodes: Vec<nodes::WideNode>,
     /// Levels of the tree (the root alone is one).
     levels: usize,
     /// Trace with terrell's own traversal (`accel::avx2`): the processor can run it.
@@ -168,16 +172,20 @@ impl Accel {
             .map(|&i| RtTriangle::from(&triangles[i as usize]))
             .collect();
         let wide = wide_available();
-        let leaves = if wide {
-            leaves::Leaves::new(&bvh, &triangles)
+        let (leaves, nodes) = if wide {
+            (
+                leaves::Leaves::new(&bvh, &triangles),
+                nodes::wide_nodes(&bvh),
+            )
         } else {
-            leaves::Leaves::empty()
+            (leaves::Leaves::empty(), Vec::new())
         };
         Accel {
             levels: levels(&bvh),
             bvh,
             triangles,
             leaves,
+            nodes,
             wide,
         }
     }
@@ -290,7 +298,7 @@ impl Accel {
     #[inline(always)]
     fn wide(&self) -> Option<avx2::Tree<'_>> {
         self.wide.then_some(avx2::Tree {
-            bvh: &self.bvh,
+            nodes: &self.nodes,
             leaves: &self.leaves,
             stack_len: avx2::stack_len(self.levels),
         })
