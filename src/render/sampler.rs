@@ -71,12 +71,17 @@ impl PixelSampler {
     #[inline]
     pub fn get_2d(&self, s: u32, pair: u32) -> (f32, f32) {
         debug_assert!(s < MAX_SAMPLES && pair < MAX_PAIRS);
-        let d = 2 * pair;
-        (
-            sobol_burley::sample(s, d, self.seed),
-            sobol_burley::sample(s, d + 1, self.seed),
-        )
+        four_to_two(sobol_burley::sample_4d(s, pair / 2, self.seed), pair)
     }
+}
+
+/// Dimensions 2·pair and 2·pair + 1 out of the set of four that holds them. The crate's
+/// `sample_4d` computes a set's four dimensions at once (SIMD), with the same values as four
+/// calls of `sample`, for less than two of them.
+#[inline(always)]
+fn four_to_two(set: [f32; 4], pair: u32) -> (f32, f32) {
+    let k = 2 * (pair as usize & 1);
+    (set[k], set[k + 1])
 }
 
 impl PixelSampler {
@@ -87,11 +92,7 @@ impl PixelSampler {
     pub fn get_2d_bounce(&self, s: u32, pair: u32, bounce: u32) -> (f32, f32) {
         debug_assert!(s < MAX_SAMPLES && pair < MAX_PAIRS);
         let seed = (mix64(self.seed as u64 ^ ((bounce as u64 + 1) << 32)) >> 7) as u32;
-        let d = 2 * pair;
-        (
-            sobol_burley::sample(s, d, seed),
-            sobol_burley::sample(s, d + 1, seed),
-        )
+        four_to_two(sobol_burley::sample_4d(s, pair / 2, seed), pair)
     }
 }
 
@@ -185,6 +186,19 @@ mod tests {
                     .map(|&c| (c as f64 - expected).abs())
                     .fold(0.0, f64::max);
                 assert!(worst <= 2.0, "n = {n}, pixel {pixel}: {cells:?}");
+            }
+        }
+    }
+
+    /// A pair read from its set of four is the crate's scalar `sample` of those dimensions.
+    #[test]
+    fn pairs_are_the_scalar_sobol_dimensions() {
+        let sampler = PixelSampler::new(5, 77);
+        for s in [0, 1, 5, 63, 1000] {
+            for pair in 0..6 {
+                let (a, b) = sampler.get_2d(s, pair);
+                assert_eq!(a, sobol_burley::sample(s, 2 * pair, sampler.seed));
+                assert_eq!(b, sobol_burley::sample(s, 2 * pair + 1, sampler.seed));
             }
         }
     }
