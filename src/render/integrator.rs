@@ -991,7 +991,10 @@ fn texture_lod(attr: &TriangleAttributes, n_raw: Vec3A, width: f32, cos: f32) ->
     if !(width > 0.0 && uv_area2 > 0.0 && world_area2 > 0.0) {
         return f32::NEG_INFINITY;
     }
-    width.log2() - 0.5 * cos.abs().max(1e-3).log2() + 0.5 * (uv_area2 / world_area2).log2()
+    // log2(width) − ½ log2|cos| + ½ log2(uv/world area) as one logarithm, in f64 so that the
+    // product neither overflows nor underflows.
+    let (w, cos) = (width as f64, cos.abs().max(1e-3) as f64);
+    (0.5 * (w * w * (uv_area2 as f64 / world_area2 as f64) / cos).log2()) as f32
 }
 
 /// The normal-mapped shading normal: the tangent-space normal `ts` (x along the tangent, y

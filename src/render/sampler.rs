@@ -60,7 +60,9 @@ impl PixelSampler {
     /// Sub-pixel position of sample `s`, in [0, 1)².
     #[inline]
     pub fn pixel(&self, s: u32) -> (f64, f64) {
-        let frac = |x: f64| x - x.floor();
+        // x ∈ [0, 2¹⁶ + 1): truncation is the floor, one instruction where `floor` is a call
+        // on the baseline x86-64 target.
+        let frac = |x: f64| x - (x as u32) as f64;
         (
             frac(self.shift[0] + s as f64 * R2[0]),
             frac(self.shift[1] + s as f64 * R2[1]),

@@ -228,7 +228,10 @@ impl Material {
             Albedo::Constant(c) => *c,
             Albedo::Checker { size, a, b } => {
                 let cell = (p / *size).floor();
-                if (cell.x + cell.y).rem_euclid(2.0) < 1.0 {
+                // Even cells (x + y) take `a`: half of an even integer is whole. (One floor
+                // instead of rem_euclid's fmod call; the same choice for every finite cell.)
+                let half = 0.5 * (cell.x + cell.y);
+                if half.is_finite() && half == half.floor() {
                     *a
                 } else {
                     *b
@@ -335,6 +338,24 @@ mod tests {
             m.albedo_at([Vec2::new(-0.5, 0.5); 2], 0.0, &[], 0.0),
             Vec3::ONE
         );
+        // Diagonal neighbours share a colour, in every quadrant and far out (cell sums beyond
+        // 2²⁴ are all even: the float grid has no odd integers there).
+        for (u, v, even) in [
+            (-0.5, -0.5, true),
+            (-1.5, -0.5, false),
+            (-2.5, -1.5, false),
+            (3.5, -2.5, true),
+            (3.5, -1.5, false),
+            (1.0e4 + 0.5, 1.0e4 + 1.5, false),
+            (3.0e7, 3.0e7, true),
+        ] {
+            let want = if even { Vec3::ZERO } else { Vec3::ONE };
+            assert_eq!(
+                m.albedo_at([Vec2::new(u, v); 2], 0.0, &[], 0.0),
+                want,
+                "({u}, {v})"
+            );
+        }
     }
 
     #[test]
