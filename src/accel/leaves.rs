@@ -22,8 +22,8 @@ const LANES: usize = 8;
 /// Every node's leaf triangles: node `n`'s local triangle `k` (its `primitive_base_idx + k`)
 /// has coordinate row `r` at `data[first[n] + r · count(n) + k]`.
 pub struct Leaves {
-    /// Where each node's rows start, and (last) the end of the data.
-    first: Vec<u32>,
+    /// Where each node's rows start in `data`, and its number of triangles (floats per row).
+    nodes: Vec<(u32, u32)>,
     data: Vec<f32>,
 }
 
@@ -37,10 +37,10 @@ pub struct NodeRows<'a> {
 impl Leaves {
     /// Regroups `triangles` (in slot order) by the nodes of `bvh`.
     pub fn new(bvh: &CwBvh, triangles: &[RtTriangle]) -> Self {
-        let mut first = Vec::with_capacity(bvh.nodes.len() + 1);
+        let mut nodes = Vec::with_capacity(bvh.nodes.len());
         let mut data = Vec::new();
         for node in &bvh.nodes {
-            first.push(data.len() as u32);
+            let start = data.len() as u32;
             // A leaf child's meta byte: offset in the low five bits, count in unary above.
             let count = (0..8)
                 .filter(|&i| node.imask & (1 << i) == 0 && node.child_meta[i] != 0)
@@ -58,16 +58,16 @@ impl Leaves {
                     v[row % 3]
                 }));
             }
+            nodes.push((start, count as u32));
         }
-        first.push(data.len() as u32);
         data.extend([0.0; LANES]);
-        Leaves { first, data }
+        Leaves { nodes, data }
     }
 
     /// No triangles (where the wide traversal cannot run).
     pub fn empty() -> Self {
         Leaves {
-            first: vec![0],
+            nodes: Vec::new(),
             data: vec![0.0; LANES],
         }
     }
@@ -76,7 +76,7 @@ impl Leaves {
     #[inline(always)]
     pub fn prefetch(&self, node: usize) {
         #[cfg(target_arch = "x86_64")]
-        if let Some(&start) = self.first.get(node) {
+        if let Some(&(start, _)) = self.nodes.get(node) {
             use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
             let p = self.data.as_ptr().wrapping_add(start as usize) as *const i8;
             // SAFETY: prefetching reads nothing architecturally and cannot fault.
@@ -90,10 +90,11 @@ impl Leaves {
     /// The rows of node `node`'s leaf triangles.
     #[inline(always)]
     pub fn node(&self, node: usize) -> NodeRows<'_> {
-        let (start, end) = (self.first[node] as usize, self.first[node + 1] as usize);
+        let (start, count) = self.nodes[node];
+        let (start, count) = (start as usize, count as usize);
         NodeRows {
-            data: &self.data[start..end + LANES],
-            count: (end - start) / ROWS,
+            data: &self.data[start..start + ROWS * count + LANES],
+            count,
         }
     }
 }
