@@ -20,7 +20,7 @@ pub const E2: usize = 6;
 const LANES: usize = 8;
 
 /// Every node's leaf triangles: node `n`'s local triangle `k` (its `primitive_base_idx + k`)
-/// has coordinate row `r` at `data[first[n] + r · count(n) + k]`.
+/// has coordinate row `r` at `data[start(n) + r · count(n) + k]`, (start, count) = `nodes[n]`.
 pub struct Leaves {
     /// Where each node's rows start in `data`, and its number of triangles (floats per row).
     nodes: Vec<(u32, u32)>,
