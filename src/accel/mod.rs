@@ -13,7 +13,7 @@
 //! and of the nodes, with their planes as floats (256 bytes a node).
 
 #[cfg(target_arch = "x86_64")]
-pub mod avx2;
+mod avx2;
 mod leaves;
 mod nodes;
 

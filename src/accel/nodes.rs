@@ -5,8 +5,8 @@
 //! first widens the bytes to floats and scales them, which on a tree that stays in the cache
 //! (the Stanford bunny's) was most of the node test. Here each plane is stored as the float it
 //! stands for, computed once and rounded outward, so that every stored box holds the quantised
-//! one (which holds the child's true box). A node takes 256 bytes (four cache
-//! lines) instead of 80; the tree structure, leaves and order of children are obvhs'.
+//! one (which holds the child's true box). A node takes 256 bytes (four cache lines) instead
+//! of 80; the tree structure, leaves and order of children are obvhs'.
 
 use obvhs::cwbvh::{CwBvh, node::CwBvhNode};
 
@@ -47,12 +47,11 @@ impl WideNode {
         for (k, plane) in planes.iter_mut().enumerate() {
             let a = k / 2;
             for (i, x) in plane.iter_mut().enumerate() {
-                let empty = node.child_meta[i] == 0;
-                *x = match (empty, k % 2) {
-                    (true, 0) => f32::INFINITY,
-                    (true, _) => f32::NEG_INFINITY,
-                    (false, 0) => outward(node.p[a], q[k][i], node.e[a], false),
-                    (false, _) => outward(node.p[a], q[k][i], node.e[a], true),
+                let max = k % 2 == 1;
+                *x = match (node.child_meta[i] == 0, max) {
+                    (true, false) => f32::INFINITY,
+                    (true, true) => f32::NEG_INFINITY,
+                    (false, up) => outward(node.p[a], q[k][i], node.e[a], up),
                 };
             }
         }
