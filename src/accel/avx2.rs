@@ -1,10 +1,10 @@
 //! terrell's own traversal of obvhs' CWBVH for processors with AVX2 (chosen at run time).
 //!
 //! The tree, its node format and its build are obvhs'; what changes is how a ray walks it:
-//! - a node's eight children are tested in one 8-lane pass, against their planes stored as
-//!   floats (`super::nodes`: obvhs' byte-quantised planes decompressed once, at build), so a
-//!   plane costs a load, a subtraction and a multiplication (on the bunny 13 % fewer
-//!   instructions per camera ray than widening the bytes in every test);
+//! - a node's eight children are tested in one 8-lane pass, against their exact boxes stored
+//!   as float planes (`super::nodes`, in place of obvhs' byte-quantised ones), so a plane
+//!   costs a load, a subtraction and a multiplication (on the bunny 13 % fewer instructions
+//!   per camera ray than widening the bytes in every test);
 //! - closest-hit rays take the children nearest first: the nearest is visited next, the others
 //!   wait on a stack sorted by entry distance and are dropped once a nearer hit is found, where
 //!   obvhs' loop takes them in a fixed order per ray octant (`traverse`);
@@ -56,8 +56,11 @@ fn intersect_node(node: &WideNode, ray: &Lanes, tmax: f32) -> (u32, u32, __m256)
         near = _mm256_max_ps(near, t_near);
         far = _mm256_min_ps(far, t_far);
     }
+    // The boxes are exact (`super::nodes`), so the rounding of t must not lose a ray that
+    // touches one: t_far × (1 + 2γ₃) keeps the test conservative (Ize 2013, "Robust BVH Ray
+    // Traversal"; γ₃ = 3u/(1 − 3u), u = 2⁻²⁴; 4ε = 8u covers it and this product's rounding).
     let tmin = near;
-    let tmax = far;
+    let tmax = _mm256_mul_ps(far, _mm256_set1_ps(1.0 + 4.0 * f32::EPSILON));
     let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tmin, tmax);
     let hit_lanes = _mm256_movemask_ps(hit) as u32;
     if hit_lanes & !node.imask == 0 {
@@ -488,4 +491,76 @@ pub unsafe fn occluded(tree: Tree, ray: Ray, keep: impl Fn(u32, f32) -> bool) ->
         blocked
     });
     blocked
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3A;
+
+    /// Rays aimed at points on a box's edges (two coordinates on its planes) from near and far,
+    /// in every direction: every one that enters the box, by the slab test in f64 on the
+    /// ray's own f32 origin and direction, must enter it in the f32 test too, though the box
+    /// is exact and t is rounded (without the 1 + 2γ₃ factor thousands are lost).
+    #[test]
+    fn rays_at_an_exact_box_edge_enter_it() {
+        if !available() {
+            return;
+        }
+        let f = |k: u64, a: f64| ((k as f64 * a).fract() * 2.0 - 1.0) as f32;
+        let (mut missed, mut entering) = (0, 0);
+        for k in 0..200_000u64 {
+            let lo = Vec3A::new(f(k, 0.618_034), f(k, 0.414_214), f(k, 0.732_051)) * 50.0;
+            let size = Vec3A::new(f(k, 0.302_776), f(k, 0.236_068), f(k, 0.645_751)).abs()
+                * 20.0
+                * (k % 3) as f32;
+            let hi = lo + size;
+            // A point on the edge along axis `free`, the others at a min or a max plane.
+            let free = (k % 3) as usize;
+            let mut target = Vec3A::ZERO;
+            for a in 0..3 {
+                target[a] = if a == free {
+                    lo[a] + (hi[a] - lo[a]) * (0.5 + 0.5 * f(k, 0.169_03))
+                } else if (k >> (a + 2)) & 1 == 0 {
+                    lo[a]
+                } else {
+                    hi[a]
+                };
+            }
+            let reach = 10f32.powf(3.0 * (0.5 + 0.5 * f(k, 0.887_1)));
+            let dir = Vec3A::new(f(k, 0.123_457), f(k, 0.771_2), f(k, 0.5551)).normalize();
+            let origin = target - dir * reach;
+            let ray = Ray::new(origin, dir, 0.0, f32::INFINITY);
+            let mut planes = [[f32::INFINITY; 8]; 6];
+            for p in planes.iter_mut().skip(1).step_by(2) {
+                *p = [f32::NEG_INFINITY; 8];
+            }
+            for a in 0..3 {
+                planes[min_plane(a)][0] = lo[a];
+                planes[min_plane(a) + 1][0] = hi[a];
+            }
+            let node = WideNode {
+                planes,
+                child_base_idx: 0,
+                primitive_base_idx: 0,
+                imask: 1,
+                child_meta: [0b0010_0000, 0, 0, 0, 0, 0, 0, 0],
+            };
+            // SAFETY: `available` checked the processor.
+            let (_, lanes, _) = unsafe { intersect_node(&node, &Lanes::new(&ray), f32::INFINITY) };
+            let (mut near, mut far) = (1e-4f64, f64::INFINITY);
+            for a in 0..3 {
+                let (o, d) = (origin[a] as f64, dir[a] as f64);
+                let (t0, t1) = ((lo[a] as f64 - o) / d, (hi[a] as f64 - o) / d);
+                near = near.max(t0.min(t1));
+                far = far.min(t0.max(t1));
+            }
+            if near <= far {
+                entering += 1;
+                missed += (lanes & 1 == 0) as u32;
+            }
+        }
+        assert!(entering > 50_000, "{entering} rays enter");
+        assert_eq!(missed, 0, "rays that enter the box (f64) and miss it (f32)");
+    }
 }

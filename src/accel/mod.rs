@@ -166,19 +166,21 @@ impl Accel {
         });
         // Spawning can only fail if the system cannot create a thread; build in place then.
         let bvh = bvh.unwrap_or_else(build);
+        let wide = wide_available();
+        let nodes = if wide {
+            nodes::wide_nodes(&bvh, triangles)
+        } else {
+            Vec::new()
+        };
         let triangles: Vec<RtTriangle> = bvh
             .primitive_indices
             .iter()
             .map(|&i| RtTriangle::from(&triangles[i as usize]))
             .collect();
-        let wide = wide_available();
-        let (leaves, nodes) = if wide {
-            (
-                leaves::Leaves::new(&bvh, &triangles),
-                nodes::wide_nodes(&bvh),
-            )
+        let leaves = if wide {
+            leaves::Leaves::new(&bvh, &triangles)
         } else {
-            (leaves::Leaves::empty(), Vec::new())
+            leaves::Leaves::empty()
         };
         Accel {
             levels: levels(&bvh),

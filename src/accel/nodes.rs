@@ -1,14 +1,18 @@
-//! obvhs' CWBVH nodes with their children's boxes as floats, for the wide traversal.
+//! obvhs' CWBVH nodes with their children's exact boxes as floats, for the wide traversal.
 //!
 //! A CWBVH node keeps its eight children's boxes as bytes q on a per-axis power-of-two grid
-//! from the node's corner p (80 bytes a node): plane = p + q·2^e. A ray tested against them
-//! first widens the bytes to floats and scales them, which on a tree that stays in the cache
-//! (the Stanford bunny's) was most of the node test. Here each plane is stored as the float it
-//! stands for, computed once and rounded outward, so that every stored box holds the quantised
-//! one (which holds the child's true box). A node takes 256 bytes (four cache lines) instead
-//! of 80; the tree structure, leaves and order of children are obvhs'.
+//! from the node's corner p (80 bytes a node): plane = p + q·2^e, rounded outward from the true
+//! box by up to one grid step, 1/255 of the node's extent. Where a node is much larger than
+//! some of its children that step is coarse: the root of a scene with a ground plane 100 km
+//! across has a grid of 512 m, so a 40 m building's box grows to 512 m or more, and every ray
+//! that starts near it enters it. The wide traversal reads its own node format instead, with
+//! each child's box the exact bounds of its triangles (an inner child's, the union of its
+//! children's), stored as f32 planes: 256 bytes a node (four cache lines) instead of 80, a
+//! plane costs a load, a subtraction and a multiplication, and a box is never larger than the
+//! triangles in it need. The tree structure, leaves and order of children are obvhs'.
 
 use obvhs::cwbvh::{CwBvh, node::CwBvhNode};
+use obvhs::triangle::Triangle;
 
 /// One node: its children's planes, eight lanes per plane, and obvhs' links and leaf layout.
 #[derive(Clone, Copy, Debug)]
@@ -32,27 +36,50 @@ pub const fn min_plane(a: usize) -> usize {
     2 * a
 }
 
+/// An axis-aligned box, f32 corners; [`Bounds::EMPTY`] is inverted and holds nothing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    pub min: [f32; 3],
+    pub max: [f32; 3],
+}
+
+impl Bounds {
+    pub const EMPTY: Self = Bounds {
+        min: [f32::INFINITY; 3],
+        max: [f32::NEG_INFINITY; 3],
+    };
+
+    /// The smallest box holding both (min and max of f32 values: exact).
+    fn union(self, o: Self) -> Self {
+        let pick = |f: fn(f32, f32) -> f32, a: [f32; 3], b: [f32; 3]| {
+            [f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2])]
+        };
+        Bounds {
+            min: pick(f32::min, self.min, o.min),
+            max: pick(f32::max, self.max, o.max),
+        }
+    }
+
+    /// The bounds of a triangle's three vertices.
+    fn of(t: &Triangle) -> Self {
+        [t.v0, t.v1, t.v2].iter().fold(Self::EMPTY, |b, v| {
+            b.union(Bounds {
+                min: v.to_array(),
+                max: v.to_array(),
+            })
+        })
+    }
+}
+
 impl WideNode {
-    /// The node `node` of a CWBVH with its planes decompressed.
-    pub fn new(node: &CwBvhNode) -> Self {
-        let q = [
-            &node.child_min_x,
-            &node.child_max_x,
-            &node.child_min_y,
-            &node.child_max_y,
-            &node.child_min_z,
-            &node.child_max_z,
-        ];
+    /// obvhs' node `node` with its children's boxes `boxes` (lane i: child i; empty slots
+    /// [`Bounds::EMPTY`]).
+    fn new(node: &CwBvhNode, boxes: &[Bounds; 8]) -> Self {
         let mut planes = [[0.0f32; 8]; 6];
-        for (k, plane) in planes.iter_mut().enumerate() {
-            let a = k / 2;
-            for (i, x) in plane.iter_mut().enumerate() {
-                let max = k % 2 == 1;
-                *x = match (node.child_meta[i] == 0, max) {
-                    (true, false) => f32::INFINITY,
-                    (true, true) => f32::NEG_INFINITY,
-                    (false, up) => outward(node.p[a], q[k][i], node.e[a], up),
-                };
+        for (i, b) in boxes.iter().enumerate() {
+            for a in 0..3 {
+                planes[min_plane(a)][i] = b.min[a];
+                planes[min_plane(a) + 1][i] = b.max[a];
             }
         }
         WideNode {
@@ -65,36 +92,66 @@ impl WideNode {
     }
 }
 
-/// The plane p + q·2^(e − 127) as an f32 rounded outward (down for a minimum, up for a
-/// maximum, `up`), so that the stored box holds the quantised one exactly, and with it the
-/// child's true box.
-fn outward(p: f32, q: u8, e: u8, up: bool) -> f32 {
-    // Exact in f64: q has eight bits, the power of two and p fit its exponent range.
-    let exact = p as f64 + q as f64 * 2f64.powi(e as i32 - 127);
-    let x = exact as f32;
-    match (up, (x as f64).partial_cmp(&exact)) {
-        (true, Some(std::cmp::Ordering::Less)) | (false, Some(std::cmp::Ordering::Greater)) => {
-            next_float(x, up)
+/// Every node of `bvh`, in its order, with its children's exact boxes; `triangles` are the
+/// triangles the tree was built from (`bvh.primitive_indices` maps slots to them).
+pub fn wide_nodes(bvh: &CwBvh, triangles: &[Triangle]) -> Vec<WideNode> {
+    let boxes = child_bounds(bvh, triangles);
+    bvh.nodes
+        .iter()
+        .zip(&boxes)
+        .map(|(node, b)| WideNode::new(node, b))
+        .collect()
+}
+
+/// Index of inner child `i` of `node` (inner children are consecutive, in lane order).
+fn inner_child(node: &CwBvhNode, i: usize) -> usize {
+    node.child_base_idx as usize + (node.imask as u32 & ((1 << i) - 1)).count_ones() as usize
+}
+
+/// Per node, its eight children's exact boxes: a leaf child's, the bounds of its triangles; an
+/// inner child's, the union of that node's children's. Nodes are taken children first (the
+/// reverse of a preorder from the root), so nothing is assumed of the order of obvhs' array.
+pub fn child_bounds(bvh: &CwBvh, triangles: &[Triangle]) -> Vec<[Bounds; 8]> {
+    let nodes = &bvh.nodes;
+    let mut preorder = Vec::with_capacity(nodes.len());
+    let mut stack = Vec::new();
+    if !nodes.is_empty() {
+        stack.push(0);
+    }
+    while let Some(k) = stack.pop() {
+        preorder.push(k);
+        let node: &CwBvhNode = &nodes[k];
+        stack.extend(
+            (0..8)
+                .filter(|i| node.imask & (1 << i) != 0)
+                .map(|i| inner_child(node, i)),
+        );
+    }
+    let mut boxes = vec![[Bounds::EMPTY; 8]; nodes.len()];
+    let mut whole = vec![Bounds::EMPTY; nodes.len()];
+    for &k in preorder.iter().rev() {
+        let node = &nodes[k];
+        let mut b = [Bounds::EMPTY; 8];
+        for (i, child) in b.iter_mut().enumerate() {
+            let meta = node.child_meta[i];
+            *child = if meta == 0 {
+                Bounds::EMPTY
+            } else if node.imask & (1 << i) != 0 {
+                whole[inner_child(node, i)]
+            } else {
+                let first = node.primitive_base_idx as usize + (meta & 31) as usize;
+                let slots = first..first + (meta >> 5).count_ones() as usize;
+                bvh.primitive_indices[slots]
+                    .iter()
+                    .fold(Bounds::EMPTY, |b, &t| {
+                        b.union(Bounds::of(&triangles[t as usize]))
+                    })
+            };
         }
-        _ => x,
+        whole[k] = b.iter().fold(Bounds::EMPTY, |u, c| u.union(*c));
+        boxes[k] = b;
     }
-}
-
-/// The neighbouring f32 of finite `x`, above it (`up`) or below (`f32::next_up` and
-/// `next_down`, which are newer than this crate's minimum Rust).
-fn next_float(x: f32, up: bool) -> f32 {
-    if x == 0.0 {
-        let tiny = f32::from_bits(1);
-        return if up { tiny } else { -tiny };
-    }
-    // Away from zero is one more in the bits' magnitude, toward zero one less.
-    let bits = x.to_bits();
-    f32::from_bits(if (x > 0.0) == up { bits + 1 } else { bits - 1 })
-}
-
-/// Every node of `bvh`, in its order.
-pub fn wide_nodes(bvh: &CwBvh) -> Vec<WideNode> {
-    bvh.nodes.iter().map(WideNode::new).collect()
+    boxes
 }
 
 #[cfg(test)]
@@ -128,11 +185,32 @@ mod tests {
             .collect()
     }
 
-    /// Each stored box holds the quantised box it stands for (p + q·2^e, exactly, in f64), and
-    /// every leaf triangle's vertices lie within its child's stored planes.
+    /// The slots of every triangle in the subtree of child `i` of node `k`, walked
+    /// recursively (independently of `child_bounds`' order).
+    fn subtree_slots(bvh: &obvhs::cwbvh::CwBvh, k: usize, i: usize, out: &mut Vec<usize>) {
+        let node = &bvh.nodes[k];
+        let meta = node.child_meta[i];
+        if meta == 0 {
+            return;
+        }
+        if node.imask & (1 << i) != 0 {
+            let child = node.child_base_idx as usize
+                + (node.imask as u32 & ((1u32 << i) - 1)).count_ones() as usize;
+            for j in 0..8 {
+                subtree_slots(bvh, child, j, out);
+            }
+        } else {
+            let first = node.primitive_base_idx as usize + (meta & 31) as usize;
+            out.extend(first..first + (meta >> 5).count_ones() as usize);
+        }
+    }
+
+    /// Each stored box is exactly the bounds of the triangles below it (every vertex inside,
+    /// and each plane touched by one), lies within obvhs' quantised box (p + q·2^e, exactly,
+    /// in f64), and empty slots are inverted.
     #[test]
     #[allow(clippy::needless_range_loop)] // lane i of six parallel plane arrays
-    fn float_planes_hold_the_quantised_boxes_and_their_triangles() {
+    fn stored_boxes_are_the_exact_bounds_of_their_triangles() {
         let tris = triangles(20_000);
         // As `Accel` builds it: without pre-splits, so that a leaf holds whole triangles.
         let params = BvhBuildParams {
@@ -140,9 +218,9 @@ mod tests {
             ..BvhBuildParams::slow_build()
         };
         let bvh = build_cwbvh_from_tris(&tris, params, &mut Default::default());
-        let nodes = wide_nodes(&bvh);
-        let (mut leaf_triangles, mut empty) = (0, 0);
-        for (node, wide) in bvh.nodes.iter().zip(&nodes) {
+        let nodes = wide_nodes(&bvh, &tris);
+        let (mut leaf_triangles, mut empty, mut tighter) = (0, 0, 0);
+        for (k, (node, wide)) in bvh.nodes.iter().zip(&nodes).enumerate() {
             let q = [
                 node.child_min_x,
                 node.child_max_x,
@@ -157,58 +235,38 @@ mod tests {
                     assert!((0..3).all(|a| wide.planes[2 * a][i] > wide.planes[2 * a + 1][i]));
                     continue;
                 }
-                for k in 0..6 {
-                    let a = k / 2;
-                    let exact =
-                        node.p[a] as f64 + q[k][i] as f64 * 2f64.powi(node.e[a] as i32 - 127);
-                    let stored = wide.planes[k][i] as f64;
-                    assert!(
-                        if k % 2 == 0 {
-                            stored <= exact
-                        } else {
-                            stored >= exact
-                        },
-                        "node plane {k} lane {i}: {stored} vs {exact}"
-                    );
-                }
+                let mut slots = Vec::new();
+                subtree_slots(&bvh, k, i, &mut slots);
+                assert!(!slots.is_empty());
                 if node.imask & (1 << i) == 0 {
-                    let meta = node.child_meta[i];
-                    let first = node.primitive_base_idx as usize + (meta & 31) as usize;
-                    for slot in first..first + (meta >> 5).count_ones() as usize {
-                        let t = &tris[bvh.primitive_indices[slot] as usize];
-                        for v in [t.v0, t.v1, t.v2] {
-                            for a in 0..3 {
-                                let (lo, hi) = (wide.planes[2 * a][i], wide.planes[2 * a + 1][i]);
-                                assert!(
-                                    lo <= v[a] && v[a] <= hi,
-                                    "slot {slot} axis {a}: {} not in [{lo}, {hi}], e {}, p {}",
-                                    v[a],
-                                    node.e[a],
-                                    node.p[a]
-                                );
-                            }
-                        }
-                        leaf_triangles += 1;
-                    }
+                    leaf_triangles += slots.len();
+                }
+                for a in 0..3 {
+                    let coords = slots.iter().flat_map(|&s| {
+                        let t = &tris[bvh.primitive_indices[s] as usize];
+                        [t.v0[a], t.v1[a], t.v2[a]]
+                    });
+                    let lo = coords.clone().fold(f32::INFINITY, f32::min);
+                    let hi = coords.fold(f32::NEG_INFINITY, f32::max);
+                    assert_eq!(wide.planes[2 * a][i], lo, "node {k} lane {i} min axis {a}");
+                    assert_eq!(
+                        wide.planes[2 * a + 1][i],
+                        hi,
+                        "node {k} lane {i} max axis {a}"
+                    );
+                    let quantised = |k: usize| {
+                        node.p[a] as f64 + q[k][i] as f64 * 2f64.powi(node.e[a] as i32 - 127)
+                    };
+                    assert!(quantised(2 * a) <= lo as f64 && hi as f64 <= quantised(2 * a + 1));
+                    tighter += (quantised(2 * a) < lo as f64) as usize;
                 }
             }
         }
         assert_eq!(leaf_triangles, tris.len());
         assert!(empty > 0, "some nodes have empty slots");
-    }
-
-    /// The neighbours of 1, −1 and 0, from the f32 format: ulp(1) = 2⁻²³ above 1, 2⁻²⁴ below
-    /// it, and the smallest subnormal 2⁻¹⁴⁹ beside 0.
-    #[test]
-    fn next_float_steps_one_float() {
-        let (a, b, tiny) = (2f64.powi(-23), 2f64.powi(-24), 2f64.powi(-149));
-        for (x, up, down) in [
-            (1.0f32, 1.0 + a, 1.0 - b),
-            (-1.0, -1.0 + b, -1.0 - a),
-            (0.0, tiny, -tiny),
-        ] {
-            assert_eq!(next_float(x, true) as f64, up, "above {x}");
-            assert_eq!(next_float(x, false) as f64, down, "below {x}");
-        }
+        assert!(
+            tighter > 0,
+            "some exact boxes are tighter than the quantised ones"
+        );
     }
 }
