@@ -470,12 +470,39 @@ const TECHNIQUE_COUNT: usize = split::TECHNIQUES.len();
 #[cfg(not(feature = "lab"))]
 const TECHNIQUE_COUNT: usize = 1;
 
-/// The smallest and largest Doppler factor over the film's pixels.
+/// The smallest and largest Doppler factor over the film's pixels (in parallel, as every
+/// frame's serial part waits for it; min and max do not depend on the order).
 fn doppler_range(film: &Film) -> (f32, f32) {
+    use rayon::prelude::*;
+    let empty = (f32::INFINITY, 0.0f32);
+    let join = |a: (f32, f32), b: (f32, f32)| (a.0.min(b.0), a.1.max(b.1));
     film.doppler
-        .iter()
+        .par_iter()
         .filter(|d| d.is_finite() && **d > 0.0)
-        .fold((f32::INFINITY, 0.0f32), |(lo, hi), &d| {
-            (lo.min(d), hi.max(d))
-        })
+        .fold(|| empty, |r, &d| join(r, (d, d)))
+        .reduce(|| empty, join)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The HUD's range of D: the least and greatest positive finite factor, whatever else the
+    /// film holds (sky pixels with no factor, NaN), over enough pixels to split the work.
+    #[test]
+    fn the_doppler_range_takes_positive_finite_factors() {
+        let mut film = Film::new(300, 200);
+        for (i, d) in film.doppler.iter_mut().enumerate() {
+            *d = 1.0 + (i % 977) as f32 / 1000.0;
+        }
+        film.doppler[12_345] = 0.25;
+        film.doppler[54_321] = 7.5;
+        film.doppler[3] = f32::NAN;
+        film.doppler[4] = f32::INFINITY;
+        film.doppler[5] = 0.0;
+        film.doppler[6] = -2.0;
+        assert_eq!(doppler_range(&film), (0.25, 7.5));
+        film.doppler.iter_mut().for_each(|d| *d = f32::NAN);
+        assert_eq!(doppler_range(&film), (f32::INFINITY, 0.0));
+    }
 }
