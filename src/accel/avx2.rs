@@ -17,8 +17,8 @@
 //!   trees deeper than 35 levels), and the next nodes' cache lines are prefetched.
 //!
 //! On the 1.05M-triangle benchmark scene this traces camera rays about 2.6× and shadow rays
-//! about 2.4× as fast as obvhs' own traversal, and at about 0.9× Embree's rate (README, *The
-//! Embree anchor*).
+//! about 2.4× as fast as obvhs' own traversal (before the exact boxes), and at about Embree's
+//! rate (BENCHMARKS.md, *The Embree anchor*).
 
 use super::Hit;
 use super::leaves::{E1, E2, Leaves, NodeRows, V0};
