@@ -18,11 +18,11 @@ use rayon::prelude::*;
 use sampler::PixelSampler;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Rows per parallel work item: small enough to balance 16 threads on modest images, large
-/// enough that a band's rays stay coherent in the BVH.
-pub(crate) const BAND_ROWS: u32 = 4;
-/// Pixels per block within a band, traced together for coherence.
-const BLOCK: u32 = 16;
+/// Rows per parallel work item. One: on 16 threads the last bands of a frame decide when it
+/// ends, and a 960 × 540 moving frame of the viewer took 8–13 % less time with bands of one
+/// row than of four (a 1920 × 1080 render 5–11 % less; BENCHMARKS.md, on the lent 16-core
+/// machine), with no loss on two cores: coherence between rows did not pay for the wait.
+pub(crate) const BAND_ROWS: u32 = 1;
 
 /// Renders `shot` of `world` on rayon's current thread pool. `progress(done, total)` is called
 /// from worker threads as bands finish. The result depends only on the world and the shot (and
@@ -148,15 +148,13 @@ fn render_at(
     let done = AtomicUsize::new(0);
     bands.par_iter_mut().for_each(|band| {
         let rows = (band.color.len() / width as usize) as u32;
-        for x0 in (0..width).step_by(BLOCK as usize) {
-            for dy in 0..rows {
-                let y = band.first_row + dy;
-                for x in x0..(x0 + BLOCK).min(width) {
-                    let mut sum = PixelSum::default();
-                    let pixel = (origin.0 + x, origin.1 + y);
-                    sample_pixel(integrator, &rays, pixel, 0..spp, &mut sum);
-                    band.store((dy * width + x) as usize, &sum, spp, inv_spp);
-                }
+        for dy in 0..rows {
+            let y = band.first_row + dy;
+            for x in 0..width {
+                let mut sum = PixelSum::default();
+                let pixel = (origin.0 + x, origin.1 + y);
+                sample_pixel(integrator, &rays, pixel, 0..spp, &mut sum);
+                band.store((dy * width + x) as usize, &sum, spp, inv_spp);
             }
         }
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);

@@ -45,7 +45,7 @@ pub struct Rendered {
     pub(super) stopped: bool,
 }
 
-/// Renders `pass` of `world`: a moving frame in one go (the renderer's coherent blocks), a
+/// Renders `pass` of `world`: a moving frame in one go (the renderer's bands of rows), a
 /// refinement pass progressively, which `stop` ends early (between pixels; the result is
 /// then dropped).
 pub fn run(world: &World, mut pass: Pass, stop: &AtomicBool) -> Result<Rendered> {
