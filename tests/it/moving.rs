@@ -182,6 +182,8 @@ fn t8_moving_camera_equals_moving_scene() {
         Integrator::new(&a.world, &a.shot),
         Integrator::new(&b.world, &b.shot),
     );
+    let slot_a = a.world.geometry.accel.slot_to_input();
+    let slot_b = b.world.movers[0].geometry.accel.slot_to_input();
     let mut rng = Lcg(8);
     let (mut both, mut mismatched) = (0, 0);
     for _ in 0..200_000 {
@@ -191,8 +193,9 @@ fn t8_moving_camera_equals_moving_scene() {
             (Some(x), Some(y)) => {
                 both += 1;
                 assert!((da - db).abs() < 1e-12 * da, "D {da} vs {db}");
-                // The same triangle, at the same rest-frame distance.
-                if x.hit.slot != y.hit.slot {
+                // The same triangle of the mesh (each tree orders its slots its own way), at the
+                // same rest-frame distance.
+                if slot_a[x.hit.slot as usize] != slot_b[y.hit.slot as usize] {
                     mismatched += 1;
                 }
                 let s_b = y.mu * y.doppler;
