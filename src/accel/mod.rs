@@ -126,18 +126,9 @@ impl Accel {
     /// every slot holds one distinct triangle and slot order is a permutation of the input).
     /// Against `medium_build` on a million triangles it took 1.5 s instead of 0.95 s to build
     /// on two cores and traced camera rays 16 % faster (1.93 against 1.67 Mrays/s, one thread,
-    /// `cargo bench --features embree --bench embree`); pre-splits added 6 % more. Its
-    /// reinsertion pass considers every node (ratio 1.0, obvhs' `very_slow_build` value) rather
-    /// than a fifth: with exact node boxes, camera rays took 4.9 % fewer instructions on the
-    /// bunny, 3.5 % on the default scene and 0.6 % on a million triangles (callgrind,
-    /// `Accel::closest_hit` on 256² camera rays), for a build within this machine's noise
-    /// (1.74–1.99 s against 1.84–1.92 s for the million triangles, two cores).
+    /// `cargo bench --features embree --bench embree`); pre-splits added 6 % more.
     pub fn build(triangles: &[Triangle]) -> Self {
-        let params = BvhBuildParams {
-            reinsertion_batch_ratio: 1.0,
-            ..BvhBuildParams::slow_build()
-        };
-        Self::build_with(triangles, params)
+        Self::build_with(triangles, BvhBuildParams::slow_build())
     }
 
     /// Builds with explicit obvhs parameters; `pre_split` must be off (slots must be a permutation).
