@@ -501,7 +501,7 @@ mod tests {
     /// Rays aimed at points on a box's edges (two coordinates on its planes) from near and far,
     /// in every direction: every one that enters the box, by the slab test in f64 on the
     /// ray's own f32 origin and direction, must enter it in the f32 test too, though the box
-    /// is exact and t is rounded (without the 1 + 2γ₃ factor thousands are lost).
+    /// is exact and t is rounded (without the 1 + 2γ₃ factor, 1,353 of them were lost).
     #[test]
     fn rays_at_an_exact_box_edge_enter_it() {
         if !available() {

@@ -38,13 +38,13 @@ pub const fn min_plane(a: usize) -> usize {
 
 /// An axis-aligned box, f32 corners; [`Bounds::EMPTY`] is inverted and holds nothing.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Bounds {
-    pub min: [f32; 3],
-    pub max: [f32; 3],
+struct Bounds {
+    min: [f32; 3],
+    max: [f32; 3],
 }
 
 impl Bounds {
-    pub const EMPTY: Self = Bounds {
+    const EMPTY: Self = Bounds {
         min: [f32::INFINITY; 3],
         max: [f32::NEG_INFINITY; 3],
     };
@@ -111,7 +111,7 @@ fn inner_child(node: &CwBvhNode, i: usize) -> usize {
 /// Per node, its eight children's exact boxes: a leaf child's, the bounds of its triangles; an
 /// inner child's, the union of that node's children's. Nodes are taken children first (the
 /// reverse of a preorder from the root), so nothing is assumed of the order of obvhs' array.
-pub fn child_bounds(bvh: &CwBvh, triangles: &[Triangle]) -> Vec<[Bounds; 8]> {
+fn child_bounds(bvh: &CwBvh, triangles: &[Triangle]) -> Vec<[Bounds; 8]> {
     let nodes = &bvh.nodes;
     let mut preorder = Vec::with_capacity(nodes.len());
     let mut stack = Vec::new();
