@@ -6,6 +6,7 @@ pub mod annotate;
 pub mod checkpoint;
 pub(crate) mod exr;
 mod png;
+pub mod srgb8;
 pub mod tonemap;
 
 pub use self::exr::{ExrLayers, band_channel, read_layers, write_exr, write_spectral_exr};

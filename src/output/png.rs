@@ -2,9 +2,9 @@
 //! then the sRGB transfer curve.
 
 use super::annotate;
+use super::srgb8;
 use super::tonemap::{Display, display, false_colour_map};
 use super::write_atomically;
-use crate::color::linear_to_srgb;
 use crate::error::Result;
 use crate::film::Film;
 use image::RgbImage;
@@ -17,11 +17,16 @@ pub fn to_srgb8(film: &Film, d: &Display) -> Vec<u8> {
 
 fn encode(shown: &[glam::Vec3]) -> Vec<u8> {
     use rayon::prelude::*;
-    shown
-        .par_iter()
-        .flat_map_iter(|c| c.to_array())
-        .map(|l| (linear_to_srgb(l) * 255.0 + 0.5) as u8)
-        .collect()
+    let mut bytes = vec![0u8; 3 * shown.len()];
+    bytes
+        .par_chunks_mut(3)
+        .zip(shown.par_iter())
+        .for_each(|(rgb, c)| {
+            for (byte, l) in rgb.iter_mut().zip(c.to_array()) {
+                *byte = srgb8::encode(l);
+            }
+        });
+    bytes
 }
 
 /// What the false-colour bar says its values are.

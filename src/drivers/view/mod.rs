@@ -30,6 +30,7 @@ use crate::render::progressive::Accumulation;
 use crate::shot::Shot;
 use crate::world::World;
 use image::RgbImage;
+use rayon::prelude::*;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
@@ -384,7 +385,8 @@ impl<'w> Viewer<'w> {
         self.stats.rays = r.rays;
         self.stats.seconds = r.seconds;
         self.stats.size = (film.width, film.height);
-        self.stats.spp = film.samples.iter().copied().min().unwrap_or(0);
+        // In parallel, as the frame's serial part waits for it.
+        self.stats.spp = film.samples.par_iter().copied().min().unwrap_or(0);
         self.stats.doppler = doppler_range(film);
         let fps = 1.0 / r.seconds.max(1e-6);
         self.stats.fps = if self.stats.fps > 0.0 {
@@ -473,7 +475,6 @@ const TECHNIQUE_COUNT: usize = 1;
 /// The smallest and largest Doppler factor over the film's pixels (in parallel, as every
 /// frame's serial part waits for it; min and max do not depend on the order).
 fn doppler_range(film: &Film) -> (f32, f32) {
-    use rayon::prelude::*;
     let empty = (f32::INFINITY, 0.0f32);
     let join = |a: (f32, f32), b: (f32, f32)| (a.0.min(b.0), a.1.max(b.1));
     film.doppler
