@@ -79,7 +79,8 @@ static TABLES: LazyLock<Tables> = LazyLock::new(Tables::new);
 #[inline]
 pub fn encode(l: f32) -> u8 {
     let t = &*TABLES;
-    if !(l > 0.0) {
+    // NaN and everything at or below 0.
+    if l.is_nan() || l <= 0.0 {
         return t.zero;
     }
     if l >= 1.0 {
