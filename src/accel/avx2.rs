@@ -21,7 +21,7 @@
 //! rate (BENCHMARKS.md, *The Embree anchor*).
 
 use super::Hit;
-use super::leaves::{E1, E2, Leaves, NodeRows, V0};
+use super::leaves::{E1, E2, Leaves, NG, NodeRows, V0};
 use super::nodes::{WideNode, min_plane};
 use obvhs::ray::Ray;
 use std::arch::x86_64::*;
@@ -174,13 +174,7 @@ fn intersect_block(rows: &NodeRows, b: u32, ray: &Lanes, tmax: f32) -> (__m256, 
         sub(mul(d[2], c[0]), mul(d[0], c[2])),
         sub(mul(d[0], c[1]), mul(d[1], c[0])),
     ];
-    // ng = e1 × e2, as RtTriangle::new computes it (glam's cross, unfused).
-    let (e1, e2) = (vec(E1), vec(E2));
-    let ng = [
-        sub(mul(e1[1], e2[2]), mul(e1[2], e2[1])),
-        sub(mul(e1[2], e2[0]), mul(e1[0], e2[2])),
-        sub(mul(e1[0], e2[1]), mul(e1[1], e2[0])),
-    ];
+    let (e1, e2, ng) = (vec(E1), vec(E2), vec(NG));
     let inv_det = _mm256_div_ps(_mm256_set1_ps(1.0), dot(ng, d));
     let u = mul(dot(r, e2), inv_det);
     let v = mul(dot(r, e1), inv_det);

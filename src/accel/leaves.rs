@@ -1,20 +1,23 @@
 //! The CWBVH's leaf triangles regrouped for eight-lane tests. A node's leaf triangles (at most
 //! 24, in the contiguous slots from its `primitive_base_idx`) are stored together, coordinate by
-//! coordinate: nine rows (v0.x … e2.z) of one float per triangle, so that the wide traversal
+//! coordinate: twelve rows (v0.x … ng.z) of one float per triangle, so that the wide traversal
 //! loads eight triangles' worth of a coordinate with one instruction, and a node with few
-//! triangles occupies few cache lines (36 bytes per triangle, no padding between nodes). The
-//! data are obvhs' `RtTriangle` fields (v0, e1 = v0 − v1, e2 = v2 − v0; ng = e1 × e2 is
-//! recomputed), so the test can be bit-identical to `RtTriangle::intersect`.
+//! triangles occupies few cache lines (48 bytes per triangle, no padding between nodes). The
+//! data are obvhs' `RtTriangle` fields (v0, e1 = v0 − v1, e2 = v2 − v0, ng = e1 × e2), so the
+//! test can be bit-identical to `RtTriangle::intersect`. Storing ng rather than recomputing it
+//! (nine fewer eight-lane operations per block) made bunny camera rays 8 % faster on dev-2c
+//! (BENCHMARKS.md).
 
 use obvhs::cwbvh::CwBvh;
 use obvhs::rt_triangle::RtTriangle;
 
-/// Rows of a node's leaf data: v0.x, v0.y, v0.z, e1.x, …, e2.z.
-pub const ROWS: usize = 9;
+/// Rows of a node's leaf data: v0.x, v0.y, v0.z, e1.x, …, e2.z, ng.x, …, ng.z.
+pub const ROWS: usize = 12;
 /// First row of each vector.
 pub const V0: usize = 0;
 pub const E1: usize = 3;
 pub const E2: usize = 6;
+pub const NG: usize = 9;
 
 /// Lanes per load: reads may run up to this many floats past a node's last row.
 const LANES: usize = 8;
@@ -54,7 +57,7 @@ impl Leaves {
             let local = &triangles[base..base + count];
             for row in 0..ROWS {
                 data.extend(local.iter().map(|t| {
-                    let v = [t.v0, t.e1, t.e2][row / 3];
+                    let v = [t.v0, t.e1, t.e2, t.ng][row / 3];
                     v[row % 3]
                 }));
             }
