@@ -718,7 +718,12 @@ impl<'a> Integrator<'a> {
             n = -n;
         }
         let uv = world.uv_at(hit.slot, bary);
-        let lod = texture_lod(attr, n_raw, width, n_geo.dot(wo));
+        // The footprint only where a texture reads it (a logarithm per hit otherwise).
+        let lod = if material.textured() {
+            texture_lod(attr, n_raw, width, n_geo.dot(wo))
+        } else {
+            f32::NEG_INFINITY
+        };
         let point = material.at(uv, lod, &world.textures, h.time);
         if let (Some(ts), Some(extras)) = (point.normal_ts, world.extras.get(hit.slot as usize)) {
             let t = extras.tangents;

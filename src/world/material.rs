@@ -262,6 +262,21 @@ impl Material {
     }
 
     /// Reads every map at the shading point (glTF 2.0 §3.9 and the extensions' definitions).
+    /// Whether [`Material::at`] reads a texture (and so needs a filter footprint `lod`).
+    pub fn textured(&self) -> bool {
+        let workflow = match &self.workflow {
+            Workflow::MetallicRoughness { texture }
+            | Workflow::SpecularGlossiness { texture, .. } => texture,
+        };
+        matches!(self.albedo, Albedo::Texture { .. })
+            || workflow.is_some()
+            || self.specular.color_texture.is_some()
+            || self.specular.weight_texture.is_some()
+            || self.normal_map.is_some()
+            || self.occlusion.is_some()
+            || self.emission_texture.is_some()
+    }
+
     pub fn at(&self, uv: [Vec2; 2], lod: f32, textures: &[Texture], time: f64) -> SurfacePoint {
         let read = |t: &Option<TextureRef>| t.map(|t| t.sample(uv, lod, textures));
         let base = self.albedo_at(uv, lod, textures, time);
@@ -315,6 +330,52 @@ impl Material {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Each texture slot alone makes a material textured; none, with every pattern, does not.
+    #[test]
+    fn textured_sees_every_texture_slot() {
+        let t = TextureRef {
+            texture: 0,
+            texcoord: 0,
+            transform: None,
+        };
+        let with = |f: &dyn Fn(&mut Material)| {
+            let mut m = Material::default();
+            f(&mut m);
+            m.textured()
+        };
+        let slots: [&dyn Fn(&mut Material); 8] = [
+            &|m| {
+                m.albedo = Albedo::Texture {
+                    factor: Vec3::ONE,
+                    texture: t,
+                }
+            },
+            &|m| m.workflow = Workflow::MetallicRoughness { texture: Some(t) },
+            &|m| {
+                m.workflow = Workflow::SpecularGlossiness {
+                    specular: Vec3::ONE,
+                    glossiness: 1.0,
+                    texture: Some(t),
+                }
+            },
+            &|m| m.specular.color_texture = Some(t),
+            &|m| m.specular.weight_texture = Some(t),
+            &|m| m.normal_map = Some((t, 1.0)),
+            &|m| m.occlusion = Some((t, 1.0)),
+            &|m| m.emission_texture = Some(t),
+        ];
+        for (k, slot) in slots.iter().enumerate() {
+            assert!(with(slot), "slot {k}");
+        }
+        assert!(!with(&|_| {}));
+        let checker = Albedo::Checker {
+            size: 1.0,
+            a: Vec3::ZERO,
+            b: Vec3::ONE,
+        };
+        assert!(!with(&|m| m.albedo = checker.clone()));
+    }
 
     #[test]
     fn checker_alternates() {
