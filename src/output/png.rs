@@ -17,16 +17,12 @@ pub fn to_srgb8(film: &Film, d: &Display) -> Vec<u8> {
 
 fn encode(shown: &[glam::Vec3]) -> Vec<u8> {
     use rayon::prelude::*;
-    let mut bytes = vec![0u8; 3 * shown.len()];
-    bytes
-        .par_chunks_mut(3)
-        .zip(shown.par_iter())
-        .for_each(|(rgb, c)| {
-            for (byte, l) in rgb.iter_mut().zip(c.to_array()) {
-                *byte = srgb8::encode(l);
-            }
-        });
-    bytes
+    // An indexed collect writes each pixel in place (no serial zeroing of the buffer first).
+    let pixels: Vec<[u8; 3]> = shown
+        .par_iter()
+        .map(|c| c.to_array().map(srgb8::encode))
+        .collect();
+    pixels.into_flattened()
 }
 
 /// What the false-colour bar says its values are.
