@@ -73,21 +73,22 @@ impl Bsdf {
     /// f(wo, wi), for `wo` toward the viewer and `wi` toward the light.
     #[inline]
     pub fn eval(&self, wo: Vec3A, wi: Vec3A) -> Lobes {
-        let n = self.normal;
-        let nl = n.dot(wi);
+        let nl = self.normal.dot(wi);
         if nl <= 0.0 {
             return Lobes::default();
         }
-        // Interpolated or mapped normals can put the viewer slightly below the horizon.
-        let nv = n.dot(wo).max(1e-4);
-        let h = (wo + wi).normalize_or_zero();
-        let nh = n.dot(h).max(0.0);
-        let w5 = schlick_weight(wo.dot(h).max(0.0));
-        let a2 = self.alpha() * self.alpha();
+        self.eval_at(&Pair::new(self, wo, wi), nl)
+    }
+
+    /// [`Self::eval`] from the pair's shared terms, for n·wi = `nl` > 0.
+    #[inline]
+    fn eval_at(&self, pair: &Pair, nl: f32) -> Lobes {
+        let Pair { nv, a2, .. } = *pair;
+        let w5 = schlick_weight(pair.wo_h);
         // Height-correlated Smith: V = G / (4 n·l n·v).
         let vis = 0.5
             / (nl * (nv * nv * (1.0 - a2) + a2).sqrt() + nv * (nl * nl * (1.0 - a2) + a2).sqrt());
-        let dv = Self::ndf(a2, nh) * vis;
+        let dv = pair.d * vis;
         let m = self.metallic;
         let f0_max = self.f0.max_element();
         // The base shows through what the dielectric layer does not reflect (the extension's
@@ -119,12 +120,16 @@ impl Bsdf {
         }
     }
 
-    /// A direction `wi` drawn with density [`Self::pdf`]: `u_lobe` picks the lobe, `u` the
-    /// direction within it. `None` below the surface.
-    pub fn sample(&self, wo: Vec3A, u_lobe: f32, u: Vec2) -> Option<Vec3A> {
+    /// A direction `wi` drawn with density [`Self::pdf`] (`u_lobe` picks the lobe against
+    /// `p`, [`Self::specular_probability`] at `wo`, which the caller has to split its random
+    /// number; `u` the direction within it), `None` below the surface; with its density and
+    /// the BSDF's value there, bit for bit what [`Self::pdf`] and [`Self::eval`] return for it,
+    /// their common terms computed once.
+    #[inline]
+    pub fn sample_eval(&self, wo: Vec3A, p: f32, u_lobe: f32, u: Vec2) -> Option<Sampled> {
         let n = self.normal;
         let (t, b) = orthonormal_basis(n);
-        let wi = if u_lobe < self.specular_probability(wo) {
+        let wi = if u_lobe < p {
             let local = Vec3A::new(wo.dot(t), wo.dot(b), wo.dot(n).max(1e-4));
             let h = sample_visible_normal(local, self.alpha(), u);
             let h = t * h.x + b * h.y + n * h.z;
@@ -133,23 +138,69 @@ impl Bsdf {
             let l = cosine_hemisphere(u);
             t * l.x + b * l.y + n * l.z
         };
-        (n.dot(wi) > 0.0).then_some(wi)
+        let nl = n.dot(wi);
+        if nl.is_nan() || nl <= 0.0 {
+            return None;
+        }
+        let pair = Pair::new(self, wo, wi);
+        Some(Sampled {
+            wi,
+            pdf: Self::pdf_at(&pair, p, nl),
+            f: self.eval_at(&pair, nl),
+        })
     }
 
     /// The density per unit solid angle of [`Self::sample`] drawing `wi`: the lobe mixture
     /// p_s · D(h) G1(wo) / (4 n·wo) + (1 − p_s) · cos θ / π.
     pub fn pdf(&self, wo: Vec3A, wi: Vec3A) -> f32 {
-        let n = self.normal;
-        let cos = n.dot(wi);
+        let cos = self.normal.dot(wi);
         if cos <= 0.0 {
             return 0.0;
         }
-        let nv = n.dot(wo).max(1e-4);
-        let h = (wo + wi).normalize_or_zero();
-        let a2 = self.alpha() * self.alpha();
-        let spec = Self::ndf(a2, n.dot(h).max(0.0)) * Self::g1(a2, nv) / (4.0 * nv);
-        let p = self.specular_probability(wo);
+        Self::pdf_at(&Pair::new(self, wo, wi), self.specular_probability(wo), cos)
+    }
+
+    /// [`Self::pdf`] from the pair's shared terms, with p_s = `p` and cos θ = `cos` > 0.
+    #[inline]
+    fn pdf_at(pair: &Pair, p: f32, cos: f32) -> f32 {
+        let spec = pair.d * Self::g1(pair.a2, pair.nv) / (4.0 * pair.nv);
         p * spec + (1.0 - p) * cosine_pdf(cos)
+    }
+}
+
+/// A direction drawn by [`Bsdf::sample_eval`], its density and the BSDF's value there.
+#[derive(Clone, Copy, Debug)]
+pub struct Sampled {
+    pub wi: Vec3A,
+    pub pdf: f32,
+    pub f: Lobes,
+}
+
+/// What the density and the value of a pair of directions (wo, wi) share.
+#[derive(Clone, Copy)]
+struct Pair {
+    /// n·wo, kept above 0 (interpolated or mapped normals can put the viewer slightly below
+    /// the horizon).
+    nv: f32,
+    /// wo·h for the half vector h, and D(h).
+    wo_h: f32,
+    d: f32,
+    /// α².
+    a2: f32,
+}
+
+impl Pair {
+    #[inline]
+    fn new(bsdf: &Bsdf, wo: Vec3A, wi: Vec3A) -> Self {
+        let n = bsdf.normal;
+        let h = (wo + wi).normalize_or_zero();
+        let a2 = bsdf.alpha() * bsdf.alpha();
+        Pair {
+            nv: n.dot(wo).max(1e-4),
+            wo_h: wo.dot(h).max(0.0),
+            d: Bsdf::ndf(a2, n.dot(h).max(0.0)),
+            a2,
+        }
     }
 }
 
@@ -252,8 +303,8 @@ mod tests {
 
     /// The sampling density integrates to at most one over the hemisphere (visible normals can
     /// reflect the view below the horizon: those samples are rejected), and the estimator
-    /// f cos / pdf of sampled directions gives the quadrature albedo (so `sample` draws with
-    /// density `pdf`).
+    /// f cos / pdf of sampled directions gives the quadrature albedo (so `sample_eval` draws
+    /// with density `pdf`), whose density and value are `pdf`'s and `eval`'s.
     #[test]
     fn sampling_density_is_normalised_and_matches_the_samples() {
         for &(rough, metallic) in &[(0.3f32, 0.0f32), (0.6, 0.5), (0.15, 1.0)] {
@@ -274,9 +325,12 @@ mod tests {
                     ((k as f64 * 0.754_877_666).fract()) as f32,
                     ((k as f64 * 0.569_840_291).fract()) as f32,
                 );
-                if let Some(wi) = s.sample(wo, u_lobe, u) {
-                    let pdf = s.pdf(wo, wi);
-                    est += (s.eval(wo, wi).rgb(&s).y * wi.dot(s.normal) / pdf) as f64;
+                let p = s.specular_probability(wo);
+                if let Some(Sampled { wi, pdf, f }) = s.sample_eval(wo, p, u_lobe, u) {
+                    // The shared terms change nothing: the separate calls' values, bit for bit.
+                    assert_eq!(pdf.to_bits(), s.pdf(wo, wi).to_bits());
+                    assert_eq!(f, s.eval(wo, wi));
+                    est += (f.rgb(&s).y * wi.dot(s.normal) / pdf) as f64;
                 }
             }
             est /= n as f64;

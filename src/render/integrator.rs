@@ -822,15 +822,16 @@ impl<'a> Integrator<'a> {
         let mut sky = R::C::ZERO;
         let env = self.env_map(v);
         // The first coordinate picks the lobe and, rescaled, the direction within it.
-        let (lobe, rest) = split_unit(u.0, v.bsdf.specular_probability(v.wo));
-        if let Some(wi) = v.bsdf.sample(v.wo, lobe, Vec2::new(rest, u.1))
-            && v.n_geo.dot(wi) > 0.0
+        let p = v.bsdf.specular_probability(v.wo);
+        let (lobe, rest) = split_unit(u.0, p);
+        if let Some(s) = v.bsdf.sample_eval(v.wo, p, lobe, Vec2::new(rest, u.1))
+            && v.n_geo.dot(s.wi) > 0.0
         {
-            let pdf = v.bsdf.pdf(v.wo, wi);
+            let (wi, pdf) = (s.wi, s.pdf);
             let mis = env.map_or(1.0, |(m, rot)| balance(pdf, m.pdf(wi.into(), rot)));
             let weight = mis * v.n.dot(wi) / pdf;
             if weight > 0.0 && weight.is_finite() {
-                sky += refl.eval(v.bsdf.eval(v.wo, wi)) * self.sky_along(r, v, wi) * weight;
+                sky += refl.eval(s.f) * self.sky_along(r, v, wi) * weight;
             }
         }
         if let Some(nee) = self.env_sample(r, v, refl, e) {

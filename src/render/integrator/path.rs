@@ -60,16 +60,17 @@ impl<'a> Integrator<'a> {
             }
             // Continue by BSDF sampling; one stratified coordinate picks the lobe too.
             let (u1, u2) = u(pair::BSDF);
-            let (lobe, rest) = split_unit(u1, v.bsdf.specular_probability(v.wo));
-            let Some(wi) = v.bsdf.sample(v.wo, lobe, Vec2::new(rest, u2)) else {
+            let p = v.bsdf.specular_probability(v.wo);
+            let (lobe, rest) = split_unit(u1, p);
+            let Some(s) = v.bsdf.sample_eval(v.wo, p, lobe, Vec2::new(rest, u2)) else {
                 break;
             };
-            let pdf = v.bsdf.pdf(v.wo, wi);
+            let (wi, pdf) = (s.wi, s.pdf);
             let cos = v.n.dot(wi);
             if v.n_geo.dot(wi) <= 0.0 || pdf.is_nan() || pdf <= 0.0 {
                 break;
             }
-            throughput = throughput * refl.eval(v.bsdf.eval(v.wo, wi)) * (cos / pdf);
+            throughput = throughput * refl.eval(s.f) * (cos / pdf);
             let env_pdf = self.env_map(&v).map(|(m, rot)| m.pdf(wi.into(), rot));
             // Leaving a moving object: its light came from the world direction `wi_world`,
             // received with ν_object/ν_world = `ratio`.
