@@ -150,7 +150,7 @@ impl Bsdf {
         })
     }
 
-    /// The density per unit solid angle of [`Self::sample`] drawing `wi`: the lobe mixture
+    /// The density per unit solid angle of [`Self::sample_eval`] drawing `wi`: the lobe mixture
     /// p_s · D(h) G1(wo) / (4 n·wo) + (1 − p_s) · cos θ / π.
     pub fn pdf(&self, wo: Vec3A, wi: Vec3A) -> f32 {
         let cos = self.normal.dot(wi);
