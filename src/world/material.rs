@@ -261,7 +261,6 @@ impl Material {
         }
     }
 
-    /// Reads every map at the shading point (glTF 2.0 §3.9 and the extensions' definitions).
     /// Whether [`Material::at`] reads a texture (and so needs a filter footprint `lod`).
     pub fn textured(&self) -> bool {
         let workflow = match &self.workflow {
@@ -277,6 +276,7 @@ impl Material {
             || self.emission_texture.is_some()
     }
 
+    /// Reads every map at the shading point (glTF 2.0 §3.9 and the extensions' definitions).
     pub fn at(&self, uv: [Vec2; 2], lod: f32, textures: &[Texture], time: f64) -> SurfacePoint {
         let read = |t: &Option<TextureRef>| t.map(|t| t.sample(uv, lod, textures));
         let base = self.albedo_at(uv, lod, textures, time);
@@ -331,7 +331,8 @@ impl Material {
 mod tests {
     use super::*;
 
-    /// Each texture slot alone makes a material textured; none, with every pattern, does not.
+    /// Each texture slot alone makes a material textured; none, with a constant or a checker
+    /// albedo, does not.
     #[test]
     fn textured_sees_every_texture_slot() {
         let t = TextureRef {
