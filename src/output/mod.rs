@@ -10,7 +10,9 @@ pub mod srgb8;
 pub mod tonemap;
 
 pub use self::exr::{ExrLayers, band_channel, read_layers, write_exr, write_spectral_exr};
-pub use self::png::{FALSE_COLOUR_TITLE, display_image, to_srgb8, write_png, write_rgb8};
+pub use self::png::{
+    FALSE_COLOUR_TITLE, display_image, display_image_reusing, to_srgb8, write_png, write_rgb8,
+};
 
 use crate::error::{Error, Result};
 use std::path::Path;

@@ -67,15 +67,25 @@ impl Display {
 /// Display-referred linear sRGB in [0, 1] for every pixel (then sRGB-encoded by the caller),
 /// and, for false colour, the log₁₀ luminance range shown.
 pub fn display(colors: &[Vec3], d: &Display) -> (Vec<Vec3>, Option<(f32, f32)>) {
+    let mut out = Vec::new();
+    let range = display_into(colors, d, &mut out);
+    (out, range)
+}
+
+/// [`display`] into `out`, whose memory is reused (the viewer shows every frame through this,
+/// and a fresh buffer per frame was a page fault per 4 KiB on the workers).
+pub fn display_into(colors: &[Vec3], d: &Display, out: &mut Vec<Vec3>) -> Option<(f32, f32)> {
     if d.tone_map == ToneMap::FalseColour {
-        return false_colour(colors);
+        let (shown, range) = false_colour(colors);
+        *out = shown;
+        return range;
     }
     let scale = match d.exposure {
         Exposure::Stops(ev) => ev.exp2(),
         Exposure::Auto(ev) => auto_scale(colors) * ev.exp2(),
     };
-    // Per pixel and in parallel: the viewer shows every frame through this.
-    let out = colors
+    // Per pixel and in parallel.
+    colors
         .par_iter()
         .map(|&c| {
             // In f64, so that exposing the brightest f32 values cannot overflow.
@@ -92,8 +102,8 @@ pub fn display(colors: &[Vec3], d: &Display) -> (Vec<Vec3>, Option<(f32, f32)>) 
                     .as_vec3(),
             )
         })
-        .collect();
-    (out, None)
+        .collect_into_vec(out);
+    None
 }
 
 /// Non-finite values (which the renderer never produces, but a file might) become black.

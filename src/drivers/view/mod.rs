@@ -108,6 +108,8 @@ pub struct Viewer<'w> {
     /// it already has (11 MB at 480 × 270, whose first touch cost as much as a fifth of the
     /// frame) rather than a new film.
     spare: Option<Film>,
+    /// The displayed colours of the last frame, memory the next one reuses.
+    shown: Vec<glam::Vec3>,
     pub stats: FrameStats,
     /// Index into the techniques `T` cycles through (0: the ground truth).
     technique: usize,
@@ -143,6 +145,7 @@ impl<'w> Viewer<'w> {
             acc: None,
             pass: 1,
             picture: None,
+            shown: Vec::new(),
             spare: None,
             stats: FrameStats::default(),
             technique: 0,
@@ -394,7 +397,13 @@ impl<'w> Viewer<'w> {
         } else {
             fps
         };
-        let picture = self.compose(film, &r.pass.key);
+        // The last picture's memory for this one's pixels.
+        let bytes = self
+            .picture
+            .take()
+            .map(RgbImage::into_raw)
+            .unwrap_or_default();
+        let picture = self.compose(film, &r.pass.key, bytes);
         if r.pass.moving {
             self.spare = Some(r.film);
         } else {
@@ -444,8 +453,9 @@ impl<'w> Viewer<'w> {
     }
 
     /// The film shown at the window's size (nearest pixel), with the HUD and the help.
-    fn compose(&self, film: &Film, shot: &Shot) -> RgbImage {
-        let small = output::display_image(film, &shot.settings().display);
+    fn compose(&mut self, film: &Film, shot: &Shot, bytes: Vec<u8>) -> RgbImage {
+        let display = &shot.settings().display;
+        let small = output::display_image_reusing(film, display, &mut self.shown, bytes);
         let (w, h) = self.window;
         let mut picture = if small.dimensions() == (w, h) {
             small
