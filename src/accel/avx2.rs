@@ -283,20 +283,6 @@ pub fn stack_len(levels: usize) -> usize {
     7 * (levels + 1)
 }
 
-/// Calls `f` with an uninitialised stack of at least `len` entries: in the frame if
-/// [`STACK`] suffices (no allocation per ray), else on the heap.
-#[inline(always)]
-fn with_stack<R>(len: usize, f: impl FnOnce(&mut [MaybeUninit<Pending>]) -> R) -> R {
-    if len <= STACK {
-        // Uninitialised: only entries below the stack's depth are ever read (zeroing 2 KiB
-        // per ray showed in the profile).
-        f(&mut [const { MaybeUninit::<Pending>::uninit() }; STACK])
-    } else {
-        let mut heap = Vec::with_capacity(len);
-        f(&mut heap.spare_capacity_mut()[..len])
-    }
-}
-
 /// Asks for the cache lines of `items[index]` ahead of use (a hint; nothing if out of range).
 #[inline(always)]
 fn prefetch<T>(items: &[T], index: usize) {
@@ -343,9 +329,20 @@ fn traverse<const CLOSEST: bool>(
     tmax: &mut f32,
     leaves_hit: impl FnMut(usize, &WideNode, u32, &mut f32) -> bool,
 ) {
-    with_stack(tree.stack_len, |stack| {
-        walk::<CLOSEST>(tree.nodes, tree.leaves, ray, tmax, stack, leaves_hit)
-    })
+    // Uninitialised: only entries below the stack's depth are ever read (zeroing 2 KiB per
+    // ray showed in the profile). `walk` has one call site, so it is inlined into the ray's
+    // function: called through a closure for each of the frame's and the heap's stacks, it
+    // was not, and the call cost 75 of 559 instructions per bunny shadow ray (BENCHMARKS.md).
+    // An empty Vec does not allocate.
+    let mut frame = [const { MaybeUninit::<Pending>::uninit() }; STACK];
+    let mut heap = Vec::new();
+    let stack = if tree.stack_len <= STACK {
+        &mut frame[..]
+    } else {
+        heap.reserve_exact(tree.stack_len);
+        &mut heap.spare_capacity_mut()[..tree.stack_len]
+    };
+    walk::<CLOSEST>(tree.nodes, tree.leaves, ray, tmax, stack, leaves_hit)
 }
 
 /// [`traverse`] with its stack.
