@@ -51,10 +51,14 @@ fn intersect_node(node: &WideNode, ray: &Lanes, tmax: f32) -> (u32, u32, __m256)
     let mut far = _mm256_set1_ps(tmax);
     for a in 0..3 {
         let (o, inv) = (ray.origin[a], ray.inv_direction[a]);
-        let t_near = _mm256_mul_ps(_mm256_sub_ps(plane(ray.near[a]), o), inv);
-        let t_far = _mm256_mul_ps(_mm256_sub_ps(plane(ray.far[a]), o), inv);
-        near = _mm256_max_ps(near, t_near);
-        far = _mm256_min_ps(far, t_far);
+        let t_min = _mm256_mul_ps(_mm256_sub_ps(plane(min_plane(a)), o), inv);
+        let t_max = _mm256_mul_ps(_mm256_sub_ps(plane(min_plane(a) + 1), o), inv);
+        // The plane met first is the one at the smaller distance: subtraction and
+        // multiplication round monotonically, so this picks the distances that ordering by the
+        // direction's sign did, bit for bit, with no per-ray plane indices to keep. An empty
+        // slot's planes (±∞) give (−∞, +∞) here: `occupied` masks those lanes.
+        near = _mm256_max_ps(near, _mm256_min_ps(t_min, t_max));
+        far = _mm256_min_ps(far, _mm256_max_ps(t_min, t_max));
     }
     // The boxes are exact (`super::nodes`), so the rounding of t must not lose a ray that
     // touches one: t_far × (1 + 2γ₃) keeps the test conservative (Ize 2013, "Robust BVH Ray
@@ -62,7 +66,7 @@ fn intersect_node(node: &WideNode, ray: &Lanes, tmax: f32) -> (u32, u32, __m256)
     let tmin = near;
     let tmax = _mm256_mul_ps(far, _mm256_set1_ps(1.0 + 4.0 * f32::EPSILON));
     let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tmin, tmax);
-    let hit_lanes = _mm256_movemask_ps(hit) as u32;
+    let hit_lanes = _mm256_movemask_ps(hit) as u32 & node.occupied;
     if hit_lanes & !node.imask == 0 {
         return (0, hit_lanes, tmin);
     }
@@ -111,10 +115,6 @@ struct Lanes {
     direction: [__m256; 3],
     inv_direction: [__m256; 3],
     tmin: __m256,
-    /// Per axis, the indices in [`WideNode::planes`] of the planes the ray meets first and
-    /// last (min then max, or max then min for a negative direction component).
-    near: [usize; 3],
-    far: [usize; 3],
 }
 
 impl Lanes {
@@ -122,20 +122,11 @@ impl Lanes {
     #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
     fn new(ray: &Ray) -> Self {
         let (o, d, inv) = (ray.origin, ray.direction, ray.inv_direction);
-        let order = |a: usize| {
-            let (lo, hi) = (min_plane(a), min_plane(a) + 1);
-            // By the reciprocal's sign: the planes are met in the order the multiplication by
-            // it puts them in (for −0, obvhs' reciprocal is −1/ε).
-            if inv[a] < 0.0 { (hi, lo) } else { (lo, hi) }
-        };
-        let (x, y, z) = (order(0), order(1), order(2));
         Lanes {
             origin: [o.x, o.y, o.z].map(|c| _mm256_set1_ps(c)),
             direction: [d.x, d.y, d.z].map(|c| _mm256_set1_ps(c)),
             inv_direction: [inv.x, inv.y, inv.z].map(|c| _mm256_set1_ps(c)),
             tmin: _mm256_set1_ps(ray.tmin),
-            near: [x.0, y.0, z.0],
-            far: [x.1, y.1, z.1],
         }
     }
 }
@@ -536,9 +527,11 @@ mod tests {
                 primitive_base_idx: 0,
                 imask: 1,
                 child_meta: [0b0010_0000, 0, 0, 0, 0, 0, 0, 0],
+                occupied: 1,
             };
             // SAFETY: `available` checked the processor.
             let (_, lanes, _) = unsafe { intersect_node(&node, &Lanes::new(&ray), f32::INFINITY) };
+            assert_eq!(lanes & !1, 0, "an empty slot is never entered");
             let (mut near, mut far) = (1e-4f64, f64::INFINITY);
             for a in 0..3 {
                 let (o, d) = (origin[a] as f64, dir[a] as f64);
