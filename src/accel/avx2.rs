@@ -323,7 +323,7 @@ fn traverse<const CLOSEST: bool>(
     // Uninitialised: only entries below the stack's depth are ever read (zeroing 2 KiB per
     // ray showed in the profile). `walk` has one call site, so it is inlined into the ray's
     // function: called through a closure for each of the frame's and the heap's stacks, it
-    // was not, and the call cost 75 of 559 instructions per bunny shadow ray (BENCHMARKS.md).
+    // was not, and the call cost 74 of 556 instructions per bunny shadow ray (BENCHMARKS.md).
     // An empty Vec does not allocate.
     let mut frame = [const { MaybeUninit::<Pending>::uninit() }; STACK];
     let mut heap = Vec::new();
