@@ -93,6 +93,18 @@ fn filled<T: Copy + Send + Sync>(n: usize, v: T) -> Vec<T> {
     out
 }
 
+/// Which of a film's layers a render fills.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layers {
+    /// Every layer: a still, whose EXR holds depth, direction, object, albedo, normal and
+    /// variance beside the colour.
+    All,
+    /// What a picture on screen shows: colour, D (the HUD's range) and the sample count. The
+    /// other layers keep the values they had. The viewer's moving frames, where writing the
+    /// rest was a twentieth of a frame's instructions.
+    Shown,
+}
+
 /// One band of rows of a film, borrowed mutably so that bands can be filled in parallel.
 pub struct Band<'a> {
     pub first_row: u32,
@@ -113,13 +125,12 @@ impl Band<'_> {
     /// no valid input produces ±∞ radiance or D.
     #[inline]
     pub fn store(&mut self, i: usize, sum: &PixelSum, samples: u32, inv_samples: f64) {
-        self.color[i] = (sum.color * inv_samples as f32).min(Vec3::splat(f32::MAX));
+        self.store_shown(i, sum, samples, inv_samples);
         self.depth[i] = match sum.hits {
             0 => NO_SURFACE,
             h if h == samples => (sum.depth * inv_samples) as f32,
             h => (sum.depth / h as f64) as f32,
         };
-        self.doppler[i] = ((sum.doppler * inv_samples) as f32).min(f32::MAX);
         // One sample's direction is already unit length.
         self.direction[i] = if samples == 1 {
             sum.direction
@@ -130,7 +141,31 @@ impl Band<'_> {
         self.albedo[i] = sum.albedo * inv_samples as f32;
         self.normal[i] = sum.normal.normalize_or_zero();
         self.variance[i] = variance_of_mean(sum.color, sum.color2, samples);
+    }
+
+    /// The layers of [`Layers::Shown`]: colour, D and the sample count.
+    #[inline]
+    fn store_shown(&mut self, i: usize, sum: &PixelSum, samples: u32, inv_samples: f64) {
+        self.color[i] = (sum.color * inv_samples as f32).min(Vec3::splat(f32::MAX));
+        self.doppler[i] = ((sum.doppler * inv_samples) as f32).min(f32::MAX);
         self.samples[i] = samples;
+    }
+
+    /// [`Band::store`] of the layers `layers` names: all of them, or the shown ones only, with
+    /// the same values.
+    #[inline]
+    pub fn store_layers(
+        &mut self,
+        layers: Layers,
+        i: usize,
+        sum: &PixelSum,
+        samples: u32,
+        inv_samples: f64,
+    ) {
+        match layers {
+            Layers::All => self.store(i, sum, samples, inv_samples),
+            Layers::Shown => self.store_shown(i, sum, samples, inv_samples),
+        }
     }
 }
 

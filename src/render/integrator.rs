@@ -392,7 +392,7 @@ impl<'a> Integrator<'a> {
         let seen = Seen {
             dir_world,
             spread: (self.pixel_angle * doppler_camera) as f32,
-            hit,
+            hit: hit.as_ref(),
             sampler,
             s,
             aov: std::cell::Cell::new((Vec3::ZERO, Vec3::ZERO)),
@@ -641,7 +641,7 @@ impl<'a> Integrator<'a> {
     /// or what leaves the surface (in the surface's rest frame).
     #[inline]
     fn radiance<R: Radiometry>(&self, r: &R, seen: &Seen) -> R::C {
-        match &seen.hit {
+        match seen.hit {
             None => r.emitter(&self.world.sky.emitter(seen.dir_world.as_vec3())),
             Some(h) if self.shot.settings().shading == Shading::Path => self.path(r, seen, h),
             Some(h) => self.shade(r, seen, h),
@@ -1027,7 +1027,8 @@ struct Seen<'s> {
     /// The world-frame angle the pixel spans along the ray: D × its angle in the observer's
     /// frame (the aberration's local scale is 1/D, docs/physics.md §1.2), for texture filtering.
     spread: f32,
-    hit: Option<SpacetimeHit>,
+    /// Borrowed: a hit is 160 bytes, whose copy was 1 % of a moving frame's instructions.
+    hit: Option<&'s SpacetimeHit>,
     sampler: &'s PixelSampler,
     s: u32,
     aov: std::cell::Cell<(Vec3, Vec3)>,

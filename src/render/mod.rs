@@ -9,7 +9,7 @@ pub mod sampler;
 mod stars;
 
 use crate::error::{Error, Result};
-use crate::film::{BYTES_PER_PIXEL, PixelSum};
+use crate::film::{BYTES_PER_PIXEL, Layers, PixelSum};
 pub use crate::film::{Film, NO_OBJECT, NO_SURFACE, SpectralBands, SpectralFilm};
 use crate::shot::{Shading, Shot};
 use crate::world::World;
@@ -48,6 +48,33 @@ pub fn render_into(
     film: &mut Film,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<()> {
+    check_size(shot, film)?;
+    render_at(
+        &Integrator::new(world, shot),
+        film,
+        (0, 0),
+        Layers::All,
+        progress,
+    );
+    Ok(())
+}
+
+/// [`render_into`] filling only the layers a picture shows ([`Layers::Shown`]): the viewer's
+/// moving frames, with the same colour and D bit for bit.
+pub fn render_shown_into(world: &World, shot: &Shot, film: &mut Film) -> Result<()> {
+    check_size(shot, film)?;
+    render_at(
+        &Integrator::new(world, shot),
+        film,
+        (0, 0),
+        Layers::Shown,
+        &|_, _| {},
+    );
+    Ok(())
+}
+
+/// Refuses a film of another size than the shot's camera.
+fn check_size(shot: &Shot, film: &Film) -> Result<()> {
     let cam = shot.camera();
     if film.width != cam.width || film.height != cam.height {
         return Err(Error::Option {
@@ -58,7 +85,6 @@ pub fn render_into(
             ),
         });
     }
-    render_with(&Integrator::new(world, shot), film, progress);
     Ok(())
 }
 
@@ -69,7 +95,7 @@ pub fn render_with(
     film: &mut Film,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) {
-    render_at(integrator, film, (0, 0), progress);
+    render_at(integrator, film, (0, 0), Layers::All, progress);
 }
 
 /// The pixels `bounds` of the image of `shot` of `world` (a tile): a film of the window's
@@ -90,6 +116,7 @@ pub fn render_window(
         &Integrator::new(world, shot),
         &mut film,
         (bounds.x0, bounds.y0),
+        Layers::All,
         progress,
     );
     Ok(film)
@@ -130,11 +157,13 @@ impl std::fmt::Display for PixelBounds {
     }
 }
 
-/// Renders the image's pixels from `origin` on into `film` (the whole image from (0, 0)).
+/// Renders the image's pixels from `origin` on into `film` (the whole image from (0, 0)),
+/// filling its layers `layers`.
 fn render_at(
     integrator: &Integrator,
     film: &mut Film,
     origin: (u32, u32),
+    layers: Layers,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) {
     let shot = integrator.shot();
@@ -154,7 +183,7 @@ fn render_at(
                 let mut sum = PixelSum::default();
                 let pixel = (origin.0 + x, origin.1 + y);
                 sample_pixel(integrator, &rays, pixel, 0..spp, &mut sum);
-                band.store((dy * width + x) as usize, &sum, spp, inv_spp);
+                band.store_layers(layers, (dy * width + x) as usize, &sum, spp, inv_spp);
             }
         }
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);

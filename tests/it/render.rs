@@ -376,3 +376,44 @@ fn a_reused_film_holds_the_next_render_bit_for_bit() {
         );
     }
 }
+
+/// The viewer's moving frame fills only the layers a picture shows, with the same values: its
+/// colour, D and sample counts equal a full render's bit for bit, whatever the reused film
+/// held before (here a render at another seed and sample count), with stars splatted once;
+/// the layers it skips keep what they held.
+#[test]
+fn a_frame_of_the_shown_layers_equals_the_full_render_there() {
+    for name in ["default", "stars", "passing"] {
+        let s = terrell::Loaded::open(name).unwrap();
+        let mut before = s.shot.clone();
+        before.set_size(96, 54).unwrap().set_spp(2).unwrap();
+        let mut shot = before.clone();
+        shot.set_seed(before.settings().seed + 1)
+            .set_spp(1)
+            .unwrap();
+        let mut film = terrell::render(&s.world, &before, &|_, _| {}).unwrap();
+        let marker = glam::Vec3::splat(7.0);
+        film.variance.iter_mut().for_each(|v| *v = marker);
+        film.depth.iter_mut().for_each(|d| *d = 7.0);
+        terrell::render::render_shown_into(&s.world, &shot, &mut film).unwrap();
+        let full = terrell::render(&s.world, &shot, &|_, _| {}).unwrap();
+        let same_bits = |a: &[f32], b: &[f32]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+        };
+        let flat = |v: &[glam::Vec3]| v.iter().flat_map(|c| c.to_array()).collect::<Vec<_>>();
+        assert!(
+            same_bits(&flat(&film.color), &flat(&full.color)),
+            "{name}: colour"
+        );
+        assert!(same_bits(&film.doppler, &full.doppler), "{name}: D");
+        assert!(film.samples == full.samples, "{name}: samples");
+        assert!(
+            film.variance.iter().all(|&v| v == marker),
+            "{name}: variance written"
+        );
+        assert!(
+            film.depth.iter().all(|&d| d == 7.0),
+            "{name}: depth written"
+        );
+    }
+}

@@ -52,13 +52,15 @@ pub fn run(world: &World, mut pass: Pass, stop: &AtomicBool) -> Result<Rendered>
     let start = Instant::now();
     if pass.moving {
         let cam = pass.shot.camera();
-        let film = match pass.spare.take() {
-            Some(mut film) if (film.width, film.height) == (cam.width, cam.height) => {
-                render::render_into(world, &pass.shot, &mut film, &|_, _| {})?;
-                film
+        // A moving frame fills only the layers the picture shows (render::render_shown_into).
+        let mut film = match pass.spare.take() {
+            Some(film) if (film.width, film.height) == (cam.width, cam.height) => film,
+            _ => {
+                render::check_memory(cam.width, cam.height)?;
+                Film::new(cam.width, cam.height)
             }
-            _ => render::render(world, &pass.shot, &|_, _| {})?,
         };
+        render::render_shown_into(world, &pass.shot, &mut film)?;
         return Ok(Rendered {
             rays: film.width as u64 * film.height as u64,
             seconds: start.elapsed().as_secs_f64(),
