@@ -3,12 +3,11 @@
 
 use super::annotate;
 use super::srgb8;
-use super::tonemap::{Display, display, display_into, false_colour_map, pixel_map};
+use super::tonemap::{Display, display, display_into, false_colour_map};
 use super::write_atomically;
 use crate::error::Result;
 use crate::film::Film;
 use image::RgbImage;
-use rayon::prelude::*;
 use std::path::Path;
 
 /// The film as 8-bit sRGB bytes (RGB, row-major), displayed as `d` says.
@@ -17,12 +16,22 @@ pub fn to_srgb8(film: &Film, d: &Display) -> Vec<u8> {
 }
 
 fn encode(shown: &[glam::Vec3]) -> Vec<u8> {
+    use rayon::prelude::*;
     // An indexed collect writes each pixel in place (no serial zeroing of the buffer first).
     let pixels: Vec<[u8; 3]> = shown
         .par_iter()
         .map(|c| c.to_array().map(srgb8::encode))
         .collect();
     pixels.into_flattened()
+}
+
+/// [`encode`] into `bytes`, three per colour of `shown` (the lengths agree).
+fn encode_into(shown: &[glam::Vec3], bytes: &mut [u8]) {
+    use rayon::prelude::*;
+    bytes
+        .par_chunks_exact_mut(3)
+        .zip(shown.par_iter())
+        .for_each(|(px, c)| px.copy_from_slice(&c.to_array().map(srgb8::encode)));
 }
 
 /// What the false-colour bar says its values are.
@@ -43,29 +52,12 @@ pub fn display_image_reusing(
     shown: &mut Vec<glam::Vec3>,
     mut bytes: Vec<u8>,
 ) -> RgbImage {
-    let range = match pixel_map(&film.color, d) {
-        // Each pixel displayed and encoded at once, with no buffer of displayed values between
-        // (on 16 threads a frame's passes over memory cost more than their arithmetic).
-        Some(map) => {
-            let encode = |c: &glam::Vec3| map.apply(*c).to_array().map(srgb8::encode);
-            if bytes.len() == 3 * film.color.len() {
-                bytes
-                    .par_chunks_exact_mut(3)
-                    .zip(film.color.par_iter())
-                    .for_each(|(px, c)| px.copy_from_slice(&encode(c)));
-            } else {
-                // An indexed collect writes each pixel in place (no serial zeroing first).
-                let pixels: Vec<[u8; 3]> = film.color.par_iter().map(encode).collect();
-                bytes = pixels.into_flattened();
-            }
-            None
-        }
-        None => {
-            let range = display_into(&film.color, d, shown);
-            bytes = encode(shown);
-            range
-        }
-    };
+    let range = display_into(&film.color, d, shown);
+    if bytes.len() == 3 * shown.len() {
+        encode_into(shown, &mut bytes);
+    } else {
+        bytes = encode(shown);
+    }
     let img =
         RgbImage::from_raw(film.width, film.height, bytes).expect("one display colour per pixel");
     match range {
@@ -104,8 +96,7 @@ mod tests {
     use glam::Vec3;
 
     /// Reused memory holding another image's values (larger, then of the same size) gives the
-    /// same picture as fresh memory, for every tone map; and the fused pass (display and
-    /// encode per pixel) gives the bytes of the two passes, displayed values first.
+    /// same picture as fresh memory, for every tone map.
     #[test]
     fn reused_buffers_give_the_fresh_picture() {
         let mut film = Film::new(37, 11);
@@ -123,14 +114,6 @@ mod tests {
                 exposure: Exposure::Auto(0.0),
             };
             let fresh = display_image(&film, &d);
-            if tone_map != ToneMap::FalseColour {
-                let (shown, _) = display(&film.color, &d);
-                let two_passes: Vec<u8> = shown
-                    .iter()
-                    .flat_map(|c| c.to_array().map(srgb8::encode))
-                    .collect();
-                assert_eq!(fresh.as_raw(), &two_passes, "{tone_map:?}");
-            }
             let mut shown = vec![Vec3::splat(7.0); 2000];
             let same_size = vec![0xab; 3 * film.color.len()];
             for bytes in [vec![0x5a; 10_000], same_size] {

@@ -75,66 +75,35 @@ pub fn display(colors: &[Vec3], d: &Display) -> (Vec<Vec3>, Option<(f32, f32)>) 
 /// [`display`] into `out`, whose memory is reused (the viewer shows every frame through this,
 /// and a fresh buffer per frame was a page fault per 4 KiB on the workers).
 pub fn display_into(colors: &[Vec3], d: &Display, out: &mut Vec<Vec3>) -> Option<(f32, f32)> {
-    match pixel_map(colors, d) {
-        Some(map) => {
-            // Per pixel and in parallel.
-            colors
-                .par_iter()
-                .map(|&c| map.apply(c))
-                .collect_into_vec(out);
-            None
-        }
-        None => {
-            let (shown, range) = false_colour(colors);
-            *out = shown;
-            range
-        }
-    }
-}
-
-/// The map from a pixel's linear radiance to its display value, fixed for one image: its
-/// exposure found, so that a caller can apply it pixel by pixel in its own pass (the viewer
-/// encodes each displayed value at once, without a buffer of them).
-#[derive(Clone, Copy, Debug)]
-pub struct PixelMap {
-    scale: f64,
-    tone_map: ToneMap,
-}
-
-/// `d`'s [`PixelMap`] for the image `colors`, or `None` for false colour, whose values depend
-/// on the whole image's percentiles.
-pub fn pixel_map(colors: &[Vec3], d: &Display) -> Option<PixelMap> {
     if d.tone_map == ToneMap::FalseColour {
-        return None;
+        let (shown, range) = false_colour(colors);
+        *out = shown;
+        return range;
     }
     let scale = match d.exposure {
         Exposure::Stops(ev) => ev.exp2(),
         Exposure::Auto(ev) => auto_scale(colors) * ev.exp2(),
     };
-    Some(PixelMap {
-        scale: scale as f64,
-        tone_map: d.tone_map,
-    })
-}
-
-impl PixelMap {
-    /// The display-referred linear sRGB value in [0, 1] of linear radiance `c`.
-    #[inline]
-    pub fn apply(&self, c: Vec3) -> Vec3 {
-        // In f64, so that exposing the brightest f32 values cannot overflow.
-        let c = sanitize(c).as_dvec3() * self.scale;
-        let c = match self.tone_map {
-            ToneMap::Reinhard => {
-                let y = (0.212_6 * c.x + 0.715_2 * c.y + 0.072_2 * c.z).max(0.0);
-                c / (1.0 + y)
-            }
-            _ => c,
-        };
-        gamut_map(
-            c.clamp(glam::DVec3::splat(-1e30), glam::DVec3::splat(1e30))
-                .as_vec3(),
-        )
-    }
+    // Per pixel and in parallel.
+    colors
+        .par_iter()
+        .map(|&c| {
+            // In f64, so that exposing the brightest f32 values cannot overflow.
+            let c = sanitize(c).as_dvec3() * scale as f64;
+            let c = match d.tone_map {
+                ToneMap::Reinhard => {
+                    let y = (0.212_6 * c.x + 0.715_2 * c.y + 0.072_2 * c.z).max(0.0);
+                    c / (1.0 + y)
+                }
+                _ => c,
+            };
+            gamut_map(
+                c.clamp(glam::DVec3::splat(-1e30), glam::DVec3::splat(1e30))
+                    .as_vec3(),
+            )
+        })
+        .collect_into_vec(out);
+    None
 }
 
 /// Non-finite values (which the renderer never produces, but a file might) become black.
@@ -149,9 +118,9 @@ fn sanitize(c: Vec3) -> Vec3 {
 /// points with their brightness order.
 fn auto_scale(colors: &[Vec3]) -> f32 {
     let lit_y = |c: &Vec3| Some(luminance(sanitize(*c))).filter(|&y| y > 0.0);
-    let (lit_count, log_average) = lit_and_log_average(colors);
+    let lit_count = colors.par_iter().filter_map(lit_y).count();
     if lit_count == 0 || lit_count * 2 >= colors.len() {
-        return 0.18 / log_average;
+        return 0.18 / log_average(colors);
     }
     let mut lit: Vec<f32> = colors.par_iter().filter_map(lit_y).collect();
     lit.sort_by(f32::total_cmp);
@@ -159,25 +128,16 @@ fn auto_scale(colors: &[Vec3]) -> f32 {
     (1.0 / p99).min(f32::MAX)
 }
 
-/// In one pass over the image: how many pixels are lit (luminance > 0), and exp(mean ln(δ +
-/// Y)), δ = 1e-6 so that black pixels do not dominate.
-fn lit_and_log_average(colors: &[Vec3]) -> (usize, f32) {
+/// exp(mean ln(δ + Y)) over the image, δ = 1e-6 so that black pixels do not dominate.
+fn log_average(colors: &[Vec3]) -> f32 {
     let n = colors.len().max(1) as f64;
-    let chunk_sums: Vec<(usize, f64)> = colors
+    let ln_y = |c: &Vec3| (1e-6 + luminance(sanitize(*c)).max(0.0) as f64).ln();
+    let chunk_sums: Vec<f64> = colors
         .par_chunks(SUM_CHUNK)
-        .map(|chunk| {
-            chunk.iter().fold((0, 0.0), |(lit, sum), c| {
-                let y = luminance(sanitize(*c));
-                (
-                    lit + (y > 0.0) as usize,
-                    sum + (1e-6 + y.max(0.0) as f64).ln(),
-                )
-            })
-        })
+        .map(|chunk| chunk.iter().map(ln_y).sum::<f64>())
         .collect();
-    let lit = chunk_sums.iter().map(|c| c.0).sum();
-    let sum: f64 = chunk_sums.iter().map(|c| c.1).sum();
-    (lit, ((sum / n).exp() as f32).max(1e-30))
+    let sum: f64 = chunk_sums.iter().sum();
+    ((sum / n).exp() as f32).max(1e-30)
 }
 
 /// Out-of-gamut colours (Doppler-shifted spectra leave sRGB quickly, docs/physics.md §3.5) are
