@@ -18,11 +18,15 @@ pub fn to_srgb8(film: &Film, d: &Display) -> Vec<u8> {
 fn encode(shown: &[glam::Vec3]) -> Vec<u8> {
     use rayon::prelude::*;
     // An indexed collect writes each pixel in place (no serial zeroing of the buffer first).
-    let pixels: Vec<[u8; 3]> = shown
-        .par_iter()
-        .map(|c| c.to_array().map(srgb8::encode))
-        .collect();
+    let pixels: Vec<[u8; 3]> = shown.par_iter().map(encode_colour).collect();
     pixels.into_flattened()
+}
+
+/// A displayed colour's three sRGB codes. Written out: `to_array().map(..)` went through
+/// a closure call per channel, 2 % of a viewer's moving frame.
+#[inline]
+fn encode_colour(c: &glam::Vec3) -> [u8; 3] {
+    [srgb8::encode(c.x), srgb8::encode(c.y), srgb8::encode(c.z)]
 }
 
 /// [`encode`] into `bytes`, three per colour of `shown` (the lengths agree).
@@ -31,7 +35,7 @@ fn encode_into(shown: &[glam::Vec3], bytes: &mut [u8]) {
     bytes
         .par_chunks_exact_mut(3)
         .zip(shown.par_iter())
-        .for_each(|(px, c)| px.copy_from_slice(&c.to_array().map(srgb8::encode)));
+        .for_each(|(px, c)| px.copy_from_slice(&encode_colour(c)));
 }
 
 /// What the false-colour bar says its values are.

@@ -227,11 +227,11 @@ impl Material {
         match &self.albedo {
             Albedo::Constant(c) => *c,
             Albedo::Checker { size, a, b } => {
-                let cell = (p / *size).floor();
-                // Even cells (x + y) take `a`: half of an even integer is whole. (One floor
+                let cell = p / *size;
+                // Even cells (x + y) take `a`: half of an even integer is whole. (A floor
                 // instead of rem_euclid's fmod call; the same choice for every finite cell.)
-                let half = 0.5 * (cell.x + cell.y);
-                if half.is_finite() && half == half.floor() {
+                let half = 0.5 * (floor(cell.x) + floor(cell.y));
+                if half.is_finite() && half == floor(half) {
                     *a
                 } else {
                     *b
@@ -324,6 +324,20 @@ impl Material {
             normal_ts,
             spectra: self.spectra,
         }
+    }
+}
+
+/// ⌊x⌋ without the libm call that `f32::floor` is on the baseline x86-64 target (a checker
+/// takes three per hit, 1 % of a moving frame's instructions): exact for every f32, as every
+/// |x| ≥ 2²³ is already whole; ±∞ and NaN come back as they are. (−0.0 gives +0.0, which
+/// equals it.)
+#[inline]
+fn floor(x: f32) -> f32 {
+    if x.abs() < 8_388_608.0 {
+        let t = x as i32 as f32;
+        if t > x { t - 1.0 } else { t }
+    } else {
+        x
     }
 }
 
@@ -452,5 +466,49 @@ mod tests {
             Vec3::ZERO
         );
         assert!((clock_hand_angle(-3.0, 12.0) - 1.5 * std::f64::consts::PI).abs() < 1e-12);
+    }
+
+    /// The inline floor equals the standard one for every kind of f32: whole and half
+    /// values, either side of zero, the edge of exact integers (2²³), huge, tiny, infinite
+    /// and NaN, and a sweep of bit patterns.
+    #[test]
+    fn the_inline_floor_is_the_floor() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            1.5,
+            -1.5,
+            2.0,
+            -2.0,
+            0.999_999_9,
+            -0.999_999_9,
+            8_388_607.5,
+            -8_388_607.5,
+            8_388_608.0,
+            -8_388_608.0,
+            8_388_609.0,
+            1e30,
+            -1e30,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            1e-45,
+            -1e-45,
+            f32::MAX,
+            f32::MIN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ];
+        xs.extend((0..200_000u32).map(|i| f32::from_bits(i.wrapping_mul(0x9e37_79b9))));
+        for x in xs {
+            let (ours, std) = (floor(x), x.floor());
+            assert!(
+                ours == std || (ours.is_nan() && std.is_nan()),
+                "{x}: {ours} vs {std}"
+            );
+        }
     }
 }

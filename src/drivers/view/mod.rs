@@ -388,8 +388,13 @@ impl<'w> Viewer<'w> {
         self.stats.rays = r.rays;
         self.stats.seconds = r.seconds;
         self.stats.size = (film.width, film.height);
-        // In parallel, as the frame's serial part waits for it.
-        self.stats.spp = film.samples.par_iter().copied().min().unwrap_or(0);
+        self.stats.spp = if r.pass.moving {
+            // Every pixel of a moving frame has its one sample: no pass over the film.
+            1
+        } else {
+            // In parallel, as the frame's serial part waits for it.
+            film.samples.par_iter().copied().min().unwrap_or(0)
+        };
         self.stats.doppler = doppler_range(film);
         let fps = 1.0 / r.seconds.max(1e-6);
         self.stats.fps = if self.stats.fps > 0.0 {
