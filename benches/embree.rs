@@ -337,17 +337,32 @@ fn rays_of(s: &Loaded, kind: &str) -> Vec<Ray> {
         .collect()
 }
 
-#[divan::bench(args = cases())]
-fn embree(bencher: Bencher, c: &str) {
+/// Each case's two libraries, one right after the other: "SCENE KIND: embree", then
+/// "SCENE KIND: terrell". Divan runs a benchmark's arguments in turn, so each ratio compares
+/// runs seconds apart, not the whole of one library's benchmarks against the other's minutes
+/// later, while this shared machine's neighbours come and go.
+fn pairs() -> Vec<&'static str> {
+    cases()
+        .into_iter()
+        .flat_map(|c| ["embree", "terrell"].map(|l| format!("{c}: {l}")))
+        .map(|c| &*Box::leak(c.into_boxed_str()))
+        .collect()
+}
+
+/// Embree's and terrell's traversal (the wide AVX2 one where the processor has it) in turn,
+/// on the same rays: closest hits for camera rays, occlusion for shadow rays.
+#[divan::bench(args = pairs())]
+fn pair(bencher: Bencher, c: &str) {
+    let (c, library) = c.rsplit_once(": ").expect("CASE: LIBRARY");
     let (t, rs, primary) = case(c);
+    let accel = &t.scene.world.geometry.accel;
     let e = &t.embree;
-    count_hits(bencher, &rs, |r| {
-        if primary {
-            e.closest(r).is_some()
-        } else {
-            e.occluded(r)
-        }
-    });
+    match (library, primary) {
+        ("embree", true) => count_hits(bencher, &rs, |r| e.closest(r).is_some()),
+        ("embree", false) => count_hits(bencher, &rs, |r| e.occluded(r)),
+        (_, true) => count_hits(bencher, &rs, |r| accel.closest_hit(*r).is_some()),
+        (_, false) => count_hits(bencher, &rs, |r| accel.occluded(*r)),
+    }
 }
 
 /// Times `hit` over the rays `rs`, counting rays.
@@ -355,20 +370,6 @@ fn count_hits(bencher: Bencher, rs: &[Ray], hit: impl Fn(&Ray) -> bool) {
     bencher
         .counter(ItemsCount::new(rs.len()))
         .bench_local(|| black_box(rs.iter().filter(|r| hit(r)).count()));
-}
-
-/// terrell's traversal (the wide AVX2 one where the processor has it).
-#[divan::bench(args = cases())]
-fn terrell_obvhs(bencher: Bencher, c: &str) {
-    let (t, rs, primary) = case(c);
-    let accel = &t.scene.world.geometry.accel;
-    count_hits(bencher, &rs, |r| {
-        if primary {
-            accel.closest_hit(*r).is_some()
-        } else {
-            accel.occluded(*r)
-        }
-    });
 }
 
 /// obvhs' own portable (SSE2) traversal on the same rays, for the wide traversal's gain.
