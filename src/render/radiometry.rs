@@ -4,7 +4,7 @@
 //! [`Radiometry`]; the RGB instance is the identity and costs nothing.
 
 use crate::spectrum::blackbody::Blackbody;
-use crate::spectrum::upsample::{Illuminant, Reflectance, white_in, white_table};
+use crate::spectrum::upsample::{Illuminant, Reflectance, white_scaled_into};
 use crate::spectrum::{MAX_WAVELENGTHS, Sampled, Spectrum, SpectrumId, Wavelengths};
 use crate::world::light::Emitter;
 use glam::Vec3;
@@ -171,10 +171,7 @@ impl<'a, const N: usize> Spectral<'a, N> {
         headlight: bool,
         spectra: &'a [Spectrum],
     ) -> Self {
-        let table = white_table();
-        let white = Sampled::from_fn(&source, |l| {
-            (white_in(table, l) as f64 * scale).min(f32::MAX as f64) as f32
-        });
+        let white = Sampled::from_slice_fn(&source, |l, out| white_scaled_into(l, scale, out));
         Spectral {
             source,
             white,

@@ -93,24 +93,68 @@ impl<const N: usize> Wavelengths<N> {
     /// fewer wavelengths reach a colour error than on the even grid (docs/physics.md §3.6).
     pub fn visible(n: usize, u: f32) -> Self {
         debug_assert!((1..=N).contains(&n));
-        let g = visible_nodes();
-        let mut lambda = [0.0; N];
-        let mut weight = [0.0; N];
+        let mut w = Wavelengths {
+            lambda: [0.0; N],
+            n: n as u32,
+            weight: [0.0; N],
+        };
         // Nodes per wavelength: the step in x, and the weight per unit of cell width.
         let step = VISIBLE_NODES as f32 / n as f32;
-        for j in 0..n {
+        let mut done = 0;
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2 (checked above).
+            done = unsafe { w.visible_avx2(u, step) };
+        }
+        let g = visible_nodes();
+        for j in done..n {
             let x = (j as f32 + u) * step;
             // Through i32, which converts in one instruction (x is in [0, 256)).
             let k = (x as i32).clamp(0, VISIBLE_NODES as i32 - 1) as usize;
             let cell = g[k + 1] - g[k];
-            lambda[j] = g[k] + (x - k as f32) * cell;
-            weight[j] = cell * step;
+            w.lambda[j] = g[k] + (x - k as f32) * cell;
+            w.weight[j] = cell * step;
         }
-        Wavelengths {
-            lambda,
-            n: n as u32,
-            weight,
+        w
+    }
+
+    /// The first wavelengths of [`Wavelengths::visible`], eight at a time: the same
+    /// operations on eight lanes (the table read by gathers), so the same bits. Returns how
+    /// many it filled, a multiple of eight; the loop above does the rest. The lookups were a
+    /// ninth of a spectral sample's instructions.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn visible_avx2(&mut self, u: f32, step: f32) -> usize {
+        use std::arch::x86_64::*;
+        let g = visible_nodes();
+        let full = self.len() / 8 * 8;
+        let (vu, vstep) = (_mm256_set1_ps(u), _mm256_set1_ps(step));
+        let last = _mm256_set1_epi32(VISIBLE_NODES as i32 - 1);
+        for j0 in (0..full).step_by(8) {
+            let j = _mm256_add_epi32(
+                _mm256_set1_epi32(j0 as i32),
+                _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+            );
+            let x = _mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(j), vu), vstep);
+            // x is in [0, 256]: truncation is `as i32`'s, then the same clamp.
+            let k = _mm256_min_epi32(
+                _mm256_max_epi32(_mm256_cvttps_epi32(x), _mm256_setzero_si256()),
+                last,
+            );
+            // SAFETY: k and k + 1 are within the table's 257 entries (k ≤ 255), and
+            // j0 + 8 ≤ len ≤ N, so the stores stay inside both arrays.
+            unsafe {
+                let g0 = _mm256_i32gather_ps::<4>(g.as_ptr(), k);
+                let g1 =
+                    _mm256_i32gather_ps::<4>(g.as_ptr(), _mm256_add_epi32(k, _mm256_set1_epi32(1)));
+                let cell = _mm256_sub_ps(g1, g0);
+                let offset = _mm256_sub_ps(x, _mm256_cvtepi32_ps(k));
+                let lambda = _mm256_add_ps(g0, _mm256_mul_ps(offset, cell));
+                _mm256_storeu_ps(self.lambda.as_mut_ptr().add(j0), lambda);
+                _mm256_storeu_ps(self.weight.as_mut_ptr().add(j0), _mm256_mul_ps(cell, vstep));
+            }
         }
+        full
     }
 
     /// The grid of [`Wavelengths::visible`] (`n`, `u`) and after it one wavelength per line
@@ -234,6 +278,14 @@ impl<const N: usize> Sampled<N> {
         }
         Sampled { v, n: w.n }
     }
+    /// Values that `f` writes for the wavelengths of `w` at once (`f(λ, out)`, both of
+    /// `w.len()` entries), for loops that take several wavelengths a step.
+    #[inline]
+    pub fn from_slice_fn(w: &Wavelengths<N>, f: impl FnOnce(&[f32], &mut [f32])) -> Self {
+        let mut v = [0.0; N];
+        f(w.as_slice(), &mut v[..w.len()]);
+        Sampled { v, n: w.n }
+    }
     /// `f(λ_j, a_j)` for the wavelengths of `w` and the values of `a`.
     #[inline]
     pub fn from_fn_with(
@@ -322,6 +374,41 @@ impl<const N: usize> Mul<f32> for Sampled<N> {
 
 #[cfg(test)]
 mod tests {
+    /// The grid filled eight wavelengths at a time (AVX2, where the processor has it) equals
+    /// the grid's definition evaluated one wavelength at a time, bit for bit, for every size
+    /// of packet and offsets from 0 to just below 1; slots past the grid stay zero.
+    #[test]
+    fn the_visible_grid_is_its_definition_bit_for_bit() {
+        let g = visible_nodes();
+        for n in 1..=MAX_WAVELENGTHS {
+            for k in 0..=64u32 {
+                let u = (k as f32 / 64.0).min(1.0 - f32::EPSILON / 2.0);
+                let w = Wavelengths::<MAX_WAVELENGTHS>::visible(n, u);
+                let step = VISIBLE_NODES as f32 / n as f32;
+                for j in 0..MAX_WAVELENGTHS {
+                    let (lambda, weight) = if j < n {
+                        let x = (j as f32 + u) * step;
+                        let k = (x as i32).clamp(0, VISIBLE_NODES as i32 - 1) as usize;
+                        let cell = g[k + 1] - g[k];
+                        (g[k] + (x - k as f32) * cell, cell * step)
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    assert_eq!(
+                        w.lambda[j].to_bits(),
+                        lambda.to_bits(),
+                        "n {n}, u {u}, j {j}"
+                    );
+                    assert_eq!(
+                        w.weight[j].to_bits(),
+                        weight.to_bits(),
+                        "n {n}, u {u}, j {j}"
+                    );
+                }
+            }
+        }
+    }
+
     use super::*;
 
     #[test]

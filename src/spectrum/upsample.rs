@@ -180,6 +180,71 @@ pub fn white_table() -> &'static [f32; WHITE_N + 1] {
     })
 }
 
+/// W(λ) × `scale` in f64, saturated to the f32 range, for every wavelength of `lambdas` into
+/// `out` (as many): what every RGB emitter of a spectral sample shares. Eight at a time where
+/// the processor has AVX2 (the same operations on eight lanes, so the same bits); the table
+/// lookups were a seventh of a spectral sample's instructions.
+pub fn white_scaled_into(lambdas: &[f32], scale: f64, out: &mut [f32]) {
+    let table = white_table();
+    let one = |l: f32| (white_in(table, l) as f64 * scale).min(f32::MAX as f64) as f32;
+    let mut done = 0;
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2 (checked above).
+        done = unsafe { white_scaled_avx2(table, lambdas, scale, out) };
+    }
+    for (o, &l) in out[done..].iter_mut().zip(&lambdas[done..]) {
+        *o = one(l);
+    }
+}
+
+/// The chunks of eight of [`white_scaled_into`] whose wavelengths all lie in the table;
+/// returns how many wavelengths it filled (it stops at the first chunk that does not).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn white_scaled_avx2(
+    table: &[f32; WHITE_N + 1],
+    lambdas: &[f32],
+    scale: f64,
+    out: &mut [f32],
+) -> usize {
+    use std::arch::x86_64::*;
+    let n = lambdas.len().min(out.len()) / 8 * 8;
+    let (lo, hi) = (_mm256_set1_ps(1.0), _mm256_set1_ps(WHITE_N as f32));
+    let (first, last) = (_mm256_set1_epi32(1), _mm256_set1_epi32(WHITE_N as i32 - 1));
+    let (vscale, max) = (_mm256_set1_pd(scale), _mm256_set1_pd(f32::MAX as f64));
+    for j in (0..n).step_by(8) {
+        // SAFETY: j + 8 ≤ n ≤ both lengths; the gathers read entries i and i + 1 with i
+        // clamped to 1..=WHITE_N − 1, inside the table's WHITE_N + 1 entries.
+        unsafe {
+            let l = _mm256_loadu_ps(lambdas.as_ptr().add(j));
+            // `white_in`'s range, 1 ≤ λ < WHITE_N, in every lane, or the scalar loop's turn.
+            let inside = _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_GE_OQ>(l, lo),
+                _mm256_cmp_ps::<_CMP_LT_OQ>(l, hi),
+            );
+            if _mm256_movemask_ps(inside) != 0xff {
+                return j;
+            }
+            let i = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(l), first), last);
+            let f = _mm256_sub_ps(l, _mm256_cvtepi32_ps(i));
+            let t0 = _mm256_i32gather_ps::<4>(table.as_ptr(), i);
+            let t1 = _mm256_i32gather_ps::<4>(table.as_ptr(), _mm256_add_epi32(i, first));
+            let w = _mm256_add_ps(t0, _mm256_mul_ps(_mm256_sub_ps(t1, t0), f));
+            let scaled = |half: __m128| {
+                _mm256_cvtpd_ps(_mm256_min_pd(
+                    _mm256_mul_pd(_mm256_cvtps_pd(half), vscale),
+                    max,
+                ))
+            };
+            let low = scaled(_mm256_castps256_ps128(w));
+            let high = scaled(_mm256_extractf128_ps::<1>(w));
+            _mm256_storeu_ps(out.as_mut_ptr().add(j), _mm256_set_m128(high, low));
+        }
+    }
+    n
+}
+
 /// [`white_at`] with the table given.
 #[inline]
 pub fn white_in(table: &[f32; WHITE_N + 1], lambda_nm: f32) -> f32 {
@@ -196,6 +261,39 @@ pub fn white_in(table: &[f32; WHITE_N + 1], lambda_nm: f32) -> f32 {
 
 #[cfg(test)]
 mod tests {
+    /// The white filled eight wavelengths at a time (AVX2, where the processor has it)
+    /// equals `white_in` times the scale, saturated, one wavelength at a time, bit for bit:
+    /// for every length up to 70, wavelengths across the table and beyond both of its ends
+    /// (which take the direct formula), and scales that saturate.
+    #[test]
+    fn the_scaled_white_is_its_definition_bit_for_bit() {
+        let table = white_table();
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        for scale in [1.0, 3.7e-30, 2.5e12, 1e300] {
+            for len in 0..=70 {
+                let lambdas: Vec<f32> = (0..len)
+                    .map(|j| match j % 29 {
+                        13 if len > 40 => 0.5,
+                        17 if len > 50 => 25_000.0 * (1.0 + next()),
+                        _ => 1.0 + next() * 4_000.0,
+                    })
+                    .collect();
+                let mut out = vec![f32::NAN; len];
+                white_scaled_into(&lambdas, scale, &mut out);
+                for (j, (&l, &o)) in lambdas.iter().zip(&out).enumerate() {
+                    let want = (white_in(table, l) as f64 * scale).min(f32::MAX as f64) as f32;
+                    assert_eq!(o.to_bits(), want.to_bits(), "scale {scale}, λ {l}, j {j}");
+                }
+            }
+        }
+    }
+
     use super::*;
     use crate::spectrum::blackbody::xyz_of;
     use crate::spectrum::xyz_to_linear_srgb;
