@@ -6,7 +6,12 @@
 //! cargo bench --features embree --bench embree
 //! TERRELL_BENCH_SCENE=my-mesh.toml cargo bench --features embree --bench embree   # your mesh
 //! TERRELL_EMBREE_CHECK=only cargo bench --features embree --bench embree          # check only
+//! TERRELL_EMBREE_INTERLEAVED=1 cargo bench --features embree --bench embree       # in pairs
 //! ```
+//!
+//! The last form times each case's passes in pairs, Embree's and terrell's back to back, and
+//! reports the median of the pairs' ratios: on a shared machine whose speed drifts from second
+//! to second, a drift then slows both sides of a pair alike ([`interleaved`]).
 //!
 //! It times three meshes in one run: the million-triangle scene, the Stanford bunny (with
 //! `TERRELL_SHARED`) and a scan-like rock of 887,679 triangles (`scan.rs`: marching
@@ -36,6 +41,9 @@ fn main() {
     check();
     if std::env::var("TERRELL_EMBREE_CHECK").is_ok_and(|v| v == "only") {
         return;
+    }
+    if std::env::var_os("TERRELL_EMBREE_INTERLEAVED").is_some() {
+        return interleaved();
     }
     divan::main();
 }
@@ -347,6 +355,76 @@ fn pairs() -> Vec<&'static str> {
         .flat_map(|c| ["embree", "terrell"].map(|l| format!("{c}: {l}")))
         .map(|c| &*Box::leak(c.into_boxed_str()))
         .collect()
+}
+
+/// Passes per library and case in [`interleaved`].
+const PAIRS: usize = 100;
+
+/// Every case timed in pairs of passes over its rays, one by Embree and one by terrell, back
+/// to back (which goes first alternates), after one pass of each to warm the caches. Prints,
+/// per case, each library's median and fastest pass, and Embree's time over terrell's: the
+/// median over the pairs, then the ratio of the fastest passes. Above 1 terrell is faster.
+fn interleaved() {
+    let time = |f: &dyn Fn() -> usize| {
+        let start = std::time::Instant::now();
+        black_box(f());
+        start.elapsed().as_secs_f64()
+    };
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    println!(
+        "Embree / terrell in {PAIRS} pairs of passes, back to back (above 1: terrell is faster)"
+    );
+    for c in cases() {
+        let (t, rs, primary) = case(c);
+        let accel = &t.scene.world.geometry.accel;
+        let e = &t.embree;
+        let embree = || {
+            if primary {
+                rs.iter().filter(|r| e.closest(r).is_some()).count()
+            } else {
+                rs.iter().filter(|r| e.occluded(r)).count()
+            }
+        };
+        let terrell = || {
+            if primary {
+                rs.iter()
+                    .filter(|r| accel.closest_hit(**r).is_some())
+                    .count()
+            } else {
+                rs.iter().filter(|r| accel.occluded(**r)).count()
+            }
+        };
+        black_box((embree(), terrell()));
+        let (mut te, mut tt, mut ratios) = (vec![], vec![], vec![]);
+        for k in 0..PAIRS {
+            let (a, b) = if k % 2 == 0 {
+                let a = time(&embree);
+                (a, time(&terrell))
+            } else {
+                let b = time(&terrell);
+                (time(&embree), b)
+            };
+            te.push(a);
+            tt.push(b);
+            ratios.push(a / b);
+        }
+        // Sorted by `median`, so the fastest pass is then the first.
+        let (me, mt, mr) = (median(&mut te), median(&mut tt), median(&mut ratios));
+        let (fe, ft) = (te[0], tt[0]);
+        println!(
+            "{c}: Embree {:.3} ms ({:.3}), terrell {:.3} ms ({:.3}), median (fastest), {} rays; \
+             Embree / terrell: **{mr:.2}×** ({:.2}×)",
+            me * 1e3,
+            fe * 1e3,
+            mt * 1e3,
+            ft * 1e3,
+            rs.len(),
+            fe / ft,
+        );
+    }
 }
 
 /// Embree's and terrell's traversal (the wide AVX2 one where the processor has it) in turn,
