@@ -48,27 +48,30 @@ pub fn render_into(
     film: &mut Film,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<()> {
-    check_size(shot, film)?;
-    render_at(
-        &Integrator::new(world, shot),
-        film,
-        (0, 0),
-        Layers::All,
-        progress,
-    );
-    Ok(())
+    render_layers_into(world, shot, film, Layers::All, progress)
 }
 
 /// [`render_into`] filling only the layers a picture shows ([`Layers::Shown`]): the viewer's
 /// moving frames, with the same colour and D bit for bit.
 pub fn render_shown_into(world: &World, shot: &Shot, film: &mut Film) -> Result<()> {
+    render_layers_into(world, shot, film, Layers::Shown, &|_, _| {})
+}
+
+/// The two above: `layers` of `film` (checked to be the camera's size) from one render.
+fn render_layers_into(
+    world: &World,
+    shot: &Shot,
+    film: &mut Film,
+    layers: Layers,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<()> {
     check_size(shot, film)?;
     render_at(
         &Integrator::new(world, shot),
         film,
         (0, 0),
-        Layers::Shown,
-        &|_, _| {},
+        layers,
+        progress,
     );
     Ok(())
 }

@@ -354,19 +354,26 @@ fn identical_renders_give_identical_exr_files() {
     assert!(files[0] == files[1] && files[1] == files[2]);
 }
 
+/// Two successive small frames of `shot`, as a viewer renders them: 96 × 54 at 2 spp, then
+/// at the next seed and 1 spp.
+fn two_frames(shot: &terrell::Shot) -> (terrell::Shot, terrell::Shot) {
+    let mut first = shot.clone();
+    first.set_size(96, 54).unwrap().set_spp(2).unwrap();
+    let mut second = first.clone();
+    second
+        .set_seed(first.settings().seed + 1)
+        .set_spp(1)
+        .unwrap();
+    (first, second)
+}
+
 /// A film reused for the next frame (as the viewer does while moving) holds that frame's
 /// render bit for bit: every layer overwritten, the stars splatted once.
 #[test]
 fn a_reused_film_holds_the_next_render_bit_for_bit() {
     for name in ["default", "stars", "passing"] {
         let s = terrell::Loaded::open(name).unwrap();
-        let mut first = s.shot.clone();
-        first.set_size(96, 54).unwrap().set_spp(2).unwrap();
-        let mut second = first.clone();
-        second
-            .set_seed(first.settings().seed + 1)
-            .set_spp(1)
-            .unwrap();
+        let (first, second) = two_frames(&s.shot);
         let mut film = terrell::render(&s.world, &first, &|_, _| {}).unwrap();
         terrell::render_into(&s.world, &second, &mut film, &|_, _| {}).unwrap();
         let fresh = terrell::render(&s.world, &second, &|_, _| {}).unwrap();
@@ -385,12 +392,7 @@ fn a_reused_film_holds_the_next_render_bit_for_bit() {
 fn a_frame_of_the_shown_layers_equals_the_full_render_there() {
     for name in ["default", "stars", "passing"] {
         let s = terrell::Loaded::open(name).unwrap();
-        let mut before = s.shot.clone();
-        before.set_size(96, 54).unwrap().set_spp(2).unwrap();
-        let mut shot = before.clone();
-        shot.set_seed(before.settings().seed + 1)
-            .set_spp(1)
-            .unwrap();
+        let (before, shot) = two_frames(&s.shot);
         let mut film = terrell::render(&s.world, &before, &|_, _| {}).unwrap();
         let marker = glam::Vec3::splat(7.0);
         film.variance.iter_mut().for_each(|v| *v = marker);
