@@ -15,11 +15,13 @@ mod given;
 pub mod line;
 mod packet;
 pub mod table;
+mod tristimulus;
 pub mod upsample;
 
 pub use given::{LUMINOUS_EFFICACY, Spectrum, SpectrumId, distinct_lines};
 pub use line::Line;
 pub use packet::{LAMBDA_MAX, LAMBDA_MIN, MAX_WAVELENGTHS, Sampled, Wavelengths};
+pub use tristimulus::xyz;
 
 use cie::{CIE_1931_XYZ, CIE_LAMBDA_MIN};
 use glam::{DVec3, Vec3};
@@ -41,20 +43,6 @@ pub fn cmf(lambda: f32) -> Vec3 {
     Vec3::from(CIE_1931_XYZ[i]).lerp(Vec3::from(CIE_1931_XYZ[i + 1]), f)
 }
 
-/// XYZ of spectral radiance `values` (per nm) known at the packet's camera-frame wavelengths,
-/// scaled by `factor` (D⁵ or 1): X = factor·Σ_j w_j L_j x̄(λ′_j) / ∫ȳ, with the packet's weights
-/// ([`Wavelengths::weight`]): the stratified estimate of docs/physics.md §3.6, whose error the
-/// random offset turns into zero-mean noise. The sum runs in f32 (a packet's terms are of one
-/// scale); `factor`, which can be huge (D⁵ up to e^700), is applied in f64.
-#[inline]
-pub fn xyz<const N: usize>(values: &Sampled<N>, camera: &Wavelengths<N>, factor: f64) -> DVec3 {
-    let mut sum = Vec3::ZERO;
-    for j in 0..camera.len() {
-        sum += cmf(camera.get(j)) * (values.get(j) * camera.weight(j));
-    }
-    sum.as_dvec3() * (factor / CIE_Y_INTEGRAL)
-}
-
 /// XYZ → linear sRGB (IEC 61966-2-1, D65), rows as printed in docs/physics.md §3.5.
 pub fn xyz_to_linear_srgb(xyz: DVec3) -> DVec3 {
     DVec3::new(
@@ -62,6 +50,18 @@ pub fn xyz_to_linear_srgb(xyz: DVec3) -> DVec3 {
         -0.968_9 * xyz.x + 1.875_8 * xyz.y + 0.041_5 * xyz.z,
         0.055_7 * xyz.x - 0.204_0 * xyz.y + 1.057_0 * xyz.z,
     )
+}
+
+/// Uniform numbers in [0, 1) from a seed (xorshift64, 24 bits), for the tests' inputs.
+#[cfg(test)]
+pub(crate) fn uniforms(seed: u64) -> impl FnMut() -> f32 {
+    let mut state = seed;
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 40) as f32 / (1u64 << 24) as f32
+    }
 }
 
 #[cfg(test)]

@@ -244,6 +244,10 @@ impl<const N: usize> Wavelengths<N> {
     pub fn as_slice(&self) -> &[f32] {
         &self.lambda[..self.len()]
     }
+    /// The weights of the wavelengths in use, nm ([`Self::weight`]).
+    pub fn weights(&self) -> &[f32] {
+        &self.weight[..self.len()]
+    }
 }
 
 /// A spectral quantity sampled at a packet's wavelengths (radiance per nm, reflectance, ...).
@@ -302,6 +306,11 @@ impl<const N: usize> Sampled<N> {
     #[inline]
     pub fn get(&self, j: usize) -> f32 {
         self.v[j]
+    }
+    /// All `N` slots (those past the length hold whatever arithmetic left there).
+    #[inline]
+    pub fn slots(&self) -> &[f32; N] {
+        &self.v
     }
 }
 

@@ -268,13 +268,7 @@ mod tests {
     #[test]
     fn the_scaled_white_is_its_definition_bit_for_bit() {
         let table = white_table();
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 40) as f32 / (1u64 << 24) as f32
-        };
+        let mut next = crate::spectrum::uniforms(0x2545_f491_4f6c_dd1d);
         for scale in [1.0, 3.7e-30, 2.5e12, 1e300] {
             for len in 0..=70 {
                 let lambdas: Vec<f32> = (0..len)
