@@ -484,28 +484,6 @@ impl<'a> Integrator<'a> {
         }
     }
 
-    /// The camera-frame spectrum of one sample, integrated to linear sRGB: a packet of
-    /// camera-frame wavelengths λ′, source radiance at λ = D·λ′, times D⁵ (docs/physics.md §3.1).
-    /// Without `shift`, the spectrum is seen unshifted (×D⁴ with the headlight).
-    fn spectral<const N: usize>(
-        &self,
-        n: u32,
-        headlight: bool,
-        shift: bool,
-        doppler: f64,
-        seen: &Seen,
-    ) -> (Wavelengths<N>, Sampled<N>) {
-        let (u, u_lines) = seen.sampler.get_2d(seen.s, Dimension::Wavelengths as u32);
-        let scene = SpectralScene {
-            wavelengths: n,
-            lines: &self.lines,
-            spectra: &self.world.spectra,
-        };
-        let (camera, radiometry) = spectral_packet(&scene, (u, u_lines), doppler, headlight, shift);
-        let l = self.radiance(&radiometry, seen);
-        (camera, l)
-    }
-
     /// [`Integrator::spectral_rgb`] in the smallest packet of 8, 16, 32 or 64 slots that holds
     /// the `spectral.0` grid wavelengths and the scene's line wavelengths (see
     /// [`Wavelengths`]: the packet is copied whole).
@@ -524,15 +502,26 @@ impl<'a> Integrator<'a> {
     }
 
     /// One spectral camera sample in an `N`-slot packet (`spectral` = wavelengths, headlight,
-    /// shift, D): its colour, and its spectrum added to `bands` (with the colour's firefly
-    /// clamp), if given.
+    /// shift, D): a packet of camera-frame wavelengths λ′, source radiance at λ = D·λ′, times
+    /// D⁵ (docs/physics.md §3.1), or without `shift` unshifted (×D⁴ with the headlight). Returns
+    /// its colour, the spectrum integrated to linear sRGB, and adds the spectrum to `bands`
+    /// (with the colour's firefly clamp), if given. (The packets stay in this frame: returned
+    /// from a helper, they were copied whole, a twelfth of a sample's instructions.)
     fn spectral_rgb<const N: usize>(
         &self,
         (n, headlight, shift, doppler): (u32, bool, bool, f64),
         seen: &Seen,
         bands: Option<&mut BandSum>,
     ) -> Vec3 {
-        let (camera, l) = self.spectral::<N>(n, headlight, shift, doppler, seen);
+        let (u, u_lines) = seen.sampler.get_2d(seen.s, Dimension::Wavelengths as u32);
+        let scene = SpectralScene {
+            wavelengths: n,
+            lines: &self.lines,
+            spectra: &self.world.spectra,
+        };
+        let (camera, radiometry) =
+            spectral_packet::<N>(&scene, (u, u_lines), doppler, headlight, shift);
+        let l = self.radiance(&radiometry, seen);
         let rgb = camera_rgb(&l, &camera);
         if let Some(b) = bands {
             let k = match self.shot.settings().clamp {
@@ -568,6 +557,7 @@ impl SpectralScene<'static> {
 /// The camera-frame wavelengths of one sample (the grid stratified by `u.0`, each line's
 /// wavelength drawn with `u.1`) and the radiometry at their source-frame wavelengths
 /// λ = D·λ′, with D⁵ for the headlight; without `shift`, at λ = λ′ with D⁴.
+#[inline(always)]
 pub fn spectral_packet<'a, const N: usize>(
     scene: &SpectralScene<'a>,
     u: (f32, f32),
@@ -579,7 +569,8 @@ pub fn spectral_packet<'a, const N: usize>(
     let n = scene.wavelengths as usize;
     let camera = Wavelengths::with_lines(n, u.0, scene.lines, u.1, factor);
     // Source wavelengths far beyond any spectrum's support are clamped to stay finite.
-    let source = camera.scaled(factor.clamp(1e-30, 1e30) as f32);
+    let mut source = camera;
+    source.scale(factor.clamp(1e-30, 1e30) as f32);
     // D⁵ (or D⁴ unshifted) in f64, through ln D where a power could overflow, so that it
     // stays finite for every speed (docs/physics.md §3.5); applied to the emitters before their
     // spectra are narrowed to f32 (see `Spectral`).

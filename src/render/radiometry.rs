@@ -165,6 +165,7 @@ pub struct Spectral<'a, const N: usize = MAX_WAVELENGTHS> {
 }
 
 impl<'a, const N: usize> Spectral<'a, N> {
+    #[inline(always)]
     pub fn new(
         source: Wavelengths<N>,
         scale: f64,

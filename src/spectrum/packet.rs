@@ -166,6 +166,7 @@ impl<const N: usize> Wavelengths<N> {
     /// an unbiased estimate of ∫ f dλ′ over 360–830 nm for any f, and a line narrower than the
     /// grid's spacing is seen through its own wavelength alone, without the rare grid hits
     /// the balance heuristic would add as noise (docs/physics.md §3.7). The caller keeps `n + lines.len()` ≤ `N`.
+    #[inline(always)]
     pub fn with_lines(n: usize, u: f32, lines: &[super::Line], u_lines: f32, doppler: f64) -> Self {
         let mut w = Wavelengths::visible(n, u);
         if lines.is_empty() {
@@ -222,10 +223,17 @@ impl<const N: usize> Wavelengths<N> {
     #[inline]
     pub fn scaled(&self, factor: f32) -> Self {
         let mut out = *self;
-        for l in out.lambda.iter_mut().take(self.len()) {
+        out.scale(factor);
+        out
+    }
+
+    /// [`Self::scaled`] in place.
+    #[inline]
+    pub fn scale(&mut self, factor: f32) {
+        let n = self.len();
+        for l in self.lambda.iter_mut().take(n) {
             *l *= factor;
         }
-        out
     }
 
     #[inline]
