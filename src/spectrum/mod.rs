@@ -10,6 +10,7 @@
 
 pub mod blackbody;
 pub mod cie;
+mod coefficients;
 pub mod d65;
 mod given;
 pub mod line;

@@ -18,20 +18,10 @@
 //!   (docs/physics.md §3.3: "use a blackbody, or extend D65 explicitly"). An RGB white (1, 1, 1) is
 //!   then D65 of luminance 1, and renders neutral.
 
+use super::coefficients::coefficients;
 use super::{LAMBDA_MAX, LAMBDA_MIN};
 use glam::Vec3;
-use rgb2spec::RGB2Spec;
 use std::sync::OnceLock;
-
-const TABLE_BYTES: &[u8] = include_bytes!("srgb_jh16.spec");
-
-fn table() -> &'static RGB2Spec {
-    static TABLE: OnceLock<RGB2Spec> = OnceLock::new();
-    TABLE.get_or_init(|| {
-        RGB2Spec::from_reader(&mut &TABLE_BYTES[..])
-            .expect("the embedded Jakob–Hanika table is valid")
-    })
-}
 
 /// D65 at `lambda_nm` (relative, 100 at 560 nm), continued by scaled 6504 K blackbodies.
 fn d65_extended(lambda_nm: f64) -> f64 {
@@ -83,7 +73,7 @@ fn cached_fetch(rgb: [f32; 3]) -> [f32; 3] {
         if seen[slot].0 == key {
             return seen[slot].1;
         }
-        let c = table().fetch(rgb);
+        let c = coefficients().fetch(rgb);
         seen[slot] = (key, c);
         c
     })
@@ -304,7 +294,7 @@ mod tests {
             .collect();
         for _ in 0..3 {
             for &c in &colours {
-                assert_eq!(cached_fetch(c), table().fetch(c), "{c:?}");
+                assert_eq!(cached_fetch(c), coefficients().fetch(c), "{c:?}");
             }
         }
     }
@@ -325,7 +315,7 @@ mod tests {
             rgb2spec::optimize::optimize(rgb2spec::optimize::gamut::Gamut::SRGB, 16).unwrap();
         let mut bytes = Vec::new();
         fresh.to_writer(&mut bytes).unwrap();
-        assert_eq!(bytes, TABLE_BYTES);
+        assert_eq!(bytes, crate::spectrum::coefficients::TABLE_BYTES);
     }
 
     /// Round trip: RGB → spectrum → XYZ → RGB, for reflectances under the white illuminant
