@@ -506,7 +506,7 @@ impl<'a> Integrator<'a> {
     /// D⁵ (docs/physics.md §3.1), or without `shift` unshifted (×D⁴ with the headlight). Returns
     /// its colour, the spectrum integrated to linear sRGB, and adds the spectrum to `bands`
     /// (with the colour's firefly clamp), if given. (The packets stay in this frame: returned
-    /// from a helper, they were copied whole, a twelfth of a sample's instructions.)
+    /// through a helper's tuple, they were copied whole, four memcpy calls a sample.)
     fn spectral_rgb<const N: usize>(
         &self,
         (n, headlight, shift, doppler): (u32, bool, bool, f64),

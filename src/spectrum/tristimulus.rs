@@ -126,7 +126,8 @@ mod tests {
     }
 
     fn check<const N: usize>(next: &mut impl FnMut() -> f32) {
-        for n in 0..=N {
+        // Every packet length a grid can have (`Wavelengths::visible` takes 1..=N).
+        for n in 1..=N {
             // Scaled packets reach past both ends of the table (zero there) and land on them.
             for factor in [1.0, 0.62, 1.55, 360.0 / 380.0] {
                 let w = Wavelengths::<N>::visible(n, next()).scaled(factor);
