@@ -9,7 +9,7 @@
 
 use super::bsdf::{Bsdf, Lobes};
 use super::radiometry::{Colour, Incoming, Radiometry, Rgb, Spectral};
-use super::sampler::{Dimension, PixelSampler};
+use super::sampler::{Dimension, PixelSampler, SampleDims};
 use crate::film::{NO_OBJECT, PixelSum};
 use crate::relativity::{Boost, Event, ObserverDir, WorldDir, radiance};
 use crate::sampling::balance;
@@ -393,8 +393,7 @@ impl<'a> Integrator<'a> {
             dir_world,
             spread: (self.pixel_angle * doppler_camera) as f32,
             hit: hit.as_ref(),
-            sampler,
-            s,
+            dims: SampleDims::new(sampler, s),
             aov: std::cell::Cell::new((Vec3::ZERO, Vec3::ZERO)),
         };
         if self.shot.settings().shading != Shading::None {
@@ -441,7 +440,7 @@ impl<'a> Integrator<'a> {
                     headlight,
                 } => {
                     // The same wavelengths as the spectral path and the cube's post-process.
-                    let (u, _) = sampler.get_2d(s, Dimension::Wavelengths as u32);
+                    let (u, _) = seen.dims.get_2d(Dimension::Wavelengths as u32);
                     let rgb = self.radiance(&self.rgb, &seen);
                     spectral_shift_of_rgb(rgb, doppler, headlight, wavelengths, u)
                 }
@@ -513,7 +512,7 @@ impl<'a> Integrator<'a> {
         seen: &Seen,
         bands: Option<&mut BandSum>,
     ) -> Vec3 {
-        let (u, u_lines) = seen.sampler.get_2d(seen.s, Dimension::Wavelengths as u32);
+        let (u, u_lines) = seen.dims.get_2d(Dimension::Wavelengths as u32);
         let scene = SpectralScene {
             wavelengths: n,
             lines: &self.lines,
@@ -659,11 +658,11 @@ impl<'a> Integrator<'a> {
         // of the sample, so skipping it changes nothing else).
         let light_samples_map = self.env_map(&v).is_some();
         for j in 0..k {
-            let u = seen.sampler.get_2d(seen.s, Dimension::SkyLight as u32 + j);
+            let u = seen.dims.get_2d(Dimension::SkyLight as u32 + j);
             let pair =
                 Dimension::SkyLight as u32 + *crate::shot::limits::SKY_SAMPLES.end() as u32 + j;
             let e = if light_samples_map {
-                seen.sampler.get_2d(seen.s, pair)
+                seen.dims.get_2d(pair)
             } else {
                 (0.0, 0.0)
             };
@@ -1020,8 +1019,8 @@ struct Seen<'s> {
     spread: f32,
     /// Borrowed: a hit is 160 bytes, whose copy was 1 % of a moving frame's instructions.
     hit: Option<&'s SpacetimeHit>,
-    sampler: &'s PixelSampler,
-    s: u32,
+    /// The sample's shading dimensions.
+    dims: SampleDims<'s>,
     aov: std::cell::Cell<(Vec3, Vec3)>,
 }
 

@@ -98,6 +98,58 @@ impl PixelSampler {
     }
 }
 
+/// The shading dimensions of camera sample `s` of a pixel: [`PixelSampler::get_2d`], with the
+/// first set of four dimensions drawn once. The wavelength pair and the first sky direction
+/// share that set, and the spectral path asks for both: the second Sobol evaluation was 5 % of
+/// a spectral sample's instructions. Drawn when first asked for, so that a sample that needs
+/// neither pair pays for none (the values are the sampler's, whatever is remembered).
+pub struct SampleDims<'a> {
+    sampler: &'a PixelSampler,
+    s: u32,
+    first: std::cell::Cell<Option<[f32; 4]>>,
+}
+
+impl<'a> SampleDims<'a> {
+    #[inline]
+    pub fn new(sampler: &'a PixelSampler, s: u32) -> Self {
+        SampleDims {
+            sampler,
+            s,
+            first: std::cell::Cell::new(None),
+        }
+    }
+
+    /// The sample's index in the pixel.
+    #[inline]
+    pub fn index(&self) -> u32 {
+        self.s
+    }
+
+    /// The pixel's sampler.
+    #[inline]
+    pub fn sampler(&self) -> &'a PixelSampler {
+        self.sampler
+    }
+
+    /// [`PixelSampler::get_2d`] of this sample.
+    #[inline]
+    pub fn get_2d(&self, pair: u32) -> (f32, f32) {
+        if pair >= 2 {
+            return self.sampler.get_2d(self.s, pair);
+        }
+        let set = match self.first.get() {
+            Some(set) => set,
+            None => {
+                debug_assert!(self.s < MAX_SAMPLES);
+                let set = sobol_burley::sample_4d(self.s, 0, self.sampler.seed);
+                self.first.set(Some(set));
+                set
+            }
+        };
+        four_to_two(set, pair)
+    }
+}
+
 /// A 64-bit finaliser (splitmix64, Steele, Lea & Flood 2014): a bijective hash with full
 /// avalanche, used to derive one independent sequence per pixel.
 #[inline]
@@ -201,6 +253,18 @@ mod tests {
                 let (a, b) = sampler.get_2d(s, pair);
                 assert_eq!(a, sobol_burley::sample(s, 2 * pair, sampler.seed));
                 assert_eq!(b, sobol_burley::sample(s, 2 * pair + 1, sampler.seed));
+            }
+            // A sample's dimensions give the same values, whichever pair is asked for first.
+            for order in [[0, 1, 2, 3], [1, 3, 0, 2], [3, 2, 1, 0]] {
+                let dims = SampleDims::new(&sampler, s);
+                for pair in order {
+                    let expected = (
+                        sobol_burley::sample(s, 2 * pair, sampler.seed),
+                        sobol_burley::sample(s, 2 * pair + 1, sampler.seed),
+                    );
+                    assert_eq!(dims.get_2d(pair), expected, "s {s}, pair {pair}");
+                    assert_eq!(dims.get_2d(pair), expected, "s {s}, pair {pair} again");
+                }
             }
         }
     }

@@ -49,7 +49,11 @@ impl<'a> Integrator<'a> {
             if bounce == 0 {
                 seen.aov.set((v.point.base, v.n.into()));
             }
-            let u = |p: u32| seen.sampler.get_2d_bounce(seen.s, p, bounce);
+            let u = |p: u32| {
+                seen.dims
+                    .sampler()
+                    .get_2d_bounce(seen.dims.index(), p, bounce)
+            };
             let refl = Reflectances::new(&r, &v.point);
             radiance += throughput * (super::emitted(&r, &v.point) + self.lights(&r, &v, &refl));
             if let Some(nee) = self.env_sample(&r, &v, &refl, u(pair::ENVIRONMENT)) {
