@@ -12,6 +12,7 @@ use crate::output::tonemap::{Display, Exposure, ToneMap};
 use crate::relativity::Boost;
 use crate::sampling::PixelFilter;
 use crate::shot::{DopplerModel, Effects, HeadlightModel, RenderSettings, Shading, Shot};
+use crate::spectrum::upsample::UpsampledRgb;
 use crate::world::geometry::MeshData;
 use crate::world::light::{Emitter, Light};
 use crate::world::material::{Albedo, Material, Specular};
@@ -648,8 +649,8 @@ impl Validator<'_> {
                 horizon,
                 ground,
             } => Sky::Gradient {
-                zenith: self.radiance(zenith)?,
-                horizon: self.radiance(horizon)?,
+                zenith: UpsampledRgb::new(self.radiance(zenith)?),
+                horizon: UpsampledRgb::new(self.radiance(horizon)?),
                 ground: self.radiance(ground)?,
             },
             SkyFile::Blackbody {

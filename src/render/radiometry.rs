@@ -4,7 +4,7 @@
 //! [`Radiometry`]; the RGB instance is the identity and costs nothing.
 
 use crate::spectrum::blackbody::Blackbody;
-use crate::spectrum::upsample::{Illuminant, Reflectance, white_scaled_into};
+use crate::spectrum::upsample::{Illuminant, Reflectance, UpsampledRgb, white_scaled_into};
 use crate::spectrum::{MAX_WAVELENGTHS, Sampled, Spectrum, SpectrumId, Wavelengths};
 use crate::world::light::Emitter;
 use glam::Vec3;
@@ -58,6 +58,8 @@ pub trait Radiometry: Clone {
     fn spectrum(&self, id: SpectrumId, rgb: Vec3) -> Self::C;
     /// A reflectance given as one of the world's spectra, whose colour at rest is `rgb`.
     fn reflectance_spectrum(&self, id: SpectrumId, rgb: Vec3) -> Self::C;
+    /// The mixture (1 − t)·a + t·b of two RGB emitters ([`Emitter::Mix`]).
+    fn mix(&self, a: &UpsampledRgb, b: &UpsampledRgb, t: f32) -> Self::C;
     /// The radiometry for light that reaches a *moving* surface from a source at rest in the
     /// world, whose light the surface receives with frequency ratio `d` = ν_surface/ν_world,
     /// and a brightness factor for the caller to apply (docs/physics.md §5.3): spectra are evaluated
@@ -73,6 +75,7 @@ pub trait Radiometry: Clone {
             Emitter::Rgb(rgb) => self.emission(*rgb),
             Emitter::Blackbody { spectrum, rgb } => self.blackbody(spectrum, *rgb),
             Emitter::Spectrum { id, rgb } => self.spectrum(*id, *rgb),
+            Emitter::Mix { a, b, t } => self.mix(a, b, *t),
         }
     }
 }
@@ -128,6 +131,10 @@ impl Radiometry for Rgb {
     #[inline]
     fn reflectance_spectrum(&self, _: SpectrumId, rgb: Vec3) -> Vec3 {
         rgb
+    }
+    #[inline]
+    fn mix(&self, a: &UpsampledRgb, b: &UpsampledRgb, t: f32) -> Vec3 {
+        a.rgb.lerp(b.rgb, t)
     }
     fn incoming(&self, d: f64, law: Incoming) -> (Self, f32) {
         let factor = if self.headlight {
@@ -196,7 +203,7 @@ impl<const N: usize> Radiometry for Spectral<'_, N> {
     #[inline]
     fn reflectance(&self, rgb: Vec3) -> Sampled<N> {
         let r = Reflectance::from_rgb(rgb);
-        Sampled::from_fn(&self.source, |l| r.eval(l))
+        Sampled::from_slots(&self.source, |l| r.eval(l))
     }
     #[inline]
     fn emission(&self, rgb: Vec3) -> Sampled<N> {
@@ -204,7 +211,7 @@ impl<const N: usize> Radiometry for Spectral<'_, N> {
             return Sampled::<N>::ZERO;
         }
         let e = Illuminant::from_rgb(rgb);
-        Sampled::from_fn_with(&self.source, &self.white, |l, w| e.eval_with_white(l, w))
+        Sampled::from_slots_with(&self.source, &self.white, |l, w| e.eval_with_white(l, w))
     }
     #[inline]
     fn grey(&self, v: f32) -> Sampled<N> {
@@ -227,6 +234,14 @@ impl<const N: usize> Radiometry for Spectral<'_, N> {
     fn reflectance_spectrum(&self, id: SpectrumId, _: Vec3) -> Sampled<N> {
         let s = &self.spectra[id.0 as usize];
         Sampled::from_fn(&self.source, |l| s.eval(l as f64) as f32)
+    }
+    #[inline]
+    fn mix(&self, a: &UpsampledRgb, b: &UpsampledRgb, t: f32) -> Sampled<N> {
+        // The spectra were upsampled when the world was built: no table fetch here.
+        let (a, b) = (a.spectrum, b.spectrum);
+        Sampled::from_slots_with(&self.source, &self.white, |l, w| {
+            (1.0 - t) * a.eval_with_white(l, w) + t * b.eval_with_white(l, w)
+        })
     }
     fn incoming(&self, d: f64, law: Incoming) -> (Self, f32) {
         // Wavelengths far beyond any spectrum's support are clamped to stay finite; the power
@@ -253,5 +268,45 @@ impl<const N: usize> Radiometry for Spectral<'_, N> {
             Spectral::new(source, scale, self.headlight, self.spectra).shifting(true),
             1.0,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spectrum::blackbody::xyz_of;
+
+    /// A mixture's spectrum is the mixture of its colours' spectra, wavelength by wavelength,
+    /// and its colour at rest the mixture of theirs (the default sky's horizon and zenith).
+    #[test]
+    fn a_mixture_of_emitters_mixes_their_spectra() {
+        let (ra, rb) = (Vec3::new(0.75, 0.82, 0.95), Vec3::new(0.18, 0.32, 0.75));
+        let (a, b) = (UpsampledRgb::new(ra), UpsampledRgb::new(rb));
+        let w: Wavelengths<16> = Wavelengths::visible(13, 0.37);
+        let r = Spectral::new(w, 2.5, true, &[]);
+        for t in [0.0, 0.3, 0.5, 1.0] {
+            let mix = r.mix(&a, &b, t);
+            let (sa, sb) = (r.emission(ra), r.emission(rb));
+            for j in 0..w.len() {
+                let expected = (1.0 - t) * sa.get(j) + t * sb.get(j);
+                assert!(
+                    (mix.get(j) - expected).abs() <= 1e-6 * expected.abs(),
+                    "t {t}, λ {}: {} vs {expected}",
+                    w.get(j),
+                    mix.get(j)
+                );
+            }
+            // At rest, against the two colours' own spectra integrated on a fine grid.
+            let colour = |s: &Illuminant| xyz_of(|l| s.eval(l as f32) as f64);
+            let mixed = xyz_of(|l| {
+                let l = l as f32;
+                ((1.0 - t) * a.spectrum.eval(l) + t * b.spectrum.eval(l)) as f64
+            });
+            let blend = colour(&a.spectrum) * (1.0 - t) as f64 + colour(&b.spectrum) * t as f64;
+            assert!((mixed - blend).abs().max_element() < 1e-4 * blend.max_element());
+        }
+        let e = Emitter::Mix { a, b, t: 0.25 };
+        assert_eq!(e.rgb(), ra.lerp(rb, 0.25));
+        assert_eq!(Rgb { headlight: true }.emitter(&e), ra.lerp(rb, 0.25));
     }
 }

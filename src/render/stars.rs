@@ -96,7 +96,7 @@ fn irradiance(star: &Star, transfer: Transfer, d: f64, gamma: f64) -> Vec3 {
                     .as_vec3()
                     .clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX))
             }
-            Emitter::Rgb(c) | Emitter::Spectrum { rgb: c, .. } => c,
+            other => other.rgb(),
         },
         // The shifted spectrum's hue at the unshifted flux (× D², the point-source headlight).
         Transfer::ColourOnly { headlight, .. } => {
@@ -107,9 +107,7 @@ fn irradiance(star: &Star, transfer: Transfer, d: f64, gamma: f64) -> Vec3 {
                     let hue = xyz_to_linear_srgb(xyz_of(|l| spectrum.eval(d * l))).as_vec3();
                     crate::color::at_luminance(hue, rest)
                 }
-                Emitter::Rgb(c) | Emitter::Spectrum { rgb: c, .. } => {
-                    crate::color::at_luminance(c, rest)
-                }
+                other => crate::color::at_luminance(other.rgb(), rest),
             }
         }
         // The star's RGB flux upsampled and shifted (the cube map's model), × D³ with the

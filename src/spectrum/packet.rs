@@ -311,6 +311,32 @@ impl<const N: usize> Sampled<N> {
         }
         Sampled { v, n: w.n }
     }
+    /// [`Sampled::from_fn_with`] evaluated at every one of the `N` slots, those past the
+    /// packet's length too (at wavelength 0, with `a`'s leftovers): a loop of fixed length,
+    /// which vectorises where `f` does; the slots past the length are never read. For `f`
+    /// that is cheap and finite everywhere, as the sigmoid spectra are: evaluated one
+    /// wavelength at a time, an RGB emitter was a fifth of a spectral sample.
+    #[inline]
+    pub fn from_slots_with(
+        w: &Wavelengths<N>,
+        a: &Sampled<N>,
+        mut f: impl FnMut(f32, f32) -> f32,
+    ) -> Self {
+        let mut v = [0.0; N];
+        for ((x, &l), &y) in v.iter_mut().zip(&w.lambda).zip(&a.v) {
+            *x = f(l, y);
+        }
+        Sampled { v, n: w.n }
+    }
+    /// [`Sampled::from_fn`] at every slot (see [`Sampled::from_slots_with`]).
+    #[inline]
+    pub fn from_slots(w: &Wavelengths<N>, mut f: impl FnMut(f32) -> f32) -> Self {
+        let mut v = [0.0; N];
+        for (x, &l) in v.iter_mut().zip(&w.lambda) {
+            *x = f(l);
+        }
+        Sampled { v, n: w.n }
+    }
     #[inline]
     pub fn get(&self, j: usize) -> f32 {
         self.v[j]

@@ -141,10 +141,29 @@ impl Illuminant {
     /// evaluate many emitters at one packet).
     #[inline]
     pub fn eval_with_white(&self, lambda_nm: f32, white: f32) -> f32 {
-        if self.scale == 0.0 {
-            return 0.0;
-        }
+        // Without a branch, so that loops over wavelengths vectorise: a black emitter's scale
+        // is 0 and its shape a finite value in [0, 1], so the product is +0 (the white is
+        // finite: it is saturated to the f32 range).
         self.scale * self.shape.eval(lambda_nm) * white
+    }
+}
+
+/// An RGB emitter with its spectrum, upsampled once where the world is built: for the colours
+/// that shading would otherwise upsample at every spectral sample (a gradient sky's, whose
+/// every direction was a new colour and so a table fetch, a ninth of a spectral sample).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UpsampledRgb {
+    /// Linear sRGB radiance (non-negative).
+    pub rgb: Vec3,
+    pub spectrum: Illuminant,
+}
+
+impl UpsampledRgb {
+    pub fn new(rgb: Vec3) -> Self {
+        UpsampledRgb {
+            rgb,
+            spectrum: Illuminant::from_rgb(rgb),
+        }
     }
 }
 

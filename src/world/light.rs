@@ -2,16 +2,31 @@
 
 use crate::spectrum::SpectrumId;
 use crate::spectrum::blackbody::Blackbody;
+use crate::spectrum::upsample::UpsampledRgb;
 use glam::Vec3;
 
 /// What an emitter emits: linear sRGB (upsampled to a spectrum when the Doppler shift needs
-/// one), a blackbody spectrum, or one of the world's given spectra (`World::spectra`), each
-/// with its sRGB colour at rest.
+/// one), a blackbody spectrum, one of the world's given spectra (`World::spectra`), or a
+/// mixture of two RGB emitters, each with its sRGB colour at rest.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Emitter {
     Rgb(Vec3),
-    Blackbody { spectrum: Blackbody, rgb: Vec3 },
-    Spectrum { id: SpectrumId, rgb: Vec3 },
+    Blackbody {
+        spectrum: Blackbody,
+        rgb: Vec3,
+    },
+    Spectrum {
+        id: SpectrumId,
+        rgb: Vec3,
+    },
+    /// A mixture (1 − t)·a + t·b of two RGB emitters, in RGB and in spectrum alike: the
+    /// spectrum is the same mixture of the two colours' spectra (docs/physics.md §3.2), whose
+    /// colour at rest is the mixture of their colours.
+    Mix {
+        a: UpsampledRgb,
+        b: UpsampledRgb,
+        t: f32,
+    },
 }
 
 impl Emitter {
@@ -42,6 +57,7 @@ impl Emitter {
         match self {
             Emitter::Rgb(c) => *c,
             Emitter::Blackbody { rgb, .. } | Emitter::Spectrum { rgb, .. } => *rgb,
+            Emitter::Mix { a, b, t } => a.rgb.lerp(b.rgb, *t),
         }
     }
 }

@@ -4,6 +4,7 @@
 use super::light::Emitter;
 use super::texture::{Wrap, wrap_index};
 use crate::sampling::Distribution2D;
+use crate::spectrum::upsample::UpsampledRgb;
 use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
 use std::path::Path;
@@ -23,10 +24,11 @@ pub struct EnvMap {
 #[derive(Clone, Debug)]
 pub enum Sky {
     Uniform(Vec3),
-    /// Blend from `horizon` (at the horizon) to `zenith` above, constant `ground` below.
+    /// Blend from `horizon` (at the horizon) to `zenith` above, constant `ground` below; in
+    /// spectrum, the same blend of the two colours' spectra ([`Emitter::Mix`]).
     Gradient {
-        zenith: Vec3,
-        horizon: Vec3,
+        zenith: UpsampledRgb,
+        horizon: UpsampledRgb,
         ground: Vec3,
     },
     Map {
@@ -69,8 +71,7 @@ impl Sky {
                 ground,
             } => {
                 if dir.y >= 0.0 {
-                    // sqrt keeps the horizon band narrow, like a clear sky.
-                    horizon.lerp(*zenith, dir.y.clamp(0.0, 1.0).sqrt())
+                    horizon.rgb.lerp(zenith.rgb, Sky::gradient_t(dir))
                 } else {
                     *ground
                 }
@@ -89,8 +90,22 @@ impl Sky {
     pub fn emitter(&self, dir: Vec3) -> Emitter {
         match self {
             Sky::Spectral(e) => *e,
+            Sky::Gradient {
+                zenith, horizon, ..
+            } if dir.y >= 0.0 => Emitter::Mix {
+                a: *horizon,
+                b: *zenith,
+                t: Sky::gradient_t(dir),
+            },
             _ => Emitter::Rgb(self.radiance(dir)),
         }
+    }
+
+    /// A gradient's blend from the horizon (0) to the zenith (1) along `dir` (above the
+    /// horizon): sqrt keeps the horizon band narrow, like a clear sky.
+    #[inline]
+    fn gradient_t(dir: Vec3) -> f32 {
+        dir.y.clamp(0.0, 1.0).sqrt()
     }
 }
 
@@ -418,8 +433,8 @@ mod tests {
     #[test]
     fn gradient_is_continuous_at_the_horizon() {
         let s = Sky::Gradient {
-            zenith: Vec3::Z,
-            horizon: Vec3::X,
+            zenith: UpsampledRgb::new(Vec3::Z),
+            horizon: UpsampledRgb::new(Vec3::X),
             ground: Vec3::Y,
         };
         assert_eq!(s.radiance(Vec3::new(1.0, 0.0, 0.0)), Vec3::X);
