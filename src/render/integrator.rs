@@ -518,8 +518,8 @@ impl<'a> Integrator<'a> {
             lines: &self.lines,
             spectra: &self.world.spectra,
         };
-        let (camera, radiometry) =
-            spectral_packet::<N>(&scene, (u, u_lines), doppler, headlight, shift);
+        let camera = scene.camera::<N>((u, u_lines), doppler, shift);
+        let radiometry = scene.radiometry(&camera, doppler, headlight, shift);
         let l = self.radiance(&radiometry, seen);
         let rgb = camera_rgb(&l, &camera);
         if let Some(b) = bands {
@@ -553,39 +553,48 @@ impl SpectralScene<'static> {
     }
 }
 
-/// The camera-frame wavelengths of one sample (the grid stratified by `u.0`, each line's
-/// wavelength drawn with `u.1`) and the radiometry at their source-frame wavelengths
-/// λ = D·λ′, with D⁵ for the headlight; without `shift`, at λ = λ′ with D⁴.
-#[inline(always)]
-pub fn spectral_packet<'a, const N: usize>(
-    scene: &SpectralScene<'a>,
-    u: (f32, f32),
-    doppler: f64,
-    headlight: bool,
-    shift: bool,
-) -> (Wavelengths<N>, Spectral<'a, N>) {
-    let factor = if shift { doppler } else { 1.0 };
-    let n = scene.wavelengths as usize;
-    let camera = Wavelengths::with_lines(n, u.0, scene.lines, u.1, factor);
-    // Source wavelengths far beyond any spectrum's support are clamped to stay finite.
-    let mut source = camera;
-    source.scale(factor.clamp(1e-30, 1e30) as f32);
-    // D⁵ (or D⁴ unshifted) in f64, through ln D where a power could overflow, so that it
-    // stays finite for every speed (docs/physics.md §3.5); applied to the emitters before their
-    // spectra are narrowed to f32 (see `Spectral`).
-    let power = if shift { 5 } else { 4 };
-    let scale = if !headlight {
-        1.0
-    } else if (1e-50..=1e50).contains(&doppler) {
-        // Within 1e±250 of one: a product of five, not two transcendental calls per sample.
-        doppler.powi(power)
-    } else {
-        (power as f64 * doppler.ln()).min(700.0).exp()
-    };
-    (
-        camera,
-        Spectral::new(source, scale, headlight, scene.spectra).shifting(shift),
-    )
+impl<'a> SpectralScene<'a> {
+    /// The camera-frame wavelengths of one sample: the grid stratified by `u.0`, each line's
+    /// wavelength drawn with `u.1` (seen at Doppler factor D, or 1 without `shift`).
+    #[inline(always)]
+    pub fn camera<const N: usize>(
+        &self,
+        u: (f32, f32),
+        doppler: f64,
+        shift: bool,
+    ) -> Wavelengths<N> {
+        let factor = if shift { doppler } else { 1.0 };
+        Wavelengths::with_lines(self.wavelengths as usize, u.0, self.lines, u.1, factor)
+    }
+
+    /// The radiometry of a sample's packet `camera`: spectra at its source-frame wavelengths
+    /// λ = D·λ′, with D⁵ for the headlight; without `shift`, at λ = λ′ with D⁴. (Two calls,
+    /// not one returning both: the packet returned in a pair was copied, twice.)
+    #[inline(always)]
+    pub fn radiometry<const N: usize>(
+        &self,
+        camera: &Wavelengths<N>,
+        doppler: f64,
+        headlight: bool,
+        shift: bool,
+    ) -> Spectral<'a, N> {
+        let factor = if shift { doppler } else { 1.0 };
+        // Source wavelengths far beyond any spectrum's support are clamped to stay finite.
+        let source = camera.scaled(factor.clamp(1e-30, 1e30) as f32);
+        // D⁵ (or D⁴ unshifted) in f64, through ln D where a power could overflow, so that it
+        // stays finite for every speed (docs/physics.md §3.5); applied to the emitters before their
+        // spectra are narrowed to f32 (see `Spectral`).
+        let power = if shift { 5 } else { 4 };
+        let scale = if !headlight {
+            1.0
+        } else if (1e-50..=1e50).contains(&doppler) {
+            // Within 1e±250 of one: a product of five, not two transcendental calls per sample.
+            doppler.powi(power)
+        } else {
+            (power as f64 * doppler.ln()).min(700.0).exp()
+        };
+        Spectral::new(source, scale, headlight, self.spectra).shifting(shift)
+    }
 }
 
 /// The observed spectrum of a pixel's samples, summed into bands of camera-frame wavelength
@@ -621,8 +630,9 @@ fn camera_rgb<const N: usize>(l: &Sampled<N>, camera: &Wavelengths<N>) -> Vec3 {
 /// ground truth does (the shifted product of upsampled spectra is not the upsampling of the
 /// RGB product): the residual is the colour model's own error.
 pub fn spectral_shift_of_rgb(rgb: Vec3, doppler: f64, headlight: bool, n: u32, u: f32) -> Vec3 {
-    let (camera, radiometry) =
-        spectral_packet::<64>(&SpectralScene::plain(n), (u, 0.0), doppler, headlight, true);
+    let scene = SpectralScene::plain(n);
+    let camera = scene.camera::<64>((u, 0.0), doppler, true);
+    let radiometry = scene.radiometry(&camera, doppler, headlight, true);
     camera_rgb(&radiometry.emission(rgb), &camera)
 }
 
@@ -1047,8 +1057,10 @@ mod packet_tests {
         let b = crate::spectrum::blackbody::Blackbody::with_luminance(4000.0, 2.0);
         let rgb = Vec3::new(0.8, 0.3, 0.1);
         for (u, d) in [((0.3, 0.7), 1.4), ((0.9, 0.1), 0.6)] {
-            let (c16, r16) = spectral_packet::<16>(&scene, u, d, true, true);
-            let (c64, r64) = spectral_packet::<64>(&scene, u, d, true, true);
+            let c16 = scene.camera::<16>(u, d, true);
+            let r16 = scene.radiometry(&c16, d, true, true);
+            let c64 = scene.camera::<64>(u, d, true);
+            let r64 = scene.radiometry(&c64, d, true, true);
             assert_eq!(c16.as_slice(), c64.as_slice());
             let (m16, k16) = r16.incoming(1.2, crate::render::radiometry::Incoming::Radiance);
             let (m64, k64) = r64.incoming(1.2, crate::render::radiometry::Incoming::Radiance);

@@ -5,7 +5,7 @@
 
 use crate::spectrum::blackbody::Blackbody;
 use crate::spectrum::upsample::{Illuminant, Reflectance, UpsampledRgb, white_scaled_into};
-use crate::spectrum::{MAX_WAVELENGTHS, Sampled, Spectrum, SpectrumId, Wavelengths};
+use crate::spectrum::{Lambdas, MAX_WAVELENGTHS, Sampled, Spectrum, SpectrumId};
 use crate::world::light::Emitter;
 use glam::Vec3;
 use std::ops::{Add, AddAssign, Mul};
@@ -161,7 +161,7 @@ impl Radiometry for Rgb {
 /// `spectra` are the world's given spectra, which emitters and materials refer to by id.
 #[derive(Clone)]
 pub struct Spectral<'a, const N: usize = MAX_WAVELENGTHS> {
-    source: Wavelengths<N>,
+    source: Lambdas<N>,
     /// The sRGB white W(λ) at those wavelengths, times `scale`, shared by every RGB emitter.
     white: Sampled<N>,
     scale: f64,
@@ -173,12 +173,7 @@ pub struct Spectral<'a, const N: usize = MAX_WAVELENGTHS> {
 
 impl<'a, const N: usize> Spectral<'a, N> {
     #[inline(always)]
-    pub fn new(
-        source: Wavelengths<N>,
-        scale: f64,
-        headlight: bool,
-        spectra: &'a [Spectrum],
-    ) -> Self {
+    pub fn new(source: Lambdas<N>, scale: f64, headlight: bool, spectra: &'a [Spectrum]) -> Self {
         let white = Sampled::from_slice_fn(&source, |l, out| white_scaled_into(l, scale, out));
         Spectral {
             source,
@@ -282,8 +277,8 @@ mod tests {
     fn a_mixture_of_emitters_mixes_their_spectra() {
         let (ra, rb) = (Vec3::new(0.75, 0.82, 0.95), Vec3::new(0.18, 0.32, 0.75));
         let (a, b) = (UpsampledRgb::new(ra), UpsampledRgb::new(rb));
-        let w: Wavelengths<16> = Wavelengths::visible(13, 0.37);
-        let r = Spectral::new(w, 2.5, true, &[]);
+        let w: crate::spectrum::Wavelengths<16> = crate::spectrum::Wavelengths::visible(13, 0.37);
+        let r = Spectral::new(*w.lambdas(), 2.5, true, &[]);
         for t in [0.0, 0.3, 0.5, 1.0] {
             let mix = r.mix(&a, &b, t);
             let (sa, sb) = (r.emission(ra), r.emission(rb));

@@ -21,7 +21,7 @@ pub mod upsample;
 
 pub use given::{LUMINOUS_EFFICACY, Spectrum, SpectrumId, distinct_lines};
 pub use line::Line;
-pub use packet::{LAMBDA_MAX, LAMBDA_MIN, MAX_WAVELENGTHS, Sampled, Wavelengths};
+pub use packet::{LAMBDA_MAX, LAMBDA_MIN, Lambdas, MAX_WAVELENGTHS, Sampled, Wavelengths};
 pub use tristimulus::xyz;
 
 use cie::{CIE_1931_XYZ, CIE_LAMBDA_MIN};

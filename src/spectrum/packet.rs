@@ -23,10 +23,55 @@ pub const MAX_WAVELENGTHS: usize = 64;
 /// slots for 8 wavelengths made the copies most of a spectral sample's cost.
 #[derive(Clone, Copy, Debug)]
 pub struct Wavelengths<const N: usize = MAX_WAVELENGTHS> {
-    lambda: [f32; N],
-    n: u32,
+    lambda: Lambdas<N>,
     /// Per-wavelength weights w_j, nm.
     weight: [f32; N],
+}
+
+/// Wavelengths without weights, nm, up to `N`: where spectra are evaluated. A packet's
+/// camera-frame λ′ ([`Wavelengths::lambdas`]), or its source-frame λ = D·λ′
+/// ([`Lambdas::scaled`]), which is all that the radiometry keeps: a whole packet is over 128
+/// bytes from 16 slots on, and its copies were calls to `memcpy`. Slots past the length hold 0.
+#[derive(Clone, Copy, Debug)]
+pub struct Lambdas<const N: usize = MAX_WAVELENGTHS> {
+    v: [f32; N],
+    n: u32,
+}
+
+impl<const N: usize> Lambdas<N> {
+    /// The same wavelengths times `factor`: λ = D·λ′.
+    #[inline]
+    pub fn scaled(&self, factor: f32) -> Self {
+        let mut out = *self;
+        out.scale(factor);
+        out
+    }
+
+    /// [`Self::scaled`] in place (over all slots, which vectorises: 0 stays 0).
+    #[inline]
+    pub fn scale(&mut self, factor: f32) {
+        for l in self.v.iter_mut() {
+            *l *= factor;
+        }
+    }
+
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.n as usize
+    }
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+    #[inline]
+    pub fn get(&self, j: usize) -> f32 {
+        self.v[j]
+    }
+    /// The wavelengths in use.
+    #[inline]
+    pub fn as_slice(&self) -> &[f32] {
+        &self.v[..self.len()]
+    }
 }
 
 /// Nodes of the visible grid's map G: G is linear between G(k/K) = F⁻¹(k/K), where F⁻¹ is the
@@ -82,8 +127,10 @@ impl<const N: usize> Wavelengths<N> {
             weight[j] = spacing;
         }
         Wavelengths {
-            lambda,
-            n: n as u32,
+            lambda: Lambdas {
+                v: lambda,
+                n: n as u32,
+            },
             weight,
         }
     }
@@ -94,8 +141,10 @@ impl<const N: usize> Wavelengths<N> {
     pub fn visible(n: usize, u: f32) -> Self {
         debug_assert!((1..=N).contains(&n));
         let mut w = Wavelengths {
-            lambda: [0.0; N],
-            n: n as u32,
+            lambda: Lambdas {
+                v: [0.0; N],
+                n: n as u32,
+            },
             weight: [0.0; N],
         };
         // Nodes per wavelength: the step in x, and the weight per unit of cell width.
@@ -112,7 +161,7 @@ impl<const N: usize> Wavelengths<N> {
             // Through i32, which converts in one instruction (x is in [0, 256)).
             let k = (x as i32).clamp(0, VISIBLE_NODES as i32 - 1) as usize;
             let cell = g[k + 1] - g[k];
-            w.lambda[j] = g[k] + (x - k as f32) * cell;
+            w.lambda.v[j] = g[k] + (x - k as f32) * cell;
             w.weight[j] = cell * step;
         }
         w
@@ -150,7 +199,7 @@ impl<const N: usize> Wavelengths<N> {
                 let cell = _mm256_sub_ps(g1, g0);
                 let offset = _mm256_sub_ps(x, _mm256_cvtepi32_ps(k));
                 let lambda = _mm256_add_ps(g0, _mm256_mul_ps(offset, cell));
-                _mm256_storeu_ps(self.lambda.as_mut_ptr().add(j0), lambda);
+                _mm256_storeu_ps(self.lambda.v.as_mut_ptr().add(j0), lambda);
                 _mm256_storeu_ps(self.weight.as_mut_ptr().add(j0), _mm256_mul_ps(cell, vstep));
             }
         }
@@ -179,16 +228,16 @@ impl<const N: usize> Wavelengths<N> {
             let uk = (u_lines as f64 + k as f64 * GOLDEN).fract();
             // Keep u inside (0, 1): the profile's quantile is infinite at the ends.
             let uk = uk.clamp(1e-12, 1.0 - 1e-12);
-            w.lambda[n + k] = (line.sample(uk) / d) as f32;
+            w.lambda.v[n + k] = (line.sample(uk) / d) as f32;
         }
-        w.n = (n + lines.len()) as u32;
+        w.lambda.n = (n + lines.len()) as u32;
         for j in 0..w.len() {
-            let l = w.lambda[j] as f64;
+            let l = w.lambda.v[j] as f64;
             // The grid's own wavelengths know their density; a line's looks it up.
             let grid = if j < n {
                 1.0 / w.weight[j] as f64
             } else {
-                visible_density(n, w.lambda[j]) as f64
+                visible_density(n, w.lambda.v[j]) as f64
             };
             let density = |k: usize| d * lines[k].pdf(d * l);
             let weight = if j < n {
@@ -219,38 +268,41 @@ impl<const N: usize> Wavelengths<N> {
         self.weight[j]
     }
 
-    /// The same packet scaled by `factor`: the source-frame wavelengths λ = D·λ′.
+    /// The wavelengths without their weights.
     #[inline]
-    pub fn scaled(&self, factor: f32) -> Self {
-        let mut out = *self;
-        out.scale(factor);
-        out
+    pub fn lambdas(&self) -> &Lambdas<N> {
+        &self.lambda
+    }
+    /// The source-frame wavelengths λ = D·λ′ for `factor` D.
+    #[inline]
+    pub fn scaled(&self, factor: f32) -> Lambdas<N> {
+        self.lambda.scaled(factor)
     }
 
-    /// [`Self::scaled`] in place.
-    #[inline]
-    pub fn scale(&mut self, factor: f32) {
-        let n = self.len();
-        for l in self.lambda.iter_mut().take(n) {
-            *l *= factor;
-        }
+    /// The same packet, its wavelengths times `factor` and its weights kept: for tests that
+    /// need packets reaching past the visible range.
+    #[cfg(test)]
+    pub(crate) fn stretched(&self, factor: f32) -> Self {
+        let mut out = *self;
+        out.lambda.scale(factor);
+        out
     }
 
     #[inline]
     pub fn len(&self) -> usize {
-        self.n as usize
+        self.lambda.len()
     }
     #[inline]
     pub fn is_empty(&self) -> bool {
-        self.n == 0
+        self.lambda.is_empty()
     }
     #[inline]
     pub fn get(&self, j: usize) -> f32 {
-        self.lambda[j]
+        self.lambda.v[j]
     }
     /// The wavelengths in use.
     pub fn as_slice(&self) -> &[f32] {
-        &self.lambda[..self.len()]
+        self.lambda.as_slice()
     }
     /// The weights of the wavelengths in use, nm ([`Self::weight`]).
     pub fn weights(&self) -> &[f32] {
@@ -283,7 +335,7 @@ impl<const N: usize> Sampled<N> {
     }
     /// Evaluates `f` at each wavelength of `w`.
     #[inline]
-    pub fn from_fn(w: &Wavelengths<N>, mut f: impl FnMut(f32) -> f32) -> Self {
+    pub fn from_fn(w: &Lambdas<N>, mut f: impl FnMut(f32) -> f32) -> Self {
         let mut v = [0.0; N];
         for (x, &l) in v.iter_mut().zip(w.as_slice()) {
             *x = f(l);
@@ -293,7 +345,7 @@ impl<const N: usize> Sampled<N> {
     /// Values that `f` writes for the wavelengths of `w` at once (`f(λ, out)`, both of
     /// `w.len()` entries), for loops that take several wavelengths a step.
     #[inline]
-    pub fn from_slice_fn(w: &Wavelengths<N>, f: impl FnOnce(&[f32], &mut [f32])) -> Self {
+    pub fn from_slice_fn(w: &Lambdas<N>, f: impl FnOnce(&[f32], &mut [f32])) -> Self {
         let mut v = [0.0; N];
         f(w.as_slice(), &mut v[..w.len()]);
         Sampled { v, n: w.n }
@@ -301,7 +353,7 @@ impl<const N: usize> Sampled<N> {
     /// `f(λ_j, a_j)` for the wavelengths of `w` and the values of `a`.
     #[inline]
     pub fn from_fn_with(
-        w: &Wavelengths<N>,
+        w: &Lambdas<N>,
         a: &Sampled<N>,
         mut f: impl FnMut(f32, f32) -> f32,
     ) -> Self {
@@ -318,21 +370,21 @@ impl<const N: usize> Sampled<N> {
     /// wavelength at a time, an RGB emitter was a fifth of a spectral sample.
     #[inline]
     pub fn from_slots_with(
-        w: &Wavelengths<N>,
+        w: &Lambdas<N>,
         a: &Sampled<N>,
         mut f: impl FnMut(f32, f32) -> f32,
     ) -> Self {
         let mut v = [0.0; N];
-        for ((x, &l), &y) in v.iter_mut().zip(&w.lambda).zip(&a.v) {
+        for ((x, &l), &y) in v.iter_mut().zip(&w.v).zip(&a.v) {
             *x = f(l, y);
         }
         Sampled { v, n: w.n }
     }
     /// [`Sampled::from_fn`] at every slot (see [`Sampled::from_slots_with`]).
     #[inline]
-    pub fn from_slots(w: &Wavelengths<N>, mut f: impl FnMut(f32) -> f32) -> Self {
+    pub fn from_slots(w: &Lambdas<N>, mut f: impl FnMut(f32) -> f32) -> Self {
         let mut v = [0.0; N];
-        for (x, &l) in v.iter_mut().zip(&w.lambda) {
+        for (x, &l) in v.iter_mut().zip(&w.v) {
             *x = f(l);
         }
         Sampled { v, n: w.n }
@@ -438,7 +490,7 @@ mod tests {
                         (0.0, 0.0)
                     };
                     assert_eq!(
-                        w.lambda[j].to_bits(),
+                        w.lambda.v[j].to_bits(),
                         lambda.to_bits(),
                         "n {n}, u {u}, j {j}"
                     );

@@ -130,8 +130,8 @@ mod tests {
         for n in 1..=N {
             // Scaled packets reach past both ends of the table (zero there) and land on them.
             for factor in [1.0, 0.62, 1.55, 360.0 / 380.0] {
-                let w = Wavelengths::<N>::visible(n, next()).scaled(factor);
-                let values = Sampled::from_fn(&w, |_| match (next() * 10.0) as u32 {
+                let w = Wavelengths::<N>::visible(n, next()).stretched(factor);
+                let values = Sampled::from_fn(w.lambdas(), |_| match (next() * 10.0) as u32 {
                     0 => 0.0,
                     1 => -0.0,
                     2 => 3e30 * next(),
@@ -167,7 +167,7 @@ mod tests {
     #[test]
     fn the_lanes_sum_what_the_wavelengths_sum() {
         let w = Wavelengths::<32>::visible(32, 0.37);
-        let values = Sampled::from_fn(&w, |l| 1.0 + (l / 50.0).sin() * 0.5);
+        let values = Sampled::from_fn(w.lambdas(), |l| 1.0 + (l / 50.0).sin() * 0.5);
         let got = xyz(&values, &w, 1.0);
         let mut want = DVec3::ZERO;
         for j in 0..w.len() {
