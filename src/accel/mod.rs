@@ -235,7 +235,7 @@ impl Accel {
 
     /// The closest hit along `ray` among the intersections `keep(slot, t)` accepts (the others
     /// are passed through, as if the triangle were absent at that point).
-    #[inline]
+    #[inline(always)]
     pub fn closest_hit_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> Option<Hit> {
         #[cfg(target_arch = "x86_64")]
         if let Some(tree) = self.wide() {
@@ -276,7 +276,7 @@ impl Accel {
     }
 
     /// Whether an intersection that `keep` accepts blocks `ray`.
-    #[inline]
+    #[inline(always)]
     pub fn occluded_where(&self, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> bool {
         #[cfg(target_arch = "x86_64")]
         if let Some(tree) = self.wide() {

@@ -555,7 +555,9 @@ impl Validator<'_> {
         at: Range<usize>,
     ) -> Result<Emitter> {
         match (rgb, temperature, spectrum.0) {
-            (Some(rgb), None, None) => Ok(Emitter::Rgb(self.radiance(rgb)?)),
+            (Some(rgb), None, None) => {
+                Ok(Emitter::Upsampled(UpsampledRgb::new(self.radiance(rgb)?)))
+            }
             (Some(rgb), Some(t), None) => Ok(Emitter::blackbody(
                 self.temperature(t)?,
                 self.radiance(rgb)?,
@@ -643,7 +645,9 @@ impl Validator<'_> {
 
     fn sky(&self, s: &SkyFile) -> Result<Sky> {
         Ok(match s {
-            SkyFile::Uniform { radiance } => Sky::Uniform(self.radiance(radiance)?),
+            SkyFile::Uniform { radiance } => {
+                Sky::Uniform(UpsampledRgb::new(self.radiance(radiance)?))
+            }
             SkyFile::Gradient {
                 zenith,
                 horizon,
@@ -651,7 +655,7 @@ impl Validator<'_> {
             } => Sky::Gradient {
                 zenith: UpsampledRgb::new(self.radiance(zenith)?),
                 horizon: UpsampledRgb::new(self.radiance(horizon)?),
-                ground: self.radiance(ground)?,
+                ground: UpsampledRgb::new(self.radiance(ground)?),
             },
             SkyFile::Blackbody {
                 temperature,

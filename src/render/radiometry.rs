@@ -58,6 +58,9 @@ pub trait Radiometry: Clone {
     fn spectrum(&self, id: SpectrumId, rgb: Vec3) -> Self::C;
     /// A reflectance given as one of the world's spectra, whose colour at rest is `rgb`.
     fn reflectance_spectrum(&self, id: SpectrumId, rgb: Vec3) -> Self::C;
+    /// An RGB emitter upsampled beforehand ([`Emitter::Upsampled`]): [`Radiometry::emission`]
+    /// of its colour, without the upsampling.
+    fn upsampled(&self, e: &UpsampledRgb) -> Self::C;
     /// The mixture (1 − t)·a + t·b of two RGB emitters ([`Emitter::Mix`]).
     fn mix(&self, a: &UpsampledRgb, b: &UpsampledRgb, t: f32) -> Self::C;
     /// The radiometry for light that reaches a *moving* surface from a source at rest in the
@@ -73,6 +76,7 @@ pub trait Radiometry: Clone {
     fn emitter(&self, e: &Emitter) -> Self::C {
         match e {
             Emitter::Rgb(rgb) => self.emission(*rgb),
+            Emitter::Upsampled(u) => self.upsampled(u),
             Emitter::Blackbody { spectrum, rgb } => self.blackbody(spectrum, *rgb),
             Emitter::Spectrum { id, rgb } => self.spectrum(*id, *rgb),
             Emitter::Mix { a, b, t } => self.mix(a, b, *t),
@@ -131,6 +135,10 @@ impl Radiometry for Rgb {
     #[inline]
     fn reflectance_spectrum(&self, _: SpectrumId, rgb: Vec3) -> Vec3 {
         rgb
+    }
+    #[inline]
+    fn upsampled(&self, e: &UpsampledRgb) -> Vec3 {
+        e.rgb
     }
     #[inline]
     fn mix(&self, a: &UpsampledRgb, b: &UpsampledRgb, t: f32) -> Vec3 {
@@ -229,6 +237,11 @@ impl<const N: usize> Radiometry for Spectral<'_, N> {
     fn reflectance_spectrum(&self, id: SpectrumId, _: Vec3) -> Sampled<N> {
         let s = &self.spectra[id.0 as usize];
         Sampled::from_fn(&self.source, |l| s.eval(l as f64) as f32)
+    }
+    #[inline]
+    fn upsampled(&self, e: &UpsampledRgb) -> Sampled<N> {
+        let e = e.spectrum;
+        Sampled::from_slots_with(&self.source, &self.white, |l, w| e.eval_with_white(l, w))
     }
     #[inline]
     fn mix(&self, a: &UpsampledRgb, b: &UpsampledRgb, t: f32) -> Sampled<N> {

@@ -10,7 +10,12 @@ use glam::Vec3;
 /// mixture of two RGB emitters, each with its sRGB colour at rest.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Emitter {
+    /// A colour met while rendering (a sky map's texel, a gradient's ground), upsampled when
+    /// a spectrum is asked for.
     Rgb(Vec3),
+    /// A colour of the scene file (a light's, a uniform sky's), upsampled once when the world
+    /// is built.
+    Upsampled(UpsampledRgb),
     Blackbody {
         spectrum: Blackbody,
         rgb: Vec3,
@@ -56,6 +61,7 @@ impl Emitter {
     pub fn rgb(&self) -> Vec3 {
         match self {
             Emitter::Rgb(c) => *c,
+            Emitter::Upsampled(u) => u.rgb,
             Emitter::Blackbody { rgb, .. } | Emitter::Spectrum { rgb, .. } => *rgb,
             Emitter::Mix { a, b, t } => a.rgb.lerp(b.rgb, *t),
         }

@@ -23,13 +23,13 @@ pub struct EnvMap {
 /// Where sky light comes from.
 #[derive(Clone, Debug)]
 pub enum Sky {
-    Uniform(Vec3),
+    Uniform(UpsampledRgb),
     /// Blend from `horizon` (at the horizon) to `zenith` above, constant `ground` below; in
     /// spectrum, the same blend of the two colours' spectra ([`Emitter::Mix`]).
     Gradient {
         zenith: UpsampledRgb,
         horizon: UpsampledRgb,
-        ground: Vec3,
+        ground: UpsampledRgb,
     },
     Map {
         map: EnvMap,
@@ -64,7 +64,7 @@ impl Sky {
     /// Radiance seen along the world-frame viewing direction `dir` (unit).
     pub fn radiance(&self, dir: Vec3) -> Vec3 {
         match self {
-            Sky::Uniform(l) => *l,
+            Sky::Uniform(l) => l.rgb,
             Sky::Gradient {
                 zenith,
                 horizon,
@@ -73,7 +73,7 @@ impl Sky {
                 if dir.y >= 0.0 {
                     horizon.rgb.lerp(zenith.rgb, Sky::gradient_t(dir))
                 } else {
-                    *ground
+                    ground.rgb
                 }
             }
             Sky::Map {
@@ -90,6 +90,7 @@ impl Sky {
     pub fn emitter(&self, dir: Vec3) -> Emitter {
         match self {
             Sky::Spectral(e) => *e,
+            Sky::Uniform(l) => Emitter::Upsampled(*l),
             Sky::Gradient {
                 zenith, horizon, ..
             } if dir.y >= 0.0 => Emitter::Mix {
@@ -97,6 +98,7 @@ impl Sky {
                 b: *zenith,
                 t: Sky::gradient_t(dir),
             },
+            Sky::Gradient { ground, .. } => Emitter::Upsampled(*ground),
             _ => Emitter::Rgb(self.radiance(dir)),
         }
     }
@@ -435,7 +437,7 @@ mod tests {
         let s = Sky::Gradient {
             zenith: UpsampledRgb::new(Vec3::Z),
             horizon: UpsampledRgb::new(Vec3::X),
-            ground: Vec3::Y,
+            ground: UpsampledRgb::new(Vec3::Y),
         };
         assert_eq!(s.radiance(Vec3::new(1.0, 0.0, 0.0)), Vec3::X);
         assert_eq!(s.radiance(Vec3::Y), Vec3::Z);

@@ -132,7 +132,7 @@ mod tests {
     fn flux_at_550(star: &Star) -> f64 {
         match star.flux {
             Emitter::Blackbody { spectrum, .. } => spectrum.eval(550.0),
-            Emitter::Rgb(_) | Emitter::Spectrum { .. } | Emitter::Mix { .. } => 0.0,
+            _ => 0.0,
         }
     }
 
