@@ -66,9 +66,12 @@ impl Coefficients {
         if !scale.windows(2).all(|w| w[0] < w[1]) {
             return Err("its scale does not increase".into());
         }
+        // One float of padding, so that every entry can be read as four (see `fetch`).
+        let mut data = floats(data);
+        data.push(0.0);
         Ok(Coefficients {
             scale,
-            data: floats(data).into_boxed_slice(),
+            data: data.into_boxed_slice(),
         })
     }
 
@@ -100,17 +103,16 @@ impl Coefficients {
         let y0 = 1.0 - y1;
         let z1 = (z - self.scale[zi]) / (self.scale[zi + 1] - self.scale[zi]);
         let z0 = 1.0 - z1;
-        // The cell's eight corners: indices below DZ + DY + DX + COEFFS, the slice's length.
-        let d = &self.data[offset..offset + DZ + DY + DX + COEFFS];
-        let mut out = [0.0; COEFFS];
-        for (o, c) in out.iter_mut().zip(0..COEFFS) {
-            *o = ((d[c] * x0 + d[c + DX] * x1) * y0 + (d[c + DY] * x0 + d[c + DY + DX] * x1) * y1)
-                * z0
-                + ((d[c + DZ] * x0 + d[c + DZ + DX] * x1) * y0
-                    + (d[c + DZ + DY] * x0 + d[c + DZ + DY + DX] * x1) * y1)
-                    * z1;
-        }
-        out
+        // The cell's eight corners, each read as four floats (its three coefficients and one
+        // more, which is dropped), so that the three interpolate together in one register with
+        // the crate's operations per coefficient (so its bits): indices below DZ + DY + DX + 4,
+        // the slice's length, which the padding keeps inside the table.
+        let d = &self.data[offset..offset + DZ + DY + DX + 4];
+        let c = |k: usize| glam::Vec4::from_slice(&d[k..k + 4]);
+        let v = ((c(0) * x0 + c(DX) * x1) * y0 + (c(DY) * x0 + c(DY + DX) * x1) * y1) * z0
+            + ((c(DZ) * x0 + c(DZ + DX) * x1) * y0 + (c(DZ + DY) * x0 + c(DZ + DY + DX) * x1) * y1)
+                * z1;
+        [v.x, v.y, v.z]
     }
 }
 
