@@ -440,7 +440,7 @@ impl<'a> Integrator<'a> {
                     headlight,
                 } => {
                     // The same wavelengths as the spectral path and the cube's post-process.
-                    let (u, _) = seen.dims.get_2d(Dimension::Wavelengths as u32);
+                    let u = sampler.wavelength_offset(s);
                     let rgb = self.radiance(&self.rgb, &seen);
                     spectral_shift_of_rgb(rgb, doppler, headlight, wavelengths, u)
                 }
@@ -512,7 +512,18 @@ impl<'a> Integrator<'a> {
         seen: &Seen,
         bands: Option<&mut BandSum>,
     ) -> Vec3 {
-        let (u, u_lines) = seen.dims.get_2d(Dimension::Wavelengths as u32);
+        // With emission lines, the grid's offset and the lines' wavelengths are one Sobol
+        // pair: a narrow line is estimated by both (docs/physics.md §3.7), which then need to
+        // be stratified together. Without, the offset follows the pixel position (see
+        // `PixelSampler::wavelength_offset`).
+        let (u, u_lines) = if self.lines.is_empty() {
+            (
+                seen.dims.sampler().wavelength_offset(seen.dims.index()),
+                0.0,
+            )
+        } else {
+            seen.dims.get_2d(Dimension::Wavelengths as u32)
+        };
         let scene = SpectralScene {
             wavelengths: n,
             lines: &self.lines,

@@ -8,6 +8,13 @@
 //!   sequences"), x_s = frac(u + s·(1/φ₂, 1/φ₂²)) with a random shift u per pixel
 //!   (Cranley–Patterson rotation): low-discrepancy for every sample count, at two multiply-adds
 //!   per sample. (An Owen-scrambled Sobol pair measured 40 % of a bunny primary ray.)
+//! - The offset of a sample's wavelength grid continues that sequence into a third
+//!   dimension, u_s = frac(u + s/φ) with the golden ratio φ and a random shift per pixel: the
+//!   points (x_s, u_s) spread over the pixel and the spectrum together, so that where an edge
+//!   splits a pixel, the samples on either side each see wavelengths across the spectrum.
+//!   Drawn from the Sobol sequence, independent of the positions, the offsets left more colour
+//!   noise at edges (BENCHMARKS.md, "Spectral colour at equal error"), and cost a Sobol set.
+//!   Scenes with emission lines keep the Sobol pair (see `Integrator::spectral_rgb`).
 //! - Shading dimensions (sky-light directions) use one Owen-scrambled Sobol sequence per pixel
 //!   (Burley 2020, "Practical Hash-based Owen Scrambling", JCGT 9(4), via `sobol_burley`):
 //!   any power-of-two prefix is stratified in 2-D and in both 1-D projections.
@@ -23,7 +30,8 @@ const _: () = assert!(MAX_SAMPLES as u64 == *crate::shot::limits::SPP.end());
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u32)]
 pub enum Dimension {
-    /// The offset of the wavelength packet (first of the pair).
+    /// The offset of the wavelength packet and the emission lines' wavelengths, in a scene
+    /// with lines (without, the offset is [`PixelSampler::wavelength_offset`]).
     Wavelengths = 0,
     /// Sky-light direction `k` uses the pair `SkyLight as u32 + k`.
     SkyLight = 1,
@@ -31,6 +39,9 @@ pub enum Dimension {
 
 /// 1/φ₂ and 1/φ₂² for the plastic number φ₂ ≈ 1.3247 (Roberts 2018).
 const R2: [f64; 2] = [0.754_877_666_246_692_7, 0.569_840_290_998_053_2];
+
+/// 1/φ for the golden ratio φ.
+const GOLDEN: f64 = 0.618_033_988_749_894_9;
 
 /// Highest 2-D dimension pair index available.
 pub const MAX_PAIRS: u32 = sobol_burley::NUM_DIMENSIONS / 2;
@@ -55,6 +66,16 @@ impl PixelSampler {
             seed: (h ^ (h >> 29)) as u32,
             shift: [unit(h), unit(h >> 32)],
         }
+    }
+
+    /// The offset in [0, 1) of sample `s`'s wavelength grid: the golden-ratio sequence
+    /// frac(u + s/φ), shifted per pixel (see the module's notes).
+    #[inline]
+    pub fn wavelength_offset(&self, s: u32) -> f32 {
+        // The shift from the pixel's seed, hashed again: independent of the R2 shifts.
+        let shift = (mix64(self.seed as u64) >> 32) as f64 * (1.0 / 4_294_967_296.0);
+        let x = shift + s as f64 * GOLDEN;
+        (x - (x as u32) as f64) as f32
     }
 
     /// Sub-pixel position of sample `s`, in [0, 1)².
@@ -264,6 +285,48 @@ mod tests {
                     );
                     assert_eq!(dims.get_2d(pair), expected, "s {s}, pair {pair}");
                     assert_eq!(dims.get_2d(pair), expected, "s {s}, pair {pair} again");
+                }
+            }
+        }
+    }
+
+    /// The largest gap between sorted values in [0, 1), counting the wrap-around.
+    fn largest_gap(mut v: Vec<f32>) -> f32 {
+        v.sort_by(f32::total_cmp);
+        let wrap = 1.0 - v[v.len() - 1] + v[0];
+        v.windows(2).map(|w| w[1] - w[0]).fold(wrap, f32::max)
+    }
+
+    /// A pixel's wavelength offsets fill [0, 1) evenly for every sample count (the golden-ratio
+    /// sequence leaves gaps of at most φ²/n, the three-gap theorem), and so do the offsets of
+    /// the samples in each half of the pixel: an edge through the pixel leaves each side a
+    /// spread of wavelengths (gaps within 5/k for k samples).
+    #[test]
+    fn wavelength_offsets_spread_over_the_spectrum_and_the_pixel() {
+        for pixel in [0, 17, 40_000] {
+            let sampler = PixelSampler::new(3, pixel);
+            for n in [4u32, 16, 64, 1000] {
+                let u: Vec<f32> = (0..n).map(|s| sampler.wavelength_offset(s)).collect();
+                assert!(u.iter().all(|u| (0.0..1.0).contains(u)));
+                let gap = largest_gap(u.clone());
+                assert!(gap <= 2.62 / n as f32, "pixel {pixel}, n {n}: gap {gap}");
+                for half in [0, 1] {
+                    for axis in [0, 1] {
+                        let side: Vec<f32> = (0..n)
+                            .filter(|&s| {
+                                let p = sampler.pixel(s);
+                                let x = if axis == 0 { p.0 } else { p.1 };
+                                (x < 0.5) == (half == 0)
+                            })
+                            .map(|s| u[s as usize])
+                            .collect();
+                        // Independent offsets would leave gaps near ln(k)/k (6.2/k at 500).
+                        let (k, gap) = (side.len(), largest_gap(side));
+                        assert!(
+                            k < 8 || gap * k as f32 <= 5.0,
+                            "pixel {pixel}, n {n}, half {half} of axis {axis}: {k} samples, gap {gap}"
+                        );
+                    }
                 }
             }
         }

@@ -19,7 +19,7 @@ use crate::error::{Error, Result};
 use crate::film::{NO_SURFACE, PixelSum};
 use crate::relativity::{ObserverDir, radiance};
 use crate::render::integrator::{spectral_shift_of_rgb, three_line_rgb};
-use crate::render::sampler::{Dimension, PixelSampler};
+use crate::render::sampler::PixelSampler;
 use crate::render::{Film, Integrator};
 use crate::shot::{DopplerModel, HeadlightModel, Shot, Visible};
 use crate::techniques::MorphedWorld;
@@ -336,7 +336,7 @@ impl Cubemap {
                         }
                         None => {
                             first.get_or_insert(t);
-                            let (u, _) = sampler.get_2d(s, Dimension::Wavelengths as u32);
+                            let u = sampler.wavelength_offset(s);
                             color += post_process(shot, t.color, dop, u);
                         }
                     }
