@@ -2,20 +2,33 @@
 //! camera-frame wavelengths (docs/physics.md §3.6), once per spectral camera sample.
 //!
 //! The sum runs in eight lanes, wavelength j into lane j mod 8, and the lanes are added
-//! pairwise at the end: that order is the definition, so that the AVX2 loop (eight
-//! wavelengths a step, the table read by gathers) and the portable one give the same bits and
-//! images do not depend on the processor. One wavelength at a time, the table lookups and the
-//! sum were a tenth of a 32-wavelength sample's instructions.
+//! pairwise at the end: that order is the definition, the same on every processor. Each
+//! wavelength's x̄, ȳ and z̄ are interpolated together, in one four-wide register, from a copy
+//! of the table whose rows are padded to four floats: the earlier loop read the table by AVX2
+//! gathers, eight wavelengths at a time, and the gathers made it a tenth of a 32-wavelength
+//! render's time on an AMD Zen 3 host.
 
 use super::cie::{CIE_1931_XYZ, CIE_LAMBDA_MIN};
-use super::{CIE_Y_INTEGRAL, Sampled, Wavelengths, cmf};
-use glam::{DVec3, Vec3};
+use super::{CIE_Y_INTEGRAL, Sampled, Wavelengths};
+use glam::{DVec3, Vec4};
 
 /// Lanes of the sum.
 const LANES: usize = 8;
 
-/// Partial sums of X, Y and Z, one per lane.
-type Partial = [[f32; LANES]; 3];
+/// Rows of the CIE table.
+const ROWS: usize = CIE_1931_XYZ.len();
+
+/// The CIE table, each row (x̄, ȳ, z̄, 0) in four floats: one aligned load per row.
+static PADDED: [Vec4; ROWS] = {
+    let mut rows = [Vec4::ZERO; ROWS];
+    let mut i = 0;
+    while i < ROWS {
+        let [x, y, z] = CIE_1931_XYZ[i];
+        rows[i] = Vec4::new(x, y, z, 0.0);
+        i += 1;
+    }
+    rows
+};
 
 /// XYZ of spectral radiance `values` (per nm) known at the packet's camera-frame wavelengths,
 /// scaled by `factor` (D⁵ or 1): X = factor·Σ_j w_j L_j x̄(λ′_j) / ∫ȳ, with the packet's weights
@@ -26,92 +39,33 @@ type Partial = [[f32; LANES]; 3];
 #[inline]
 pub fn xyz<const N: usize>(values: &Sampled<N>, camera: &Wavelengths<N>, factor: f64) -> DVec3 {
     let (lambdas, weights) = (camera.as_slice(), camera.weights());
-    let mut partial: Partial = [[0.0; LANES]; 3];
-    let mut done = 0;
-    #[cfg(target_arch = "x86_64")]
-    if N % LANES == 0 && std::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor has AVX2 (checked above).
-        done = unsafe { chunks_avx2(values.slots(), lambdas, weights, &mut partial) };
+    let mut partial = [Vec4::ZERO; LANES];
+    for (j, (&lambda, &weight)) in lambdas.iter().zip(weights).enumerate() {
+        partial[j % LANES] += cmf4(lambda) * (values.get(j) * weight);
     }
-    for j in done..lambdas.len() {
-        add(
-            &mut partial,
-            j,
-            cmf(lambdas[j]) * (values.get(j) * weights[j]),
-        );
-    }
-    let lane_sum =
-        |p: &[f32; LANES]| ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
-    let sum = Vec3::new(
-        lane_sum(&partial[0]),
-        lane_sum(&partial[1]),
-        lane_sum(&partial[2]),
-    );
-    sum.as_dvec3() * (factor / CIE_Y_INTEGRAL)
+    let p = &partial;
+    let sum = ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
+    sum.truncate().as_dvec3() * (factor / CIE_Y_INTEGRAL)
 }
 
-/// Adds wavelength `j`'s term to its lane.
-#[inline]
-fn add(partial: &mut Partial, j: usize, term: Vec3) {
-    for (c, p) in partial.iter_mut().enumerate() {
-        p[j % LANES] += term[c];
+/// [`super::cmf`] at `lambda` nm in the first three lanes, with its operations (glam's `lerp`,
+/// a·(1 − f) + b·f), so its bits; zero outside 360–830 nm.
+#[inline(always)]
+fn cmf4(lambda: f32) -> Vec4 {
+    let x = lambda - CIE_LAMBDA_MIN;
+    if !(0.0..=470.0).contains(&x) {
+        return Vec4::ZERO;
     }
-}
-
-/// The whole chunks of eight wavelengths of [`xyz`]'s sum, added into `partial` (which holds
-/// zeros); returns how many wavelengths it took. Lane for lane the operations of [`cmf`]
-/// (glam's `lerp`, a·(1 − f) + b·f) and of the term cmf · (L·w), without fused multiply-adds.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn chunks_avx2(values: &[f32], lambdas: &[f32], weights: &[f32], partial: &mut Partial) -> usize {
-    use std::arch::x86_64::*;
-    let n = lambdas.len().min(weights.len()).min(values.len()) / LANES * LANES;
-    let table = CIE_1931_XYZ.as_ptr() as *const f32;
-    let (lo, hi) = (_mm256_setzero_ps(), _mm256_set1_ps(470.0));
-    let (first, last) = (_mm256_setzero_si256(), _mm256_set1_epi32(469));
-    let one = _mm256_set1_ps(1.0);
-    let mut sums = [_mm256_setzero_ps(); 3];
-    for j in (0..n).step_by(LANES) {
-        // SAFETY: j + 8 ≤ n ≤ every slice's length; the gathers read rows i and i + 1 with i
-        // clamped to 0..=469, inside the table's 471 rows of three floats.
-        unsafe {
-            let l = _mm256_loadu_ps(lambdas.as_ptr().add(j));
-            let s = _mm256_mul_ps(
-                _mm256_loadu_ps(values.as_ptr().add(j)),
-                _mm256_loadu_ps(weights.as_ptr().add(j)),
-            );
-            let x = _mm256_sub_ps(l, _mm256_set1_ps(CIE_LAMBDA_MIN));
-            // `cmf`'s range 0 ≤ x ≤ 470 (ordered: NaN is outside), zero elsewhere.
-            let inside = _mm256_and_ps(
-                _mm256_cmp_ps::<_CMP_GE_OQ>(x, lo),
-                _mm256_cmp_ps::<_CMP_LE_OQ>(x, hi),
-            );
-            let i = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(x), first), last);
-            let f = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
-            let g = _mm256_sub_ps(one, f);
-            let row = _mm256_mullo_epi32(i, _mm256_set1_epi32(3));
-            for (c, sum) in sums.iter_mut().enumerate() {
-                let at = _mm256_add_epi32(row, _mm256_set1_epi32(c as i32));
-                let a = _mm256_i32gather_ps::<4>(table, at);
-                let b = _mm256_i32gather_ps::<4>(table, _mm256_add_epi32(at, _mm256_set1_epi32(3)));
-                let bar = _mm256_and_ps(
-                    _mm256_add_ps(_mm256_mul_ps(a, g), _mm256_mul_ps(b, f)),
-                    inside,
-                );
-                *sum = _mm256_add_ps(*sum, _mm256_mul_ps(bar, s));
-            }
-        }
-    }
-    for (p, sum) in partial.iter_mut().zip(sums) {
-        // SAFETY: a lane row is eight floats.
-        unsafe { _mm256_storeu_ps(p.as_mut_ptr(), sum) };
-    }
-    n
+    // Clamped into the table (the range is checked), so that no bounds check remains.
+    let i = (x as i32).clamp(0, 469) as usize;
+    let f = x - i as f32;
+    PADDED[i] * (1.0 - f) + PADDED[i + 1] * f
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::spectrum::cmf;
 
     /// The sum's definition, one wavelength at a time: lane j mod 8, lanes added pairwise.
     fn by_definition<const N: usize>(values: &Sampled<N>, w: &Wavelengths<N>) -> [f32; 3] {
@@ -150,7 +104,7 @@ mod tests {
         }
     }
 
-    /// The eight-lane sum (AVX2 where the processor has it) equals its definition bit for bit,
+    /// The eight-lane sum (with [`cmf4`]'s padded rows) equals its definition bit for bit,
     /// for every packet size and length, wavelengths inside, outside and on the table's ends,
     /// zeros of both signs and values near the f32 range.
     #[test]
