@@ -7,8 +7,11 @@
 //!
 //! For each path it doubles the samples per pixel until the error is below the target, then
 //! bisects between the last two counts (a pixel's samples are a prefix of the same sequence, so
-//! the error falls with the count), and times the count found (median of 9 renders, both
-//! threads). Prints one line per path and the ratios.
+//! the error falls with the count). Then it times every path at its count in rounds, one render
+//! of each path a round, both threads, and reports per path the median over the rounds of its
+//! seconds and of its time over the RGB path's in the same round: timed minutes apart, the
+//! ratios of these sub-second renders moved by half between runs on a shared machine. Prints
+//! one line per path and the ratios.
 //!
 //! `cargo bench --bench spectral_cost` (a few minutes).
 
@@ -30,8 +33,8 @@ const REFERENCE_WAVELENGTHS: u32 = 64;
 const WAVELENGTHS: [u32; 3] = [8, 16, 32];
 /// The observer's speed: where the Doppler path and the RGB path differ.
 const BETA: f64 = 0.6;
-/// Renders timed at the count found; the median is reported.
-const RUNS: usize = 9;
+/// Rounds of timed renders at the counts found; medians are reported.
+const ROUNDS: usize = 15;
 
 fn main() {
     let mut scenes = vec!["default".to_string()];
@@ -45,19 +48,43 @@ fn main() {
             .file_stem()
             .unwrap()
             .to_string_lossy();
-        let rgb = equal_error(name, false, 32);
+        // The RGB path first, then the spectral paths.
+        let paths: Vec<(bool, u32)> = std::iter::once((false, 32))
+            .chain(WAVELENGTHS.map(|n| (true, n)))
+            .collect();
+        let reached: Vec<Reached> = paths
+            .iter()
+            .map(|&(doppler, n)| equal_error(name, doppler, n))
+            .collect();
+        let scenes: Vec<Loaded> = paths
+            .iter()
+            .zip(&reached)
+            .map(|(&(doppler, n), r)| open(name, doppler, n, r.spp))
+            .collect();
+        let mut seconds = vec![Vec::new(); paths.len()];
+        let mut ratios = vec![Vec::new(); paths.len()];
+        for _ in 0..ROUNDS {
+            let round: Vec<f64> = scenes.iter().map(time).collect();
+            for (k, t) in round.iter().enumerate() {
+                seconds[k].push(*t);
+                ratios[k].push(t / round[0]);
+            }
+        }
+        let rgb = &reached[0];
         println!(
             "{label} rgb: {} spp, {:.4} s, ΔE2000 p95 {:.3}",
-            rgb.spp, rgb.seconds, rgb.p95
+            rgb.spp,
+            median(&mut seconds[0]),
+            rgb.p95
         );
-        for n in WAVELENGTHS {
-            let s = equal_error(name, true, n);
+        for (k, &(_, n)) in paths.iter().enumerate().skip(1) {
+            let s = &reached[k];
             println!(
                 "{label} spectral {n}: {} spp, {:.4} s, ΔE2000 p95 {:.3}, {:.2}× the rgb path",
                 s.spp,
-                s.seconds,
+                median(&mut seconds[k]),
                 s.p95,
-                s.seconds / rgb.seconds
+                median(&mut ratios[k])
             );
         }
     }
@@ -66,8 +93,19 @@ fn main() {
 /// Where a path reaches the target.
 struct Reached {
     spp: u32,
-    seconds: f64,
     p95: f64,
+}
+
+/// One render's seconds.
+fn time(s: &Loaded) -> f64 {
+    let start = Instant::now();
+    std::hint::black_box(render(s));
+    start.elapsed().as_secs_f64()
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
 }
 
 /// The scene `name` at the benchmark's size with the headlight, the Doppler shift on or off,
@@ -96,7 +134,7 @@ fn render(s: &Loaded) -> Film {
 }
 
 /// The fewest samples per pixel at which the path's image is within [`TARGET`] of its
-/// reference, and the time a render at that count takes.
+/// reference.
 fn equal_error(name: &str, doppler: bool, wavelengths: u32) -> Reached {
     let reference_wavelengths = if doppler {
         REFERENCE_WAVELENGTHS
@@ -134,18 +172,8 @@ fn equal_error(name: &str, doppler: bool, wavelengths: u32) -> Reached {
             lo = mid;
         }
     }
-    let s = open(name, doppler, wavelengths, hi);
-    let mut times: Vec<f64> = (0..RUNS)
-        .map(|_| {
-            let start = Instant::now();
-            std::hint::black_box(render(&s));
-            start.elapsed().as_secs_f64()
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
     Reached {
         spp: hi,
-        seconds: times[RUNS / 2],
         p95: at_hi,
     }
 }
