@@ -1,6 +1,7 @@
-//! OpenEXR for science: one part, linear f32 channels, ZIP-compressed scanlines
-//! (`SMALL_LOSSLESS`, which every reader tested handles; the crate's tiled RLE default crashes
-//! some). Channels:
+//! OpenEXR for science: one part, linear f32 channels, PIZ-compressed scanlines (lossless;
+//! the crate's tiled RLE default crashes some readers). PIZ, not ZIP: at 1920 × 1080 the ZIP
+//! compression of the layers took longer than a 2-spp render, and made a larger file
+//! (BENCHMARKS.md, "Writing the outputs"). Channels:
 //! - `R`, `G`, `B`: linear radiance (linear sRGB primaries), unscaled by the PNG exposure;
 //! - `Z`: world-frame distance to the visible surface (3.4e38 for sky);
 //! - `D`: Doppler factor ν_observed/ν_emitted;
@@ -131,7 +132,7 @@ fn write_layers(
             attributes.other.insert(k, AttributeValue::Text(v));
         }
     }
-    let layer = Layer::new(size, attributes, Encoding::SMALL_LOSSLESS, channels);
+    let layer = Layer::new(size, attributes, ENCODING, channels);
     let mut image = Image::from_layer(layer);
     // The standard attribute that says what R, G, B mean: linear sRGB (Rec. 709) primaries
     // and the D65 white point.
@@ -146,6 +147,13 @@ fn write_layers(
         sort_file_header(tmp)
     })
 }
+
+/// Lossless PIZ (wavelet and Huffman, in blocks of 32 scanlines), in increasing line order.
+const ENCODING: Encoding = Encoding {
+    compression: exr::compression::Compression::PIZ,
+    blocks: exr::image::Blocks::ScanLines,
+    line_order: exr::meta::attribute::LineOrder::Increasing,
+};
 
 /// Sorts the header attributes of the single-part OpenEXR file at `path`. The exr crate
 /// writes them in hash-map order, different on every run: sorted, identical images give
@@ -248,4 +256,48 @@ pub fn read_layers(path: &Path) -> Result<ExrLayers> {
         channels,
         attributes,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    /// The file is PIZ-compressed and gives back every value bit for bit: the film's extremes
+    /// (the f32 range's ends, a subnormal, both zeros) and noise, which PIZ's wavelet must
+    /// not round.
+    #[test]
+    fn the_exr_is_piz_and_lossless() {
+        let (w, h) = (67, 45);
+        let mut film = Film::new(w, h);
+        let special = [f32::MAX, -f32::MAX, 1e-40, -0.0, 0.0, 1.0, 3.5e-7];
+        let mut next = crate::spectrum::uniforms(0x2545_f491_4f6c_dd1d);
+        for (i, c) in film.color.iter_mut().enumerate() {
+            *c = if i < special.len() {
+                Vec3::splat(special[i])
+            } else {
+                Vec3::new(next() * 40.0, next(), next() * 1e-3)
+            };
+        }
+        for (i, d) in film.doppler.iter_mut().enumerate() {
+            *d = 0.5 + next() + i as f32 * 1e-3;
+        }
+        let dir = std::env::temp_dir().join(format!("terrell-exr-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("piz.exr");
+        write_exr(&film, &[], &path).unwrap();
+        let meta = exr::meta::MetaData::read_from_file(&path, false).unwrap();
+        assert_eq!(
+            meta.headers[0].compression,
+            exr::compression::Compression::PIZ
+        );
+        let layers = read_layers(&path).unwrap();
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let red: Vec<f32> = film.color.iter().map(|c| c.x).collect();
+        let blue: Vec<f32> = film.color.iter().map(|c| c.z).collect();
+        assert_eq!(bits(layers.channel("R").unwrap()), bits(&red));
+        assert_eq!(bits(layers.channel("B").unwrap()), bits(&blue));
+        assert_eq!(bits(layers.channel("D").unwrap()), bits(&film.doppler));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
