@@ -6,6 +6,10 @@
 use glam::{Vec2, Vec3A};
 use std::f32::consts::{FRAC_1_PI, TAU};
 
+/// 1/φ for the golden ratio φ: the step of the one-dimensional Kronecker sequence
+/// frac(u + k/φ), whose first n points leave gaps of at most φ²/n (the three-gap theorem).
+pub const GOLDEN: f64 = 0.618_033_988_749_894_9;
+
 /// Two unit tangents completing `n` to an orthonormal basis (Duff et al. 2017, "Building an
 /// Orthonormal Basis, Revisited", JCGT 6(1)).
 pub fn orthonormal_basis(n: Vec3A) -> (Vec3A, Vec3A) {

@@ -282,9 +282,7 @@ mod tests {
         for (i, d) in film.doppler.iter_mut().enumerate() {
             *d = 0.5 + next() + i as f32 * 1e-3;
         }
-        let dir = std::env::temp_dir().join(format!("terrell-exr-test-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("piz.exr");
+        let path = std::env::temp_dir().join(format!("terrell-piz-{}.exr", std::process::id()));
         write_exr(&film, &[], &path).unwrap();
         let meta = exr::meta::MetaData::read_from_file(&path, false).unwrap();
         assert_eq!(
@@ -298,6 +296,6 @@ mod tests {
         assert_eq!(bits(layers.channel("R").unwrap()), bits(&red));
         assert_eq!(bits(layers.channel("B").unwrap()), bits(&blue));
         assert_eq!(bits(layers.channel("D").unwrap()), bits(&film.doppler));
-        std::fs::remove_dir_all(&dir).unwrap();
+        std::fs::remove_file(&path).unwrap();
     }
 }

@@ -193,6 +193,12 @@ impl<'a, const N: usize> Spectral<'a, N> {
         }
     }
 
+    /// An RGB emitter's spectrum `e` at the source wavelengths, with the white and its scale.
+    #[inline]
+    fn illuminant(&self, e: Illuminant) -> Sampled<N> {
+        Sampled::from_slots_with(&self.source, &self.white, |l, w| e.eval_with_white(l, w))
+    }
+
     /// The same, with the frequency change of light reaching moving surfaces applied or not
     /// (the Doppler shift off: only the headlight's bolometric d² or d⁴ remains).
     pub fn shifting(mut self, shift: bool) -> Self {
@@ -213,8 +219,7 @@ impl<const N: usize> Radiometry for Spectral<'_, N> {
         if rgb == Vec3::ZERO {
             return Sampled::<N>::ZERO;
         }
-        let e = Illuminant::from_rgb(rgb);
-        Sampled::from_slots_with(&self.source, &self.white, |l, w| e.eval_with_white(l, w))
+        self.illuminant(Illuminant::from_rgb(rgb))
     }
     #[inline]
     fn grey(&self, v: f32) -> Sampled<N> {
@@ -240,8 +245,7 @@ impl<const N: usize> Radiometry for Spectral<'_, N> {
     }
     #[inline]
     fn upsampled(&self, e: &UpsampledRgb) -> Sampled<N> {
-        let e = e.spectrum;
-        Sampled::from_slots_with(&self.source, &self.white, |l, w| e.eval_with_white(l, w))
+        self.illuminant(e.spectrum)
     }
     #[inline]
     fn mix(&self, a: &UpsampledRgb, b: &UpsampledRgb, t: f32) -> Sampled<N> {
@@ -283,6 +287,7 @@ impl<const N: usize> Radiometry for Spectral<'_, N> {
 mod tests {
     use super::*;
     use crate::spectrum::blackbody::xyz_of;
+    use crate::spectrum::xyz_to_linear_srgb;
 
     /// A mixture's spectrum is the mixture of its colours' spectra, wavelength by wavelength,
     /// and its colour at rest the mixture of theirs (the default sky's horizon and zenith).
@@ -304,14 +309,17 @@ mod tests {
                     mix.get(j)
                 );
             }
-            // At rest, against the two colours' own spectra integrated on a fine grid.
-            let colour = |s: &Illuminant| xyz_of(|l| s.eval(l as f32) as f64);
+            // At rest, integrated on a fine grid: the blend of the two RGB colours, to the
+            // upsampling's round-trip accuracy (7 % of the largest channel, as for one colour).
             let mixed = xyz_of(|l| {
                 let l = l as f32;
                 ((1.0 - t) * a.spectrum.eval(l) + t * b.spectrum.eval(l)) as f64
             });
-            let blend = colour(&a.spectrum) * (1.0 - t) as f64 + colour(&b.spectrum) * t as f64;
-            assert!((mixed - blend).abs().max_element() < 1e-4 * blend.max_element());
+            let (back, blend) = (xyz_to_linear_srgb(mixed).as_vec3(), ra.lerp(rb, t));
+            assert!(
+                (back - blend).abs().max_element() < 0.07 * blend.max_element(),
+                "t {t}: {back} vs {blend}"
+            );
         }
         let e = Emitter::Mix { a, b, t: 0.25 };
         assert_eq!(e.rgb(), ra.lerp(rb, 0.25));

@@ -40,9 +40,6 @@ pub enum Dimension {
 /// 1/φ₂ and 1/φ₂² for the plastic number φ₂ ≈ 1.3247 (Roberts 2018).
 const R2: [f64; 2] = [0.754_877_666_246_692_7, 0.569_840_290_998_053_2];
 
-/// 1/φ for the golden ratio φ.
-const GOLDEN: f64 = 0.618_033_988_749_894_9;
-
 /// Highest 2-D dimension pair index available.
 pub const MAX_PAIRS: u32 = sobol_burley::NUM_DIMENSIONS / 2;
 
@@ -74,7 +71,7 @@ impl PixelSampler {
     pub fn wavelength_offset(&self, s: u32) -> f32 {
         // The shift from the pixel's seed, hashed again: independent of the R2 shifts.
         let shift = (mix64(self.seed as u64) >> 32) as f64 * (1.0 / 4_294_967_296.0);
-        let x = shift + s as f64 * GOLDEN;
+        let x = shift + s as f64 * crate::sampling::GOLDEN;
         (x - (x as u32) as f64) as f32
     }
 

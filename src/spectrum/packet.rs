@@ -222,10 +222,9 @@ impl<const N: usize> Wavelengths<N> {
             return w;
         }
         debug_assert!(n + lines.len() <= N);
-        const GOLDEN: f64 = 0.618_033_988_749_894_9;
         let d = doppler.clamp(1e-30, 1e30);
         for (k, line) in lines.iter().enumerate() {
-            let uk = (u_lines as f64 + k as f64 * GOLDEN).fract();
+            let uk = (u_lines as f64 + k as f64 * crate::sampling::GOLDEN).fract();
             // Keep u inside (0, 1): the profile's quantile is infinite at the ends.
             let uk = uk.clamp(1e-12, 1.0 - 1e-12);
             w.lambda.v[n + k] = (line.sample(uk) / d) as f32;
@@ -350,21 +349,9 @@ impl<const N: usize> Sampled<N> {
         f(w.as_slice(), &mut v[..w.len()]);
         Sampled { v, n: w.n }
     }
-    /// `f(λ_j, a_j)` for the wavelengths of `w` and the values of `a`.
-    #[inline]
-    pub fn from_fn_with(
-        w: &Lambdas<N>,
-        a: &Sampled<N>,
-        mut f: impl FnMut(f32, f32) -> f32,
-    ) -> Self {
-        let mut v = [0.0; N];
-        for ((x, &l), &y) in v.iter_mut().zip(w.as_slice()).zip(&a.v) {
-            *x = f(l, y);
-        }
-        Sampled { v, n: w.n }
-    }
-    /// [`Sampled::from_fn_with`] evaluated at every one of the `N` slots, those past the
-    /// packet's length too (at wavelength 0, with `a`'s leftovers): a loop of fixed length,
+    /// `f(λ_j, a_j)` for the wavelengths of `w` and the values of `a`, evaluated at every one
+    /// of the `N` slots, those past the packet's length too (at wavelength 0, with `a`'s
+    /// leftovers): a loop of fixed length,
     /// which vectorises where `f` does; the slots past the length are never read. For `f`
     /// that is cheap and finite everywhere, as the sigmoid spectra are: evaluated one
     /// wavelength at a time, an RGB emitter was a fifth of a spectral sample.
