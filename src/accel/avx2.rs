@@ -5,6 +5,9 @@
 //!   as float planes (`super::nodes`, in place of obvhs' byte-quantised ones), so a plane
 //!   costs a load, a subtraction and a multiplication (on the bunny 13 % fewer instructions
 //!   per camera ray than widening the bytes in every test);
+//! - the walk is compiled once per ray octant, so the plane a ray meets first on each axis is
+//!   read at a fixed offset and a node costs no min and max to order them (on the bunny 11 %
+//!   fewer instructions, 3–10 % less time on the three benchmark meshes);
 //! - closest-hit rays take the children nearest first: the nearest is visited next, the others
 //!   wait on a stack sorted by entry distance and are dropped once a nearer hit is found, where
 //!   obvhs' loop takes them in a fixed order per ray octant (`traverse`);
@@ -44,21 +47,27 @@ pub fn available() -> bool {
 /// the ray enters, the lanes of all children it enters, and each lane's entry distance.
 #[inline]
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-fn intersect_node(node: &WideNode, ray: &Lanes, tmax: f32) -> (u32, u32, __m256) {
+fn intersect_node<const OCTANT: usize>(
+    node: &WideNode,
+    ray: &Lanes,
+    tmax: f32,
+) -> (u32, u32, __m256) {
     // SAFETY: a plane is eight f32 in a 64-byte aligned node (32-byte aligned rows).
     let plane = |k: usize| unsafe { _mm256_load_ps(node.planes[k].as_ptr()) };
     let mut near = _mm256_set1_ps(1e-4); // obvhs' EPSILON as the near bound
     let mut far = _mm256_set1_ps(tmax);
     for a in 0..3 {
         let (o, inv) = (ray.origin[a], ray.inv_direction[a]);
-        let t_min = _mm256_mul_ps(_mm256_sub_ps(plane(min_plane(a)), o), inv);
-        let t_max = _mm256_mul_ps(_mm256_sub_ps(plane(min_plane(a) + 1), o), inv);
-        // The plane met first is the one at the smaller distance: subtraction and
-        // multiplication round monotonically, so this picks the distances that ordering by the
-        // direction's sign did, bit for bit, with no per-ray plane indices to keep. An empty
-        // slot's planes (±∞) give (−∞, +∞) here: `occupied` masks those lanes.
-        near = _mm256_max_ps(near, _mm256_min_ps(t_min, t_max));
-        far = _mm256_min_ps(far, _mm256_max_ps(t_min, t_max));
+        // The ray's octant says which of an axis's two planes it meets first: the minimum
+        // where the reciprocal direction is positive, the maximum where it is negative.
+        // Subtraction and multiplication round monotonically, so the distance to that plane is
+        // the smaller of the two bit for bit. An empty slot's planes (±∞) give infinite
+        // distances here: `occupied` masks those lanes.
+        let first = min_plane(a) + (OCTANT >> a & 1);
+        let t_near = _mm256_mul_ps(_mm256_sub_ps(plane(first), o), inv);
+        let t_far = _mm256_mul_ps(_mm256_sub_ps(plane(first ^ 1), o), inv);
+        near = _mm256_max_ps(near, t_near);
+        far = _mm256_min_ps(far, t_far);
     }
     // The boxes are exact (`super::nodes`), so the rounding of t must not lose a ray that
     // touches one: t_far × (1 + 2γ₃) keeps the test conservative (Ize 2013, "Robust BVH Ray
@@ -115,6 +124,8 @@ struct Lanes {
     direction: [__m256; 3],
     inv_direction: [__m256; 3],
     tmin: __m256,
+    /// Bit a set: the reciprocal direction's component a is negative (the ray's octant).
+    octant: usize,
 }
 
 impl Lanes {
@@ -127,6 +138,9 @@ impl Lanes {
             direction: [d.x, d.y, d.z].map(|c| _mm256_set1_ps(c)),
             inv_direction: [inv.x, inv.y, inv.z].map(|c| _mm256_set1_ps(c)),
             tmin: _mm256_set1_ps(ray.tmin),
+            octant: (0..3)
+                .map(|a| (inv[a].is_sign_negative() as usize) << a)
+                .sum(),
         }
     }
 }
@@ -333,13 +347,24 @@ fn traverse<const CLOSEST: bool>(
         heap.reserve_exact(tree.stack_len);
         &mut heap.spare_capacity_mut()[..tree.stack_len]
     };
-    walk::<CLOSEST>(tree.nodes, tree.leaves, ray, tmax, stack, leaves_hit)
+    let (nodes, leaves) = (tree.nodes, tree.leaves);
+    // One loop per ray octant, so that a node's planes are read at fixed offsets.
+    match ray.octant {
+        0 => walk::<CLOSEST, 0>(nodes, leaves, ray, tmax, stack, leaves_hit),
+        1 => walk::<CLOSEST, 1>(nodes, leaves, ray, tmax, stack, leaves_hit),
+        2 => walk::<CLOSEST, 2>(nodes, leaves, ray, tmax, stack, leaves_hit),
+        3 => walk::<CLOSEST, 3>(nodes, leaves, ray, tmax, stack, leaves_hit),
+        4 => walk::<CLOSEST, 4>(nodes, leaves, ray, tmax, stack, leaves_hit),
+        5 => walk::<CLOSEST, 5>(nodes, leaves, ray, tmax, stack, leaves_hit),
+        6 => walk::<CLOSEST, 6>(nodes, leaves, ray, tmax, stack, leaves_hit),
+        _ => walk::<CLOSEST, 7>(nodes, leaves, ray, tmax, stack, leaves_hit),
+    }
 }
 
 /// [`traverse`] with its stack.
 #[inline]
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
-fn walk<const CLOSEST: bool>(
+fn walk<const CLOSEST: bool, const OCTANT: usize>(
     nodes: &[WideNode],
     leaves: &Leaves,
     ray: &Lanes,
@@ -358,7 +383,7 @@ fn walk<const CLOSEST: bool>(
     let mut current = 0u32;
     loop {
         let node = &nodes[current as usize];
-        let (primitives, hit_lanes, t_enter) = intersect_node(node, ray, *tmax);
+        let (primitives, hit_lanes, t_enter) = intersect_node::<OCTANT>(node, ray, *tmax);
         if primitives != 0 && leaves_hit(current as usize, node, primitives, tmax) {
             return;
         }
@@ -484,6 +509,22 @@ mod tests {
     /// in every direction: every one that enters the box, by the slab test in f64 on the
     /// ray's own f32 origin and direction, must enter it in the f32 test too, though the box
     /// is exact and t is rounded (without the 1 + 2γ₃ factor, 1,353 of them were lost).
+    /// [`intersect_node`] for the ray's octant, with no far limit.
+    #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
+    fn node_test(node: &WideNode, ray: &Lanes) -> (u32, u32, __m256) {
+        let tmax = f32::INFINITY;
+        match ray.octant {
+            0 => intersect_node::<0>(node, ray, tmax),
+            1 => intersect_node::<1>(node, ray, tmax),
+            2 => intersect_node::<2>(node, ray, tmax),
+            3 => intersect_node::<3>(node, ray, tmax),
+            4 => intersect_node::<4>(node, ray, tmax),
+            5 => intersect_node::<5>(node, ray, tmax),
+            6 => intersect_node::<6>(node, ray, tmax),
+            _ => intersect_node::<7>(node, ray, tmax),
+        }
+    }
+
     #[test]
     fn rays_at_an_exact_box_edge_enter_it() {
         if !available() {
@@ -530,7 +571,7 @@ mod tests {
                 occupied: 1,
             };
             // SAFETY: `available` checked the processor.
-            let (_, lanes, _) = unsafe { intersect_node(&node, &Lanes::new(&ray), f32::INFINITY) };
+            let (_, lanes, _) = unsafe { node_test(&node, &Lanes::new(&ray)) };
             assert_eq!(lanes & !1, 0, "an empty slot is never entered");
             let (mut near, mut far) = (1e-4f64, f64::INFINITY);
             for a in 0..3 {

@@ -1,6 +1,6 @@
 //! The wide (AVX2) traversal finds exactly what obvhs' own traversal finds: the same triangle
 //! at the same distance for closest hits, the same answer for shadow rays, on rays from
-//! inside, outside and along the scene's planes.
+//! inside, outside and along the scene's planes, in every octant.
 
 use crate::common;
 
@@ -34,6 +34,8 @@ fn the_wide_traversal_equals_obvhs_own() {
     let accel = &s.world.geometry.accel;
     // A deterministic spread of origins and directions (golden-ratio sequences).
     let (mut hits, mut same, mut same_filtered) = (0, 0, 0);
+    // The wide traversal has one loop per ray octant (signs of the direction): all are met.
+    let mut octants = 0u8;
     let n = 100_000;
     for k in 0..n {
         let f = |a: f64| ((k as f64 * a).fract() * 2.0 - 1.0) as f32;
@@ -44,6 +46,8 @@ fn the_wide_traversal_equals_obvhs_own() {
         );
         let dir = Vec3A::new(f(0.236_068), f(0.302_776) - 0.3, f(0.645_751)).normalize_or(Vec3A::Y);
         let ray = Ray::new(origin, dir, 0.0, f32::INFINITY);
+        octants |=
+            1 << ((dir.x < 0.0) as u8 | ((dir.y < 0.0) as u8) << 1 | ((dir.z < 0.0) as u8) << 2);
         let (a, b) = (accel.closest_hit(ray), accel.closest_hit_portable(ray));
         hits += b.is_some() as u32;
         same += (a == b) as u32;
@@ -68,6 +72,7 @@ fn the_wide_traversal_equals_obvhs_own() {
         );
     }
     assert!(hits > n / 4, "{hits} hits");
+    assert_eq!(octants, 0xff, "rays in every octant");
     assert!(
         n - same <= n / 10_000,
         "{} of {n} closest hits differ",
