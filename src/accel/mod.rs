@@ -121,14 +121,38 @@ pub fn check_coordinate(p: Vec3A) -> Result<(), String> {
     ))
 }
 
+/// Triangles up to which the build's reinsertion pass visits every node. Reinsertion over all
+/// nodes instead of the preset's fifth traced the bunny's (69k triangles) camera rays 5 % and
+/// its shadow rays 11 % faster, and the 888k-triangle rock's 4 % and 2–5 % (dev-2c, one
+/// process, interleaved, BENCHMARKS.md *Building the tree*), but took the rock's build on two
+/// cores from 1.2 s to 3.0–4.4 s: more than a still at 1080p gains. Above this size the
+/// fraction falls as 1/n, so the pass costs about what it costs at this size (about 1 s on two
+/// cores).
+pub const REINSERTION_BUDGET: usize = 300_000;
+
+/// The fraction of nodes the build's reinsertion pass visits for `triangles` triangles: 1 up
+/// to [`REINSERTION_BUDGET`], then the budget's share, never below obvhs' `slow_build` 0.2.
+pub fn reinsertion_ratio(triangles: usize) -> f32 {
+    (REINSERTION_BUDGET as f32 / triangles.max(1) as f32).clamp(0.2, 1.0)
+}
+
 impl Accel {
     /// Builds the CWBVH with obvhs' `slow_build` preset, without its spatial pre-splits (so
     /// every slot holds one distinct triangle and slot order is a permutation of the input).
     /// Against `medium_build` on a million triangles it took 1.5 s instead of 0.95 s to build
     /// on two cores and traced camera rays 16 % faster (1.93 against 1.67 Mrays/s, one thread,
     /// `cargo bench --features embree --bench embree`); pre-splits added 6 % more.
+    ///
+    /// Its reinsertion pass (Meister and Bittner's SAH optimiser) is given a fixed budget
+    /// instead of a fixed fraction of the nodes: all of them up to [`REINSERTION_BUDGET`]
+    /// triangles, then a fraction that keeps the work about constant, never below the
+    /// preset's 0.2 ([`reinsertion_ratio`]).
     pub fn build(triangles: &[Triangle]) -> Self {
-        Self::build_with(triangles, BvhBuildParams::slow_build())
+        let params = BvhBuildParams {
+            reinsertion_batch_ratio: reinsertion_ratio(triangles.len()),
+            ..BvhBuildParams::slow_build()
+        };
+        Self::build_with(triangles, params)
     }
 
     /// Builds with explicit obvhs parameters; `pre_split` must be off (slots must be a permutation).
@@ -344,5 +368,27 @@ impl Accel {
     /// True for a scene without triangles.
     pub fn is_empty(&self) -> bool {
         self.triangles.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every node up to the budget; above it a work of about budget × 1 (fraction × size),
+    /// continuous at the budget; never below the preset's fifth, nor above the whole tree.
+    #[test]
+    fn the_reinsertion_budget_bounds_the_work() {
+        assert_eq!(reinsertion_ratio(0), 1.0);
+        assert_eq!(reinsertion_ratio(69_453), 1.0);
+        assert_eq!(reinsertion_ratio(REINSERTION_BUDGET), 1.0);
+        for n in [400_000, 887_679, 1_051_330, 1_500_000] {
+            let work = reinsertion_ratio(n) as f64 * n as f64;
+            assert!(
+                (work / REINSERTION_BUDGET as f64 - 1.0).abs() < 1e-6,
+                "{n}: {work}"
+            );
+        }
+        assert_eq!(reinsertion_ratio(10_000_000), 0.2);
     }
 }
