@@ -7,7 +7,12 @@
 //! TERRELL_BENCH_SCENE=my-mesh.toml cargo bench --features embree --bench embree   # your mesh
 //! TERRELL_EMBREE_CHECK=only cargo bench --features embree --bench embree          # check only
 //! TERRELL_EMBREE_INTERLEAVED=1 cargo bench --features embree --bench embree       # in pairs
+//! TERRELL_BENCH_BUILDS=1 cargo bench --features embree --bench embree             # builds
 //! ```
+//!
+//! The last form compares terrell's trees built with different reinsertion fractions (the
+//! build's budget, [`terrell::accel::reinsertion_ratio`]), interleaved in one process
+//! ([`builds`]); it times no Embree.
 //!
 //! The last form times each case's passes in pairs, Embree's and terrell's back to back, and
 //! reports the median of the pairs' ratios: on a shared machine whose speed drifts from second
@@ -41,6 +46,9 @@ fn main() {
     check();
     if std::env::var("TERRELL_EMBREE_CHECK").is_ok_and(|v| v == "only") {
         return;
+    }
+    if std::env::var_os("TERRELL_BENCH_BUILDS").is_some() {
+        return builds();
     }
     if std::env::var_os("TERRELL_EMBREE_INTERLEAVED").is_some() {
         return interleaved();
@@ -424,6 +432,66 @@ fn interleaved() {
             rs.len(),
             fe / ft,
         );
+    }
+}
+
+/// Rounds in [`builds`].
+const ROUNDS: usize = 30;
+
+/// terrell's traversal through trees of the same triangles built with obvhs' `slow_build`
+/// preset and reinsertion over a fifth of the nodes (the preset's), over the build's budget
+/// ([`terrell::accel::reinsertion_ratio`]) and over all nodes: per case, each tree's build time
+/// (on all threads) and, over [`ROUNDS`] rounds of one pass per tree (the order rotating), the
+/// median of each round's time ratio to the first tree's. Above 1 the tree is faster.
+fn builds() {
+    use obvhs::BvhBuildParams;
+    use terrell::accel::{Accel, reinsertion_ratio};
+    println!("terrell's trees by reinsertion fraction, {ROUNDS} rounds, interleaved");
+    for t in SCENES.iter() {
+        let triangles = t.scene.world.geometry.accel.triangles();
+        let fractions = [0.2, reinsertion_ratio(triangles.len()), 1.0];
+        let trees: Vec<(f32, Accel, f64)> = fractions
+            .iter()
+            .map(|&f| {
+                let params = BvhBuildParams {
+                    reinsertion_batch_ratio: f,
+                    ..BvhBuildParams::slow_build()
+                };
+                let start = std::time::Instant::now();
+                let accel = Accel::build_with(&triangles, params);
+                (f, accel, start.elapsed().as_secs_f64())
+            })
+            .collect();
+        for kind in ["primary", "shadow"] {
+            let rs = rays_of(&t.scene, kind);
+            let pass = |a: &Accel| {
+                let start = std::time::Instant::now();
+                let n = if kind == "primary" {
+                    rs.iter().filter(|r| a.closest_hit(**r).is_some()).count()
+                } else {
+                    rs.iter().filter(|r| a.occluded(**r)).count()
+                };
+                black_box(n);
+                start.elapsed().as_secs_f64()
+            };
+            let mut times = vec![vec![0.0; ROUNDS]; trees.len()];
+            for round in 0..ROUNDS {
+                for k in 0..trees.len() {
+                    let k = (k + round) % trees.len();
+                    times[k][round] = pass(&trees[k].1);
+                }
+            }
+            let cells: Vec<String> = trees
+                .iter()
+                .zip(&times)
+                .map(|((f, _, build), ts)| {
+                    let mut ratios: Vec<f64> = (0..ROUNDS).map(|r| times[0][r] / ts[r]).collect();
+                    ratios.sort_by(f64::total_cmp);
+                    format!("{f:.2}: {:.3}× (build {build:.2} s)", ratios[ROUNDS / 2])
+                })
+                .collect();
+            println!("{} {kind}: {}", t.label, cells.join(", "));
+        }
     }
 }
 
