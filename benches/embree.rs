@@ -474,18 +474,21 @@ fn builds() {
                 black_box(n);
                 start.elapsed().as_secs_f64()
             };
-            let mut times = vec![vec![0.0; ROUNDS]; trees.len()];
-            for round in 0..ROUNDS {
-                for k in 0..trees.len() {
-                    let k = (k + round) % trees.len();
-                    times[k][round] = pass(&trees[k].1);
-                }
-            }
+            // times[round][tree], each round starting one tree later.
+            let times: Vec<Vec<f64>> = (0..ROUNDS)
+                .map(|round| {
+                    let mut row = vec![0.0; trees.len()];
+                    for k in (0..trees.len()).map(|k| (k + round) % trees.len()) {
+                        row[k] = pass(&trees[k].1);
+                    }
+                    row
+                })
+                .collect();
             let cells: Vec<String> = trees
                 .iter()
-                .zip(&times)
-                .map(|((f, _, build), ts)| {
-                    let mut ratios: Vec<f64> = (0..ROUNDS).map(|r| times[0][r] / ts[r]).collect();
+                .enumerate()
+                .map(|(k, (f, _, build))| {
+                    let mut ratios: Vec<f64> = times.iter().map(|row| row[0] / row[k]).collect();
                     ratios.sort_by(f64::total_cmp);
                     format!("{f:.2}: {:.3}× (build {build:.2} s)", ratios[ROUNDS / 2])
                 })
