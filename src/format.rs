@@ -198,7 +198,7 @@ pub struct RenderFile {
     pub filter: Option<PixelFilter>,
     /// Sky-light samples per camera sample (default 1; 0 turns sky lighting off).
     pub sky_samples: Option<Spanned<u64>>,
-    /// Camera-frame wavelengths per sample on the spectral (Doppler) path (default 32, 8..64).
+    /// Camera-frame wavelengths per sample on the spectral (Doppler) path (default 16, 8..64).
     pub wavelengths: Option<Spanned<u64>>,
     /// Render spectrally even at rest or without the Doppler shift (default false; a scene
     /// that gives spectra is rendered spectrally anyway).

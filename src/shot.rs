@@ -185,7 +185,7 @@ impl Default for RenderSettings {
             max_bounces: 8,
             clamp: None,
             filter: PixelFilter::Box,
-            wavelengths: 32,
+            wavelengths: 16,
             camera_f32: false,
             spectral: false,
         }

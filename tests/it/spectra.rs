@@ -213,7 +213,14 @@ fn spectral_bands_integrate_to_the_images_colour_and_luminance() {
 
 #[test]
 fn a_spectral_exr_has_the_spectral_layout_and_luminance() {
-    let scene = sky_scene("lines = [{ line_nm = 550.0, width_nm = 1.0 }]", 0.0, 64);
+    let mut scene = sky_scene("lines = [{ line_nm = 550.0, width_nm = 1.0 }]", 0.0, 64);
+    // The band's 1e-4 below is what 64 samples of the 32-wavelength reference packet reach
+    // (at the default 16 the estimate is within 2.5 %).
+    let settings = terrell::shot::RenderSettings {
+        wavelengths: 32,
+        ..*scene.shot.settings()
+    };
+    scene.shot.set_settings(settings).unwrap();
     let bands = SpectralBands::new(400.0, 700.0, 3).unwrap();
     let still =
         terrell::drivers::still::render_spectral(&scene.world, &scene.shot, bands, &|_, _| {})

@@ -2,6 +2,11 @@
 //! is a blackbody at D·T (T5) in every pixel with D from the pixel's angle (T14); the D = 1
 //! ring keeps its colour; 32 wavelengths match a fine reference (T12); the headlight's energy
 //! over the whole sky is γ²(1 + β²/3) (T4/T13); D⁵ stays finite at rapidity 30.
+//!
+//! The tests that hold each pixel's single sample to ΔE2000 < 0.5 ask for the 32-wavelength
+//! reference packet (`wavelengths = 32`): one packet of the default 16 is good to about 1.6
+//! (docs/physics.md §3.6), and it is the average over a pixel's samples that reaches the
+//! reference.
 
 use crate::common;
 
@@ -60,7 +65,7 @@ fn blackbody_sky_is_a_hotter_blackbody_in_every_pixel() {
         "[camera]\nposition = [0.0, 0.0, 0.0]\nfov_deg = 120.0\nwidth = 48\nheight = 32\n\
          [observer]\nbeta = 0.6\ndirection = [0.3, 0.0, -1.0]\n\
          [effects]\ndoppler = true\nheadlight = true\n\
-         [render]\nspp = 1\n[sky.blackbody]\ntemperature = 5772.0\nluminance = 1.0\n",
+         [render]\nspp = 1\nwavelengths = 32\n[sky.blackbody]\ntemperature = 5772.0\nluminance = 1.0\n",
     );
     let film = common::render(&s);
     // Luminance 1 at rest: the scale that makes ∫ scale·B(λ, T) ȳ / ∫ȳ = 1.
@@ -103,7 +108,7 @@ fn colour_only_doppler_keeps_the_rest_luminance_and_shows_the_shifted_colour() {
         "[camera]\nposition = [0.0, 0.0, 0.0]\nfov_deg = 120.0\nwidth = 48\nheight = 32\n\
          [observer]\nbeta = 0.9\ndirection = [0.3, 0.0, -1.0]\n\
          [effects]\ndoppler = true\ndoppler_model = \"colour-only\"\n\
-         [render]\nspp = 1\n[sky.blackbody]\ntemperature = 5772.0\nluminance = 1.0\n",
+         [render]\nspp = 1\nwavelengths = 32\n[sky.blackbody]\ntemperature = 5772.0\nluminance = 1.0\n",
     );
     let film = common::render(&s);
     let mut errors = Vec::new();
@@ -253,7 +258,7 @@ fn d_to_the_fifth_stays_finite_up_to_rapidity_30() {
         // At γ = 5e12 only rays within ~1/γ of the motion are blueshifted: a field of view of
         // 1e-12 degrees (2e-14 rad) keeps the whole image inside that cone.
         "[camera]\nposition = [0.0, 0.0, 0.0]\nwidth = 16\nheight = 16\nfov_deg = 1e-12\n\
-         [effects]\ndoppler = true\nheadlight = true\n[render]\nspp = 1\n\
+         [effects]\ndoppler = true\nheadlight = true\n[render]\nspp = 1\nwavelengths = 32\n\
          [sky.blackbody]\ntemperature = 2.725\nscale = 1.0\n",
     );
     s.shot
