@@ -39,9 +39,24 @@ static PADDED: [Vec4; ROWS] = {
 #[inline]
 pub fn xyz<const N: usize>(values: &Sampled<N>, camera: &Wavelengths<N>, factor: f64) -> DVec3 {
     let (lambdas, weights) = (camera.as_slice(), camera.weights());
+    let values = &values.slots()[..lambdas.len()];
     let mut partial = [Vec4::ZERO; LANES];
-    for (j, (&lambda, &weight)) in lambdas.iter().zip(weights).enumerate() {
-        partial[j % LANES] += cmf4(lambda) * (values.get(j) * weight);
+    // Eight wavelengths at a time, wavelength 8c + k into lane k, so that every lane's index
+    // is a constant of the unrolled loop and the lanes stay in registers (indexed by j mod 8
+    // they were kept on the stack); then the rest, into lanes 0, 1, ...: the same order.
+    let (l8, w8, v8) = (
+        lambdas.chunks_exact(LANES),
+        weights.chunks_exact(LANES),
+        values.chunks_exact(LANES),
+    );
+    let rest = (l8.remainder(), w8.remainder(), v8.remainder());
+    for ((l, w), v) in l8.zip(w8).zip(v8) {
+        for k in 0..LANES {
+            partial[k] += cmf4(l[k]) * (v[k] * w[k]);
+        }
+    }
+    for (k, ((&lambda, &weight), &value)) in rest.0.iter().zip(rest.1).zip(rest.2).enumerate() {
+        partial[k] += cmf4(lambda) * (value * weight);
     }
     let p = &partial;
     let sum = ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
