@@ -235,6 +235,12 @@ fn colour_paths(bencher: Bencher, which: &str) {
         .set_spp(1)
         .unwrap()
         .set_effects(effects);
+    // The reference packet of 32, as in this bench's history (the default is 16).
+    let settings = terrell::shot::RenderSettings {
+        wavelengths: 32,
+        ..*s.shot.settings()
+    };
+    s.shot.set_settings(settings).unwrap();
     let pool = pool(1);
     let mut film = terrell::Film::new(256, 144);
     bencher
