@@ -10,11 +10,11 @@
 //! TERRELL_BENCH_BUILDS=1 cargo bench --features embree --bench embree             # builds
 //! ```
 //!
-//! The last form compares terrell's trees built with different reinsertion fractions (the
-//! build's budget, [`terrell::accel::reinsertion_ratio`]), interleaved in one process
-//! ([`builds`]); it times no Embree.
+//! `TERRELL_BENCH_BUILDS` compares terrell's trees built with different reinsertion
+//! fractions (the build's budget, [`terrell::accel::reinsertion_ratio`]), interleaved in one
+//! process ([`builds`]); it times no Embree.
 //!
-//! The last form times each case's passes in pairs, Embree's and terrell's back to back, and
+//! `TERRELL_EMBREE_INTERLEAVED` times each case's passes in pairs, Embree's and terrell's back to back, and
 //! reports the median of the pairs' ratios: on a shared machine whose speed drifts from second
 //! to second, a drift then slows both sides of a pair alike ([`interleaved`]).
 //!

@@ -505,10 +505,6 @@ mod tests {
     use super::*;
     use glam::Vec3A;
 
-    /// Rays aimed at points on a box's edges (two coordinates on its planes) from near and far,
-    /// in every direction: every one that enters the box, by the slab test in f64 on the
-    /// ray's own f32 origin and direction, must enter it in the f32 test too, though the box
-    /// is exact and t is rounded (without the 1 + 2γ₃ factor, 1,353 of them were lost).
     /// [`intersect_node`] for the ray's octant, with no far limit.
     #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
     fn node_test(node: &WideNode, ray: &Lanes) -> (u32, u32, __m256) {
@@ -525,6 +521,10 @@ mod tests {
         }
     }
 
+    /// Rays aimed at points on a box's edges (two coordinates on its planes) from near and far,
+    /// in every direction: every one that enters the box, by the slab test in f64 on the
+    /// ray's own f32 origin and direction, must enter it in the f32 test too, though the box
+    /// is exact and t is rounded (without the 1 + 2γ₃ factor, 1,353 of them were lost).
     #[test]
     fn rays_at_an_exact_box_edge_enter_it() {
         if !available() {
