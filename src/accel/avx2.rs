@@ -55,27 +55,23 @@ fn intersect_node<const OCTANT: usize>(
     // SAFETY: a plane is eight f32 in a 64-byte aligned node (32-byte aligned rows).
     let plane = |k: usize| unsafe { _mm256_load_ps(node.planes[k].as_ptr()) };
     let mut near = _mm256_set1_ps(1e-4); // obvhs' EPSILON as the near bound
-    let mut far = _mm256_set1_ps(tmax);
+    let mut far = _mm256_set1_ps(tmax * FAR_SLACK);
     for a in 0..3 {
-        let (o, inv) = (ray.origin[a], ray.inv_direction[a]);
+        let (o, inv, inv_far) = (ray.origin[a], ray.inv_direction[a], ray.inv_far[a]);
         // The ray's octant says which of an axis's two planes it meets first: the minimum
         // where the reciprocal direction is positive, the maximum where it is negative.
         // Subtraction and multiplication round monotonically, so the distance to that plane is
-        // the smaller of the two bit for bit. An empty slot's planes (±∞) give infinite
-        // distances here: `occupied` masks those lanes.
+        // the smaller of the two bit for bit. An empty slot's planes (+∞ minimum, −∞
+        // maximum) put +∞ first and −∞ last on every axis, so no ray enters it.
         let first = min_plane(a) + (OCTANT >> a & 1);
         let t_near = _mm256_mul_ps(_mm256_sub_ps(plane(first), o), inv);
-        let t_far = _mm256_mul_ps(_mm256_sub_ps(plane(first ^ 1), o), inv);
+        let t_far = _mm256_mul_ps(_mm256_sub_ps(plane(first ^ 1), o), inv_far);
         near = _mm256_max_ps(near, t_near);
         far = _mm256_min_ps(far, t_far);
     }
-    // The boxes are exact (`super::nodes`), so the rounding of t must not lose a ray that
-    // touches one: t_far × (1 + 2γ₃) keeps the test conservative (Ize 2013, "Robust BVH Ray
-    // Traversal"; γ₃ = 3u/(1 − 3u), u = 2⁻²⁴; 4ε = 8u covers it and this product's rounding).
     let tmin = near;
-    let tmax = _mm256_mul_ps(far, _mm256_set1_ps(1.0 + 4.0 * f32::EPSILON));
-    let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tmin, tmax);
-    let hit_lanes = _mm256_movemask_ps(hit) as u32 & node.occupied;
+    let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tmin, far);
+    let hit_lanes = _mm256_movemask_ps(hit) as u32;
     if hit_lanes & !node.imask == 0 {
         return (0, hit_lanes, tmin);
     }
@@ -118,11 +114,22 @@ pub struct Tree<'a> {
     pub stack_len: usize,
 }
 
+/// The boxes are exact (`super::nodes`), so the rounding of t must not lose a ray that
+/// touches one: the far distances are taken × (1 + 2γ₃), which keeps the slab test
+/// conservative (Ize 2013, "Robust BVH Ray Traversal"; γ₃ = 3u/(1 − 3u), u = 2⁻²⁴; 4ε = 8u
+/// covers it and the rounding of the product). The factor is folded into the reciprocal
+/// direction of the far planes ([`Lanes::inv_far`]) and into the ray's far limit, so a node
+/// test costs no multiplication for it (the same hits, 1.5–2.8 % faster with the two cuts
+/// beside it, BENCHMARKS.md).
+const FAR_SLACK: f32 = 1.0 + 4.0 * f32::EPSILON;
+
 /// The ray broadcast to eight lanes, for the node and triangle tests.
 struct Lanes {
     origin: [__m256; 3],
     direction: [__m256; 3],
     inv_direction: [__m256; 3],
+    /// The reciprocal direction × [`FAR_SLACK`], for the distances to the far planes.
+    inv_far: [__m256; 3],
     tmin: __m256,
     /// Bit a set: the reciprocal direction's component a is negative (the ray's octant).
     octant: usize,
@@ -137,6 +144,7 @@ impl Lanes {
             origin: [o.x, o.y, o.z].map(|c| _mm256_set1_ps(c)),
             direction: [d.x, d.y, d.z].map(|c| _mm256_set1_ps(c)),
             inv_direction: [inv.x, inv.y, inv.z].map(|c| _mm256_set1_ps(c)),
+            inv_far: [inv.x, inv.y, inv.z].map(|c| _mm256_set1_ps(c * FAR_SLACK)),
             tmin: _mm256_set1_ps(ray.tmin),
             octant: (0..3)
                 .map(|a| (inv[a].is_sign_negative() as usize) << a)
@@ -388,8 +396,9 @@ fn walk<const CLOSEST: bool, const OCTANT: usize>(
             return;
         }
         let mut inner = hit_lanes & node.imask;
-        if CLOSEST {
-            // Only inner children entered before the (possibly shortened) tmax.
+        if CLOSEST && primitives != 0 {
+            // Only inner children entered before tmax, which the leaves may have shortened
+            // (the node test itself held them to the tmax before).
             let nearer = _mm256_cmp_ps::<_CMP_LE_OQ>(t_enter, _mm256_set1_ps(*tmax));
             inner &= _mm256_movemask_ps(nearer) as u32;
         }
@@ -568,7 +577,6 @@ mod tests {
                 primitive_base_idx: 0,
                 imask: 1,
                 child_meta: [0b0010_0000, 0, 0, 0, 0, 0, 0, 0],
-                occupied: 1,
             };
             // SAFETY: `available` checked the processor.
             let (_, lanes, _) = unsafe { node_test(&node, &Lanes::new(&ray)) };

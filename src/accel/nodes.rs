@@ -19,8 +19,7 @@ use obvhs::triangle::Triangle;
 #[repr(C, align(64))]
 pub struct WideNode {
     /// Planes per axis, minimum then maximum: min x, max x, min y, max y, min z, max z; lane i
-    /// is child i. An empty child slot holds an inverted box (+∞ … −∞); the traversal skips
-    /// it by `occupied`, as it orders each axis's two distances by value.
+    /// is child i. An empty child slot holds an inverted box (+∞ … −∞), which no ray enters.
     pub planes: [[f32; 8]; 6],
     /// Index of the first inner child node (inner children are consecutive, in lane order).
     pub child_base_idx: u32,
@@ -30,8 +29,6 @@ pub struct WideNode {
     pub imask: u32,
     /// obvhs' per-child meta bytes (a leaf's first triangle offset and count in unary).
     pub child_meta: [u8; 8],
-    /// Bit i set: slot i holds a child.
-    pub occupied: u32,
 }
 
 /// Index into [`WideNode::planes`] of axis `a`'s minimum (its maximum is the next one).
@@ -91,10 +88,6 @@ impl WideNode {
             primitive_base_idx: node.primitive_base_idx,
             imask: node.imask as u32,
             child_meta: node.child_meta,
-            occupied: (0..8)
-                .filter(|&i| node.child_meta[i] != 0)
-                .map(|i| 1 << i)
-                .sum(),
         }
     }
 }
@@ -214,7 +207,7 @@ mod tests {
 
     /// Each stored box is exactly the bounds of the triangles below it (every vertex inside,
     /// and each plane touched by one), lies within obvhs' quantised box (p + q·2^e, exactly,
-    /// in f64), and empty slots are inverted and not marked occupied.
+    /// in f64), and empty slots are inverted.
     #[test]
     #[allow(clippy::needless_range_loop)] // lane i of six parallel plane arrays
     fn stored_boxes_are_the_exact_bounds_of_their_triangles() {
@@ -237,7 +230,6 @@ mod tests {
                 node.child_max_z,
             ];
             for i in 0..8 {
-                assert_eq!(wide.occupied & (1 << i) != 0, node.child_meta[i] != 0);
                 if node.child_meta[i] == 0 {
                     empty += 1;
                     assert!((0..3).all(|a| wide.planes[2 * a][i] > wide.planes[2 * a + 1][i]));
