@@ -10,9 +10,9 @@
 //! TERRELL_BENCH_BUILDS=1 cargo bench --features embree --bench embree             # builds
 //! ```
 //!
-//! `TERRELL_BENCH_BUILDS` compares terrell's trees built with different reinsertion
-//! fractions (the build's budget, [`terrell::accel::reinsertion_ratio`]), interleaved in one
-//! process ([`builds`]); it times no Embree.
+//! `TERRELL_BENCH_BUILDS` compares terrell's traversal through trees built in different ways
+//! (obvhs' PLOC builder, terrell's binned-SAH one), interleaved in one process ([`builds`]);
+//! it times no Embree.
 //!
 //! `TERRELL_EMBREE_INTERLEAVED` times each case's passes in pairs, Embree's and terrell's back to back, and
 //! reports the median of the pairs' ratios: on a shared machine whose speed drifts from second
@@ -438,28 +438,36 @@ fn interleaved() {
 /// Rounds in [`builds`].
 const ROUNDS: usize = 30;
 
-/// terrell's traversal through trees of the same triangles built with obvhs' `slow_build`
-/// preset and reinsertion over a fifth of the nodes (the preset's), over the build's budget
-/// ([`terrell::accel::reinsertion_ratio`]) and over all nodes: per case, each tree's build time
-/// (on all threads) and, over [`ROUNDS`] rounds of one pass per tree (the order rotating), the
-/// median of each round's time ratio to the first tree's. Above 1 the tree is faster.
+/// terrell's traversal through trees of the same triangles built in different ways: obvhs'
+/// PLOC builder (its `slow_build` preset with the build's reinsertion budget,
+/// [`terrell::accel::reinsertion_ratio`]; terrell's build until 2026-12-24), PLOC with
+/// reinsertion over every node, and terrell's own binned-SAH build ([`Build::Sah`]): per case,
+/// each tree's build time (on all threads) and, over [`ROUNDS`] rounds of one pass per tree
+/// (the order rotating), the median of each round's time ratio to the first tree's. Above 1
+/// the tree is faster.
 fn builds() {
     use obvhs::BvhBuildParams;
-    use terrell::accel::{Accel, reinsertion_ratio};
-    println!("terrell's trees by reinsertion fraction, {ROUNDS} rounds, interleaved");
+    use terrell::accel::{Accel, Build, reinsertion_ratio};
+    println!("terrell's trees by builder, {ROUNDS} rounds, interleaved");
     for t in SCENES.iter() {
         let triangles = t.scene.world.geometry.accel.triangles();
-        let fractions = [0.2, reinsertion_ratio(triangles.len()), 1.0];
-        let trees: Vec<(f32, Accel, f64)> = fractions
+        let ploc = |fraction: f32| {
+            Build::Ploc(BvhBuildParams {
+                reinsertion_batch_ratio: fraction,
+                ..BvhBuildParams::slow_build()
+            })
+        };
+        let builds = [
+            ("ploc, budget", ploc(reinsertion_ratio(triangles.len()))),
+            ("ploc, all nodes", ploc(1.0)),
+            ("sah", Build::Sah),
+        ];
+        let trees: Vec<(&str, Accel, f64)> = builds
             .iter()
-            .map(|&f| {
-                let params = BvhBuildParams {
-                    reinsertion_batch_ratio: f,
-                    ..BvhBuildParams::slow_build()
-                };
+            .map(|&(name, build)| {
                 let start = std::time::Instant::now();
-                let accel = Accel::build_with(&triangles, params);
-                (f, accel, start.elapsed().as_secs_f64())
+                let accel = Accel::build_by(&triangles, build);
+                (name, accel, start.elapsed().as_secs_f64())
             })
             .collect();
         for kind in ["primary", "shadow"] {
@@ -490,7 +498,7 @@ fn builds() {
                 .map(|(k, (f, _, build))| {
                     let mut ratios: Vec<f64> = times.iter().map(|row| row[0] / row[k]).collect();
                     ratios.sort_by(f64::total_cmp);
-                    format!("{f:.2}: {:.3}× (build {build:.2} s)", ratios[ROUNDS / 2])
+                    format!("{f}: {:.3}× (build {build:.2} s)", ratios[ROUNDS / 2])
                 })
                 .collect();
             println!("{} {kind}: {}", t.label, cells.join(", "));

@@ -224,15 +224,35 @@ fn block_hits(rows: &NodeRows, primitives: u32, b: u32, ray: &Lanes, tmax: f32) 
     (ts, hits)
 }
 
-/// The nearest accepted hit so far: its distance (the ray's current far limit) and slot.
+/// The nearest accepted hit so far: its distance (the ray's current far limit) and slot
+/// ([`NO_SLOT`] before the first).
 struct Nearest {
     t: f32,
     slot: u32,
 }
 
+/// [`Nearest::slot`] before any hit: no slot is higher, so nothing ties with the ray's limit.
+const NO_SLOT: u32 = u32::MAX;
+
+/// The smallest f32 above `t` (`t` itself if infinite or NaN): `x < above(t)` is `x ≤ t`.
+#[inline(always)]
+fn above(t: f32) -> f32 {
+    let bits = t.to_bits();
+    if !t.is_finite() {
+        t
+    } else if t == 0.0 {
+        f32::from_bits(1) // from either zero, the smallest subnormal
+    } else if t > 0.0 {
+        f32::from_bits(bits + 1)
+    } else {
+        f32::from_bits(bits - 1)
+    }
+}
+
 /// Tests the triangles whose bits (local indices) are set in `primitives` against the ray; the
-/// closest one nearer than `nearest` that `keep(slot, t)` accepts becomes `nearest`. Ties go to
-/// the higher local index, as in obvhs' sequential loop (which visits the highest bit first).
+/// closest one nearer than `nearest` that `keep(slot, t)` accepts becomes `nearest`. Of hits at
+/// one distance the higher slot wins, here as in the portable traversal (`super::Hit`), so
+/// hits at `nearest`'s own distance are tested too.
 #[inline]
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
 fn closest_in_node(
@@ -244,7 +264,7 @@ fn closest_in_node(
     nearest: &mut Nearest,
     keep: &impl Fn(u32, f32) -> bool,
 ) {
-    let limit = nearest.t;
+    let limit = above(nearest.t);
     let rows = leaves.node(node);
     for b in (0..3u32).rev() {
         let (ts, mut hits) = block_hits(&rows, primitives, b, ray, limit);
@@ -252,7 +272,9 @@ fn closest_in_node(
             let lane = 31 - hits.leading_zeros();
             hits &= !(1 << lane);
             let (t, hit_slot) = (ts[lane as usize], base + 8 * b + lane);
-            if t < nearest.t && keep(hit_slot, t) {
+            let nearer = t < nearest.t
+                || (t == nearest.t && nearest.slot != NO_SLOT && hit_slot > nearest.slot);
+            if nearer && keep(hit_slot, t) {
                 *nearest = Nearest { t, slot: hit_slot };
             }
         }
@@ -471,7 +493,7 @@ fn walk<const CLOSEST: bool, const OCTANT: usize>(
 #[target_feature(enable = "avx2,fma,popcnt,bmi1,bmi2,lzcnt")]
 pub unsafe fn closest_hit(tree: Tree, ray: Ray, keep: impl Fn(u32, f32) -> bool) -> Option<Hit> {
     let lanes = Lanes::new(&ray);
-    let mut slot = 0u32;
+    let mut slot = NO_SLOT;
     let mut tmax = ray.tmax;
     traverse::<true>(tree, &lanes, &mut tmax, |index, node, primitives, tmax| {
         let mut nearest = Nearest { t: *tmax, slot };

@@ -16,12 +16,15 @@
 mod avx2;
 mod leaves;
 mod nodes;
+mod sah;
 
 use glam::{Vec2, Vec3A};
 use obvhs::{
     BvhBuildParams,
-    cwbvh::{CwBvh, builder::build_cwbvh_from_tris},
-    ray::{Ray, RayHit},
+    aabb::Aabb,
+    bvh2::reinsertion::ReinsertionOptimizer,
+    cwbvh::{CwBvh, builder::build_cwbvh_from_tris, bvh2_to_cwbvh::bvh2_to_cwbvh},
+    ray::{INVALID_ID, Ray, RayHit},
     rt_triangle::RtTriangle,
     triangle::Triangle,
 };
@@ -82,7 +85,10 @@ fn levels(bvh: &CwBvh) -> usize {
 
 /// A closest hit: the BVH slot of the triangle and the ray distance. Barycentric coordinates
 /// are computed on demand ([`Accel::barycentric`]) so that rays that need none (depth-only
-/// renders, shadow rays) do not pay for them.
+/// renders, shadow rays) do not pay for them. Of triangles hit at the same distance
+/// (coincident copies, coplanar overlaps) the one in the highest slot is the hit, in both
+/// traversals: each visits the tree in its own order, and the image must not depend on which
+/// one the processor runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
     pub slot: u32,
@@ -127,7 +133,8 @@ pub fn check_coordinate(p: Vec3A) -> Result<(), String> {
 /// process, interleaved, BENCHMARKS.md *Building the tree*), but took the rock's build on two
 /// cores from 1.2 s to 3.0–4.4 s: more than a still at 1080p gains. Above this size the
 /// fraction falls as 1/n, so the pass costs about what it costs at this size (about 1 s on two
-/// cores).
+/// cores). (Measured on obvhs' PLOC tree; on terrell's binned-SAH tree the pass adds 1–2 % on
+/// the million-triangle scene and the bunny and nothing on the rock, for 0.5–1 s of build.)
 pub const REINSERTION_BUDGET: usize = 300_000;
 
 /// The fraction of nodes the build's reinsertion pass visits for `triangles` triangles: 1 up
@@ -136,60 +143,98 @@ pub fn reinsertion_ratio(triangles: usize) -> f32 {
     (REINSERTION_BUDGET as f32 / triangles.max(1) as f32).clamp(0.2, 1.0)
 }
 
+/// [`Build::Sah`]'s tree of `triangles`.
+fn sah_cwbvh(triangles: &[Triangle]) -> CwBvh {
+    let boxes: Vec<Aabb> = triangles.iter().map(|t| t.aabb()).collect();
+    let mut bvh2 = sah::build(&boxes);
+    ReinsertionOptimizer::default().run(&mut bvh2, reinsertion_ratio(triangles.len()), None);
+    bvh2_to_cwbvh(&bvh2, 3, true, false)
+}
+
+/// Runs a build on a thread with a large stack, on a pool of as many threads as the caller's.
+///
+/// The stack is reserved, not committed, memory.
+fn on_build_thread(build: impl Fn() -> CwBvh + Sync) -> CwBvh {
+    const BUILD_STACK: usize = 1 << 30;
+    // The builder's parallel parts keep using as many threads as the caller's pool has.
+    let threads = rayon::current_num_threads();
+    let bvh = std::thread::scope(|scope| {
+        std::thread::Builder::new()
+            .stack_size(BUILD_STACK)
+            .spawn_scoped(scope, || {
+                // `install` runs the build on the pool's workers, not on this thread:
+                // they need the large stack too.
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .stack_size(BUILD_STACK);
+                match pool.build() {
+                    Ok(pool) => pool.install(&build),
+                    Err(_) => build(),
+                }
+            })
+            .ok()
+            // A panic in the build is passed on as it is, never retried (a retry in place,
+            // on a small stack, once turned one into a stack overflow).
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            })
+    });
+    // Spawning can only fail if the system cannot create a thread; build in place then.
+    bvh.unwrap_or_else(build)
+}
+
+/// How a tree is built. The image does not depend on it, only the speed (`terrell study`'s
+/// BVH sweep compares them).
+#[derive(Clone, Copy, Debug)]
+pub enum Build {
+    /// terrell's own ([`Accel::build`]): a binary tree by the binned surface-area heuristic
+    /// (`sah`), obvhs' reinsertion pass over [`reinsertion_ratio`] of its nodes, and obvhs'
+    /// collapse to the CWBVH (at most three triangles a leaf).
+    Sah,
+    /// obvhs' own builder (PLOC, then the same reinsertion and collapse) with these
+    /// parameters, its spatial pre-splits always off (slots must be a permutation).
+    Ploc(BvhBuildParams),
+}
+
 impl Accel {
-    /// Builds the CWBVH with obvhs' `slow_build` preset, without its spatial pre-splits (so
-    /// every slot holds one distinct triangle and slot order is a permutation of the input).
-    /// Against `medium_build` on a million triangles it took 1.5 s instead of 0.95 s to build
-    /// on two cores and traced camera rays 16 % faster (1.93 against 1.67 Mrays/s, one thread,
-    /// `cargo bench --features embree --bench embree`); pre-splits added 6 % more.
+    /// Builds the CWBVH the renderer uses ([`Build::Sah`]), every slot holding one distinct
+    /// triangle (slot order is a permutation of the input).
     ///
-    /// Its reinsertion pass (Meister and Bittner's SAH optimiser) is given a fixed budget
+    /// Against obvhs' PLOC builder (its `slow_build` preset with the same reinsertion budget,
+    /// terrell's build until 2026-12-24) the binned-SAH tree traced camera rays 5.5 % (the
+    /// million-triangle scene), 6.8 % (the bunny) and 11.1 % (the rock) faster and shadow
+    /// rays 9.5 %, 9.9 % and 9.0 %, and built in about the same time (dev-2c, one process,
+    /// interleaved, BENCHMARKS.md *Building the tree*).
+    ///
+    /// The reinsertion pass (Meister and Bittner's SAH optimiser) is given a fixed budget
     /// instead of a fixed fraction of the nodes: all of them up to [`REINSERTION_BUDGET`]
-    /// triangles, then a fraction that keeps the work about constant, never below the
-    /// preset's 0.2 ([`reinsertion_ratio`]).
+    /// triangles, then a fraction that keeps the work about constant, never below obvhs'
+    /// `slow_build` 0.2 ([`reinsertion_ratio`]).
     pub fn build(triangles: &[Triangle]) -> Self {
-        let params = BvhBuildParams {
-            reinsertion_batch_ratio: reinsertion_ratio(triangles.len()),
-            ..BvhBuildParams::slow_build()
-        };
-        Self::build_with(triangles, params)
+        Self::build_by(triangles, Build::Sah)
     }
 
-    /// Builds with explicit obvhs parameters; `pre_split` must be off (slots must be a permutation).
+    /// Builds the CWBVH of `triangles` by `build`.
     ///
     /// obvhs converts its binary BVH to the 8-wide one recursively, one stack frame per level;
-    /// degenerate input (many identical boxes) can make that tree as deep as it has leaves. The
-    /// build therefore runs on a thread with a large stack (reserved, not committed, memory).
-    pub fn build_with(triangles: &[Triangle], mut params: BvhBuildParams) -> Self {
-        params.pre_split = false;
-        const BUILD_STACK: usize = 1 << 30;
-        let build = || build_cwbvh_from_tris(triangles, params, &mut Duration::default());
-        // The builder's parallel parts keep using as many threads as the caller's pool has.
-        let threads = rayon::current_num_threads();
-        let bvh = std::thread::scope(|scope| {
-            std::thread::Builder::new()
-                .stack_size(BUILD_STACK)
-                .spawn_scoped(scope, || {
-                    // `install` runs the build on the pool's workers, not on this thread:
-                    // they need the large stack too.
-                    let pool = rayon::ThreadPoolBuilder::new()
-                        .num_threads(threads)
-                        .stack_size(BUILD_STACK);
-                    match pool.build() {
-                        Ok(pool) => pool.install(build),
-                        Err(_) => build(),
-                    }
-                })
-                .ok()
-                // A panic in the build is passed on as it is, never retried (a retry in place,
-                // on a small stack, once turned one into a stack overflow).
-                .map(|h| {
-                    h.join()
-                        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-                })
+    /// degenerate input (many identical boxes) can make obvhs' PLOC tree as deep as it has
+    /// leaves. The build therefore runs on a thread with a large stack ([`on_build_thread`]).
+    pub fn build_by(triangles: &[Triangle], build: Build) -> Self {
+        let bvh = on_build_thread(|| match build {
+            Build::Sah => sah_cwbvh(triangles),
+            Build::Ploc(params) => {
+                let params = BvhBuildParams {
+                    pre_split: false,
+                    ..params
+                };
+                build_cwbvh_from_tris(triangles, params, &mut Duration::default())
+            }
         });
-        // Spawning can only fail if the system cannot create a thread; build in place then.
-        let bvh = bvh.unwrap_or_else(build);
+        Self::from_cwbvh(bvh, triangles)
+    }
+
+    fn from_cwbvh(bvh: CwBvh, triangles: &[Triangle]) -> Self {
         let wide = wide_available();
         let nodes = if wide {
             nodes::wide_nodes(&bvh, triangles)
@@ -277,13 +322,35 @@ impl Accel {
         keep: impl Fn(u32, f32) -> bool,
     ) -> Option<Hit> {
         let ray = without_negative_zero(ray);
-        let mut hit = RayHit::none();
-        if !self.bvh.ray_traverse(ray, &mut hit, self.filtered(keep)) {
-            return None;
-        }
-        Some(Hit {
-            slot: hit.primitive_id,
-            t: hit.t,
+        let intersect = self.filtered(keep);
+        // obvhs' `ray_traverse`, with ties at one distance going to the higher slot
+        // ([`Hit`]): whichever traversal runs, the same triangle is hit.
+        let (bvh, mut nearest, mut traverse_ray) = (&self.bvh, RayHit::none(), ray);
+        let mut state = bvh.new_traversal(ray.direction);
+        let mut node;
+        use glam::UVec2; // named by the macro
+        obvhs::traverse!(
+            bvh,
+            node,
+            state,
+            node.intersect_ray(&traverse_ray, state.oct_inv4),
+            {
+                let slot = state.primitive_id;
+                let t = intersect(&traverse_ray, slot as usize);
+                if t < traverse_ray.tmax
+                    || (t == nearest.t
+                        && nearest.primitive_id != INVALID_ID
+                        && slot > nearest.primitive_id)
+                {
+                    nearest.primitive_id = slot;
+                    nearest.t = t;
+                    traverse_ray.tmax = t;
+                }
+            }
+        );
+        (nearest.t < ray.tmax).then_some(Hit {
+            slot: nearest.primitive_id,
+            t: nearest.t,
         })
     }
 

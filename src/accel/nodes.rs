@@ -209,16 +209,23 @@ mod tests {
     /// and each plane touched by one), lies within obvhs' quantised box (p + q·2^e, exactly,
     /// in f64), and empty slots are inverted.
     #[test]
-    #[allow(clippy::needless_range_loop)] // lane i of six parallel plane arrays
     fn stored_boxes_are_the_exact_bounds_of_their_triangles() {
         let tris = triangles(20_000);
-        // As `Accel` builds it: without pre-splits, so that a leaf holds whole triangles.
+        // terrell's tree, and obvhs' PLOC one as `Accel` builds it: without pre-splits, so
+        // that a leaf holds whole triangles.
         let params = BvhBuildParams {
             pre_split: false,
             ..BvhBuildParams::slow_build()
         };
-        let bvh = build_cwbvh_from_tris(&tris, params, &mut Default::default());
-        let nodes = wide_nodes(&bvh, &tris);
+        let ploc = build_cwbvh_from_tris(&tris, params, &mut Default::default());
+        for bvh in [super::super::sah_cwbvh(&tris), ploc] {
+            check_boxes(&bvh, &tris);
+        }
+    }
+
+    #[allow(clippy::needless_range_loop)] // lane i of six parallel plane arrays
+    fn check_boxes(bvh: &CwBvh, tris: &[Triangle]) {
+        let nodes = wide_nodes(bvh, tris);
         let (mut leaf_triangles, mut empty, mut tighter) = (0, 0, 0);
         for (k, (node, wide)) in bvh.nodes.iter().zip(&nodes).enumerate() {
             let q = [
@@ -236,7 +243,7 @@ mod tests {
                     continue;
                 }
                 let mut slots = Vec::new();
-                subtree_slots(&bvh, k, i, &mut slots);
+                subtree_slots(bvh, k, i, &mut slots);
                 assert!(!slots.is_empty());
                 if node.imask & (1 << i) == 0 {
                     leaf_triangles += slots.len();

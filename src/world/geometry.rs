@@ -114,11 +114,11 @@ pub struct Geometry {
 }
 
 impl Geometry {
-    /// The same geometry in a BVH built with other obvhs parameters, each triangle's
-    /// attributes kept with it (the new slots permute the old ones): the image is the same,
-    /// only the speed changes (`terrell study`'s BVH sweep).
-    pub fn rebuilt(self, params: obvhs::BvhBuildParams) -> Geometry {
-        let accel = Accel::build_with(&self.accel.triangles(), params);
+    /// The same geometry in a BVH built another way, each triangle's attributes kept with it
+    /// (the new slots permute the old ones): the image is the same, only the speed changes
+    /// (`terrell study`'s BVH sweep).
+    pub fn rebuilt(self, build: crate::accel::Build) -> Geometry {
+        let accel = Accel::build_by(&self.accel.triangles(), build);
         let order = accel.slot_to_input();
         let attributes = order.iter().map(|&i| self.attributes[i as usize]).collect();
         let extras = if self.extras.is_empty() {

@@ -90,7 +90,8 @@ fn a_degenerate_tree_too_deep_for_the_wide_stack_still_finds_every_hit() {
     use obvhs::triangle::Triangle;
     // Thousands of copies of one triangle (identical boxes) make obvhs' tree as deep as it
     // has leaves, deeper than the wide traversal's in-frame stack holds (35 levels): it takes
-    // a heap stack instead, and every answer must still be right (and obvhs' own).
+    // a heap stack instead, and every answer must still be right (and the portable one's,
+    // down to which of the tied copies is hit).
     let copy = Triangle {
         v0: Vec3A::new(0.0, 0.0, 0.0),
         v1: Vec3A::new(1.0, 0.0, 0.0),
@@ -103,32 +104,47 @@ fn a_degenerate_tree_too_deep_for_the_wide_stack_still_finds_every_hit() {
         v1: copy.v1 - Vec3A::Z * (1.0 + k as f32),
         v2: copy.v2 - Vec3A::Z * (1.0 + k as f32),
     }));
-    let accel = terrell::accel::Accel::build(&triangles);
-    let levels = accel.levels();
+    // obvhs' PLOC tree of identical boxes is that deep; terrell's SAH build halves a node
+    // whose centroids coincide, so its tree stays shallow, and must be as right.
+    use terrell::accel::{Accel, Build};
+    let deep = Accel::build_by(&triangles, Build::Ploc(obvhs::BvhBuildParams::slow_build()));
+    let levels = deep.levels();
     assert!(
         levels > 40,
         "only {levels} levels: the test no longer exercises the deep case"
     );
-    for k in 0..1000 {
-        let f = |a: f64| (k as f64 * a).fract() as f32;
-        let origin = Vec3A::new(0.05 + 0.8 * f(0.618_034), 0.05 + 0.8 * f(0.414_214), 5.0);
-        let ray = Ray::new(origin, -Vec3A::Z, 0.0, f32::INFINITY);
-        let a = accel.closest_hit(ray);
-        let inside = origin.x + origin.y < 1.0 - 1e-3;
-        if (origin.x + origin.y - 1.0).abs() < 1e-3 {
-            continue; // too close to the hypotenuse to call
+    let shallow = Accel::build(&triangles);
+    assert!(shallow.levels() < 16, "{} levels", shallow.levels());
+    for accel in [&deep, &shallow] {
+        let levels = accel.levels();
+        let order = accel.slot_to_input();
+        let front_last = (0..order.len() as u32)
+            .rev()
+            .find(|&s| order[s as usize] < 4000)
+            .unwrap();
+        for k in 0..1000 {
+            let f = |a: f64| (k as f64 * a).fract() as f32;
+            let origin = Vec3A::new(0.05 + 0.8 * f(0.618_034), 0.05 + 0.8 * f(0.414_214), 5.0);
+            let ray = Ray::new(origin, -Vec3A::Z, 0.0, f32::INFINITY);
+            let a = accel.closest_hit(ray);
+            let inside = origin.x + origin.y < 1.0 - 1e-3;
+            if (origin.x + origin.y - 1.0).abs() < 1e-3 {
+                continue; // too close to the hypotenuse to call
+            }
+            assert_eq!(
+                a.is_some(),
+                inside,
+                "ray {k} at {origin} (tree of {levels} levels)"
+            );
+            if let Some(hit) = a {
+                assert_eq!(hit.t, 5.0, "ray {k}: the front copies are nearest");
+                // All 4000 front copies are hit at 5: the tie goes to the highest slot.
+                assert_eq!(hit.slot, front_last, "ray {k}: the highest slot of a tie");
+            }
+            assert_eq!(accel.occluded(ray), inside, "ray {k}");
+            assert_eq!(accel.closest_hit_portable(ray), a, "ray {k}, portable");
+            assert_eq!(accel.occluded_portable(ray), inside, "ray {k}, portable");
         }
-        assert_eq!(
-            a.is_some(),
-            inside,
-            "ray {k} at {origin} (tree of {levels} levels)"
-        );
-        if let Some(hit) = a {
-            assert_eq!(hit.t, 5.0, "ray {k}: the front copies are nearest");
-        }
-        assert_eq!(accel.occluded(ray), inside, "ray {k}");
-        assert_eq!(accel.closest_hit_portable(ray), a, "ray {k}, portable");
-        assert_eq!(accel.occluded_portable(ray), inside, "ray {k}, portable");
     }
 }
 

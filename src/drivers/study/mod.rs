@@ -13,6 +13,7 @@
 pub mod pareto;
 pub mod plot;
 
+use crate::accel::Build;
 use crate::drivers::compare;
 use crate::drivers::metrics::{self, Metrics};
 use crate::drivers::timing::{self, Timing};
@@ -122,7 +123,7 @@ pub const QUICK: Sweeps = Sweeps {
     cube_sizes: &[64, 256],
     cube_spp: 1,
     morph_degrees: &[0.0, 8.0, 2.0],
-    bvh: &["fastest", "medium"],
+    bvh: &["fastest", "medium", "sah"],
     wavelengths: &[8, 32],
     one_minus_beta_exponents: &[4.0, 8.0],
     resolutions: &[(160, 120), (320, 240)],
@@ -145,7 +146,7 @@ pub const FULL: Sweeps = Sweeps {
     cube_sizes: &[128, 256, 512, 1024],
     cube_spp: 2,
     morph_degrees: &[0.0, 16.0, 8.0, 4.0, 2.0, 1.0],
-    bvh: &["fastest", "fast", "medium", "slow"],
+    bvh: &["fastest", "fast", "medium", "slow", "sah"],
     wavelengths: &[8, 16, 24, 32, 48, 64],
     one_minus_beta_exponents: &[2.0, 4.0, 6.0, 8.0, 10.0],
     resolutions: &[(320, 240), (640, 480), (1024, 768)],
@@ -356,7 +357,7 @@ pub fn study(
         );
     }
     // Back to the renderer's own build for the sweeps that follow.
-    let world = rebuilt(world, obvhs::BvhBuildParams::slow_build());
+    let world = rebuilt(world, Build::Sah);
 
     // Wavelengths per sample, on the spectral path (headlight and Doppler on), against a
     // 64-wavelength reference; only for a moving observer.
@@ -569,23 +570,24 @@ fn vertex_scene(shot: &Shot, segments: u32) -> Result<Loaded> {
     Loaded::from_toml(&text, "<study vertex scene>", "vertices", Path::new("."))
 }
 
-fn bvh_presets(plan: Plan) -> Vec<(&'static str, obvhs::BvhBuildParams)> {
+fn bvh_presets(plan: Plan) -> Vec<(&'static str, Build)> {
     use obvhs::BvhBuildParams as P;
     let all = [
-        ("fastest", P::fastest_build()),
-        ("fast", P::fast_build()),
-        ("medium", P::medium_build()),
-        ("slow", P::slow_build()),
+        ("fastest", Build::Ploc(P::fastest_build())),
+        ("fast", Build::Ploc(P::fast_build())),
+        ("medium", Build::Ploc(P::medium_build())),
+        ("slow", Build::Ploc(P::slow_build())),
+        ("sah", Build::Sah),
     ];
     all.into_iter()
         .filter(|(name, _)| plan.sweeps.bvh.contains(name))
         .collect()
 }
 
-/// `world` with its static BVH rebuilt with other obvhs parameters (the image is the same).
-fn rebuilt(world: World, params: obvhs::BvhBuildParams) -> World {
+/// `world` with its static BVH built another way (the image is the same).
+fn rebuilt(world: World, build: Build) -> World {
     World {
-        geometry: world.geometry.rebuilt(params),
+        geometry: world.geometry.rebuilt(build),
         ..world
     }
 }
