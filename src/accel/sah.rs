@@ -3,8 +3,10 @@
 //! collapse into its CWBVH.
 //!
 //! Each node's triangles are split where the heuristic's cost A_L·N_L + A_R·N_R is least
-//! among the boundaries of [`BINS`] equal bins of the centroids' extent on each axis; a node
-//! whose centroids all fall in one bin is halved by count. The tree goes down to one triangle
+//! among the boundaries of [`BINS`] equal bins of the centroids' extent on each axis
+//! ([`FINE_BINS`] from [`FINE`] triangles, all boundaries up to [`SWEEP`]: on the three
+//! benchmark meshes that traced 0.3–2.9 % faster than 64 bins everywhere); a node whose
+//! centroids all fall in one bin is halved by count. The tree goes down to one triangle
 //! per leaf: obvhs' collapse chooses the CWBVH's leaves (up to three triangles) by its own
 //! cost. Subtrees above [`PARALLEL`] triangles are built on rayon's pool; the tree does not
 //! depend on the thread count (every split is a pure function of its triangles' boxes).
@@ -15,6 +17,11 @@ use obvhs::bvh2::{Bvh2, node::Bvh2Node};
 
 /// Bins per axis of a split's search.
 const BINS: usize = 64;
+/// Triangles from which a split's search has [`FINE_BINS`] bins per axis.
+const FINE: usize = 4096;
+const FINE_BINS: usize = 256;
+/// Triangles up to which a split is searched among all boundaries (the exact heuristic).
+const SWEEP: usize = 16;
 /// Triangles above which a node's two subtrees are built in parallel.
 const PARALLEL: usize = 1 << 14;
 
@@ -114,6 +121,18 @@ fn union(items: &[Item], order: &[u32]) -> Aabb {
 /// heuristic's best split. Returns the first part's length and both parts' bounds.
 fn split(items: &[Item], order: &mut [u32]) -> (usize, Aabb, Aabb) {
     let n = order.len();
+    if n <= SWEEP {
+        sweep(items, order)
+    } else if n < FINE {
+        binned::<BINS>(items, order)
+    } else {
+        binned::<FINE_BINS>(items, order)
+    }
+}
+
+/// [`split`] among the boundaries of `B` equal bins of the centroids' extent per axis.
+fn binned<const B: usize>(items: &[Item], order: &mut [u32]) -> (usize, Aabb, Aabb) {
+    let n = order.len();
     debug_assert!(n >= 2);
     let (mut lo, mut hi) = (Vec3A::INFINITY, Vec3A::NEG_INFINITY);
     for &i in order.iter() {
@@ -122,15 +141,15 @@ fn split(items: &[Item], order: &mut [u32]) -> (usize, Aabb, Aabb) {
         hi = hi.max(c);
     }
     let extent = hi - lo;
-    // Bin k of axis a holds centroids in [lo + k·extent/BINS, …).
+    // Bin k of axis a holds centroids in [lo + k·extent/B, …).
     let scale = Vec3A::select(
         extent.cmpgt(Vec3A::ZERO),
-        Vec3A::splat(BINS as f32 * (1.0 - f32::EPSILON)) / extent,
+        Vec3A::splat(B as f32 * (1.0 - f32::EPSILON)) / extent,
         Vec3A::ZERO,
     );
-    let bin_of = |c: Vec3A, a: usize| (((c[a] - lo[a]) * scale[a]) as usize).min(BINS - 1);
-    let mut counts = [[0u32; BINS]; 3];
-    let mut boxes = [[Aabb::empty(); BINS]; 3];
+    let bin_of = |c: Vec3A, a: usize| (((c[a] - lo[a]) * scale[a]) as usize).min(B - 1);
+    let mut counts = [[0u32; B]; 3];
+    let mut boxes = [[Aabb::empty(); B]; 3];
     for &i in order.iter() {
         let item = &items[i as usize];
         for a in 0..3 {
@@ -146,15 +165,15 @@ fn split(items: &[Item], order: &mut [u32]) -> (usize, Aabb, Aabb) {
             continue;
         }
         // Right-to-left sweep: the cost's right half for each boundary.
-        let mut right_cost = [0f32; BINS];
+        let mut right_cost = [0f32; B];
         let (mut b, mut c) = (Aabb::empty(), 0u32);
-        for k in (1..BINS).rev() {
+        for k in (1..B).rev() {
             b = b.union(&boxes[a][k]);
             c += counts[a][k];
             right_cost[k] = b.half_area() * c as f32;
         }
         let (mut b, mut c) = (Aabb::empty(), 0u32);
-        for k in 1..BINS {
+        for k in 1..B {
             b = b.union(&boxes[a][k - 1]);
             c += counts[a][k - 1];
             if c == 0 || c as usize == n {
@@ -188,6 +207,52 @@ fn partition(order: &mut [u32], left: impl Fn(u32) -> bool) -> usize {
         }
     }
     i
+}
+
+/// [`split`] among every boundary between the triangles sorted by centroid along each axis
+/// (ties by index, so the order is fixed): the exact heuristic.
+fn sweep(items: &[Item], order: &mut [u32]) -> (usize, Aabb, Aabb) {
+    let n = order.len();
+    debug_assert!((2..=SWEEP).contains(&n));
+    let mut best: Option<(f32, usize, usize)> = None;
+    let mut sorted = [[0u32; SWEEP]; 3];
+    let mut right_cost = [0f32; SWEEP];
+    for (a, s) in sorted.iter_mut().enumerate() {
+        let s = &mut s[..n];
+        s.copy_from_slice(order);
+        s.sort_unstable_by(|&i, &j| {
+            items[i as usize].centroid[a]
+                .total_cmp(&items[j as usize].centroid[a])
+                .then(i.cmp(&j))
+        });
+        let centroid = |k: usize| items[s[k] as usize].centroid[a];
+        if centroid(0) == centroid(n - 1) {
+            continue; // no boundary on this axis
+        }
+        let mut b = Aabb::empty();
+        for k in (1..n).rev() {
+            b = b.union(&items[s[k] as usize].bounds);
+            right_cost[k] = b.half_area() * (n - k) as f32;
+        }
+        let mut b = Aabb::empty();
+        for k in 1..n {
+            b = b.union(&items[s[k - 1] as usize].bounds);
+            let cost = b.half_area() * k as f32 + right_cost[k];
+            if best.is_none_or(|(least, ..)| cost < least) {
+                best = Some((cost, a, k));
+            }
+        }
+    }
+    // Every centroid the same: halve by count, as `binned` does.
+    let mid = match best {
+        Some((_, a, mid)) => {
+            order.copy_from_slice(&sorted[a][..n]);
+            mid
+        }
+        None => n / 2,
+    };
+    let (left, right) = order.split_at(mid);
+    (mid, union(items, left), union(items, right))
 }
 
 #[cfg(test)]
@@ -268,12 +333,12 @@ mod tests {
     }
 
     /// Where every centroid has a bin of its own (distinct integers along x, fewer than
-    /// [`BINS`]), the binned heuristic is the exact one: the root's split is the cheapest of
-    /// all n − 1 boundaries, A_L·N_L + A_R·N_R, found here by brute force.
+    /// [`BINS`]), the binned heuristic is the exact one, as the sweep (up to [`SWEEP`]) is:
+    /// the root's split is the cheapest of all n − 1 boundaries, A_L·N_L + A_R·N_R, found
+    /// here by brute force.
     #[test]
     fn the_root_split_is_the_cheapest_boundary() {
-        for seed in 0..20u32 {
-            let n = 40;
+        for (seed, n) in (0..20u32).flat_map(|seed| [(seed, 12), (seed, 40)]) {
             // Sizes varied so that the best split is not the middle one.
             let size = |k: usize| {
                 0.2 + 8.0 * ((k as f64 * 0.618_034 + seed as f64 * 0.37).fract() as f32).powi(4)
