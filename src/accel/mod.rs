@@ -202,10 +202,10 @@ impl Accel {
     /// triangle (slot order is a permutation of the input).
     ///
     /// Against obvhs' PLOC builder (its `slow_build` preset with the same reinsertion budget,
-    /// terrell's build until 2026-12-24) the binned-SAH tree traced camera rays 5.5 % (the
-    /// million-triangle scene), 6.8 % (the bunny) and 11.1 % (the rock) faster and shadow
-    /// rays 9.5 %, 9.9 % and 9.0 %, and built in about the same time (dev-2c, one process,
-    /// interleaved, BENCHMARKS.md *Building the tree*).
+    /// terrell's build until 2026-12-24) the binned-SAH tree traced camera rays 6.0 % (the
+    /// million-triangle scene), 6.7 % (the bunny) and 11.8 % (the rock) faster and shadow
+    /// rays 11.2 %, 7.4 % and 9.4 %, for up to 0.7 s more build on two cores (dev-2c, one
+    /// process, interleaved, BENCHMARKS.md *Building the tree*).
     ///
     /// The reinsertion pass (Meister and Bittner's SAH optimiser) is given a fixed budget
     /// instead of a fixed fraction of the nodes: all of them up to [`REINSERTION_BUDGET`]
