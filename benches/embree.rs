@@ -495,10 +495,10 @@ fn builds() {
             let cells: Vec<String> = trees
                 .iter()
                 .enumerate()
-                .map(|(k, (f, _, build))| {
+                .map(|(k, (name, _, build))| {
                     let mut ratios: Vec<f64> = times.iter().map(|row| row[0] / row[k]).collect();
                     ratios.sort_by(f64::total_cmp);
-                    format!("{f}: {:.3}× (build {build:.2} s)", ratios[ROUNDS / 2])
+                    format!("{name}: {:.3}× (build {build:.2} s)", ratios[ROUNDS / 2])
                 })
                 .collect();
             println!("{} {kind}: {}", t.label, cells.join(", "));

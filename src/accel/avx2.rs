@@ -23,9 +23,9 @@
 //! about 2.4× as fast as obvhs' own traversal (before the exact boxes), and at about Embree's
 //! rate (BENCHMARKS.md, *The Embree anchor*).
 
-use super::Hit;
 use super::leaves::{E1, E2, Leaves, NG, NodeRows, V0};
 use super::nodes::{WideNode, min_plane};
+use super::{Hit, NO_SLOT, replaces};
 use obvhs::ray::Ray;
 use std::arch::x86_64::*;
 use std::mem::MaybeUninit;
@@ -231,9 +231,6 @@ struct Nearest {
     slot: u32,
 }
 
-/// [`Nearest::slot`] before any hit: no slot is higher, so nothing ties with the ray's limit.
-const NO_SLOT: u32 = u32::MAX;
-
 /// The smallest f32 above `t` (`t` itself if infinite or NaN): `x < above(t)` is `x ≤ t`.
 #[inline(always)]
 fn above(t: f32) -> f32 {
@@ -272,9 +269,7 @@ fn closest_in_node(
             let lane = 31 - hits.leading_zeros();
             hits &= !(1 << lane);
             let (t, hit_slot) = (ts[lane as usize], base + 8 * b + lane);
-            let nearer = t < nearest.t
-                || (t == nearest.t && nearest.slot != NO_SLOT && hit_slot > nearest.slot);
-            if nearer && keep(hit_slot, t) {
+            if replaces(t, hit_slot, nearest.t, nearest.slot) && keep(hit_slot, t) {
                 *nearest = Nearest { t, slot: hit_slot };
             }
         }

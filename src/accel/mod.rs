@@ -95,6 +95,18 @@ pub struct Hit {
     pub t: f32,
 }
 
+/// The slot of "no hit yet" in a traversal's nearest hit (obvhs' `INVALID_ID`): no slot is
+/// higher, so nothing ties with a ray's own far limit.
+const NO_SLOT: u32 = INVALID_ID;
+
+/// Whether an intersection at `t` with the triangle in `slot` replaces the nearest hit so far
+/// (in `best_slot`, or [`NO_SLOT`]; `limit` is its distance, or the ray's far limit before
+/// any hit): nearer, or as near and in a higher slot ([`Hit`]). Both traversals decide by it.
+#[inline(always)]
+fn replaces(t: f32, slot: u32, limit: f32, best_slot: u32) -> bool {
+    t < limit || (t == limit && best_slot != NO_SLOT && slot > best_slot)
+}
+
 /// The static scene's BVH with its triangles in slot order.
 pub struct Accel {
     bvh: CwBvh,
@@ -337,11 +349,7 @@ impl Accel {
             {
                 let slot = state.primitive_id;
                 let t = intersect(&traverse_ray, slot as usize);
-                if t < traverse_ray.tmax
-                    || (t == nearest.t
-                        && nearest.primitive_id != INVALID_ID
-                        && slot > nearest.primitive_id)
-                {
+                if replaces(t, slot, traverse_ray.tmax, nearest.primitive_id) {
                     nearest.primitive_id = slot;
                     nearest.t = t;
                     traverse_ray.tmax = t;

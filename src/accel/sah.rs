@@ -164,26 +164,8 @@ fn binned<const B: usize>(items: &[Item], order: &mut [u32]) -> (usize, Aabb, Aa
         if scale[a] == 0.0 {
             continue;
         }
-        // Right-to-left sweep: the cost's right half for each boundary.
-        let mut right_cost = [0f32; B];
-        let (mut b, mut c) = (Aabb::empty(), 0u32);
-        for k in (1..B).rev() {
-            b = b.union(&boxes[a][k]);
-            c += counts[a][k];
-            right_cost[k] = b.half_area() * c as f32;
-        }
-        let (mut b, mut c) = (Aabb::empty(), 0u32);
-        for k in 1..B {
-            b = b.union(&boxes[a][k - 1]);
-            c += counts[a][k - 1];
-            if c == 0 || c as usize == n {
-                continue;
-            }
-            let cost = b.half_area() * c as f32 + right_cost[k];
-            if best.is_none_or(|(least, ..)| cost < least) {
-                best = Some((cost, a, k));
-            }
-        }
+        let axis = cheapest::<B>(B, n, |k| (boxes[a][k], counts[a][k]));
+        keep_cheaper(&mut best, axis, a);
     }
     let mid = match best {
         Some((_, a, k)) => partition(order, |i| bin_of(items[i as usize].centroid, a) < k),
@@ -192,6 +174,50 @@ fn binned<const B: usize>(items: &[Item], order: &mut [u32]) -> (usize, Aabb, Aa
     };
     let (left, right) = order.split_at(mid);
     (mid, union(items, left), union(items, right))
+}
+
+/// The cheapest boundary between `len` (≤ `L`) bins in a row holding `n` triangles in all,
+/// `bin(k)` being bin k's box and count: (A_L·N_L + A_R·N_R, bins on the left), among the
+/// boundaries with triangles on both sides.
+fn cheapest<const L: usize>(
+    len: usize,
+    n: usize,
+    bin: impl Fn(usize) -> (Aabb, u32),
+) -> Option<(f32, usize)> {
+    // Right to left first: the cost's right half for each boundary.
+    let mut right_cost = [0f32; L];
+    let (mut b, mut c) = (Aabb::empty(), 0u32);
+    for k in (1..len).rev() {
+        let (bk, ck) = bin(k);
+        b = b.union(&bk);
+        c += ck;
+        right_cost[k] = b.half_area() * c as f32;
+    }
+    let mut best: Option<(f32, usize)> = None;
+    let (mut b, mut c) = (Aabb::empty(), 0u32);
+    for (k, right) in right_cost.iter().enumerate().take(len).skip(1) {
+        let (bk, ck) = bin(k - 1);
+        b = b.union(&bk);
+        c += ck;
+        if c == 0 || c as usize == n {
+            continue;
+        }
+        let cost = b.half_area() * c as f32 + right;
+        if best.is_none_or(|(least, _)| cost < least) {
+            best = Some((cost, k));
+        }
+    }
+    best
+}
+
+/// `best` (cost, axis, boundary) replaced by axis `a`'s cheapest boundary if that is cheaper
+/// (on equal costs the earlier axis stays).
+fn keep_cheaper(best: &mut Option<(f32, usize, usize)>, axis: Option<(f32, usize)>, a: usize) {
+    if let Some((cost, k)) = axis
+        && best.is_none_or(|(least, ..)| cost < least)
+    {
+        *best = Some((cost, a, k));
+    }
 }
 
 /// Moves the items for which `left` holds to the front (in a fixed order, so the tree is the
@@ -216,7 +242,6 @@ fn sweep(items: &[Item], order: &mut [u32]) -> (usize, Aabb, Aabb) {
     debug_assert!((2..=SWEEP).contains(&n));
     let mut best: Option<(f32, usize, usize)> = None;
     let mut sorted = [[0u32; SWEEP]; 3];
-    let mut right_cost = [0f32; SWEEP];
     for (a, s) in sorted.iter_mut().enumerate() {
         let s = &mut s[..n];
         s.copy_from_slice(order);
@@ -229,19 +254,9 @@ fn sweep(items: &[Item], order: &mut [u32]) -> (usize, Aabb, Aabb) {
         if centroid(0) == centroid(n - 1) {
             continue; // no boundary on this axis
         }
-        let mut b = Aabb::empty();
-        for k in (1..n).rev() {
-            b = b.union(&items[s[k] as usize].bounds);
-            right_cost[k] = b.half_area() * (n - k) as f32;
-        }
-        let mut b = Aabb::empty();
-        for k in 1..n {
-            b = b.union(&items[s[k - 1] as usize].bounds);
-            let cost = b.half_area() * k as f32 + right_cost[k];
-            if best.is_none_or(|(least, ..)| cost < least) {
-                best = Some((cost, a, k));
-            }
-        }
+        // One triangle a bin.
+        let axis = cheapest::<SWEEP>(n, n, |k| (items[s[k] as usize].bounds, 1));
+        keep_cheaper(&mut best, axis, a);
     }
     // Every centroid the same: halve by count, as `binned` does.
     let mid = match best {
