@@ -6,6 +6,7 @@
 //! cargo bench --features embree --bench embree
 //! TERRELL_BENCH_SCENE=my-mesh.toml cargo bench --features embree --bench embree   # your mesh
 //! TERRELL_EMBREE_CHECK=only cargo bench --features embree --bench embree          # check only
+//! TERRELL_EMBREE_ISA=avx2 cargo bench --features embree --bench embree           # Embree on AVX2
 //! TERRELL_EMBREE_INTERLEAVED=1 cargo bench --features embree --bench embree       # in pairs
 //! TERRELL_BENCH_BUILDS=1 cargo bench --features embree --bench embree             # builds
 //! ```
@@ -197,6 +198,17 @@ fn context() -> RtcContext {
     }
 }
 
+/// Embree's device configuration: one thread, and Embree's own choice of instruction set
+/// (its widest: AVX2 on dev-2c, AVX-512 where the processor has it), unless
+/// `TERRELL_EMBREE_ISA` names one (`avx2`, `avx512`, ...), to tell the two apart.
+fn device_config() -> std::ffi::CString {
+    let config = match std::env::var("TERRELL_EMBREE_ISA") {
+        Ok(isa) => format!("threads=1,isa={isa}"),
+        Err(_) => "threads=1".to_string(),
+    };
+    std::ffi::CString::new(config).expect("no NUL in the configuration")
+}
+
 /// An Embree scene of the same triangles as a terrell world (in the BVH's slot order, so
 /// Embree's primitive id is terrell's slot).
 struct Embree {
@@ -211,7 +223,7 @@ impl Embree {
         let tris = s.world.geometry.accel.triangles();
         let start = std::time::Instant::now();
         unsafe {
-            let device = rtcNewDevice(c"threads=1".as_ptr());
+            let device = rtcNewDevice(device_config().as_ptr());
             let scene = rtcNewScene(device);
             rtcSetSceneBuildQuality(scene, 2); // RTC_BUILD_QUALITY_HIGH
             let geometry = rtcNewGeometry(device, 0); // RTC_GEOMETRY_TYPE_TRIANGLE

@@ -339,7 +339,9 @@ pub fn study(
     }
 
     // BVH build quality: build time plus render time (the image is the same).
+    let mut last = None;
     for (name, params) in bvh_presets(plan) {
+        last = Some(params);
         progress(&format!("bvh {name}"));
         let start = Instant::now();
         world = rebuilt(world, params);
@@ -356,8 +358,12 @@ pub fn study(
             &reference,
         );
     }
-    // Back to the renderer's own build for the sweeps that follow.
-    let world = rebuilt(world, Build::Sah);
+    // Back to the renderer's own build for the sweeps that follow, unless the sweep ended
+    // with it (it does: `sah` is last), so that a large mesh is not built once more for nothing.
+    let world = match last {
+        Some(Build::Ploc(_)) => rebuilt(world, Build::Sah),
+        _ => world,
+    };
 
     // Wavelengths per sample, on the spectral path (headlight and Doppler on), against a
     // 64-wavelength reference; only for a moving observer.
