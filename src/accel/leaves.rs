@@ -41,7 +41,8 @@ impl Leaves {
     /// Regroups `triangles` (in slot order) by the nodes of `bvh`.
     pub fn new(bvh: &CwBvh, triangles: &[RtTriangle]) -> Self {
         let mut nodes = Vec::with_capacity(bvh.nodes.len());
-        let mut data = Vec::new();
+        // Every slot's triangle once (each node holds its own slots), and the loads' margin.
+        let mut data = super::pages::huge_vec(ROWS * triangles.len() + LANES);
         for node in &bvh.nodes {
             let start = data.len() as u32;
             // A leaf child's meta byte: offset in the low five bits, count in unary above.

@@ -16,6 +16,7 @@
 mod avx2;
 mod leaves;
 mod nodes;
+mod pages;
 mod sah;
 
 use glam::{Vec2, Vec3A};
@@ -253,11 +254,14 @@ impl Accel {
         } else {
             Vec::new()
         };
-        let triangles: Vec<RtTriangle> = bvh
-            .primitive_indices
-            .iter()
-            .map(|&i| RtTriangle::from(&triangles[i as usize]))
-            .collect();
+        // The triangles in slot order.
+        let mut in_slots: Vec<RtTriangle> = pages::huge_vec(bvh.primitive_indices.len());
+        in_slots.extend(
+            bvh.primitive_indices
+                .iter()
+                .map(|&i| RtTriangle::from(&triangles[i as usize])),
+        );
+        let triangles = in_slots;
         let leaves = if wide {
             leaves::Leaves::new(&bvh, &triangles)
         } else {

@@ -96,11 +96,14 @@ impl WideNode {
 /// triangles the tree was built from (`bvh.primitive_indices` maps slots to them).
 pub fn wide_nodes(bvh: &CwBvh, triangles: &[Triangle]) -> Vec<WideNode> {
     let boxes = child_bounds(bvh, triangles);
-    bvh.nodes
-        .iter()
-        .zip(&boxes)
-        .map(|(node, b)| WideNode::new(node, b))
-        .collect()
+    let mut nodes = super::pages::huge_vec(bvh.nodes.len());
+    nodes.extend(
+        bvh.nodes
+            .iter()
+            .zip(&boxes)
+            .map(|(node, b)| WideNode::new(node, b)),
+    );
+    nodes
 }
 
 /// Index of inner child `i` of `node` (inner children are consecutive, in lane order).
