@@ -254,14 +254,11 @@ impl Accel {
         } else {
             Vec::new()
         };
-        // The triangles in slot order.
-        let mut in_slots: Vec<RtTriangle> = pages::huge_vec(bvh.primitive_indices.len());
-        in_slots.extend(
+        let triangles: Vec<RtTriangle> = pages::huge_collect(
             bvh.primitive_indices
                 .iter()
                 .map(|&i| RtTriangle::from(&triangles[i as usize])),
         );
-        let triangles = in_slots;
         let leaves = if wide {
             leaves::Leaves::new(&bvh, &triangles)
         } else {

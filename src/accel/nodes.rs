@@ -96,14 +96,12 @@ impl WideNode {
 /// triangles the tree was built from (`bvh.primitive_indices` maps slots to them).
 pub fn wide_nodes(bvh: &CwBvh, triangles: &[Triangle]) -> Vec<WideNode> {
     let boxes = child_bounds(bvh, triangles);
-    let mut nodes = super::pages::huge_vec(bvh.nodes.len());
-    nodes.extend(
+    super::pages::huge_collect(
         bvh.nodes
             .iter()
             .zip(&boxes)
             .map(|(node, b)| WideNode::new(node, b)),
-    );
-    nodes
+    )
 }
 
 /// Index of inner child `i` of `node` (inner children are consecutive, in lane order).

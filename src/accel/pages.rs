@@ -18,6 +18,13 @@ pub fn huge_vec<T>(capacity: usize) -> Vec<T> {
     v
 }
 
+/// The items of `items` in a [`huge_vec`] of exactly their number.
+pub fn huge_collect<T>(items: impl ExactSizeIterator<Item = T>) -> Vec<T> {
+    let mut v = huge_vec(items.len());
+    v.extend(items);
+    v
+}
+
 /// Asks for huge pages over the whole pages of `bytes` bytes from address `start`.
 #[cfg(target_os = "linux")]
 fn advise(start: usize, bytes: usize) {
@@ -53,6 +60,7 @@ mod tests {
             assert!(v.is_empty() && v.capacity() >= n);
             v.extend((0..n as u32).map(|i| i ^ 0x5a5a));
             assert!(v.iter().enumerate().all(|(i, &x)| x == i as u32 ^ 0x5a5a));
+            assert_eq!(huge_collect(v.iter().copied()), v);
         }
     }
 }
