@@ -599,8 +599,11 @@ impl<'a> SpectralScene<'a> {
         let scale = if !headlight {
             1.0
         } else if (1e-50..=1e50).contains(&doppler) {
-            // Within 1e±250 of one: a product of five, not two transcendental calls per sample.
-            doppler.powi(power)
+            // Within 1e±250 of one: a product of five (or four), not two transcendental calls
+            // per sample, written out (`powi` with an exponent known only at run time is a
+            // call to the compiler's runtime).
+            let d4 = (doppler * doppler) * (doppler * doppler);
+            if shift { d4 * doppler } else { d4 }
         } else {
             (power as f64 * doppler.ln()).min(700.0).exp()
         };

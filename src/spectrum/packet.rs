@@ -72,28 +72,42 @@ impl<const N: usize> Lambdas<N> {
     pub fn as_slice(&self) -> &[f32] {
         &self.v[..self.len()]
     }
+    /// All `N` slots: the wavelengths in use, then zeros.
+    #[inline]
+    pub fn slots(&self) -> &[f32; N] {
+        &self.v
+    }
 }
 
 /// Nodes of the visible grid's map G: G is linear between G(k/K) = F⁻¹(k/K), where F⁻¹ is the
-/// inverse distribution of pbrt-v4's visible-wavelength density p(λ) ∝ 1/cosh²(0.0072 (λ − 538))
-/// (its `VisibleWavelengthsPDF`; Pharr, Jakob & Humphreys 2023), a smooth bound on the
-/// colour-matching functions.
+/// inverse distribution of a density p(λ) ∝ 1/cosh²(a (λ − λ₀)), the form of pbrt-v4's
+/// visible-wavelength density (its `VisibleWavelengthsPDF`; Pharr, Jakob & Humphreys 2023),
+/// a smooth bound on the colour-matching functions, with terrell's own width and centre
+/// ([`VISIBLE_WIDTH`], [`VISIBLE_CENTRE_NM`]; docs/physics.md §3.6).
 /// The density of λ = G(u) is then constant between nodes, 1/(K·(G_{k+1} − G_k)), and that is
 /// the density the weights use: exact, whatever the table's resolution.
 const VISIBLE_NODES: usize = 256;
 
+/// a of the visible grid's density, per nm: wider than pbrt-v4's 0.0072 and centred lower than
+/// its 538 nm. Chosen by one packet's colour error (`packet_error` in tests/it/spectral.rs,
+/// blackbodies and upsampled RGB seen at D = 0.5 to 2): p95 ΔE2000 4.9 at 8 wavelengths where
+/// pbrt-v4's parameters give 7.6, within 0.06 of them at 16 to 32 (docs/physics.md §3.6).
+const VISIBLE_WIDTH: f64 = 0.005;
+/// λ₀ of the visible grid's density, nm.
+const VISIBLE_CENTRE_NM: f64 = 520.0;
+
 fn visible_nodes() -> &'static [f32; VISIBLE_NODES + 1] {
     static NODES: std::sync::LazyLock<[f32; VISIBLE_NODES + 1]> = std::sync::LazyLock::new(|| {
-        // F⁻¹ of p(λ) ∝ sech²(a (λ − 538)) on [360, 830]: F(λ) ∝ tanh(a (λ − 538)) − tanh(a (360 − 538)).
-        let a = 0.0072_f64;
+        // F⁻¹ of p(λ) ∝ sech²(a (λ − λ₀)) on [360, 830]: F(λ) ∝ tanh(a (λ − λ₀)) − tanh(a (360 − λ₀)).
+        let (a, centre) = (VISIBLE_WIDTH, VISIBLE_CENTRE_NM);
         let (t0, t1) = (
-            (a * (LAMBDA_MIN as f64 - 538.0)).tanh(),
-            (a * (LAMBDA_MAX as f64 - 538.0)).tanh(),
+            (a * (LAMBDA_MIN as f64 - centre)).tanh(),
+            (a * (LAMBDA_MAX as f64 - centre)).tanh(),
         );
         let mut g = [0.0; VISIBLE_NODES + 1];
         for (k, x) in g.iter_mut().enumerate() {
             let u = k as f64 / VISIBLE_NODES as f64;
-            *x = (538.0 + (t0 + u * (t1 - t0)).atanh() / a) as f32;
+            *x = (centre + (t0 + u * (t1 - t0)).atanh() / a) as f32;
         }
         // The ends exactly, so that the grid covers the range and no more.
         g[0] = LAMBDA_MIN;
@@ -306,6 +320,11 @@ impl<const N: usize> Wavelengths<N> {
     /// The weights of the wavelengths in use, nm ([`Self::weight`]).
     pub fn weights(&self) -> &[f32] {
         &self.weight[..self.len()]
+    }
+    /// The weights in all `N` slots (those past the length are not used).
+    #[inline]
+    pub fn weight_slots(&self) -> &[f32; N] {
+        &self.weight
     }
 }
 
@@ -542,7 +561,7 @@ mod visible_tests {
         }
     }
 
-    /// The grid covers the range in increasing order, denser near 538 nm than at the ends, and
+    /// The grid covers the range in increasing order, denser near its centre than at the ends, and
     /// the density the line wavelengths look up is the one the grid's weights use.
     #[test]
     fn the_visible_grid_is_denser_where_the_eye_sees() {
@@ -550,8 +569,11 @@ mod visible_tests {
         let l = w.as_slice();
         assert!(l.windows(2).all(|p| p[0] < p[1]));
         assert!(l[0] >= LAMBDA_MIN && l[31] < LAMBDA_MAX);
-        // Spacing where the grid starts, near 538 nm and where it ends.
-        let mid = l.iter().position(|&v| v > 538.0).unwrap();
+        // Spacing where the grid starts, near its centre and where it ends.
+        let mid = l
+            .iter()
+            .position(|&v| v > VISIBLE_CENTRE_NM as f32)
+            .unwrap();
         let (start, middle, end) = (l[1] - l[0], l[mid] - l[mid - 1], l[31] - l[30]);
         assert!(
             middle < 0.7 * start && middle < 0.5 * end,

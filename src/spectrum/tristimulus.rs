@@ -3,8 +3,8 @@
 //!
 //! The sum runs in eight lanes, wavelength j into lane j mod 8, and the lanes are added
 //! pairwise at the end: that order is the definition, the same on every processor. Each
-//! wavelength's x̄, ȳ and z̄ are interpolated together, in one four-wide register, from a copy
-//! of the table whose rows are padded to four floats: the earlier loop read the table by AVX2
+//! wavelength adds its two table rows, weighted, in one four-wide register, from a copy of the
+//! table whose rows are padded to four floats: the earlier loop read the table by AVX2
 //! gathers, eight wavelengths at a time, and the gathers made it a tenth of a 32-wavelength
 //! render's time on an AMD Zen 3 host.
 
@@ -17,10 +17,13 @@ const LANES: usize = 8;
 
 /// Rows of the CIE table.
 const ROWS: usize = CIE_1931_XYZ.len();
+/// Rows of its padded copy: a power of two, so that a mask keeps indices inside.
+const PADDED_ROWS: usize = 512;
 
-/// The CIE table, each row (x̄, ȳ, z̄, 0) in four floats: one aligned load per row.
-static PADDED: [Vec4; ROWS] = {
-    let mut rows = [Vec4::ZERO; ROWS];
+/// The CIE table, each row (x̄, ȳ, z̄, 0) in four floats: one aligned load per row; zero rows
+/// after it.
+static PADDED: [Vec4; PADDED_ROWS] = {
+    let mut rows = [Vec4::ZERO; PADDED_ROWS];
     let mut i = 0;
     while i < ROWS {
         let [x, y, z] = CIE_1931_XYZ[i];
@@ -38,57 +41,73 @@ static PADDED: [Vec4; ROWS] = {
 /// is applied in f64.
 #[inline]
 pub fn xyz<const N: usize>(values: &Sampled<N>, camera: &Wavelengths<N>, factor: f64) -> DVec3 {
-    let (lambdas, weights) = (camera.as_slice(), camera.weights());
-    let values = &values.slots()[..lambdas.len()];
+    let (lambdas, weights) = (camera.lambdas().slots(), camera.weight_slots());
+    let values = values.slots();
+    // First each wavelength's table row i and the weights of rows i and i + 1, w_j L_j (1 − f)
+    // and w_j L_j f with λ′_j − 360 = i + f, over all N slots at once (this loop vectorises;
+    // slots past the packet's length hold λ′ = 0, outside the table, so their weights are 0).
+    // Then the rows, one four-wide multiply-add each. Interpolating x̄, ȳ, z̄ first and scaling
+    // them by w_j L_j after, one wavelength at a time, was 40 % more instructions.
+    let (mut row, mut lo, mut hi) = ([0i32; N], [0.0f32; N], [0.0f32; N]);
+    for j in 0..N {
+        let x = lambdas[j] - CIE_LAMBDA_MIN;
+        let inside = (0.0..=470.0).contains(&x);
+        let (x, scale) = if inside {
+            (x, values[j] * weights[j])
+        } else {
+            (0.0, 0.0)
+        };
+        // SAFETY: x is in [0, 470], where the conversion is exact truncation (the floor).
+        let i = unsafe { x.to_int_unchecked::<i32>() };
+        let f = x - i as f32;
+        (row[j], lo[j], hi[j]) = (i, scale * (1.0 - f), scale * f);
+    }
     let mut partial = [Vec4::ZERO; LANES];
     // Eight wavelengths at a time, wavelength 8c + k into lane k, so that every lane's index
     // is a constant of the unrolled loop and the lanes stay in registers (indexed by j mod 8
-    // they were kept on the stack); then the rest, into lanes 0, 1, ...: the same order.
-    let (l8, w8, v8) = (
-        lambdas.chunks_exact(LANES),
-        weights.chunks_exact(LANES),
-        values.chunks_exact(LANES),
+    // they were kept on the stack). The slots up to the next multiple of eight add exact
+    // zeros, which leave every lane as it was (a lane starts at +0, so it is never −0).
+    let used = camera.len().div_ceil(LANES) * LANES;
+    let (r8, lo8, hi8) = (
+        row[..used].chunks_exact(LANES),
+        lo[..used].chunks_exact(LANES),
+        hi[..used].chunks_exact(LANES),
     );
-    let rest = (l8.remainder(), w8.remainder(), v8.remainder());
-    for ((l, w), v) in l8.zip(w8).zip(v8) {
+    for ((r, a), b) in r8.zip(lo8).zip(hi8) {
         for k in 0..LANES {
-            partial[k] += cmf4(l[k]) * (v[k] * w[k]);
+            // Rows i ≤ 470 and i + 1 ≤ 471: the table is padded with zero rows to 512.
+            let i = r[k] as usize & (PADDED_ROWS - 1);
+            partial[k] += PADDED[i] * a[k] + PADDED[(i + 1) & (PADDED_ROWS - 1)] * b[k];
         }
-    }
-    for (k, ((&lambda, &weight), &value)) in rest.0.iter().zip(rest.1).zip(rest.2).enumerate() {
-        partial[k] += cmf4(lambda) * (value * weight);
     }
     let p = &partial;
     let sum = ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
     sum.truncate().as_dvec3() * (factor / CIE_Y_INTEGRAL)
 }
 
-/// [`super::cmf`] at `lambda` nm in the first three lanes, with its operations (glam's `lerp`,
-/// a·(1 − f) + b·f), so its bits; zero outside 360–830 nm.
-#[inline(always)]
-fn cmf4(lambda: f32) -> Vec4 {
-    let x = lambda - CIE_LAMBDA_MIN;
-    if !(0.0..=470.0).contains(&x) {
-        return Vec4::ZERO;
-    }
-    // Clamped into the table (the range is checked), so that no bounds check remains.
-    let i = (x as i32).clamp(0, 469) as usize;
-    let f = x - i as f32;
-    PADDED[i] * (1.0 - f) + PADDED[i + 1] * f
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::spectrum::cie::CIE_1931_XYZ;
     use crate::spectrum::cmf;
 
-    /// The sum's definition, one wavelength at a time: lane j mod 8, lanes added pairwise.
+    /// The sum's definition, one wavelength and one channel at a time, from the CIE table:
+    /// w_j L_j (1 − f) times row i plus w_j L_j f times row i + 1 (λ_j − 360 = i + f, zero
+    /// outside the table), into lane j mod 8; the lanes added pairwise.
     fn by_definition<const N: usize>(values: &Sampled<N>, w: &Wavelengths<N>) -> [f32; 3] {
         let mut p = [[0.0f32; 8]; 3];
         for j in 0..w.len() {
-            let term = cmf(w.get(j)) * (values.get(j) * w.weight(j));
+            let x = w.get(j) - 360.0;
+            if !(0.0..=470.0).contains(&x) {
+                continue;
+            }
+            let i = (x.floor() as usize).min(469);
+            let f = x - i as f32;
+            let scale = values.get(j) * w.weight(j);
             for c in 0..3 {
-                p[c][j % 8] += term[c];
+                let term =
+                    CIE_1931_XYZ[i][c] * (scale * (1.0 - f)) + CIE_1931_XYZ[i + 1][c] * (scale * f);
+                p[c][j % 8] += term;
             }
         }
         p.map(|q| ((q[0] + q[1]) + (q[2] + q[3])) + ((q[4] + q[5]) + (q[6] + q[7])))
@@ -119,7 +138,7 @@ mod tests {
         }
     }
 
-    /// The eight-lane sum (with [`cmf4`]'s padded rows) equals its definition bit for bit,
+    /// The eight-lane sum (with its padded rows) equals its definition bit for bit,
     /// for every packet size and length, wavelengths inside, outside and on the table's ends,
     /// zeros of both signs and values near the f32 range.
     #[test]

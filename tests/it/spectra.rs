@@ -262,7 +262,13 @@ fn a_spectral_exr_has_the_spectral_layout_and_luminance() {
             .iter()
             .find(|c| c.name.to_string() == name)
             .unwrap();
-        c.sample_data.value_by_flat_index(0).to_f32() as f64
+        // The mean of the 16 pixels: the line's far wings are found by the grid's
+        // wavelengths (docs/physics.md §3.7), a few samples of one pixel's 64.
+        let n = c.sample_data.len();
+        (0..n)
+            .map(|i| c.sample_data.value_by_flat_index(i).to_f32() as f64)
+            .sum::<f64>()
+            / n as f64
     };
     // A unit line at 550 nm of FWHM 1 nm, all in the middle band of 100 nm: mean 1/100 per nm.
     assert!(
