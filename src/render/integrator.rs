@@ -975,6 +975,7 @@ impl<C: Colour> Reflectances<C> {
         Reflectances {
             base: match p.spectra.albedo {
                 Some(id) => r.reflectance_spectrum(id, p.base),
+                None if p.base_is_texel => r.texel_reflectance(p.base),
                 None => r.reflectance(p.base),
             },
             tint,

@@ -50,6 +50,16 @@ pub trait Radiometry: Clone {
     fn reflectance(&self, rgb: Vec3) -> Self::C;
     /// Emitted or incident radiance/irradiance given in linear sRGB.
     fn emission(&self, rgb: Vec3) -> Self::C;
+    /// [`Radiometry::reflectance`] of a colour that changes with every lookup (a filtered
+    /// texture's): the same colour, upsampled without the memo.
+    fn texel_reflectance(&self, rgb: Vec3) -> Self::C {
+        self.reflectance(rgb)
+    }
+    /// [`Radiometry::emission`] of a colour that changes with every lookup (a sky map's
+    /// texel): the same colour, upsampled without the memo.
+    fn texel_emission(&self, rgb: Vec3) -> Self::C {
+        self.emission(rgb)
+    }
     /// A wavelength-independent factor.
     fn grey(&self, v: f32) -> Self::C;
     /// A blackbody emitter, whose linear sRGB at rest is `rgb`.
@@ -75,7 +85,7 @@ pub trait Radiometry: Clone {
     #[inline]
     fn emitter(&self, e: &Emitter) -> Self::C {
         match e {
-            Emitter::Rgb(rgb) => self.emission(*rgb),
+            Emitter::Rgb(rgb) => self.texel_emission(*rgb),
             Emitter::Upsampled(u) => self.upsampled(u),
             Emitter::Blackbody { spectrum, rgb } => self.blackbody(spectrum, *rgb),
             Emitter::Spectrum { id, rgb } => self.spectrum(*id, *rgb),
@@ -222,6 +232,18 @@ impl<const N: usize> Radiometry for Spectral<'_, N> {
         self.illuminant(Illuminant::from_rgb(rgb))
     }
     #[inline]
+    fn texel_reflectance(&self, rgb: Vec3) -> Sampled<N> {
+        let r = Reflectance::from_texel(rgb);
+        Sampled::from_slots(&self.source, |l| r.eval(l))
+    }
+    #[inline]
+    fn texel_emission(&self, rgb: Vec3) -> Sampled<N> {
+        if rgb == Vec3::ZERO {
+            return Sampled::<N>::ZERO;
+        }
+        self.illuminant(Illuminant::from_texel(rgb))
+    }
+    #[inline]
     fn grey(&self, v: f32) -> Sampled<N> {
         Sampled::splat(v)
     }
@@ -288,6 +310,26 @@ mod tests {
     use super::*;
     use crate::spectrum::blackbody::xyz_of;
     use crate::spectrum::xyz_to_linear_srgb;
+
+    /// A texel's colour, upsampled without the memo, is the same spectrum bit for bit as the
+    /// memo's (asked twice, so that the second reads the memo).
+    #[test]
+    fn texels_skip_the_memo_but_not_the_spectrum() {
+        let w: crate::spectrum::Wavelengths<8> = crate::spectrum::Wavelengths::visible(8, 0.61);
+        let r = Spectral::new(*w.lambdas(), 1.7, true, &[]);
+        let mut next = crate::spectrum::uniforms(0x5eed);
+        for _ in 0..200 {
+            let rgb = Vec3::new(next(), next(), next()) * 3.0;
+            for _ in 0..2 {
+                let (a, b) = (r.reflectance(rgb), r.texel_reflectance(rgb));
+                let (c, d) = (r.emission(rgb), r.texel_emission(rgb));
+                for j in 0..8 {
+                    assert_eq!(a.get(j).to_bits(), b.get(j).to_bits(), "{rgb}");
+                    assert_eq!(c.get(j).to_bits(), d.get(j).to_bits(), "{rgb}");
+                }
+            }
+        }
+    }
 
     /// A mixture's spectrum is the mixture of its colours' spectra, wavelength by wavelength,
     /// and its colour at rest the mixture of theirs (the default sky's horizon and zenith).

@@ -89,6 +89,18 @@ impl Reflectance {
     /// coefficients would otherwise bend it (white dipped to 0.962 at 600 nm), and a white
     /// furnace must stay white.
     pub fn from_rgb(rgb: Vec3) -> Self {
+        Self::upsampled(rgb, cached_fetch)
+    }
+
+    /// [`Reflectance::from_rgb`] without the memo, for a colour that changes with every
+    /// lookup (a filtered texture's): the memo would miss, and its bookkeeping cost about 40
+    /// instructions a miss, 100 a spectral sample on the DamagedHelmet. The same spectrum.
+    pub fn from_texel(rgb: Vec3) -> Self {
+        Self::upsampled(rgb, |c| coefficients().fetch(c))
+    }
+
+    #[inline(always)]
+    fn upsampled(rgb: Vec3, fetch: impl Fn([f32; 3]) -> [f32; 3]) -> Self {
         let rgb = rgb.clamp(Vec3::ZERO, Vec3::ONE);
         if rgb.x == rgb.y && rgb.y == rgb.z {
             // S(λ) = ½ + x / (2√(1 + x²)) = v for the constant polynomial x = (2v − 1)/(2√(v(1 − v))).
@@ -100,7 +112,7 @@ impl Reflectance {
             };
             return Reflectance([0.0, 0.0, x]);
         }
-        Reflectance(cached_fetch(rgb.to_array()))
+        Reflectance(fetch(rgb.to_array()))
     }
     /// S(λ) for any wavelength in nm (constant beyond the fitted 360–830 nm).
     #[inline]
@@ -119,6 +131,17 @@ pub struct Illuminant {
 impl Illuminant {
     /// The spectrum of linear sRGB radiance `rgb` (non-negative).
     pub fn from_rgb(rgb: Vec3) -> Self {
+        Self::upsampled(rgb, Reflectance::from_rgb)
+    }
+
+    /// [`Illuminant::from_rgb`] without the memo (see [`Reflectance::from_texel`]), for a
+    /// colour that changes with every lookup (a sky map's texel).
+    pub fn from_texel(rgb: Vec3) -> Self {
+        Self::upsampled(rgb, Reflectance::from_texel)
+    }
+
+    #[inline(always)]
+    fn upsampled(rgb: Vec3, shape: impl Fn(Vec3) -> Reflectance) -> Self {
         let m = 2.0 * rgb.max_element().max(0.0);
         if m == 0.0 {
             return Illuminant {
@@ -127,7 +150,7 @@ impl Illuminant {
             };
         }
         Illuminant {
-            shape: Reflectance::from_rgb(rgb / m),
+            shape: shape(rgb / m),
             scale: m,
         }
     }

@@ -10,8 +10,8 @@ use glam::Vec3;
 /// mixture of two RGB emitters, each with its sRGB colour at rest.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Emitter {
-    /// A colour met while rendering (a sky map's texel, a gradient's ground), upsampled when
-    /// a spectrum is asked for.
+    /// A colour met while rendering (a sky map's texel), upsampled when a spectrum is asked
+    /// for, without the memo of constant colours (the radiometry's `texel_emission`).
     Rgb(Vec3),
     /// A colour of the scene file (a light's, a uniform sky's), upsampled once when the world
     /// is built.

@@ -181,6 +181,8 @@ impl Default for Material {
 pub struct SurfacePoint {
     /// Base (or diffuse) colour.
     pub base: Vec3,
+    /// Whether `base` was read from a texture (and so changes from point to point).
+    pub base_is_texel: bool,
     pub metallic: f32,
     pub roughness: f32,
     /// The dielectric layer's F0 colour (≤ 1) and weight (its F90).
@@ -315,6 +317,7 @@ impl Material {
         });
         SurfacePoint {
             base,
+            base_is_texel: matches!(self.albedo, Albedo::Texture { .. }),
             metallic: metallic.clamp(0.0, 1.0),
             roughness: roughness.clamp(0.0, 1.0),
             f0,
