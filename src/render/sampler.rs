@@ -49,6 +49,8 @@ pub struct PixelSampler {
     seed: u32,
     /// The pixel's random shift of the R2 sequence.
     shift: [f64; 2],
+    /// The pixel's random shift of the wavelength offsets' sequence.
+    wavelength_shift: f64,
 }
 
 impl PixelSampler {
@@ -59,9 +61,13 @@ impl PixelSampler {
         // seed is their combination.
         let h = mix64(mix64(seed) ^ index);
         let unit = |v: u64| (v & 0xffff_ffff) as f64 * (1.0 / 4_294_967_296.0);
+        let seed = (h ^ (h >> 29)) as u32;
         PixelSampler {
-            seed: (h ^ (h >> 29)) as u32,
+            seed,
             shift: [unit(h), unit(h >> 32)],
+            // From the seed, hashed again: independent of the R2 shifts. Once per pixel, not
+            // per sample (a finaliser call was 1 % of a spectral sample).
+            wavelength_shift: unit(mix64(seed as u64) >> 32),
         }
     }
 
@@ -69,9 +75,7 @@ impl PixelSampler {
     /// frac(u + s/φ), shifted per pixel (see the module's notes).
     #[inline]
     pub fn wavelength_offset(&self, s: u32) -> f32 {
-        // The shift from the pixel's seed, hashed again: independent of the R2 shifts.
-        let shift = (mix64(self.seed as u64) >> 32) as f64 * (1.0 / 4_294_967_296.0);
-        let x = shift + s as f64 * crate::sampling::GOLDEN;
+        let x = self.wavelength_shift + s as f64 * crate::sampling::GOLDEN;
         (x - (x as u32) as f64) as f32
     }
 
