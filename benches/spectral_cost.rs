@@ -8,11 +8,11 @@
 //! For each path it doubles the samples per pixel until the error is below the target, then
 //! bisects between the last two counts to within 1/32 of the count (2 samples per pixel at 64;
 //! an eighth, 8 at 64, made paths a sample or two apart differ by 12 % here). A pixel's samples
-//! are a prefix of the same sequence, so the error falls with the count. Then it times every path at its count in rounds, one render
-//! of each path a round, both threads, and reports per path the median over the rounds of its
-//! seconds and of its time over the RGB path's in the same round: timed minutes apart, the
-//! ratios of these sub-second renders moved by half between runs on a shared machine. Prints
-//! one line per path and the ratios.
+//! are a prefix of the same sequence, so the error falls with the count. Then it times every
+//! path at its count in rounds, one render of each path a round, both threads, and reports
+//! per path the median over the rounds of its seconds and of its time over the RGB path's in
+//! the same round: timed minutes apart, the ratios of these sub-second renders moved by half
+//! between runs on a shared machine. Prints one line per path and the ratios.
 //!
 //! `cargo bench --bench spectral_cost` (a few minutes).
 

@@ -209,6 +209,22 @@ impl<'a, const N: usize> Spectral<'a, N> {
         Sampled::from_slots_with(&self.source, &self.white, |l, w| e.eval_with_white(l, w))
     }
 
+    /// Reflectance spectrum `r` at the source wavelengths.
+    #[inline(always)]
+    fn reflectance_of(&self, r: Reflectance) -> Sampled<N> {
+        Sampled::from_slots(&self.source, |l| r.eval(l))
+    }
+
+    /// RGB radiance `rgb` upsampled by `upsample` (with the memo or without), at the source
+    /// wavelengths; black without upsampling.
+    #[inline(always)]
+    fn emission_of(&self, rgb: Vec3, upsample: impl FnOnce(Vec3) -> Illuminant) -> Sampled<N> {
+        if rgb == Vec3::ZERO {
+            return Sampled::<N>::ZERO;
+        }
+        self.illuminant(upsample(rgb))
+    }
+
     /// The same, with the frequency change of light reaching moving surfaces applied or not
     /// (the Doppler shift off: only the headlight's bolometric d² or d⁴ remains).
     pub fn shifting(mut self, shift: bool) -> Self {
@@ -221,27 +237,19 @@ impl<const N: usize> Radiometry for Spectral<'_, N> {
     type C = Sampled<N>;
     #[inline]
     fn reflectance(&self, rgb: Vec3) -> Sampled<N> {
-        let r = Reflectance::from_rgb(rgb);
-        Sampled::from_slots(&self.source, |l| r.eval(l))
+        self.reflectance_of(Reflectance::from_rgb(rgb))
     }
     #[inline]
     fn emission(&self, rgb: Vec3) -> Sampled<N> {
-        if rgb == Vec3::ZERO {
-            return Sampled::<N>::ZERO;
-        }
-        self.illuminant(Illuminant::from_rgb(rgb))
+        self.emission_of(rgb, Illuminant::from_rgb)
     }
     #[inline]
     fn texel_reflectance(&self, rgb: Vec3) -> Sampled<N> {
-        let r = Reflectance::from_texel(rgb);
-        Sampled::from_slots(&self.source, |l| r.eval(l))
+        self.reflectance_of(Reflectance::from_texel(rgb))
     }
     #[inline]
     fn texel_emission(&self, rgb: Vec3) -> Sampled<N> {
-        if rgb == Vec3::ZERO {
-            return Sampled::<N>::ZERO;
-        }
-        self.illuminant(Illuminant::from_texel(rgb))
+        self.emission_of(rgb, Illuminant::from_texel)
     }
     #[inline]
     fn grey(&self, v: f32) -> Sampled<N> {

@@ -61,13 +61,13 @@ impl PixelSampler {
         // seed is their combination.
         let h = mix64(mix64(seed) ^ index);
         let unit = |v: u64| (v & 0xffff_ffff) as f64 * (1.0 / 4_294_967_296.0);
-        let seed = (h ^ (h >> 29)) as u32;
+        let sobol_seed = (h ^ (h >> 29)) as u32;
         PixelSampler {
-            seed,
+            seed: sobol_seed,
             shift: [unit(h), unit(h >> 32)],
-            // From the seed, hashed again: independent of the R2 shifts. Once per pixel, not
-            // per sample (a finaliser call was 1 % of a spectral sample).
-            wavelength_shift: unit(mix64(seed as u64) >> 32),
+            // From the Sobol seed, hashed again: independent of the R2 shifts. Once per pixel,
+            // not per sample (a finaliser call was 1 % of a spectral sample).
+            wavelength_shift: unit(mix64(sobol_seed as u64) >> 32),
         }
     }
 
