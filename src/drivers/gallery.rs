@@ -28,7 +28,7 @@ impl Gallery {
         // Every speed is checked before anything renders, so a bad one leaves no files.
         for &beta in &self.betas {
             crate::relativity::Boost::from_beta(glam::DVec3::NEG_Z, beta).map_err(|e| {
-                crate::Error::Option {
+                crate::error::Error::Option {
                     option: "--betas",
                     message: e.to_string(),
                 }

@@ -10,6 +10,10 @@ pub mod compare;
 pub mod gallery;
 #[cfg(feature = "lab")]
 pub mod metrics;
+#[cfg(feature = "lab")]
+pub mod pareto;
+#[cfg(feature = "lab")]
+pub mod plot;
 pub mod spectra;
 pub mod still;
 #[cfg(feature = "lab")]

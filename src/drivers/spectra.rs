@@ -133,7 +133,7 @@ pub fn write_csv(path: &Path, spectral: &SpectralFilm, spectra: &[PixelSpectrum]
 /// Plots the spectra (and closed forms) as `stem.png` and `stem.svg`.
 #[cfg(feature = "lab")]
 pub fn plot(stem: &Path, spectral: &SpectralFilm, spectra: &[PixelSpectrum]) -> Result<()> {
-    use super::study::plot::{Series, plot};
+    use super::plot::{Series, plot};
     let centres: Vec<f64> = (0..spectral.bands.count)
         .map(|b| spectral.bands.center(b))
         .collect();

@@ -15,7 +15,7 @@
 use super::still::{Progressive, Still, fingerprint, render_progressive, window_fingerprint};
 use super::task::Task;
 use crate::error::{Error, Result};
-use crate::film::{Film, NO_OBJECT};
+use crate::film::Film;
 use crate::output;
 use crate::render::{self, PixelBounds};
 use crate::shot::Shot;
@@ -217,28 +217,7 @@ pub fn assemble(world: &World, shot: &Shot, stem: &Path, adaptive: Option<f32>) 
                 format!("its window {b} is outside the {w} × {h} image"),
             ));
         }
-        let n = tw as usize * th as usize;
-        let channel = |name: &str| -> Result<&[f32]> {
-            layers
-                .channel(name)
-                .filter(|v| v.len() == n)
-                .ok_or_else(|| Error::file(path, format!("has no {name} channel of {tw} × {th}")))
-        };
-        let vec3 = |names: [&str; 3]| -> Result<Vec<glam::Vec3>> {
-            let [a, b, c] = [channel(names[0])?, channel(names[1])?, channel(names[2])?];
-            Ok((0..n).map(|i| glam::Vec3::new(a[i], b[i], c[i])).collect())
-        };
-        let color = vec3(["R", "G", "B"])?;
-        let direction = vec3(["dir.X", "dir.Y", "dir.Z"])?;
-        let albedo = vec3(["albedo.R", "albedo.G", "albedo.B"])?;
-        let normal = vec3(["N.X", "N.Y", "N.Z"])?;
-        let variance = vec3(["variance.R", "variance.G", "variance.B"])?;
-        let (depth, doppler, id, spp) = (
-            channel("Z")?,
-            channel("D")?,
-            channel("id")?,
-            channel("spp")?,
-        );
+        let tile = layers.film(tw, th).map_err(|m| Error::file(path, m))?;
         for ty in 0..th {
             for tx in 0..tw {
                 let (x, y) = (b.x0 + tx, b.y0 + ty);
@@ -250,15 +229,7 @@ pub fn assemble(world: &World, shot: &Shot, stem: &Path, adaptive: Option<f32>) 
                     ));
                 }
                 owner[i] = Some(t);
-                film.color[i] = color[j];
-                film.direction[i] = direction[j];
-                film.albedo[i] = albedo[j];
-                film.normal[i] = normal[j];
-                film.variance[i] = variance[j];
-                film.depth[i] = depth[j];
-                film.doppler[i] = doppler[j];
-                film.object[i] = if id[j] < 0.0 { NO_OBJECT } else { id[j] as u32 };
-                film.samples[i] = spp[j] as u32;
+                film.copy_pixel(i, &tile, j);
             }
         }
     }

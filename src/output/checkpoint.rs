@@ -34,8 +34,8 @@ fn checksum(acc: &Accumulation) -> String {
         }
     };
     for (s, &n) in acc.sums.iter().zip(&acc.samples) {
-        for (_, get) in vec3_fields() {
-            for c in get(s).to_array() {
+        for field in vec3_fields() {
+            for c in (field.get)(s).to_array() {
                 eat(c.to_bits() as u64);
             }
         }
@@ -68,9 +68,10 @@ pub fn write(acc: &Accumulation, fingerprint: &str, path: &Path) -> Result<()> {
         u32s(name, v)
     };
     let mut channels = Vec::new();
-    for (name, get) in vec3_fields() {
+    for field in vec3_fields() {
         for (k, axis) in ["X", "Y", "Z"].iter().enumerate() {
-            channels.push(f32s(&format!("{name}.{axis}"), &|s: &PixelSum| get(s)[k]));
+            let name = format!("{}.{axis}", field.name);
+            channels.push(f32s(&name, &|s: &PixelSum| (field.get)(s)[k]));
         }
     }
     channels.push(bits("depth.hi", &|s| s.depth, true));
@@ -227,11 +228,11 @@ pub fn read(path: &Path, fingerprint: &str, (width, height): (u32, u32)) -> Resu
             .collect())
     };
     let mut sums = vec![PixelSum::default(); n];
-    for (name, _) in vec3_fields() {
-        let [x, y, z] = ["X", "Y", "Z"].map(|a| f32s(&format!("{name}.{a}")));
+    for field in vec3_fields() {
+        let [x, y, z] = ["X", "Y", "Z"].map(|a| f32s(&format!("{}.{a}", field.name)));
         let (x, y, z) = (x?, y?, z?);
         for (i, s) in sums.iter_mut().enumerate() {
-            *vec3_field_mut(s, name) = Vec3::new(x[i], y[i], z[i]);
+            (field.set)(s, Vec3::new(x[i], y[i], z[i]));
         }
     }
     let (depth, doppler) = (f64s("depth")?, f64s("doppler")?);
@@ -258,25 +259,42 @@ pub fn read(path: &Path, fingerprint: &str, (width, height): (u32, u32)) -> Resu
     Ok(acc)
 }
 
-type Field = fn(&PixelSum) -> Vec3;
-
-/// The vector fields of a pixel sum, by channel name.
-fn vec3_fields() -> [(&'static str, Field); 5] {
-    [
-        ("color", |s| s.color),
-        ("color2", |s| s.color2),
-        ("direction", |s| s.direction),
-        ("albedo", |s| s.albedo),
-        ("normal", |s| s.normal),
-    ]
+/// A vector field of a pixel sum: its channel name, and how it is read and written.
+struct Field {
+    name: &'static str,
+    get: fn(&PixelSum) -> Vec3,
+    set: fn(&mut PixelSum, Vec3),
 }
 
-fn vec3_field_mut<'s>(s: &'s mut PixelSum, name: &str) -> &'s mut Vec3 {
-    match name {
-        "color" => &mut s.color,
-        "color2" => &mut s.color2,
-        "direction" => &mut s.direction,
-        "albedo" => &mut s.albedo,
-        _ => &mut s.normal,
-    }
+/// The vector fields of a pixel sum, by channel name. The scalar ones (depth, doppler, hits,
+/// object) have channels of their own types; `tests/it/layers.rs` fails if a field of
+/// [`PixelSum`] does not survive a checkpoint.
+fn vec3_fields() -> [Field; 5] {
+    [
+        Field {
+            name: "color",
+            get: |s| s.color,
+            set: |s, v| s.color = v,
+        },
+        Field {
+            name: "color2",
+            get: |s| s.color2,
+            set: |s, v| s.color2 = v,
+        },
+        Field {
+            name: "direction",
+            get: |s| s.direction,
+            set: |s, v| s.direction = v,
+        },
+        Field {
+            name: "albedo",
+            get: |s| s.albedo,
+            set: |s, v| s.albedo = v,
+        },
+        Field {
+            name: "normal",
+            get: |s| s.normal,
+            set: |s, v| s.normal = v,
+        },
+    ]
 }

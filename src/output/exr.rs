@@ -1,15 +1,9 @@
 //! OpenEXR for science: one part, linear f32 channels, PIZ-compressed scanlines (lossless;
 //! the crate's tiled RLE default crashes some readers). PIZ, not ZIP: at 1920 × 1080 the ZIP
 //! compression of the layers took longer than a 2-spp render, and made a larger file
-//! (BENCHMARKS.md, "Writing the outputs"). Channels:
-//! - `R`, `G`, `B`: linear radiance (linear sRGB primaries), unscaled by the PNG exposure;
-//! - `Z`: world-frame distance to the visible surface (3.4e38 for sky);
-//! - `D`: Doppler factor ν_observed/ν_emitted;
-//! - `dir.X`, `dir.Y`, `dir.Z`: world-frame viewing direction (camera toward scene);
-//! - `id`: the object seen by the pixel's first sample (−1 for sky);
-//! - `albedo.R/G/B`: mean base colour of the surfaces seen;
-//! - `N.X/Y/Z`: mean shading normal, in the seen surface's own rest frame.
-//!
+//! (docs/benchmarks-log.md, "Writing the outputs"). Channels:
+//! - every layer of [`crate::film::LAYERS`] (colour `R G B`, depth `Z`, Doppler factor `D`,
+//!   `dir.X/Y/Z`, `id`, `albedo.R/G/B`, `N.X/Y/Z`, `variance.R/G/B`, `spp`), as the table says;
 //! - with spectral bands ([`write_spectral_exr`]): `S0.<λ>nm` per band, the observed spectral
 //!   radiance (the band's mean per nm), named by the band's centre with a decimal comma as the
 //!   spectral OpenEXR layout has it (Fichet, Pacanowski & Wilkie, JCGT 10(3), 2021: the
@@ -20,8 +14,7 @@
 
 use super::write_atomically;
 use crate::error::{Error, Result};
-use crate::film::Film;
-use crate::film::{NO_OBJECT, SpectralFilm};
+use crate::film::{Film, LAYERS, SpectralFilm};
 use exr::prelude::*;
 use std::path::Path;
 
@@ -53,38 +46,14 @@ fn write_layers(
 ) -> Result<()> {
     let size = (film.width as usize, film.height as usize);
     let channel = |name: &str, values: Vec<f32>| AnyChannel::new(name, FlatSamples::F32(values));
-    let rgb = |k: usize| film.color.iter().map(|c| c[k]).collect::<Vec<f32>>();
-    let pick = |v: &[glam::Vec3], k: usize| v.iter().map(|d| d[k]).collect::<Vec<f32>>();
-    let dir = |k: usize| pick(&film.direction, k);
-    let mut list = vec![
-        channel("R", rgb(0)),
-        channel("G", rgb(1)),
-        channel("B", rgb(2)),
-        channel("Z", film.depth.clone()),
-        channel("D", film.doppler.clone()),
-        channel("dir.X", dir(0)),
-        channel("dir.Y", dir(1)),
-        channel("dir.Z", dir(2)),
-        // Object ids as floats (exact below 2^24); sky is -1.
-        channel(
-            "id",
-            film.object
-                .iter()
-                .map(|&o| if o == NO_OBJECT { -1.0 } else { o as f32 })
-                .collect(),
-        ),
-        channel("albedo.R", pick(&film.albedo, 0)),
-        channel("albedo.G", pick(&film.albedo, 1)),
-        channel("albedo.B", pick(&film.albedo, 2)),
-        channel("N.X", pick(&film.normal, 0)),
-        channel("N.Y", pick(&film.normal, 1)),
-        channel("N.Z", pick(&film.normal, 2)),
-        // The variance of each colour channel's estimate (the error estimate).
-        channel("variance.R", pick(&film.variance, 0)),
-        channel("variance.G", pick(&film.variance, 1)),
-        channel("variance.B", pick(&film.variance, 2)),
-        channel("spp", film.samples.iter().map(|&n| n as f32).collect()),
-    ];
+    let mut list: Vec<AnyChannel<FlatSamples>> = LAYERS
+        .iter()
+        .flat_map(|layer| {
+            let film = &film;
+            (layer.channels.iter().enumerate())
+                .map(move |(k, name)| channel(name, film.channel(layer, k)))
+        })
+        .collect();
     let mut standard: Vec<(&str, String)> = Vec::new();
     if let Some(s) = spectral {
         let count = s.bands.count as usize;
@@ -256,6 +225,33 @@ pub fn read_layers(path: &Path) -> Result<ExrLayers> {
         channels,
         attributes,
     })
+}
+
+impl ExrLayers {
+    /// The film these channels hold, `width × height` pixels: every layer of
+    /// [`crate::film::LAYERS`], bit for bit as [`write_exr`] wrote it. `Err` names the first
+    /// channel that is missing or of another size.
+    pub fn film(&self, width: u32, height: u32) -> std::result::Result<Film, String> {
+        let n = width as usize * height as usize;
+        let mut film = Film::new(width, height);
+        for layer in LAYERS {
+            let columns = (layer.channels.iter())
+                .map(|name| {
+                    self.channel(name)
+                        .filter(|v| v.len() == n)
+                        .ok_or_else(|| format!("has no {name} channel of {width} × {height}"))
+                })
+                .collect::<std::result::Result<Vec<_>, _>>()?;
+            for i in 0..n {
+                let mut v = [0.0; 3];
+                for (k, c) in columns.iter().enumerate() {
+                    v[k] = c[i];
+                }
+                (layer.set)(&mut film, i, v);
+            }
+        }
+        Ok(film)
+    }
 }
 
 #[cfg(test)]

@@ -74,9 +74,9 @@ pub fn render(
     integrator: &Integrator,
     acc: &mut Accumulation,
     schedule: &Schedule,
-    checkpoint: &mut dyn FnMut(&Accumulation) -> crate::Result<()>,
+    checkpoint: &mut dyn FnMut(&Accumulation) -> crate::error::Result<()>,
     progress: &(dyn Fn(u64, u64) + Sync),
-) -> crate::Result<Ended> {
+) -> crate::error::Result<Ended> {
     render_window(integrator, acc, (0, 0), schedule, checkpoint, progress)
 }
 
@@ -87,9 +87,9 @@ pub fn render_window(
     acc: &mut Accumulation,
     origin: (u32, u32),
     schedule: &Schedule,
-    checkpoint: &mut dyn FnMut(&Accumulation) -> crate::Result<()>,
+    checkpoint: &mut dyn FnMut(&Accumulation) -> crate::error::Result<()>,
     progress: &(dyn Fn(u64, u64) + Sync),
-) -> crate::Result<Ended> {
+) -> crate::error::Result<Ended> {
     let cam = integrator.shot().camera();
     let n = acc.width as usize * acc.height as usize;
     if origin.0 as u64 + acc.width as u64 > cam.width as u64
@@ -97,7 +97,7 @@ pub fn render_window(
         || acc.sums.len() != n
         || acc.samples.len() != n
     {
-        return Err(crate::Error::Option {
+        return Err(crate::error::Error::Option {
             option: "--checkpoint",
             message: format!(
                 "the accumulation is {} × {} at ({}, {}) in a {} × {} image",

@@ -4,7 +4,7 @@
 //! part's error can then be measured alone, on otherwise exact parts (`terrell compare`'s
 //! error budget).
 
-use super::{TECHNIQUE_GRAMMAR, Technique};
+use super::Technique;
 use crate::error::Result;
 use crate::render::Film;
 use crate::shot::{DopplerModel, Effects, HeadlightModel, Shot};
@@ -113,7 +113,7 @@ pub struct Combination {
 impl Combination {
     /// The exact combination: the ground truth with the shot's own models.
     pub const GROUND_TRUTH: Combination = Combination {
-        technique: Technique::GroundTruth,
+        technique: Technique::GROUND_TRUTH,
         colour: None,
         brightness: None,
     };
@@ -136,7 +136,8 @@ impl Combination {
                 return Err(format!(
                     "{s:?}: {word:?} is neither a colour model (spectral, three-line, \
                      no-doppler, colour-only, spectral-of-rgb) nor a brightness law (radiance-law, eq2.6, no-headlight); \
-                     expected {COMBINATION_GRAMMAR} with TECHNIQUE one of {TECHNIQUE_GRAMMAR}"
+                     expected {COMBINATION_GRAMMAR} with TECHNIQUE one of {}",
+                    super::grammar()
                 ));
             }
         }

@@ -9,8 +9,7 @@
 //! tables it reads and the taps per pixel, not as instructions. The ground truth (ray tracing)
 //! is not a shader of that kind and has no count.
 
-use super::{ColourModel, Combination, CubeMovers, DEFAULT_TESSELLATION, EdgeLimit, Filter};
-use super::{Technique, vertex_morph};
+use super::{ColourModel, Combination, EdgeLimit, vertex_morph};
 use crate::shot::Shot;
 use crate::world::World;
 
@@ -99,7 +98,7 @@ pub fn eq_5_2(vertices: u64, face: u64, pixels: u64) -> (u64, u64) {
 
 /// The vertices a morph of the world's (or only the movers') triangles to `max_edge`
 /// transforms.
-fn morphed_vertices(
+pub fn morphed_vertices(
     world: &World,
     shot: &Shot,
     max_edge: Option<EdgeLimit>,
@@ -136,61 +135,7 @@ pub fn gpu_cost(combination: &Combination, world: &World, shot: &Shot) -> Option
         ColourModel::ThreeLine => (CMF_TABLE_BYTES, 3),
         ColourModel::NoDoppler => (0, 0),
     };
-    let mut cost = match combination.technique {
-        Technique::GroundTruth | Technique::MorphedMovers { .. } => return None,
-        Technique::VertexMorph { max_edge, .. } => {
-            let vertices = morphed_vertices(world, shot, max_edge, true);
-            let (instructions, cycles) = eq_5_1(vertices, pixels);
-            GpuCost {
-                instructions,
-                cycles,
-                vertices,
-                table_bytes: 0,
-                taps_per_pixel: 0,
-            }
-        }
-        Technique::Cubemap {
-            size,
-            filter,
-            movers,
-            ..
-        } => {
-            let composited =
-                matches!(movers, CubeMovers::Composited(_)) && !world.movers.is_empty();
-            let in_faces = 3 * world.geometry.accel.len() as u64
-                + if composited {
-                    0
-                } else {
-                    3 * world
-                        .movers
-                        .iter()
-                        .map(|m| m.geometry.accel.len() as u64)
-                        .sum::<u64>()
-                };
-            let (mut instructions, mut cycles) = eq_5_2(in_faces, size as u64, pixels);
-            let mut vertices = 6 * in_faces;
-            // Movers drawn by the vertex morph over the cube: eq. 5.1 on their vertices.
-            if composited {
-                let v = morphed_vertices(world, shot, Some(DEFAULT_TESSELLATION), false);
-                let (i, c) = eq_5_1(v, pixels);
-                (instructions, cycles, vertices) = (instructions + i, cycles + c, vertices + v);
-            }
-            let face = size as u64 * size as u64;
-            let (mips, taps) = match filter {
-                Filter::Nearest => (face, 1),
-                Filter::Bilinear => (face, 4),
-                // A full mip chain adds a third; two bilinear levels per lookup.
-                Filter::Trilinear => (face * 4 / 3, 8),
-            };
-            GpuCost {
-                instructions,
-                cycles,
-                vertices,
-                table_bytes: 6 * mips * CUBE_TEXEL_BYTES,
-                taps_per_pixel: taps,
-            }
-        }
-    };
+    let mut cost = combination.technique.gpu_cost(world, shot, pixels)?;
     cost.table_bytes += colour_bytes;
     cost.taps_per_pixel += colour_taps;
     Some(cost)

@@ -5,7 +5,6 @@
 //! computes the same digest.
 
 use super::World;
-use super::geometry::Geometry;
 use std::fmt::Write;
 
 /// FNV-1a over bytes; also a `fmt::Write`, so that small values are fed their `Debug` text
@@ -50,41 +49,15 @@ impl Write for Digest {
     }
 }
 
-fn geometry(d: &mut Digest, g: &Geometry) {
-    for t in g.accel.triangles() {
-        for v in [t.v0, t.v1, t.v2] {
-            d.f32s(&v.to_array());
-        }
-    }
-    for a in &g.attributes {
-        for n in a.normals {
-            d.f32s(&n.to_array());
-        }
-        for uv in a.uvs {
-            d.f32s(&uv.to_array());
-        }
-        d.bytes(&a.material.to_le_bytes());
-        d.bytes(&a.object.to_le_bytes());
-    }
-    for e in &g.extras {
-        d.debug(e);
-    }
-    d.debug(&g.materials);
-    for t in &g.textures {
-        t.digest(d);
-    }
-    d.debug(&g.objects);
-}
-
 impl World {
     /// The world's digest as 16 hex digits.
     pub fn digest(&self) -> String {
         let mut d = Digest::new();
         d.debug(&self.name);
-        geometry(&mut d, &self.geometry);
+        self.geometry.digest(&mut d);
         for m in &self.movers {
             d.debug(&(&m.name, &m.line, m.anchor, m.radius, m.traveller_model));
-            geometry(&mut d, &m.geometry);
+            m.geometry.digest(&mut d);
         }
         d.debug(&self.lights);
         self.sky.digest(&mut d);

@@ -390,3 +390,33 @@ impl GeometryBuilder {
         }
     }
 }
+
+impl Geometry {
+    /// Feeds everything the geometry holds (triangles, attributes, materials, textures,
+    /// objects) into the world's digest (`world::digest`).
+    pub fn digest(&self, d: &mut super::digest::Digest) {
+        for t in self.accel.triangles() {
+            for v in [t.v0, t.v1, t.v2] {
+                d.f32s(&v.to_array());
+            }
+        }
+        for a in &self.attributes {
+            for n in a.normals {
+                d.f32s(&n.to_array());
+            }
+            for uv in a.uvs {
+                d.f32s(&uv.to_array());
+            }
+            d.bytes(&a.material.to_le_bytes());
+            d.bytes(&a.object.to_le_bytes());
+        }
+        for e in &self.extras {
+            d.debug(e);
+        }
+        d.debug(&self.materials);
+        for t in &self.textures {
+            t.digest(d);
+        }
+        d.debug(&self.objects);
+    }
+}

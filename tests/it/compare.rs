@@ -3,7 +3,7 @@
 //! before anything renders.
 
 use crate::common;
-use terrell::techniques::{BrightnessLaw, ColourModel, Combination, Technique};
+use terrell::techniques::{BrightnessLaw, ColourModel, Combination, Technique, morphed_movers};
 
 /// A lit scene at `beta`: a checkered ground, a tower, a gradient sky, no sky-light noise.
 fn lit(beta: f64, effects: &str) -> terrell::Loaded {
@@ -45,7 +45,7 @@ fn at_rest_every_colour_model_and_brightness_law_is_the_classical_image() {
     let classical = Combination::GROUND_TRUTH.render(&s.world, &s.shot).unwrap();
     for c in COLOURS {
         for b in LAWS {
-            let film = with(Technique::GroundTruth, c, b)
+            let film = with(Technique::GROUND_TRUTH, c, b)
                 .render(&s.world, &s.shot)
                 .unwrap();
             assert!(film.color == classical.color, "{c:?} {b:?}");
@@ -161,7 +161,10 @@ fn combinations_parse_label_and_refuse_nonsense() {
         ("cubemap+sepia", "\"sepia\" is neither a colour model"),
         ("cubemap:64:nearest:bilinear", "names its filter twice"),
         ("vertex-morph:1deg:2deg", "names its tessellation twice"),
-        ("raster", "expected ground-truth[:morphed-movers"),
+        (
+            "raster",
+            "expected ground-truth, ground-truth:morphed-movers[",
+        ),
         (
             "ground-truth:morphed-movers:2deg:3deg",
             "ground-truth:morphed-movers:2deg:3deg\" names its tessellation twice",
@@ -215,11 +218,11 @@ fn specifications_are_checked_before_anything_renders() {
 #[test]
 fn the_movers_part_is_zero_without_movers_and_names_the_thesis_placement() {
     let s = lit(0.6, "doppler = false\nheadlight = false");
-    let alone = Technique::MorphedMovers {
+    let alone = Technique::MorphedMovers(morphed_movers::Params {
         max_edge: Some(terrell::techniques::EdgeLimit::Degrees(1.0)),
         movers: terrell::techniques::MoverMorph::Thesis,
-    };
-    let exact = Technique::GroundTruth.render(&s.world, &s.shot).unwrap();
+    });
+    let exact = Technique::GROUND_TRUTH.render(&s.world, &s.shot).unwrap();
     assert!(alone.render(&s.world, &s.shot).unwrap().color == exact.color);
     assert_eq!(
         Technique::parse("vertex-morph")

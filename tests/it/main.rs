@@ -12,6 +12,7 @@ mod fuzz;
 mod gltf;
 mod hostile;
 mod journey;
+mod layers;
 mod moving;
 mod path;
 mod progressive;

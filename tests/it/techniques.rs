@@ -7,6 +7,7 @@ use crate::common;
 use terrell::drivers::metrics;
 use terrell::output::tonemap::Display;
 use terrell::techniques::{CubeMovers, EdgeLimit, Filter, MoverMorph, Technique};
+use terrell::techniques::{cubemap, vertex_morph};
 
 /// A small, converged version of the thesis's world (no sky-light noise).
 fn world(beta: f64) -> terrell::Loaded {
@@ -23,7 +24,7 @@ fn world(beta: f64) -> terrell::Loaded {
 }
 
 fn measure(scene: &terrell::Loaded, t: Technique) -> metrics::Metrics {
-    let reference = Technique::GroundTruth
+    let reference = Technique::GROUND_TRUTH
         .render(&scene.world, &scene.shot)
         .unwrap();
     let test = t.render(&scene.world, &scene.shot).unwrap();
@@ -36,12 +37,12 @@ fn measure(scene: &terrell::Loaded, t: Technique) -> metrics::Metrics {
 }
 
 fn cube(size: u32, filter: Filter) -> Technique {
-    Technique::Cubemap {
+    Technique::Cubemap(cubemap::Params {
         size,
         filter,
         spp: None,
         movers: CubeMovers::default(),
-    }
+    })
 }
 
 #[test]
@@ -49,10 +50,10 @@ fn at_rest_the_vertex_morph_is_the_ground_truth() {
     let s = world(0.0);
     let m = measure(
         &s,
-        Technique::VertexMorph {
+        Technique::VertexMorph(vertex_morph::Params {
             max_edge: None,
             movers: MoverMorph::LightCone,
-        },
+        }),
     );
     assert!(m.object_mismatch < 1e-3, "{m:?}");
     assert!(m.psnr_db > 45.0 && m.flip < 2e-3, "{m:?}");
@@ -97,7 +98,7 @@ fn a_constant_environment_is_exact_in_the_cubemap() {
          [sky.uniform]\nradiance = [0.3, 0.5, 0.7]\n",
     );
     for filter in [Filter::Nearest, Filter::Bilinear, Filter::Trilinear] {
-        let truth = Technique::GroundTruth.render(&s.world, &s.shot).unwrap();
+        let truth = Technique::GROUND_TRUTH.render(&s.world, &s.shot).unwrap();
         let cube = cube(16, filter).render(&s.world, &s.shot).unwrap();
         for (a, b) in truth.color.iter().zip(&cube.color) {
             assert!((*a - *b).abs().max_element() < 1e-6, "{a} vs {b}");
@@ -113,10 +114,10 @@ fn the_vertex_morph_error_falls_as_tessellation_grows() {
         .map(|deg| {
             measure(
                 &s,
-                Technique::VertexMorph {
+                Technique::VertexMorph(vertex_morph::Params {
                     max_edge: deg.map(EdgeLimit::Degrees),
                     movers: MoverMorph::LightCone,
-                },
+                }),
             )
             .flip
         })
@@ -127,30 +128,33 @@ fn the_vertex_morph_error_falls_as_tessellation_grows() {
     // World-unit tessellation converges too.
     let coarse = measure(
         &s,
-        Technique::VertexMorph {
+        Technique::VertexMorph(vertex_morph::Params {
             max_edge: Some(EdgeLimit::World(20.0)),
             movers: MoverMorph::LightCone,
-        },
+        }),
     );
     let fine = measure(
         &s,
-        Technique::VertexMorph {
+        Technique::VertexMorph(vertex_morph::Params {
             max_edge: Some(EdgeLimit::World(2.0)),
             movers: MoverMorph::LightCone,
-        },
+        }),
     );
     assert!(fine.flip < coarse.flip, "{coarse:?} vs {fine:?}");
 }
 
 #[test]
 fn techniques_parse_and_refuse_nonsense() {
-    assert_eq!(Technique::parse("ground-truth"), Ok(Technique::GroundTruth));
+    assert_eq!(
+        Technique::parse("ground-truth"),
+        Ok(Technique::GROUND_TRUTH)
+    );
     assert_eq!(
         Technique::parse("vertex-morph:2deg"),
-        Ok(Technique::VertexMorph {
+        Ok(Technique::VertexMorph(vertex_morph::Params {
             max_edge: Some(EdgeLimit::Degrees(2.0)),
             movers: MoverMorph::LightCone,
-        })
+        }))
     );
     assert_eq!(
         Technique::parse("cubemap:512:nearest"),
@@ -227,9 +231,11 @@ fn moving_objects_in_the_vertex_morph() {
              motion = {{ beta = 0.9, direction = [1, 0, 0], start = -14.2 }}\n"
         ))
     };
-    let morph = |movers| Technique::VertexMorph {
-        max_edge: Some(EdgeLimit::Degrees(1.0)),
-        movers,
+    let morph = |movers| {
+        Technique::VertexMorph(vertex_morph::Params {
+            max_edge: Some(EdgeLimit::Degrees(1.0)),
+            movers,
+        })
     };
     let at_rest = scene("");
     let exact = measure(&at_rest, morph(MoverMorph::LightCone));

@@ -358,13 +358,7 @@ pub fn side_by_side(films: &[Film]) -> Film {
         for y in 0..h.min(f.height) {
             for x in 0..f.width {
                 let (i, o) = (f.index(x, y), out.index(x0 + x, y));
-                out.color[o] = f.color[i];
-                out.depth[o] = f.depth[i];
-                out.doppler[o] = f.doppler[i];
-                out.direction[o] = f.direction[i];
-                out.object[o] = f.object[i];
-                out.albedo[o] = f.albedo[i];
-                out.normal[o] = f.normal[i];
+                out.copy_pixel(o, f, i);
             }
         }
         x0 += f.width;

@@ -103,7 +103,7 @@ const COLOURS: [RGBColor; 5] = [BLUE, RED, RGBColor(0, 140, 0), RGBColor(200, 12
 /// Writes `path` (PNG): per combination a group of horizontal bars, one per part, on a log
 /// axis of the linear relative RMS error, with each group's noise floor as a grey tick.
 pub fn plot(path: &Path, title: &str, budgets: &[Budget]) -> Result<()> {
-    super::super::study::plot::register_font();
+    super::super::plot::register_font();
     let size = (SIZE.0, SIZE.1 + ROW * budgets.len() as u32);
     let mut pixels = vec![0u8; (size.0 * size.1 * 3) as usize];
     {
@@ -166,7 +166,7 @@ where
         .y_labels(0)
         .x_desc("relative mean absolute error of the linear image (log scale)")
         .x_labels(30)
-        .x_label_formatter(&super::super::study::plot::log_tick)
+        .x_label_formatter(&super::super::plot::log_tick)
         .label_style(("sans-serif", 13))
         .draw()
         .map_err(e)?;

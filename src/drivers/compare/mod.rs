@@ -30,7 +30,7 @@ use crate::output;
 use crate::render::Film;
 use crate::shot::Shot;
 use crate::techniques::cost::{GpuCost, gpu_cost};
-use crate::techniques::{BrightnessLaw, ColourModel, Combination, CubeMovers, Technique};
+use crate::techniques::{BrightnessLaw, ColourModel, Combination, Technique};
 use crate::world::World;
 use budget::Budget;
 use std::path::{Path, PathBuf};
@@ -110,26 +110,23 @@ pub fn compare(
     progress: &dyn Fn(&str),
 ) -> Result<Report> {
     let exact_models = exact(shot);
-    let reference = combination(Technique::GroundTruth, exact_models);
+    let reference = combination(Technique::GROUND_TRUTH, exact_models);
     // Each combination with its parts alone; the same render is made once.
     let mut wanted: Vec<Combination> = vec![reference];
     let mut parts = Vec::new();
     for c in combinations {
         let (colour, brightness) = c.models(shot);
         let full = combination(c.technique, (colour, brightness));
-        let geometry =
-            (c.technique != Technique::GroundTruth).then(|| combination(c.technique, exact_models));
+        let geometry = (c.technique != Technique::GROUND_TRUTH)
+            .then(|| combination(c.technique, exact_models));
         // The cube map's spectral model shifts the looked-up RGB (its faces hold no spectra):
         // on exact geometry that is `spectral-of-rgb`, whose residual on lit surfaces is then
         // its colour part.
-        let colour = match (c.technique, colour) {
-            (Technique::Cubemap { .. }, ColourModel::Spectral) => ColourModel::SpectralOfRgb,
-            _ => colour,
-        };
+        let colour = c.technique.colour_on_exact_geometry(colour);
         let colour_alone = (colour != exact_models.0)
-            .then(|| combination(Technique::GroundTruth, (colour, exact_models.1)));
+            .then(|| combination(Technique::GROUND_TRUTH, (colour, exact_models.1)));
         let brightness_alone = (brightness != exact_models.1)
-            .then(|| combination(Technique::GroundTruth, (exact_models.0, brightness)));
+            .then(|| combination(Technique::GROUND_TRUTH, (exact_models.0, brightness)));
         let movers_alone = c
             .technique
             .movers_alone(world)
@@ -270,14 +267,7 @@ pub fn compare(
             colour: error_of(colour),
             brightness: error_of(brightness),
             movers: error_of(movers),
-            movers_none: match full.technique {
-                _ if world.movers.is_empty() => "no movers",
-                Technique::Cubemap {
-                    movers: CubeMovers::InFaces,
-                    ..
-                } => "in the faces",
-                _ => "exact",
-            },
+            movers_none: full.technique.movers_none(world),
             all: error_of(&Some(*full)).unwrap_or(noise_floor),
         })
         .collect();

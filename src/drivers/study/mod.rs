@@ -10,9 +10,8 @@
 //! ray generation at extreme speeds; and the thesis's cost curve, time against resolution for
 //! the three techniques. Then the cost of each effect on its own.
 
-pub mod pareto;
-pub mod plot;
-
+use super::pareto::{Candidate, cheapest_below, pareto_front};
+use super::plot::{Level, Series, plot};
 use crate::accel::Build;
 use crate::drivers::compare;
 use crate::drivers::metrics::{self, Metrics};
@@ -23,9 +22,8 @@ use crate::loader::Loaded;
 use crate::relativity::Boost;
 use crate::shot::{DopplerModel, Effects, HeadlightModel, RenderSettings, Shot, Visible};
 use crate::techniques::{Combination, CubeMovers, EdgeLimit, Filter, MoverMorph, Technique};
+use crate::techniques::{CurveSettings, KINDS, cubemap, vertex_morph};
 use crate::world::World;
-use pareto::{Candidate, cheapest_below, pareto_front};
-use plot::{Level, Series, plot};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -194,6 +192,18 @@ fn timed(world: &World, shot: &Shot, technique: Technique) -> Result<(Film, Timi
     timing::timed(|| technique.render(world, shot))
 }
 
+/// The techniques of the thesis's cost curves, each as the registry runs it there.
+fn cost_curve_techniques(plan: &Plan) -> Vec<Technique> {
+    let settings = CurveSettings {
+        cube_size: plan.sweeps.cost_cube_size,
+        cube_spp: plan.sweeps.cube_spp,
+    };
+    KINDS
+        .iter()
+        .filter_map(|k| k.cost_curve.map(|curve| curve(&settings)))
+        .collect()
+}
+
 /// A reference and the display every comparison against it uses.
 struct Reference {
     film: Film,
@@ -203,7 +213,7 @@ struct Reference {
 
 impl Reference {
     fn new(world: &World, shot: &Shot, spp: u32) -> Result<Self> {
-        let film = Technique::GroundTruth.render(world, &with_spp(shot, spp)?)?;
+        let film = Technique::GROUND_TRUTH.render(world, &with_spp(shot, spp)?)?;
         let display = shot.settings().display.fixed_for(&film.color);
         let srgb = crate::output::to_srgb8(&film, &display);
         Ok(Reference {
@@ -278,7 +288,7 @@ pub fn study(
     // Samples per pixel.
     for &spp in plan.sweeps.spp {
         progress(&format!("spp {spp}"));
-        let (film, t) = timed(&world, &with_spp(shot, spp)?, Technique::GroundTruth)?;
+        let (film, t) = timed(&world, &with_spp(shot, spp)?, Technique::GROUND_TRUTH)?;
         add(
             &mut points,
             "spp",
@@ -297,12 +307,12 @@ pub fn study(
         for &size in plan.sweeps.cube_sizes {
             // Two samples per texel: a cube's faces hold 6N² texels, far more than the image's
             // pixels, so they are sampled less than the image.
-            let t = Technique::Cubemap {
+            let t = Technique::Cubemap(cubemap::Params {
                 size,
                 filter,
                 spp: Some(plan.sweeps.cube_spp),
                 movers: CubeMovers::default(),
-            };
+            });
             progress(&t.label());
             let (film, secs) = timed(&world, shot, t)?;
             add(
@@ -320,10 +330,10 @@ pub fn study(
 
     // Vertex-morph tessellation (degrees per edge seen from the camera; 0 = none).
     for &deg in plan.sweeps.morph_degrees {
-        let t = Technique::VertexMorph {
+        let t = Technique::VertexMorph(vertex_morph::Params {
             max_edge: (deg > 0.0).then_some(EdgeLimit::Degrees(deg)),
             movers: MoverMorph::LightCone,
-        };
+        });
         progress(&t.label());
         let (film, secs) = timed(&world, shot, t)?;
         add(
@@ -346,7 +356,7 @@ pub fn study(
         let start = Instant::now();
         world = rebuilt(world, params);
         let build = start.elapsed().as_secs_f64();
-        let (film, secs) = timed(&world, shot, Technique::GroundTruth)?;
+        let (film, secs) = timed(&world, shot, Technique::GROUND_TRUTH)?;
         add(
             &mut points,
             "bvh",
@@ -389,7 +399,7 @@ pub fn study(
         let spectral_ref = Reference::new(&world, &wavelengths(64)?, plan.reference_spp())?;
         for &n in plan.sweeps.wavelengths {
             progress(&format!("{n} wavelengths"));
-            let (film, secs) = timed(&world, &wavelengths(n)?, Technique::GroundTruth)?;
+            let (film, secs) = timed(&world, &wavelengths(n)?, Technique::GROUND_TRUTH)?;
             add(
                 &mut points,
                 "wavelengths",
@@ -424,7 +434,7 @@ pub fn study(
                 ..*fast.settings()
             },
         )?;
-        let (film, secs) = timed(&world, &f32_rays, Technique::GroundTruth)?;
+        let (film, secs) = timed(&world, &f32_rays, Technique::GROUND_TRUTH)?;
         add(
             &mut points,
             "camera-f32",
@@ -439,19 +449,7 @@ pub fn study(
 
     // The thesis's cost curve: time against resolution for the three techniques.
     let sizes = plan.sweeps.resolutions;
-    for t in [
-        Technique::GroundTruth,
-        Technique::VertexMorph {
-            max_edge: None,
-            movers: MoverMorph::LightCone,
-        },
-        Technique::Cubemap {
-            size: plan.sweeps.cost_cube_size,
-            filter: Filter::Bilinear,
-            spp: Some(plan.sweeps.cube_spp),
-            movers: CubeMovers::default(),
-        },
-    ] {
+    for t in cost_curve_techniques(&plan) {
         for &(w, h) in sizes {
             progress(&format!("{} at {w}×{h}", t.label()));
             let mut sized = shot.clone();
@@ -473,19 +471,7 @@ pub fn study(
     for &segments in plan.sweeps.sphere_segments {
         let field = vertex_scene(shot, segments)?;
         let vertices = (segments + 1) * (2 * segments + 1);
-        for t in [
-            Technique::GroundTruth,
-            Technique::VertexMorph {
-                max_edge: None,
-                movers: MoverMorph::LightCone,
-            },
-            Technique::Cubemap {
-                size: plan.sweeps.cost_cube_size,
-                filter: Filter::Bilinear,
-                spp: Some(plan.sweeps.cube_spp),
-                movers: CubeMovers::default(),
-            },
-        ] {
+        for t in cost_curve_techniques(&plan) {
             progress(&format!("{} with {vertices} vertices", t.label()));
             let (_, secs) = timed(&field.world, &field.shot, t)?;
             points.push(Point {
@@ -661,7 +647,7 @@ fn effect_costs(
     for (name, step) in steps {
         progress(name);
         step(&mut shot).map_err(study_error)?;
-        let (_, t) = timed(world, &shot, Technique::GroundTruth)?;
+        let (_, t) = timed(world, &shot, Technique::GROUND_TRUTH)?;
         out.push(EffectCost::new(
             name.into(),
             t,
@@ -675,7 +661,7 @@ fn effect_costs(
         part(&mut v);
         let mut s = shot.clone();
         s.set_visible(v);
-        Ok(timed(world, &s, Technique::GroundTruth)?.1)
+        Ok(timed(world, &s, Technique::GROUND_TRUTH)?.1)
     };
     if let (false, Some(all)) = (world.stars.is_empty(), all) {
         progress("without the star sky");

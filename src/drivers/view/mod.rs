@@ -34,6 +34,9 @@ use rayon::prelude::*;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
+/// The colour of the panels' and the split screen's labels.
+const LABEL: image::Rgb<u8> = image::Rgb([255, 255, 160]);
+
 /// What the user did, as the window layer reports it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Input {
@@ -483,7 +486,7 @@ impl<'w> Viewer<'w> {
 
 /// How many techniques `T` cycles through (the ground truth alone without the lab).
 #[cfg(feature = "lab")]
-const TECHNIQUE_COUNT: usize = split::TECHNIQUES.len();
+const TECHNIQUE_COUNT: usize = crate::techniques::viewer_cycle_len();
 #[cfg(not(feature = "lab"))]
 const TECHNIQUE_COUNT: usize = 1;
 

@@ -5,17 +5,14 @@
 
 #[cfg(feature = "lab")]
 use super::split;
-use super::{Viewer, controls, hud};
+use super::{LABEL, Viewer, controls, hud};
 use crate::error::{Error, Result};
 use crate::journey::Journey;
 use crate::output;
 use crate::render;
 use crate::shot::Shot;
-use image::{Rgb, RgbImage, imageops};
+use image::{RgbImage, imageops};
 use std::time::Instant;
-
-/// The colour of the panels' labels.
-pub(super) const LABEL: Rgb<u8> = Rgb([255, 255, 160]);
 
 impl Viewer<'_> {
     /// Whether the panel frame of `key` (the full-quality shot it stands for) is already on

@@ -110,7 +110,7 @@ pub fn write_still(
 ) -> Result<String> {
     let toml = write_scene_file(viewer, source, file, dir, stem)?;
     let name = toml.display().to_string();
-    let loaded = crate::Loaded::from_toml(
+    let loaded = crate::loader::Loaded::from_toml(
         &std::fs::read_to_string(&toml).map_err(|e| Error::file(&toml, e.to_string()))?,
         &name,
         "view",

@@ -12,18 +12,13 @@ use crate::techniques::Technique;
 use crate::world::World;
 use image::{RgbImage, imageops};
 
-/// The techniques `T` cycles through, as `terrell compare` names them.
-pub const TECHNIQUES: [&str; 5] = [
-    "ground-truth",
-    "vertex-morph",
-    "cubemap:256",
-    "cubemap:512",
-    "cubemap:1024",
-];
-
-/// Technique `index` of [`TECHNIQUES`].
+/// Technique `index` of the registry's viewer cycle ([`crate::techniques::viewer_cycle`]).
 pub fn technique(index: usize) -> Technique {
-    Technique::parse(TECHNIQUES[index % TECHNIQUES.len()]).unwrap_or(Technique::GroundTruth)
+    let n = crate::techniques::viewer_cycle_len().max(1);
+    crate::techniques::viewer_cycle()
+        .nth(index % n)
+        .and_then(|spec| Technique::parse(spec).ok())
+        .unwrap_or(Technique::GROUND_TRUTH)
 }
 
 /// The picture of `shot` (a panel's size and samples) by `technique`, alone or, with `split`,
@@ -61,7 +56,7 @@ pub fn picture(
         let x0 = k as u32 * panel.0;
         imageops::replace(&mut out, &up(img), x0 as i64, 0);
         let y = panel.1.saturating_sub(12);
-        draw_text(&mut out, x0 + 4, y, &label, 1, super::panels::LABEL);
+        draw_text(&mut out, x0 + 4, y, &label, 1, super::LABEL);
     }
     Ok((out, Some(mean)))
 }

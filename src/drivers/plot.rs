@@ -1,4 +1,4 @@
-//! Plots of a study (plotters, PNG and SVG, with the DejaVu Sans font compiled in so that
+//! Plots of the lab's drivers: the study's sweeps, the error budget, spectra (plotters, PNG and SVG, with the DejaVu Sans font compiled in so that
 //! plots do not depend on the machine's fonts).
 
 use super::pareto::Candidate;

@@ -1,6 +1,9 @@
 //! The film: per-pixel linear radiance and the science layers, filled in parallel row bands.
 
+mod layers;
+
 use glam::Vec3;
+pub use layers::{LAYERS, Layer};
 
 /// A rendered image with its layers, row-major, top row first.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,11 +41,12 @@ pub const NO_OBJECT: u32 = u32::MAX;
 /// finite and any threshold test (`depth < far`) still works.
 pub const NO_SURFACE: f32 = f32::MAX;
 
-/// Bytes of memory a film (and its 8-bit copy) needs per pixel, for up-front limits.
-pub const BYTES_PER_PIXEL: u64 = (3 + 1 + 1 + 3 + 1 + 3 + 3 + 3 + 1) * 4 + 4;
+/// Bytes of memory a film (and its 8-bit copy) needs per pixel, for up-front limits: four
+/// bytes a channel of every layer, and four of the 8-bit picture.
+pub const BYTES_PER_PIXEL: u64 = layers::channel_count() * 4 + 4;
 
 /// Everything one pixel accumulates over its samples.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PixelSum {
     pub color: Vec3,
     /// Sum of the squared sample colours (for the variance).
@@ -229,7 +233,7 @@ pub fn variance_of_mean(sum: Vec3, sum2: Vec3, n: u32) -> Vec3 {
 }
 
 /// The per-pixel state of a progressive render.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Accumulation {
     pub width: u32,
     pub height: u32,

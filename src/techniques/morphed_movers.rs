@@ -1,0 +1,50 @@
+//! A technique's handling of moving objects alone: the exact trace of the static scene, with
+//! the moving objects drawn by the vertex morph where they are nearer. Not a technique of its
+//! own but the error budget's movers part ([`Technique::movers_alone`]).
+
+use super::vertex_morph::{self, EdgeLimit, MoverMorph};
+use super::{Emulation, Kind, Technique};
+use crate::error::Result;
+use crate::render::Film;
+use crate::shot::Shot;
+use crate::world::World;
+
+/// The moving objects' tessellation (`None`: their own triangles) and placement.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Params {
+    pub max_edge: Option<EdgeLimit>,
+    pub movers: MoverMorph,
+}
+
+pub const KIND: Kind = Kind {
+    name: "ground-truth:morphed-movers",
+    grammar: "ground-truth:morphed-movers[:EDGE|:Ndeg][:thesis]",
+    summary: "the exact static scene, moving objects by the vertex morph (error budget)",
+    // The vertex morph's options.
+    parse: |spec, options| {
+        let p = vertex_morph::parse_options(spec, options)?;
+        Ok(Technique::MorphedMovers(Params {
+            max_edge: p.max_edge,
+            movers: p.movers,
+        }))
+    },
+    viewer: &[],
+    cost_curve: None,
+};
+
+impl Emulation for Params {
+    fn label(&self) -> String {
+        format!(
+            "ground-truth-morphed-movers{}",
+            vertex_morph::label_suffix(self.max_edge, self.movers)
+        )
+    }
+
+    fn check(&self, world: &World, shot: &Shot) -> std::result::Result<(), String> {
+        vertex_morph::check_tessellation(&self.label(), None, world, shot, self.max_edge)
+    }
+
+    fn render(&self, world: &World, shot: &Shot) -> Result<Film> {
+        vertex_morph::render_morphed(world, shot, None, self.max_edge, self.movers)
+    }
+}
