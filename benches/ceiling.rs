@@ -3,7 +3,7 @@
 //! multiply-adds per thread), run on 1, 2, 4, … threads at once. Its speed-up from one thread
 //! to T is what the processor gives any program that does not wait on memory or on other
 //! threads: clock boost for one busy core, shared execution units, a host's other guests. A
-//! renderer's speed-up is read against it (BENCHMARKS.md, "On the lent 16-core machine").
+//! renderer's speed-up is read against it (docs/benchmarks-log.md, "On the lent 16-core machine").
 //!
 //! `cargo bench --bench ceiling [-- THREADS...]` (default: powers of two up to the CPU count,
 //! and the count itself). Each count runs three times; the best of three is reported.

@@ -2,7 +2,7 @@
 //! shadows) with the headlight on, the speed changing every frame (so every frame is a
 //! moving one at 1 spp), with the resolution adaptation off. What a frame costs here is what
 //! `terrell view` shows per frame, but for presenting it (measured separately in
-//! BENCHMARKS.md). Also the spectral Doppler path at a lower resolution.
+//! docs/benchmarks-log.md). Also the spectral Doppler path at a lower resolution.
 //!
 //! `cargo bench --bench view` (all threads; a frame is one parallel render).
 

@@ -76,24 +76,11 @@ pub struct StudyArgs {
 pub struct CompareArgs {
     /// A scene file or the name of a built-in scene.
     pub scene: String,
-    /// What to compare with the reference, each a technique's geometry with optionally a
-    /// colour model and a brightness law: TECHNIQUE[+COLOUR][+BRIGHTNESS]. TECHNIQUE is
-    /// ground-truth; vertex-morph[:EDGE|:Ndeg|:untessellated][:thesis] (tessellated to edges
-    /// of at most EDGE world units or N degrees seen from the camera, default 1deg; :thesis
-    /// places moving objects by the relative velocity alone, the default on the light cone);
-    /// cubemap[:SIZE][:nearest|bilinear|trilinear][:thesis|:in-faces] (face size, default
-    /// 1024; filter, default bilinear; moving objects composited by the vertex morph, placed on
-    /// the light cone by default or the thesis's way, or rendered into the faces); or
-    /// ground-truth:morphed-movers[:EDGE|:Ndeg][:thesis] (the exact static scene with the
-    /// moving objects drawn by the vertex morph). COLOUR is spectral (the exact shift; for the
-    /// cube map, of the looked-up colour, upsampled), spectral-of-rgb (the upsampled RGB
-    /// shifted, the cube map's model on any geometry), three-line (the RGB shortcut),
-    /// colour-only (the shift's hue at the unshifted brightness) or no-doppler; BRIGHTNESS is
-    /// radiance-law, eq2.6 (the thesis's D²/γ) or no-headlight. Omitted parts follow the scene and --doppler,
-    /// --doppler-model and --headlight, the same for every technique. Repeat or separate by
-    /// commas.
+    /// What to compare with the reference: TECHNIQUE[+COLOUR][+BRIGHTNESS], repeated or
+    /// separated by commas (--help lists every word).
     #[arg(
         long = "technique",
+        long_help = terrell::techniques::combination::help(),
         value_delimiter = ',',
         value_parser = terrell::techniques::Combination::parse,
         default_value = "vertex-morph,cubemap:1024:bilinear"

@@ -21,7 +21,7 @@
 //!
 //! On the 1.05M-triangle benchmark scene this traces camera rays about 2.6× and shadow rays
 //! about 2.4× as fast as obvhs' own traversal (before the exact boxes), and at about Embree's
-//! rate (BENCHMARKS.md, *The Embree anchor*).
+//! rate (docs/benchmarks-log.md, *The Embree anchor*).
 
 use super::leaves::{E1, E2, Leaves, NG, NodeRows, V0};
 use super::nodes::{WideNode, min_plane};
@@ -120,7 +120,7 @@ pub struct Tree<'a> {
 /// covers it and the rounding of the product). The factor is folded into the reciprocal
 /// direction of the far planes ([`Lanes::inv_far`]) and into the ray's far limit, so a node
 /// test costs no multiplication for it (the same hits, 1.5–2.8 % faster with the two cuts
-/// beside it, BENCHMARKS.md).
+/// beside it, docs/benchmarks-log.md).
 const FAR_SLACK: f32 = 1.0 + 4.0 * f32::EPSILON;
 
 /// The ray broadcast to eight lanes, for the node and triangle tests.
@@ -362,7 +362,7 @@ fn traverse<const CLOSEST: bool>(
     // Uninitialised: only entries below the stack's depth are ever read (zeroing 2 KiB per
     // ray showed in the profile). `walk` has one call site, so it is inlined into the ray's
     // function: called through a closure for each of the frame's and the heap's stacks, it
-    // was not, and the call cost 74 of 556 instructions per bunny shadow ray (BENCHMARKS.md).
+    // was not, and the call cost 74 of 556 instructions per bunny shadow ray (docs/benchmarks-log.md).
     // An empty Vec does not allocate.
     let mut frame = [const { MaybeUninit::<Pending>::uninit() }; STACK];
     let mut heap = Vec::new();

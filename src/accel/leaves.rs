@@ -6,7 +6,7 @@
 //! data are obvhs' `RtTriangle` fields (v0, e1 = v0 − v1, e2 = v2 − v0, ng = e1 × e2), so the
 //! test can be bit-identical to `RtTriangle::intersect`. Storing ng rather than recomputing it
 //! (nine fewer eight-lane operations per block) made bunny camera rays 8 % faster on dev-2c
-//! (BENCHMARKS.md).
+//! (docs/benchmarks-log.md).
 
 use obvhs::cwbvh::CwBvh;
 use obvhs::rt_triangle::RtTriangle;

@@ -143,7 +143,7 @@ pub fn check_coordinate(p: Vec3A) -> Result<(), String> {
 /// Triangles up to which the build's reinsertion pass visits every node. Reinsertion over all
 /// nodes instead of the preset's fifth traced the bunny's (69k triangles) camera rays 5 % and
 /// its shadow rays 11 % faster, and the 888k-triangle rock's 4 % and 2–5 % (dev-2c, one
-/// process, interleaved, BENCHMARKS.md *Building the tree*), but took the rock's build on two
+/// process, interleaved, docs/benchmarks-log.md *Building the tree*), but took the rock's build on two
 /// cores from 1.2 s to 3.0–4.4 s: more than a still at 1080p gains. Above this size the
 /// fraction falls as 1/n, so the pass costs about what it costs at this size (about 1 s on two
 /// cores). (Measured on obvhs' PLOC tree; on terrell's binned-SAH tree the pass adds 1–2 % on
@@ -218,7 +218,7 @@ impl Accel {
     /// terrell's build until 2026-12-24) the binned-SAH tree traced camera rays 6.0 % (the
     /// million-triangle scene), 6.7 % (the bunny) and 11.8 % (the rock) faster and shadow
     /// rays 11.2 %, 7.4 % and 9.4 %, for up to 0.7 s more build on two cores (dev-2c, one
-    /// process, interleaved, BENCHMARKS.md *Building the tree*).
+    /// process, interleaved, docs/benchmarks-log.md *Building the tree*).
     ///
     /// The reinsertion pass (Meister and Bittner's SAH optimiser) is given a fixed budget
     /// instead of a fixed fraction of the nodes: all of them up to [`REINSERTION_BUDGET`]

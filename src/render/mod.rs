@@ -20,7 +20,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Rows per parallel work item. One: on 16 threads the last bands of a frame decide when it
 /// ends, and a 960 × 540 moving frame of the viewer took 8–13 % less time with bands of one
-/// row than of four (a 1920 × 1080 render 5–11 % less; BENCHMARKS.md, on the lent 16-core
+/// row than of four (a 1920 × 1080 render 5–11 % less; docs/benchmarks-log.md, on the lent 16-core
 /// machine), with no loss on two cores: coherence between rows did not pay for the wait.
 pub(crate) const BAND_ROWS: u32 = 1;
 

@@ -13,7 +13,7 @@
 //!   points (x_s, u_s) spread over the pixel and the spectrum together, so that where an edge
 //!   splits a pixel, the samples on either side each see wavelengths across the spectrum.
 //!   Drawn from the Sobol sequence, independent of the positions, the offsets left more colour
-//!   noise at edges (BENCHMARKS.md, "Spectral colour at equal error"), and cost a Sobol set.
+//!   noise at edges (docs/benchmarks-log.md, "Spectral colour at equal error"), and cost a Sobol set.
 //!   Scenes with emission lines keep the Sobol pair (see `Integrator::spectral_rgb`).
 //! - Shading dimensions (sky-light directions) use one Owen-scrambled Sobol sequence per pixel
 //!   (Burley 2020, "Practical Hash-based Owen Scrambling", JCGT 9(4), via `sobol_burley`):

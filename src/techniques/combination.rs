@@ -42,29 +42,79 @@ pub enum BrightnessLaw {
     NoHeadlight,
 }
 
-/// The words of the colour models and brightness laws, as specifications name them.
-const COLOUR_WORDS: [(&str, ColourModel); 5] = [
-    ("spectral", ColourModel::Spectral),
-    ("three-line", ColourModel::ThreeLine),
-    ("no-doppler", ColourModel::NoDoppler),
-    ("colour-only", ColourModel::ColourOnly),
-    ("spectral-of-rgb", ColourModel::SpectralOfRgb),
+/// The colour models, as specifications name them, with what each means (for `--help`; the
+/// docs' table has a row for each word).
+pub const COLOUR_WORDS: [(&str, ColourModel, &str); 5] = [
+    (
+        "spectral",
+        ColourModel::Spectral,
+        "the exact shift; for the cube map, of the looked-up colour, upsampled",
+    ),
+    (
+        "three-line",
+        ColourModel::ThreeLine,
+        "the RGB shortcut of real-time renderers",
+    ),
+    (
+        "no-doppler",
+        ColourModel::NoDoppler,
+        "no shift (the thesis)",
+    ),
+    (
+        "colour-only",
+        ColourModel::ColourOnly,
+        "the shift's hue at the unshifted brightness",
+    ),
+    (
+        "spectral-of-rgb",
+        ColourModel::SpectralOfRgb,
+        "the upsampled RGB shifted: the cube map's model on any geometry",
+    ),
 ];
-const BRIGHTNESS_WORDS: [(&str, BrightnessLaw); 3] = [
-    ("radiance-law", BrightnessLaw::RadianceLaw),
-    ("eq2.6", BrightnessLaw::Eq26),
-    ("no-headlight", BrightnessLaw::NoHeadlight),
+
+/// The brightness laws, as specifications name them, with what each means.
+pub const BRIGHTNESS_WORDS: [(&str, BrightnessLaw, &str); 3] = [
+    (
+        "radiance-law",
+        BrightnessLaw::RadianceLaw,
+        "D⁴ bolometric, D⁵ per wavelength with the shift",
+    ),
+    ("eq2.6", BrightnessLaw::Eq26, "the thesis's D²/γ"),
+    ("no-headlight", BrightnessLaw::NoHeadlight, "none"),
 ];
 
 /// The grammar of a combination, for `--help` and errors.
 pub const COMBINATION_GRAMMAR: &str = "TECHNIQUE[+spectral|+three-line|+no-doppler|+colour-only\
      |+spectral-of-rgb][+radiance-law|+eq2.6|+no-headlight]";
 
+/// `compare --technique`'s long help: every technique, colour model and brightness law of
+/// the registries, with what each means.
+pub fn help() -> String {
+    let mut text = String::from(
+        "What to compare with the reference, each a technique's geometry with optionally a \
+         colour model and a brightness law: TECHNIQUE[+COLOUR][+BRIGHTNESS], repeated or \
+         separated by commas. Omitted parts follow the scene and --doppler, --doppler-model \
+         and --headlight, the same for every technique (docs/compare.md).\n\nTECHNIQUE:",
+    );
+    for k in super::KINDS {
+        text += &format!("\n  {}\n      {}", k.grammar, k.summary);
+    }
+    text += "\n\nCOLOUR:";
+    for (word, _, meaning) in COLOUR_WORDS {
+        text += &format!("\n  {word:<16}{meaning}");
+    }
+    text += "\n\nBRIGHTNESS:";
+    for (word, _, meaning) in BRIGHTNESS_WORDS {
+        text += &format!("\n  {word:<16}{meaning}");
+    }
+    text
+}
+
 impl ColourModel {
     pub fn word(self) -> &'static str {
         COLOUR_WORDS
             .iter()
-            .find(|(_, c)| *c == self)
+            .find(|(_, c, _)| *c == self)
             .expect("listed")
             .0
     }
@@ -85,7 +135,7 @@ impl BrightnessLaw {
     pub fn word(self) -> &'static str {
         BRIGHTNESS_WORDS
             .iter()
-            .find(|(_, b)| *b == self)
+            .find(|(_, b, _)| *b == self)
             .expect("listed")
             .0
     }
@@ -124,19 +174,23 @@ impl Combination {
         let technique = Technique::parse(parts.next().unwrap_or(""))?;
         let (mut colour, mut brightness) = (None, None);
         for word in parts {
-            if let Some(&(_, c)) = COLOUR_WORDS.iter().find(|(w, _)| *w == word) {
+            if let Some(&(_, c, _)) = COLOUR_WORDS.iter().find(|(w, ..)| *w == word) {
                 if colour.replace(c).is_some() {
                     return Err(format!("{s:?} names two colour models"));
                 }
-            } else if let Some(&(_, b)) = BRIGHTNESS_WORDS.iter().find(|(w, _)| *w == word) {
+            } else if let Some(&(_, b, _)) = BRIGHTNESS_WORDS.iter().find(|(w, ..)| *w == word) {
                 if brightness.replace(b).is_some() {
                     return Err(format!("{s:?} names two brightness laws"));
                 }
             } else {
+                let words = |w: &[&str]| w.join(", ");
+                let colours: Vec<&str> = COLOUR_WORDS.iter().map(|w| w.0).collect();
+                let laws: Vec<&str> = BRIGHTNESS_WORDS.iter().map(|w| w.0).collect();
                 return Err(format!(
-                    "{s:?}: {word:?} is neither a colour model (spectral, three-line, \
-                     no-doppler, colour-only, spectral-of-rgb) nor a brightness law (radiance-law, eq2.6, no-headlight); \
+                    "{s:?}: {word:?} is neither a colour model ({}) nor a brightness law ({}); \
                      expected {COMBINATION_GRAMMAR} with TECHNIQUE one of {}",
+                    words(&colours),
+                    words(&laws),
                     super::grammar()
                 ));
             }

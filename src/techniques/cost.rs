@@ -9,7 +9,7 @@
 //! tables it reads and the taps per pixel, not as instructions. The ground truth (ray tracing)
 //! is not a shader of that kind and has no count.
 
-use super::{ColourModel, Combination, EdgeLimit, vertex_morph};
+use super::{ColourModel, Combination};
 use crate::shot::Shot;
 use crate::world::World;
 
@@ -94,31 +94,6 @@ pub fn eq_5_2(vertices: u64, face: u64, pixels: u64) -> (u64, u64) {
             QUAD_PS.cycles,
         ),
     )
-}
-
-/// The vertices a morph of the world's (or only the movers') triangles to `max_edge`
-/// transforms.
-pub fn morphed_vertices(
-    world: &World,
-    shot: &Shot,
-    max_edge: Option<EdgeLimit>,
-    with_static: bool,
-) -> u64 {
-    let event = crate::relativity::Event::new(shot.camera_time(), shot.camera().position);
-    let none = crate::world::GeometryBuilder::default().build();
-    let geometry = if with_static { &world.geometry } else { &none };
-    let triangles = match max_edge {
-        Some(limit) => vertex_morph::tessellated_triangles(geometry, &world.movers, event, limit),
-        None => {
-            geometry.accel.len()
-                + world
-                    .movers
-                    .iter()
-                    .map(|m| m.geometry.accel.len())
-                    .sum::<usize>()
-        }
-    };
-    3 * triangles as u64
 }
 
 /// The frame cost of `combination` for `shot` of `world`; `None` for the ground truth.

@@ -132,6 +132,20 @@ techniques! {
     Cubemap(cubemap),
 }
 
+/// `shot` of `world` rendered with `geometry` traced instead of the exact trace (surfaces
+/// shaded as the ground truth shades them).
+fn render_with_geometry(
+    world: &World,
+    shot: &Shot,
+    geometry: &dyn crate::render::TechniqueGeometry,
+) -> Film {
+    let cam = shot.camera();
+    let mut film = Film::new(cam.width, cam.height);
+    let integrator = crate::render::Integrator::with_technique_geometry(world, shot, geometry);
+    crate::render::render_with(&integrator, &mut film, &|_, _| {});
+    film
+}
+
 /// The grammar of a technique, for `--help` and errors: every kind's, in the registry's order.
 pub fn grammar() -> String {
     let all: Vec<&str> = KINDS.iter().map(|k| k.grammar).collect();
@@ -165,6 +179,12 @@ pub const fn viewer_cycle_len() -> usize {
 impl Technique {
     /// The exact trace.
     pub const GROUND_TRUTH: Technique = Technique::GroundTruth(ground_truth::Params);
+
+    /// The exact static scene with the moving objects drawn by the vertex morph (tessellated
+    /// to `max_edge`, placed as `movers` says): a technique's handling of moving objects alone.
+    pub fn morphed_movers(max_edge: Option<EdgeLimit>, movers: MoverMorph) -> Technique {
+        Technique::MorphedMovers(morphed_movers::Params { max_edge, movers })
+    }
 
     /// See [`Emulation::label`].
     pub fn label(&self) -> String {

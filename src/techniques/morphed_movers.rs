@@ -2,12 +2,14 @@
 //! the moving objects drawn by the vertex morph where they are nearer. Not a technique of its
 //! own but the error budget's movers part ([`Technique::movers_alone`]).
 
-use super::vertex_morph::{self, EdgeLimit, MoverMorph};
+use super::vertex_morph::{self, EdgeLimit, MorphedWorld, MoverMorph};
 use super::{Emulation, Kind, Technique};
 use crate::error::Result;
-use crate::render::Film;
+use crate::render::{Film, TechniqueGeometry};
 use crate::shot::Shot;
+use crate::spacetime::{Mover, SpacetimeHit};
 use crate::world::World;
+use glam::DVec3;
 
 /// The moving objects' tessellation (`None`: their own triangles) and placement.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -45,6 +47,31 @@ impl Emulation for Params {
     }
 
     fn render(&self, world: &World, shot: &Shot) -> Result<Film> {
-        vertex_morph::render_morphed(world, shot, None, self.max_edge, self.movers)
+        let morph = vertex_morph::morph_of(world, shot, None, self.max_edge, self.movers)?;
+        Ok(super::render_with_geometry(
+            world,
+            shot,
+            &OverExactStatic(&morph),
+        ))
+    }
+}
+
+/// Morphed moving objects over the exact static scene, the nearer of the two winning (as the
+/// cube map composites its movers).
+struct OverExactStatic<'m>(&'m MorphedWorld);
+
+impl TechniqueGeometry for OverExactStatic<'_> {
+    fn trace(
+        &self,
+        dir_obs: DVec3,
+        dir_world: DVec3,
+        movers: &[Mover],
+        exact_static: &dyn Fn(DVec3) -> Option<SpacetimeHit>,
+    ) -> Option<SpacetimeHit> {
+        let fixed = exact_static(dir_world);
+        match (fixed, self.0.trace(dir_obs, movers)) {
+            (Some(f), Some(m)) => Some(if m.mu < f.mu { m } else { f }),
+            (f, m) => f.or(m),
+        }
     }
 }

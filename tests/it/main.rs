@@ -17,6 +17,7 @@ mod moving;
 mod path;
 mod progressive;
 mod properties;
+mod registries;
 mod relativity;
 mod render;
 mod shared_assets;

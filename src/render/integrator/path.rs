@@ -15,7 +15,8 @@
 //! heuristic; the path continues by BSDF sampling, with Russian roulette from the fourth
 //! vertex on.
 
-use super::{Integrator, Reflectances, Seen, split_unit};
+use super::Integrator;
+use super::shade::{Reflectances, Seen, split_unit};
 use crate::relativity::Event;
 use crate::render::radiometry::{Colour, Incoming, Radiometry};
 use crate::sampling::balance;
@@ -55,7 +56,8 @@ impl<'a> Integrator<'a> {
                     .get_2d_bounce(seen.dims.index(), p, bounce)
             };
             let refl = Reflectances::new(&r, &v.point);
-            radiance += throughput * (super::emitted(&r, &v.point) + self.lights(&r, &v, &refl));
+            radiance +=
+                throughput * (super::shade::emitted(&r, &v.point) + self.lights(&r, &v, &refl));
             if let Some(nee) = self.env_sample(&r, &v, &refl, u(pair::ENVIRONMENT)) {
                 radiance += throughput * nee;
             }
@@ -115,7 +117,12 @@ impl<'a> Integrator<'a> {
     /// What a ray leaving vertex `v` along its local direction `wi` (world `wi_world`) meets
     /// first: the static world from just off the surface, and with moving objects the whole
     /// spacetime from the vertex's event.
-    fn trace_from(&self, v: &super::Vertex, wi: Vec3A, wi_world: Vec3A) -> Option<SpacetimeHit> {
+    fn trace_from(
+        &self,
+        v: &super::shade::Vertex,
+        wi: Vec3A,
+        wi_world: Vec3A,
+    ) -> Option<SpacetimeHit> {
         if self.movers.is_empty() {
             let ray = Ray::new(v.p_off, wi, 0.0, f32::INFINITY);
             let time = |t: f32| self.spacetime().emission_time(v.event, t as f64);

@@ -283,7 +283,7 @@ impl Cubemap {
         filter: Filter,
         movers: Option<&MorphedWorld>,
     ) -> Film {
-        let integrator = movers.map(|m| Integrator::with_morph(world, shot, m));
+        let integrator = movers.map(|m| Integrator::with_technique_geometry(world, shot, m));
         let cam = shot.camera();
         let rays = cam.rays();
         let boost = shot.observer();

@@ -5,8 +5,9 @@ pub mod cube;
 
 pub use cube::{Cubemap, Filter};
 
-use super::cost::{CUBE_TEXEL_BYTES, GpuCost, eq_5_1, eq_5_2, morphed_vertices};
-use super::vertex_morph::{DEFAULT_TESSELLATION, MorphedWorld, MoverMorph, placement_suffix};
+use super::cost::{CUBE_TEXEL_BYTES, GpuCost, eq_5_1, eq_5_2};
+use super::vertex_morph::{DEFAULT_TESSELLATION, MorphedWorld, MoverMorph};
+use super::vertex_morph::{morphed_vertices, placement_suffix};
 use super::{ColourModel, Emulation, Kind, Technique};
 use crate::error::{Error, Result};
 use crate::render::Film;
@@ -50,7 +51,7 @@ pub const KIND: Kind = Kind {
     name: "cubemap",
     grammar: "cubemap[:SIZE][:nearest|bilinear|trilinear][:thesis|:in-faces]",
     summary: "a cube map rendered at rest, looked up per pixel (thesis §7.1, §7.5)",
-    parse: parse,
+    parse,
     viewer: &["cubemap:256", "cubemap:512", "cubemap:1024"],
     cost_curve: Some(|c| {
         Technique::Cubemap(Params {
@@ -150,12 +151,10 @@ impl Emulation for Params {
     /// The composited movers are the vertex morph's, at its default tessellation.
     fn movers_alone(&self, _world: &World) -> std::result::Result<Technique, &'static str> {
         match self.movers {
-            CubeMovers::Composited(movers) => {
-                Ok(Technique::MorphedMovers(super::morphed_movers::Params {
-                    max_edge: Some(DEFAULT_TESSELLATION),
-                    movers,
-                }))
-            }
+            CubeMovers::Composited(movers) => Ok(Technique::morphed_movers(
+                Some(DEFAULT_TESSELLATION),
+                movers,
+            )),
             CubeMovers::InFaces => Err("in the faces"),
         }
     }

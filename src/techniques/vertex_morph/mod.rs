@@ -5,10 +5,10 @@ pub mod morph;
 
 pub use morph::{EdgeLimit, MAX_TRIANGLES, MorphedWorld, MoverMorph, tessellated_triangles};
 
-use super::cost::{GpuCost, eq_5_1, morphed_vertices};
+use super::cost::{GpuCost, eq_5_1};
 use super::{Emulation, Kind, Technique};
 use crate::error::{Error, Result};
-use crate::render::{Film, Integrator};
+use crate::render::Film;
 use crate::shot::Shot;
 use crate::world::{Geometry, GeometryBuilder, World};
 
@@ -80,6 +80,31 @@ pub fn parse_options(spec: &str, options: &[&str]) -> std::result::Result<Params
     })
 }
 
+/// The vertices a morph of the world's (or only the movers') triangles to `max_edge`
+/// transforms.
+pub fn morphed_vertices(
+    world: &World,
+    shot: &Shot,
+    max_edge: Option<EdgeLimit>,
+    with_static: bool,
+) -> u64 {
+    let event = crate::relativity::Event::new(shot.camera_time(), shot.camera().position);
+    let none = crate::world::GeometryBuilder::default().build();
+    let geometry = if with_static { &world.geometry } else { &none };
+    let triangles = match max_edge {
+        Some(limit) => tessellated_triangles(geometry, &world.movers, event, limit),
+        None => {
+            geometry.accel.len()
+                + world
+                    .movers
+                    .iter()
+                    .map(|m| m.geometry.accel.len())
+                    .sum::<usize>()
+        }
+    };
+    3 * triangles as u64
+}
+
 /// The part of a label that names a tessellation and a placement that is not the default.
 pub fn label_suffix(max_edge: Option<EdgeLimit>, movers: MoverMorph) -> String {
     let edge = match max_edge {
@@ -123,15 +148,14 @@ pub fn check_tessellation(
 }
 
 /// The vertex morph of `geometry` (`None`: no static geometry) and the world's moving
-/// objects, rendered: alone (the vertex-morph technique), or over the exact static scene when
-/// there is no static geometry to morph ([`Technique::MorphedMovers`]).
-pub fn render_morphed(
+/// objects for `shot`'s camera event and velocity.
+pub fn morph_of(
     world: &World,
     shot: &Shot,
     geometry: Option<&Geometry>,
     max_edge: Option<EdgeLimit>,
     movers: MoverMorph,
-) -> Result<Film> {
+) -> Result<MorphedWorld> {
     let event = crate::relativity::Event::new(shot.camera_time(), shot.camera().position);
     let boost = if shot.effects().aberration {
         shot.observer()
@@ -139,7 +163,7 @@ pub fn render_morphed(
         crate::relativity::Boost::IDENTITY
     };
     let none = GeometryBuilder::default().build();
-    let morph = MorphedWorld::new(
+    MorphedWorld::new(
         geometry.unwrap_or(&none),
         &world.movers,
         event,
@@ -150,15 +174,7 @@ pub fn render_morphed(
     .map_err(|message| Error::Option {
         option: "--technique",
         message,
-    })?;
-    let cam = shot.camera();
-    let mut film = Film::new(cam.width, cam.height);
-    let integrator = match geometry {
-        Some(_) => Integrator::with_morph(world, shot, &morph),
-        None => Integrator::with_morphed_movers(world, shot, &morph),
-    };
-    crate::render::render_with(&integrator, &mut film, &|_, _| {});
-    Ok(film)
+    })
 }
 
 impl Emulation for Params {
@@ -177,20 +193,18 @@ impl Emulation for Params {
     }
 
     fn render(&self, world: &World, shot: &Shot) -> Result<Film> {
-        render_morphed(
+        let morph = morph_of(
             world,
             shot,
             Some(&world.geometry),
             self.max_edge,
             self.movers,
-        )
+        )?;
+        Ok(super::render_with_geometry(world, shot, &morph))
     }
 
     fn movers_alone(&self, _world: &World) -> std::result::Result<Technique, &'static str> {
-        Ok(Technique::MorphedMovers(super::morphed_movers::Params {
-            max_edge: self.max_edge,
-            movers: self.movers,
-        }))
+        Ok(Technique::morphed_movers(self.max_edge, self.movers))
     }
 
     /// Eq. 5.1 on the morphed vertices.

@@ -416,8 +416,15 @@ impl MorphedWorld {
     }
 }
 
+/// The morphed triangles alone, seen with an unaberrated pinhole camera.
 impl crate::render::TechniqueGeometry for MorphedWorld {
-    fn trace(&self, dir_obs: DVec3, movers: &[Mover]) -> Option<SpacetimeHit> {
+    fn trace(
+        &self,
+        dir_obs: DVec3,
+        _dir_world: DVec3,
+        movers: &[Mover],
+        _exact_static: &dyn Fn(DVec3) -> Option<SpacetimeHit>,
+    ) -> Option<SpacetimeHit> {
         MorphedWorld::trace(self, dir_obs, movers)
     }
 }
