@@ -152,29 +152,8 @@ pub struct EffectsFile {
     pub light_travel_time: Option<bool>,
 }
 
-/// How the Doppler colour shift is computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum DopplerModel {
-    /// Spectra at λ = D·λ′, integrated against the CIE 1931 functions (exact).
-    #[default]
-    Spectral,
-    /// Each RGB channel taken as one spectral line (CIE RGB primaries 700, 546.1, 435.8 nm)
-    /// shifted to λ/D: what real-time renderers do; emulated for comparison only.
-    ThreeLineRgb,
-    /// For teaching: the spectral shift's colour at the unshifted brightness.
-    ColourOnly,
-}
-
-/// The brightness law of the headlight effect.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-pub enum HeadlightModel {
-    #[default]
-    #[serde(rename = "radiance")]
-    Radiance,
-    #[serde(rename = "thesis-eq-2.6")]
-    ThesisEq26,
-}
+/// The models the file names are the shot's, defined once (`crate::models`).
+pub use crate::models::{DopplerModel, HeadlightModel};
 
 /// `[render]`: sampling and output settings.
 #[derive(Debug, Default, Deserialize)]
@@ -482,6 +461,13 @@ macro_rules! object_file {
             /// How the object moves (default: at rest in the world frame).
             pub motion: Option<Spanned<MotionFile>>,
             $($(#[$fdoc])* pub $field: $ty,)*
+        }
+
+        impl $name {
+            /// What every object kind has: its transform, material and motion.
+            pub fn common(&self) -> (&TransformFile, &MaterialFile, &Option<Spanned<MotionFile>>) {
+                (&self.transform, &self.material, &self.motion)
+            }
         }
     };
 }

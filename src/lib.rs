@@ -34,6 +34,7 @@ pub mod error;
 pub mod film;
 pub mod journey;
 pub mod memory;
+pub mod models;
 pub mod output;
 pub mod relativity;
 pub mod render;

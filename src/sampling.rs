@@ -36,6 +36,17 @@ pub fn cosine_pdf(cos: f32) -> f32 {
     cos.max(0.0) * FRAC_1_PI
 }
 
+/// Splits a uniform number into a choice (< `p` or not, returned as a number below or above
+/// `p`) and a fresh uniform number in [0, 1) — so one stratified coordinate serves both.
+#[inline]
+pub fn split_unit(u: f32, p: f32) -> (f32, f32) {
+    if u < p {
+        (u, (u / p).min(1.0 - f32::EPSILON))
+    } else {
+        (u, ((u - p) / (1.0 - p)).min(1.0 - f32::EPSILON))
+    }
+}
+
 /// The balance heuristic weight of a sample from strategy `a` when strategy `b` could have
 /// drawn it too (Veach 1997, eq. 9.12), with one sample from each.
 #[inline]

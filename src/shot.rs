@@ -84,35 +84,7 @@ pub enum Shading {
     None,
 }
 
-/// How the Doppler colour shift is computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum DopplerModel {
-    /// Spectra at λ = D·λ′, integrated against the CIE 1931 functions (exact).
-    #[default]
-    Spectral,
-    /// Each RGB channel taken as one spectral line (CIE RGB primaries 700, 546.1, 435.8 nm)
-    /// shifted to λ/D: what real-time renderers do; emulated for comparison only.
-    ThreeLineRgb,
-    /// For teaching: the chromaticity of the spectral shift at the luminance of the unshifted
-    /// (world-frame) light, times D⁴ with the headlight (docs/physics.md §3.8). Not physical:
-    /// it shows the colour change without the brightness change that comes with it.
-    ColourOnly,
-    /// The exact shift of the unshifted RGB radiance, upsampled as an RGB emitter: what a cube
-    /// map can do at best (its faces hold RGB). On a lit surface it is not the ground truth (a
-    /// shifted upsampled product is not the product of shifted spectra); emulated for the
-    /// error budget only, with no word in scene files.
-    SpectralOfRgb,
-}
-
-/// The brightness law of the headlight effect.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum HeadlightModel {
-    /// D⁴ on an unshifted spectrum, or D⁵ per wavelength with the Doppler shift.
-    #[default]
-    Radiance,
-    /// The thesis's eq. 2.6 (D²/γ), kept only to emulate it (docs/physics.md §1.5: wrong).
-    ThesisEq26,
-}
+pub use crate::models::{DopplerModel, HeadlightModel};
 
 /// Which relativistic effects a render simulates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -11,7 +11,7 @@ use crate::format::{
 use crate::output::tonemap::{Display, Exposure, ToneMap};
 use crate::relativity::Boost;
 use crate::sampling::PixelFilter;
-use crate::shot::{DopplerModel, Effects, HeadlightModel, RenderSettings, Shading, Shot};
+use crate::shot::{Effects, RenderSettings, Shading, Shot};
 use crate::spectrum::upsample::UpsampledRgb;
 use crate::world::geometry::MeshData;
 use crate::world::light::{Emitter, Light};
@@ -27,6 +27,7 @@ use toml::Spanned;
 use crate::shot::limits::{self, *};
 
 mod motion;
+mod shapes;
 mod spectra;
 
 pub(super) use spectra::Given;
@@ -529,9 +530,9 @@ impl Validator<'_> {
             headlight_model: e
                 .headlight_model
                 .as_ref()
-                .map_or(default.headlight_model, |m| headlight_model(*m.get_ref())),
+                .map_or(default.headlight_model, |m| *m.get_ref()),
             doppler: e.doppler.as_ref().map_or(default.doppler, |d| *d.get_ref()),
-            doppler_model: e.doppler_model.map_or(default.doppler_model, doppler_model),
+            doppler_model: e.doppler_model.unwrap_or(default.doppler_model),
             light_travel_time: e.light_travel_time.unwrap_or(default.light_travel_time),
         };
         Ok(effects)
@@ -954,122 +955,6 @@ impl Validator<'_> {
             .map_err(|e| self.err(span, format!("{name}: {e}")))
     }
 
-    /// Every procedural object of the file, kind by kind in the order of
-    /// [`procedural::KINDS`], with its mesh and material built (defaults from that table),
-    /// handed to `place` one after the other.
-    fn procedural<'f>(
-        &self,
-        f: &'f SceneFile,
-        speed_of_light: f64,
-        place: &mut dyn FnMut(Procedural<'f>) -> Result<()>,
-    ) -> Result<()> {
-        let mut add = |table: &str,
-                       i: usize,
-                       span: Range<usize>,
-                       common: (&'f TransformFile, &'f Option<Spanned<file::MotionFile>>),
-                       mesh: MeshData,
-                       material: Material| {
-            place(Procedural {
-                name: format!("{table}[{i}]"),
-                span,
-                transform: common.0,
-                motion: common.1,
-                mesh,
-                material,
-            })
-        };
-        let kind = procedural::kind;
-        let material = |m: &MaterialFile, table: &str| self.material(m, kind(table).albedo());
-        for (i, g) in f.ground.iter().enumerate() {
-            let (o, k) = (g.get_ref(), kind("ground"));
-            let size = self.length(k, "size", &o.size, &[], "ground size")?;
-            let mesh = procedural::ground(size);
-            let m = material(&o.material, k.table)?;
-            add(k.table, i, g.span(), (&o.transform, &o.motion), mesh, m)?;
-        }
-        for (i, t) in f.lattice_tower.iter().enumerate() {
-            let (o, k) = (t.get_ref(), kind("lattice_tower"));
-            let height = self.length(k, "height", &o.height, &[], "height")?;
-            let base = self.length(k, "base", &o.base, &[("height", height as f64)], "base")?;
-            let levels = self.segments(k, "levels", &o.levels, 2)?;
-            let mesh = procedural::lattice_tower(height, base, levels);
-            let m = material(&o.material, k.table)?;
-            add(k.table, i, t.span(), (&o.transform, &o.motion), mesh, m)?;
-        }
-        for (i, t) in f.twisted_tower.iter().enumerate() {
-            let (o, k) = (t.get_ref(), kind("twisted_tower"));
-            let height = self.length(k, "height", &o.height, &[], "height")?;
-            let width = self.length(k, "width", &o.width, &[("height", height as f64)], "width")?;
-            let segments = self.segments(k, "segments", &o.segments, 1)?;
-            let twist = o
-                .twist_deg
-                .map_or_else(|| k.default_of("twist_deg", &[]).unwrap_or(0.0), |x| x.0)
-                .to_radians() as f32;
-            let mesh = procedural::twisted_tower(height, width, segments, twist);
-            let m = material(&o.material, k.table)?;
-            add(k.table, i, t.span(), (&o.transform, &o.motion), mesh, m)?;
-        }
-        for (i, c) in f.hollow_cube.iter().enumerate() {
-            let (o, span, k) = (c.get_ref(), c.span(), kind("hollow_cube"));
-            let size = self.length(k, "size", &o.size, &[], "size")?;
-            let bar = self.length(k, "bar", &o.bar, &[("size", size as f64)], "bar")?;
-            if bar >= 0.5 * size {
-                let at = o.bar.as_ref().map_or(span.clone(), |b| b.span());
-                return Err(self.err(at, "bar must be thinner than half the size"));
-            }
-            let mesh = procedural::hollow_cube(size, bar);
-            let m = material(&o.material, k.table)?;
-            add(k.table, i, span, (&o.transform, &o.motion), mesh, m)?;
-        }
-        for (i, s) in f.sphere.iter().enumerate() {
-            let (o, k) = (s.get_ref(), kind("sphere"));
-            let radius = self.positive_at(&o.radius, "radius")?;
-            let bands = self.segments(k, "segments", &o.segments, 2)?;
-            let mesh = procedural::sphere(radius, bands);
-            let m = material(&o.material, k.table)?;
-            add(k.table, i, s.span(), (&o.transform, &o.motion), mesh, m)?;
-        }
-        for (i, c) in f.cuboid.iter().enumerate() {
-            let (o, k) = (c.get_ref(), kind("cuboid"));
-            let size = v3(o.size.get_ref());
-            if !(size.cmpgt(Vec3::ZERO).all() && size.is_finite()) {
-                return Err(self.err(
-                    o.size.span(),
-                    "cuboid size components must be positive and below 3.4e38",
-                ));
-            }
-            let mesh = procedural::cuboid(size);
-            let m = material(&o.material, k.table)?;
-            add(k.table, i, c.span(), (&o.transform, &o.motion), mesh, m)?;
-        }
-        for (i, c) in f.clock.iter().enumerate() {
-            let (o, span, k) = (c.get_ref(), c.span(), kind("clock"));
-            let radius = self.length(k, "radius", &o.radius, &[], "radius")?;
-            let period =
-                self.length(k, "period", &o.period, &[], "period")? as f64 * speed_of_light;
-            let hand = match &o.hand {
-                None => Vec3::splat(0.03),
-                Some(h) => self.unit_interval(h, "hand")?,
-            };
-            if o.material.pattern.is_some() {
-                return Err(self.err(span, "a clock's face takes an albedo, not a pattern"));
-            }
-            let mut m = material(&o.material, k.table)?;
-            if let Albedo::Constant(face) = m.albedo {
-                m.albedo = Albedo::Clock { period, face, hand };
-            }
-            add(
-                k.table,
-                i,
-                span,
-                (&o.transform, &o.motion),
-                procedural::disc(radius, 96),
-                m,
-            )?;
-        }
-        Ok(())
-    }
-
     /// Positive parameter `key` of `kind`: the file's value, else the table's default given
     /// the parameters `known` so far; `what` names it in errors.
     fn length(
@@ -1158,21 +1043,6 @@ pub(super) fn shading(s: file::Shading) -> Shading {
         file::Shading::Direct => Shading::Direct,
         file::Shading::Path => Shading::Path,
         file::Shading::None => Shading::None,
-    }
-}
-
-pub(super) fn doppler_model(m: file::DopplerModel) -> DopplerModel {
-    match m {
-        file::DopplerModel::Spectral => DopplerModel::Spectral,
-        file::DopplerModel::ThreeLineRgb => DopplerModel::ThreeLineRgb,
-        file::DopplerModel::ColourOnly => DopplerModel::ColourOnly,
-    }
-}
-
-fn headlight_model(m: file::HeadlightModel) -> HeadlightModel {
-    match m {
-        file::HeadlightModel::Radiance => HeadlightModel::Radiance,
-        file::HeadlightModel::ThesisEq26 => HeadlightModel::ThesisEq26,
     }
 }
 

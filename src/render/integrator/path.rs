@@ -16,11 +16,12 @@
 //! vertex on.
 
 use super::Integrator;
-use super::shade::{Reflectances, Seen, split_unit};
+use super::shade::{Reflectances, Seen};
 use crate::relativity::Event;
+use crate::render::bsdf::Bsdf;
 use crate::render::radiometry::{Colour, Incoming, Radiometry};
 use crate::sampling::balance;
-use crate::spacetime::{Frame, SpacetimeHit};
+use crate::spacetime::{Frame, SpacetimeHit, offset_origin};
 use glam::{DVec3, Vec2, Vec3A};
 use obvhs::ray::Ray;
 
@@ -66,14 +67,13 @@ impl<'a> Integrator<'a> {
             }
             // Continue by BSDF sampling; one stratified coordinate picks the lobe too.
             let (u1, u2) = u(pair::BSDF);
-            let p = v.bsdf.specular_probability(v.wo);
-            let (lobe, rest) = split_unit(u1, p);
-            let Some(s) = v.bsdf.sample_eval(v.wo, p, lobe, Vec2::new(rest, u2)) else {
+            let Some(s) = v.bsdf.sample(v.wo, Vec2::new(u1, u2)) else {
                 break;
             };
             let (wi, pdf) = (s.wi, s.pdf);
-            let cos = v.n.dot(wi);
-            if v.n_geo.dot(wi) <= 0.0 || pdf.is_nan() || pdf <= 0.0 {
+            // |n·wi|: a transmitted direction is below the shading normal.
+            let cos = v.n.dot(wi).abs();
+            if !s.on_its_side(v.n_geo) || pdf.is_nan() || pdf <= 0.0 {
                 break;
             }
             throughput = throughput * refl.eval(s.f) * (cos / pdf);
@@ -123,8 +123,14 @@ impl<'a> Integrator<'a> {
         wi: Vec3A,
         wi_world: Vec3A,
     ) -> Option<SpacetimeHit> {
+        // A transmitted ray leaves from below the surface.
+        let p_off = if v.n_geo.dot(wi) > 0.0 {
+            v.p_off
+        } else {
+            offset_origin(v.p, -v.n_geo)
+        };
         if self.movers.is_empty() {
-            let ray = Ray::new(v.p_off, wi, 0.0, f32::INFINITY);
+            let ray = Ray::new(p_off, wi, 0.0, f32::INFINITY);
             let time = |t: f32| self.spacetime().emission_time(v.event, t as f64);
             return self
                 .world
@@ -135,7 +141,7 @@ impl<'a> Integrator<'a> {
         // From a moving surface the world position is nudged along the ray (its own geometry
         // is then found only past the surface it leaves).
         let origin = match v.moving {
-            None => v.p_off.as_dvec3(),
+            None => p_off.as_dvec3(),
             Some(_) => {
                 let p = v.event.x;
                 p + wi_world.as_dvec3() * (1e-5 * (1.0 + p.length()))

@@ -5,7 +5,7 @@
 
 use super::Integrator;
 use crate::relativity::{Event, ObserverDir, WorldDir};
-use crate::render::bsdf::{Bsdf, Lobes};
+use crate::render::bsdf::{Bsdf, Lobes, SurfaceBsdf};
 use crate::render::radiometry::{Colour, Incoming, Radiometry};
 use crate::render::sampler::{Dimension, SampleDims};
 use crate::sampling::balance;
@@ -120,6 +120,7 @@ impl<'a> Integrator<'a> {
             frame: h.frame,
             moving,
             event,
+            p,
             p_off: offset_origin(p, n_geo),
             p_world: match moving {
                 None => p,
@@ -128,14 +129,7 @@ impl<'a> Integrator<'a> {
             wo,
             n,
             n_geo,
-            bsdf: Bsdf {
-                normal: n,
-                base: point.base,
-                metallic: point.metallic,
-                roughness: point.roughness,
-                f0: point.f0,
-                weight: point.specular_weight,
-            },
+            bsdf: SurfaceBsdf::at(&point, n),
             point,
         }
     }
@@ -220,11 +214,8 @@ impl<'a> Integrator<'a> {
     ) -> R::C {
         let mut sky = R::C::ZERO;
         let env = self.env_map(v);
-        // The first coordinate picks the lobe and, rescaled, the direction within it.
-        let p = v.bsdf.specular_probability(v.wo);
-        let (lobe, rest) = split_unit(u.0, p);
-        if let Some(s) = v.bsdf.sample_eval(v.wo, p, lobe, Vec2::new(rest, u.1))
-            && v.n_geo.dot(s.wi) > 0.0
+        if let Some(s) = v.bsdf.sample(v.wo, Vec2::new(u.0, u.1))
+            && s.on_its_side(v.n_geo)
         {
             let (wi, pdf) = (s.wi, s.pdf);
             let mis = env.map_or(1.0, |(m, rot)| balance(pdf, m.pdf(wi.into(), rot)));
@@ -292,7 +283,9 @@ pub(super) struct Vertex<'a> {
     pub(super) moving: Option<(&'a crate::spacetime::Mover, &'a crate::spacetime::Piece)>,
     /// Where and when the light left (or scattered at) the point, in the world frame.
     pub(super) event: Event,
-    /// The point in its own frame, nudged off the surface for rays leaving it.
+    /// The point in its own frame, and nudged off the surface (along `n_geo`) for rays
+    /// leaving it.
+    pub(super) p: Vec3A,
     pub(super) p_off: Vec3A,
     /// The point in the world frame.
     pub(super) p_world: Vec3A,
@@ -301,7 +294,7 @@ pub(super) struct Vertex<'a> {
     /// Shading normal (after normal mapping) and geometric normal, both facing `wo`.
     pub(super) n: Vec3A,
     pub(super) n_geo: Vec3A,
-    pub(super) bsdf: Bsdf,
+    pub(super) bsdf: SurfaceBsdf,
     pub(super) point: SurfacePoint,
 }
 
@@ -370,17 +363,6 @@ impl<C: Colour> Reflectances<C> {
     #[inline]
     pub(super) fn eval(&self, l: Lobes) -> C {
         C::weighted_sum(&self.base, l.base, &self.tint, l.tint, l.grey)
-    }
-}
-
-/// Splits a uniform number into a choice (< `p` or not, returned as a number below or above
-/// `p`) and a fresh uniform number in [0, 1) — so one stratified coordinate serves both.
-#[inline]
-pub(super) fn split_unit(u: f32, p: f32) -> (f32, f32) {
-    if u < p {
-        (u, (u / p).min(1.0 - f32::EPSILON))
-    } else {
-        (u, ((u - p) / (1.0 - p)).min(1.0 - f32::EPSILON))
     }
 }
 

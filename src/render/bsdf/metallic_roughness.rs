@@ -1,4 +1,4 @@
-//! The surface reflection model of glTF 2.0 (its Appendix B, with `KHR_materials_specular`):
+//! glTF 2.0's metallic-roughness BSDF (its Appendix B, with `KHR_materials_specular`):
 //! a Lambert base under a dielectric GGX layer, mixed by metalness with a GGX conductor whose
 //! F0 is the base colour. GGX distribution (Walter et al. 2007), height-correlated Smith
 //! visibility (Heitz 2014), Schlick's Fresnel; importance sampling by lobe, with the visible-
@@ -8,7 +8,9 @@
 //! colour and on grey, so that the spectral path multiplies two reflectance spectra by
 //! wavelength-free numbers and the RGB path three colours.
 
-use crate::sampling::{cosine_hemisphere, cosine_pdf, orthonormal_basis};
+use super::{Bsdf, Lobes, Sampled};
+use crate::sampling::{cosine_hemisphere, cosine_pdf, orthonormal_basis, split_unit};
+use crate::world::material::SurfacePoint;
 use glam::{Vec2, Vec3, Vec3A};
 use std::f32::consts::{FRAC_1_PI, PI};
 
@@ -17,7 +19,7 @@ const MIN_ALPHA: f32 = 1e-3;
 
 /// The BSDF at one shading point; vectors are unit length in the shading point's frame.
 #[derive(Clone, Copy, Debug)]
-pub struct Bsdf {
+pub struct MetallicRoughness {
     /// The shading normal (after normal mapping), facing the viewer.
     pub normal: Vec3A,
     pub base: Vec3,
@@ -29,19 +31,11 @@ pub struct Bsdf {
     pub weight: f32,
 }
 
-/// f = base·`base` + F0·`tint` + `grey` (each weight per steradian).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Lobes {
-    pub base: f32,
-    pub tint: f32,
-    pub grey: f32,
-}
-
 impl Lobes {
     /// The value in linear RGB for `bsdf`'s colours.
     #[cfg(test)]
     #[inline]
-    pub fn rgb(&self, bsdf: &Bsdf) -> Vec3 {
+    pub fn rgb(&self, bsdf: &MetallicRoughness) -> Vec3 {
         bsdf.base * self.base + bsdf.f0 * self.tint + Vec3::splat(self.grey)
     }
 }
@@ -52,7 +46,19 @@ fn schlick_weight(cos: f32) -> f32 {
     (1.0 - cos).clamp(0.0, 1.0).powi(5)
 }
 
-impl Bsdf {
+impl MetallicRoughness {
+    /// The BSDF of surface point `point` with shading normal `normal`.
+    pub fn at(point: &SurfacePoint, normal: Vec3A) -> Self {
+        MetallicRoughness {
+            normal,
+            base: point.base,
+            metallic: point.metallic,
+            roughness: point.roughness,
+            f0: point.f0,
+            weight: point.specular_weight,
+        }
+    }
+
     fn alpha(&self) -> f32 {
         (self.roughness * self.roughness).max(MIN_ALPHA)
     }
@@ -147,6 +153,7 @@ impl Bsdf {
             wi,
             pdf: Self::pdf_at(&pair, p, nl),
             f: self.eval_at(&pair, nl),
+            transmitted: false,
         })
     }
 
@@ -168,12 +175,25 @@ impl Bsdf {
     }
 }
 
-/// A direction drawn by [`Bsdf::sample_eval`], its density and the BSDF's value there.
-#[derive(Clone, Copy, Debug)]
-pub struct Sampled {
-    pub wi: Vec3A,
-    pub pdf: f32,
-    pub f: Lobes,
+/// Reflection only: light never passes through.
+impl Bsdf for MetallicRoughness {
+    #[inline]
+    fn eval(&self, wo: Vec3A, wi: Vec3A) -> Lobes {
+        MetallicRoughness::eval(self, wo, wi)
+    }
+
+    /// One coordinate picks the lobe and, rescaled, the direction within it.
+    #[inline]
+    fn sample(&self, wo: Vec3A, u: Vec2) -> Option<Sampled> {
+        let p = self.specular_probability(wo);
+        let (lobe, rest) = split_unit(u.x, p);
+        self.sample_eval(wo, p, lobe, Vec2::new(rest, u.y))
+    }
+
+    #[inline]
+    fn pdf(&self, wo: Vec3A, wi: Vec3A) -> f32 {
+        MetallicRoughness::pdf(self, wo, wi)
+    }
 }
 
 /// What the density and the value of a pair of directions (wo, wi) share.
@@ -191,14 +211,14 @@ struct Pair {
 
 impl Pair {
     #[inline]
-    fn new(bsdf: &Bsdf, wo: Vec3A, wi: Vec3A) -> Self {
+    fn new(bsdf: &MetallicRoughness, wo: Vec3A, wi: Vec3A) -> Self {
         let n = bsdf.normal;
         let h = (wo + wi).normalize_or_zero();
         let a2 = bsdf.alpha() * bsdf.alpha();
         Pair {
             nv: n.dot(wo).max(1e-4),
             wo_h: wo.dot(h).max(0.0),
-            d: Bsdf::ndf(a2, n.dot(h).max(0.0)),
+            d: MetallicRoughness::ndf(a2, n.dot(h).max(0.0)),
             a2,
         }
     }
@@ -228,8 +248,8 @@ fn sample_visible_normal(v: Vec3A, alpha: f32, u: Vec2) -> Vec3A {
 mod tests {
     use super::*;
 
-    fn dielectric(roughness: f32) -> Bsdf {
-        Bsdf {
+    fn dielectric(roughness: f32) -> MetallicRoughness {
+        MetallicRoughness {
             normal: Vec3A::Z,
             base: Vec3::ONE,
             metallic: 0.0,
@@ -262,7 +282,7 @@ mod tests {
     /// Helmholtz reciprocity f(wo, wi) = f(wi, wo), and nothing below the horizon.
     #[test]
     fn reciprocal_and_one_sided() {
-        let s = Bsdf {
+        let s = MetallicRoughness {
             base: Vec3::new(0.5, 0.2, 0.9),
             roughness: 0.35,
             metallic: 0.3,
@@ -284,7 +304,7 @@ mod tests {
     fn energy_is_not_created() {
         for &rough in &[0.1f32, 0.5, 1.0] {
             for metallic in [0.0, 1.0] {
-                let s = Bsdf {
+                let s = MetallicRoughness {
                     metallic,
                     ..dielectric(rough)
                 };
@@ -308,7 +328,7 @@ mod tests {
     #[test]
     fn sampling_density_is_normalised_and_matches_the_samples() {
         for &(rough, metallic) in &[(0.3f32, 0.0f32), (0.6, 0.5), (0.15, 1.0)] {
-            let s = Bsdf {
+            let s = MetallicRoughness {
                 metallic,
                 base: Vec3::new(0.8, 0.5, 0.2),
                 ..dielectric(rough)
@@ -326,7 +346,10 @@ mod tests {
                     ((k as f64 * 0.569_840_291).fract()) as f32,
                 );
                 let p = s.specular_probability(wo);
-                if let Some(Sampled { wi, pdf, f }) = s.sample_eval(wo, p, u_lobe, u) {
+                if let Some(drawn) = s.sample_eval(wo, p, u_lobe, u) {
+                    let Sampled { wi, pdf, f, .. } = drawn;
+                    // A reflection model: every direction is above the surface, on its side.
+                    assert!(!drawn.transmitted && drawn.on_its_side(s.normal));
                     // The shared terms change nothing: the separate calls' values, bit for bit.
                     assert_eq!(pdf.to_bits(), s.pdf(wo, wi).to_bits());
                     assert_eq!(f, s.eval(wo, wi));
