@@ -37,3 +37,71 @@ pub enum HeadlightModel {
     #[serde(rename = "thesis-eq-2.6")]
     ThesisEq26,
 }
+
+impl DopplerModel {
+    /// Every model: what lists them iterates this (a test keeps it complete).
+    pub const ALL: [DopplerModel; 4] = [
+        DopplerModel::Spectral,
+        DopplerModel::ThreeLineRgb,
+        DopplerModel::ColourOnly,
+        DopplerModel::SpectralOfRgb,
+    ];
+
+    /// How a render's summary line names the Doppler shift in this model.
+    pub fn label(self) -> &'static str {
+        match self {
+            DopplerModel::Spectral => "Doppler (spectral)",
+            DopplerModel::ThreeLineRgb => "Doppler (three-line RGB)",
+            DopplerModel::ColourOnly => "Doppler (colour only)",
+            DopplerModel::SpectralOfRgb => "Doppler (spectral, of RGB)",
+        }
+    }
+}
+
+impl HeadlightModel {
+    /// Every law.
+    pub const ALL: [HeadlightModel; 2] = [HeadlightModel::Radiance, HeadlightModel::ThesisEq26];
+
+    /// How a render's summary line names the headlight under this law.
+    pub fn label(self) -> &'static str {
+        match self {
+            HeadlightModel::Radiance => "headlight",
+            HeadlightModel::ThesisEq26 => "headlight (thesis eq. 2.6)",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `ALL` lists every variant once, in declaration order: a new variant must be added to
+    /// the exhaustive matches below, whose index then has to be in `ALL`.
+    #[test]
+    fn all_lists_every_model() {
+        let doppler = |m: DopplerModel| match m {
+            DopplerModel::Spectral => 0,
+            DopplerModel::ThreeLineRgb => 1,
+            DopplerModel::ColourOnly => 2,
+            DopplerModel::SpectralOfRgb => 3,
+        };
+        for (i, m) in DopplerModel::ALL.iter().enumerate() {
+            assert_eq!(doppler(*m), i);
+        }
+        assert_eq!(
+            doppler(DopplerModel::SpectralOfRgb) + 1,
+            DopplerModel::ALL.len()
+        );
+        let headlight = |m: HeadlightModel| match m {
+            HeadlightModel::Radiance => 0,
+            HeadlightModel::ThesisEq26 => 1,
+        };
+        for (i, m) in HeadlightModel::ALL.iter().enumerate() {
+            assert_eq!(headlight(*m), i);
+        }
+        assert_eq!(
+            headlight(HeadlightModel::ThesisEq26) + 1,
+            HeadlightModel::ALL.len()
+        );
+    }
+}

@@ -295,23 +295,16 @@ pub fn speed_caption(observer: crate::relativity::Boost) -> String {
 
 /// The relativistic effects `shot` asks for, as a summary line lists them.
 pub fn effects_label(world: &World, shot: &Shot) -> String {
-    use crate::shot::{DopplerModel, HeadlightModel};
     let e = shot.effects();
     let mut on = Vec::new();
     if e.aberration {
         on.push("aberration");
     }
-    match (e.headlight, e.headlight_model) {
-        (true, HeadlightModel::Radiance) => on.push("headlight"),
-        (true, HeadlightModel::ThesisEq26) => on.push("headlight (thesis eq. 2.6)"),
-        _ => {}
+    if e.headlight {
+        on.push(e.headlight_model.label());
     }
-    match (e.doppler, e.doppler_model) {
-        (true, DopplerModel::Spectral) => on.push("Doppler (spectral)"),
-        (true, DopplerModel::ThreeLineRgb) => on.push("Doppler (three-line RGB)"),
-        (true, DopplerModel::ColourOnly) => on.push("Doppler (colour only)"),
-        (true, DopplerModel::SpectralOfRgb) => on.push("Doppler (spectral, of RGB)"),
-        _ => {}
+    if e.doppler {
+        on.push(e.doppler_model.label());
     }
     if e.light_travel_time && !world.movers.is_empty() {
         on.push("light-travel time");

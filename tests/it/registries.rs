@@ -110,3 +110,31 @@ fn the_how_to_add_section_names_files_that_exist() {
         );
     }
 }
+
+/// Every Doppler model and headlight law is one a combination can name: `compare` measures
+/// each, and a summary line names each.
+#[test]
+fn every_model_has_a_combination_word() {
+    use terrell::shot::{DopplerModel, Effects, HeadlightModel};
+    use terrell::techniques::{BrightnessLaw, ColourModel};
+    for m in DopplerModel::ALL {
+        let e = Effects {
+            doppler: true,
+            doppler_model: m,
+            ..Effects::default()
+        };
+        let word = ColourModel::of(&e).word();
+        assert!(COLOUR_WORDS.iter().any(|w| w.0 == word), "{m:?}");
+        assert!(m.label().starts_with("Doppler"), "{m:?}");
+    }
+    for m in HeadlightModel::ALL {
+        let e = Effects {
+            headlight: true,
+            headlight_model: m,
+            ..Effects::default()
+        };
+        let word = BrightnessLaw::of(&e).word();
+        assert!(BRIGHTNESS_WORDS.iter().any(|w| w.0 == word), "{m:?}");
+        assert!(m.label().starts_with("headlight"), "{m:?}");
+    }
+}

@@ -56,26 +56,26 @@ impl Transfer {
         match (shifted, e.doppler, e.headlight, e.headlight_model) {
             (false, ..) if spectral => unshifted(false),
             (false, ..) => Transfer::Unchanged,
-            (true, true, ..) if e.doppler_model == DopplerModel::ThreeLineRgb => {
-                Transfer::ThreeLine { headlight: law }
-            }
-            (true, true, ..) if e.doppler_model == DopplerModel::SpectralOfRgb => {
-                Transfer::SpectralOfRgb {
-                    wavelengths: shot.settings().wavelengths,
-                    headlight: law,
+            // Each Doppler model its transfer (the match is exhaustive: a new model needs one).
+            (true, true, ..) => {
+                let wavelengths = shot.settings().wavelengths;
+                match e.doppler_model {
+                    DopplerModel::Spectral => Transfer::Spectral {
+                        wavelengths,
+                        headlight: law,
+                        shift: true,
+                    },
+                    DopplerModel::ThreeLineRgb => Transfer::ThreeLine { headlight: law },
+                    DopplerModel::ColourOnly => Transfer::ColourOnly {
+                        wavelengths,
+                        headlight: law,
+                    },
+                    DopplerModel::SpectralOfRgb => Transfer::SpectralOfRgb {
+                        wavelengths,
+                        headlight: law,
+                    },
                 }
             }
-            (true, true, ..) if e.doppler_model == DopplerModel::ColourOnly => {
-                Transfer::ColourOnly {
-                    wavelengths: shot.settings().wavelengths,
-                    headlight: law,
-                }
-            }
-            (true, true, ..) => Transfer::Spectral {
-                wavelengths: shot.settings().wavelengths,
-                headlight: law,
-                shift: true,
-            },
             (true, false, true, HeadlightModel::Radiance) if spectral => unshifted(true),
             (true, false, true, HeadlightModel::Radiance) => Transfer::Bolometric,
             (true, false, true, HeadlightModel::ThesisEq26) => Transfer::ThesisEq26,
