@@ -25,7 +25,7 @@ pub enum Command {
     /// and the options the tiles were rendered with; refuses tiles of another scene, shot or
     /// seed, overlaps and missing pixels.
     Assemble(Box<AssembleArgs>),
-    /// List the scenes built into the binary.
+    /// List the scenes built into the binary, each with what it shows.
     Scenes,
     /// Render a journey (the scene's [journey]) as a numbered frame sequence, resumably, and
     /// encode it with ffmpeg when that is installed.

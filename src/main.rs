@@ -34,8 +34,11 @@ fn main() -> ExitCode {
         Command::Study(args) => cmd::study::study(&args),
         Command::Animate(args) => cmd::animate::animate(&args),
         Command::Scenes => {
-            for (name, _) in terrell::loader::builtin::SCENES {
-                println!("{name}");
+            // Name, then what it shows: the name alone is the first word of each line.
+            use terrell::loader::builtin::SCENES;
+            let width = SCENES.iter().map(|s| s.name.len()).max().unwrap_or(0);
+            for s in SCENES {
+                println!("{:<width$}  {}", s.name, s.about);
             }
             Ok(())
         }

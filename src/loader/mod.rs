@@ -168,7 +168,7 @@ impl Loaded {
                      `terrell scenes` lists them)",
                         builtin::SCENES
                             .iter()
-                            .map(|(n, _)| *n)
+                            .map(|s| s.name)
                             .collect::<Vec<_>>()
                             .join(", ")
                     ),

@@ -1138,3 +1138,22 @@ fn a_pixels_spectrum_is_written_as_csv_and_a_plot() {
         ]
     );
 }
+
+/// `terrell scenes` lists every built-in scene, one a line: its name, then what it shows.
+#[test]
+fn scenes_lists_each_builtin_with_what_it_shows() {
+    let out = Command::new(env!("CARGO_BIN_EXE_terrell"))
+        .arg("scenes")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let scenes = terrell::loader::builtin::SCENES;
+    assert_eq!(lines.len(), scenes.len());
+    for (line, s) in lines.iter().zip(scenes) {
+        let (name, about) = line.split_once("  ").unwrap();
+        assert_eq!((name, about.trim_start()), (s.name, s.about));
+    }
+    assert!(lines[0].starts_with("default "), "the default comes first");
+}

@@ -26,7 +26,7 @@ fn small(name: &str, speed: Speed) -> Loaded {
 #[test]
 fn every_built_in_scene_at_extreme_speeds_is_finite() {
     let dir = crate::common::tempdir::tempdir().unwrap();
-    for (name, _) in builtin::SCENES {
+    for name in builtin::SCENES.iter().map(|s| s.name) {
         for speed in [Speed::Gamma(1e6), Speed::OneMinusBeta(1e-15)] {
             let s = small(name, speed);
             let film = common::render(&s);

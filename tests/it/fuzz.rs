@@ -129,7 +129,7 @@ proptest! {
     /// Every built-in scene, mutated: parse and validate (which builds the BVH) without a panic.
     #[test]
     fn mutated_scene_files(scene in 0..builtin::SCENES.len(), edits in proptest::collection::vec(edit(), 1..6)) {
-        let text = apply(builtin::SCENES[scene].1.as_bytes().to_vec(), &edits);
+        let text = apply(builtin::SCENES[scene].source.as_bytes().to_vec(), &edits);
         let text = String::from_utf8_lossy(&text);
         let result = Loaded::from_toml(&text, "fuzz.toml", "fuzz", Path::new("."));
         if let Err(e) = result {

@@ -172,7 +172,7 @@ fn doppler_layer_matches_the_formula_at_the_image_centre() {
 
 #[test]
 fn every_built_in_scene_renders() {
-    for (name, _) in builtin::SCENES {
+    for name in builtin::SCENES.iter().map(|s| s.name) {
         let mut s = terrell::Loaded::open(name).unwrap_or_else(|e| panic!("{name}: {e}"));
         s.shot.set_size(48, 27).unwrap().set_spp(1).unwrap();
         let film = render(&s);
