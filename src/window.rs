@@ -10,9 +10,10 @@ use std::time::{Duration, Instant};
 use terrell::Error;
 use terrell::drivers::view::{self, Input, Key, Pass, Request, Viewer};
 
-/// The viewer's key for a window key, if it has one.
-fn key(k: K) -> Option<Key> {
+/// The viewer's key for a window key pressed with Shift held or not, if it has one.
+fn key(k: K, shift: bool) -> Option<Key> {
     Some(match k {
+        K::T if shift => Key::TechniqueBack,
         K::W => Key::W,
         K::A => Key::A,
         K::S => Key::S,
@@ -48,7 +49,8 @@ fn key(k: K) -> Option<Key> {
 /// are not presses.
 #[derive(Default)]
 struct Presses {
-    pressed: Vec<K>,
+    /// Each press, with whether Shift was held.
+    pressed: Vec<(K, bool)>,
     down: HashSet<K>,
 }
 
@@ -60,7 +62,8 @@ impl InputCallback for Listener {
         let Ok(mut p) = self.0.lock() else { return };
         if down {
             if p.down.insert(key) {
-                p.pressed.push(key);
+                let shift = p.down.contains(&K::LeftShift) || p.down.contains(&K::RightShift);
+                p.pressed.push((key, shift));
             }
         } else {
             p.down.remove(&key);
@@ -133,8 +136,8 @@ pub fn run(
                 .lock()
                 .map(|mut p| std::mem::take(&mut p.pressed))
                 .unwrap_or_default();
-            for k in pressed {
-                let Some(k) = key(k) else { continue };
+            for (k, shift) in pressed {
+                let Some(k) = key(k, shift) else { continue };
                 unplanned.push((k, unix_us()));
                 changed = true;
                 match viewer.input(Input::Press(k)) {
@@ -149,7 +152,7 @@ pub fn run(
                     None => {}
                 }
             }
-            for k in window.get_keys().into_iter().filter_map(key) {
+            for k in window.get_keys().into_iter().filter_map(|k| key(k, false)) {
                 viewer.input(Input::Hold(k, dt));
                 changed |= matches!(view::controls::action(k), view::Action::Steer(..));
             }

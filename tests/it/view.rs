@@ -172,6 +172,13 @@ fn the_split_screen_shows_three_panels_and_the_flip() {
         v.input(Input::Press(Key::Technique));
     }
     assert_eq!(v.technique_label(), "ground truth");
+    // Shift+T goes back: from the ground truth to the last of the cycle, and forward again.
+    v.input(Input::Press(Key::TechniqueBack));
+    let last = terrell::techniques::viewer_cycle().last().unwrap();
+    let last = terrell::techniques::Technique::parse(last).unwrap().label();
+    assert_eq!(v.technique_label(), last);
+    v.input(Input::Press(Key::Technique));
+    assert_eq!(v.technique_label(), "ground truth");
 }
 
 /// The scene file a view writes loads back to the view's camera, observer, time and effects,

@@ -25,6 +25,7 @@ pub enum Key {
     Faster,
     Journey,
     Technique,
+    TechniqueBack,
     Split,
     ScrubBack,
     ScrubForward,
@@ -51,8 +52,9 @@ pub enum Action {
     Rate(f64),
     /// Play the scene's journey from the start (or stop playing it).
     Journey,
-    /// Show the next emulated technique (ground truth, vertex morph, cube maps).
-    Technique,
+    /// Show the next (+1) or the previous (−1) emulated technique (ground truth, vertex morph,
+    /// cube maps).
+    Technique(i32),
     /// Split screen: ground truth | technique | FLIP error map.
     Split,
     /// Move the journey's clock by this many seconds.
@@ -144,10 +146,11 @@ pub const CONTROLS: &[(Key, Action, &str, &str)] = &[
     (Key::ScrubBack, Action::Scrub(-1.0), "", ""),
     (
         Key::Technique,
-        Action::Technique,
-        "T",
-        "next technique: ground truth, vertex morph, cube maps",
+        Action::Technique(1),
+        "T / Shift+T",
+        "next / previous: ground truth, vertex morph, cube maps",
     ),
+    (Key::TechniqueBack, Action::Technique(-1), "", ""),
     (
         Key::Split,
         Action::Split,

@@ -235,13 +235,10 @@ impl<'w> Viewer<'w> {
             }
             Action::Still => return Some(Request::Still),
             Action::SceneFile => return Some(Request::SceneFile),
-            Action::Technique => {
-                // Cycles (written without `%`: without the lab there is one technique).
-                self.technique = if self.technique + 1 < TECHNIQUE_COUNT {
-                    self.technique + 1
-                } else {
-                    0
-                };
+            Action::Technique(step) => {
+                // Cycles both ways (without the lab there is one technique).
+                let n = TECHNIQUE_COUNT as i64;
+                self.technique = (self.technique as i64 + step as i64).rem_euclid(n) as usize;
                 self.flip = None;
                 self.picture = None;
                 self.last = None;
